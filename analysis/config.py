@@ -1,0 +1,154 @@
+"""Study configuration: load, fill defaults from the schema, validate.
+
+The schema ``workflow/schemas/config.schema.yaml`` is the single list of keys,
+types, ranges and defaults.  :func:`load_config` applies it and then checks
+the relations a schema cannot express (cell width against the gap, window
+against the run length, ramp direction, templates present).  Every error is a
+:class:`ConfigError` whose message starts with the offending key.
+"""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+from . import params
+
+#: Repository root (the package is installed in editable mode next to workflow/).
+REPO_ROOT = Path(__file__).resolve().parent.parent
+SCHEMA_PATH = REPO_ROOT / "workflow" / "schemas" / "config.schema.yaml"
+TEMPLATE_NAMES = ("in.prepare.lmp", "in.shear.lmp", "in.ramp.lmp")
+
+
+class ConfigError(ValueError):
+    """An invalid configuration value; the message names the key."""
+
+
+def load_schema() -> dict:
+    """The config JSON schema as a dict."""
+    with open(SCHEMA_PATH) as fh:
+        return yaml.safe_load(fh)
+
+
+def _fill_defaults(instance, schema):
+    """Insert schema defaults into ``instance`` recursively (objects and arrays of objects)."""
+    if schema.get("type") == "object" and isinstance(instance, dict):
+        for key, sub in schema.get("properties", {}).items():
+            if key not in instance and "default" in sub:
+                instance[key] = copy.deepcopy(sub["default"])
+            if key in instance:
+                _fill_defaults(instance[key], sub)
+    elif schema.get("type") == "array" and isinstance(instance, list) and "items" in schema:
+        for item in instance:
+            _fill_defaults(item, schema["items"])
+
+
+def _key_path(error: jsonschema.ValidationError) -> str:
+    return ".".join(str(p) for p in error.absolute_path) or "<top level>"
+
+
+def _hint(error: jsonschema.ValidationError) -> str:
+    """Extra advice for the commonest YAML slip: 2.0e5 is a string in YAML 1.1."""
+    if error.validator == "type" and isinstance(error.instance, str):
+        try:
+            float(error.instance)
+        except ValueError:
+            return ""
+        return " (YAML reads '2.0e5' as text: write 2.0e+5 or 200000)"
+    return ""
+
+
+def validate(config: dict, check_templates: bool = True) -> dict:
+    """Validate a config dict and return a copy with all defaults filled.
+
+    Parameters
+    ----------
+    config : dict
+        Raw configuration (e.g. parsed YAML).
+    check_templates : bool
+        Also require the LAMMPS templates to exist.
+
+    Returns
+    -------
+    dict
+        The completed configuration.
+
+    Raises
+    ------
+    ConfigError
+        On the first invalid value, naming its key and the allowed range.
+    """
+    if not isinstance(config, dict):
+        raise ConfigError(f"<top level>: a mapping is required, got {type(config).__name__}")
+    schema = load_schema()
+    cfg = copy.deepcopy(config)
+    _fill_defaults(cfg, schema)
+    validator = jsonschema.Draft202012Validator(schema)
+    errors = sorted(validator.iter_errors(cfg), key=lambda e: list(e.absolute_path))
+    if errors:
+        err = errors[0]
+        raise ConfigError(f"{_key_path(err)}: {err.message}{_hint(err)}")
+    _check_relations(cfg, check_templates)
+    return cfg
+
+
+def load_config(path: str | Path, check_templates: bool = True) -> dict:
+    """Read a YAML config file and :func:`validate` it."""
+    with open(path) as fh:
+        raw = yaml.safe_load(fh) or {}
+    return validate(raw, check_templates)
+
+
+def _all_nu(cfg: dict) -> list[float]:
+    nus = list(cfg["steady"]["nu"]) + [s["nu"] for s in cfg["sweeps"]]
+    if cfg["ramp"]["enabled"]:
+        nus.append(cfg["ramp"]["nu_start"])
+    return nus
+
+
+def _check_relations(cfg: dict, check_templates: bool) -> None:
+    system = cfg["system"]
+    try:
+        params.ContactModel.from_config(cfg["contact"])
+    except ValueError as exc:
+        raise ConfigError(f"contact: {exc}") from None
+    # the gap at the densest state must hold at least one cell
+    nus = _all_nu(cfg)
+    ramp = cfg["ramp"]
+    if ramp["enabled"]:
+        if ramp["nu_end"] <= ramp["nu_start"]:
+            raise ConfigError(f"ramp.nu_end: must be > ramp.nu_start={ramp['nu_start']}, "
+                              f"got {ramp['nu_end']}")
+        nus.append(ramp["nu_end"])
+    for nu in nus:
+        try:
+            pk = params.packing(system, nu)
+        except ValueError as exc:
+            raise ConfigError(f"system: {exc}") from None
+        if cfg["analysis"]["cell_width"] > pk.H_nominal:
+            raise ConfigError(f"analysis.cell_width: must be <= the gap H={pk.H_nominal:.3g} d_m "
+                              f"at nu={nu}, got {cfg['analysis']['cell_width']}")
+    if cfg["analysis"]["window_frames"] > cfg["output"]["frames"]:
+        raise ConfigError(f"analysis.window_frames: must be <= output.frames="
+                          f"{cfg['output']['frames']}, got {cfg['analysis']['window_frames']}")
+    if cfg["output"]["checkpoints"] > cfg["output"]["frames"]:
+        raise ConfigError(f"output.checkpoints: must be <= output.frames="
+                          f"{cfg['output']['frames']}, got {cfg['output']['checkpoints']}")
+    lm = cfg["lammps"]
+    if lm["ranks"] > 1 and "{ranks}" not in lm["launcher"]:
+        raise ConfigError("lammps.launcher: must contain {ranks} when lammps.ranks > 1, "
+                          f"got {lm['launcher']!r}")
+    if check_templates:
+        tdir = template_dir(cfg)
+        for name in TEMPLATE_NAMES:
+            if not (tdir / name).is_file():
+                raise ConfigError(f"lammps.templates: {tdir / name} does not exist")
+
+
+def template_dir(cfg: dict) -> Path:
+    """Absolute directory of the LAMMPS templates (relative paths from the repo root)."""
+    tdir = Path(cfg["lammps"]["templates"])
+    return tdir if tdir.is_absolute() else REPO_ROOT / tdir

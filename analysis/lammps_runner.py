@@ -1,0 +1,154 @@
+"""Run a LAMMPS template with ``-var`` values and report its errors.
+
+The runner never edits templates; it passes every variable on the command
+line, runs in the run directory, keeps LAMMPS's log, and turns a failed run
+into a :class:`LammpsError` carrying LAMMPS's own ``ERROR`` line.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shlex
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+_VAR_RE = re.compile(r"^\s*variable\s+(\S+)\s+index\s", re.MULTILINE)
+_VERSION_RE = re.compile(r"^LAMMPS \((.+?)\)", re.MULTILINE)
+_INCLUDE_RE = re.compile(r"^\s*include\s+\$\{template_dir\}/(\S+)", re.MULTILINE)
+
+
+class LammpsError(RuntimeError):
+    """A LAMMPS run failed; ``str()`` holds LAMMPS's error line and the log path."""
+
+
+def template_variables(template: str | Path) -> list[str]:
+    """Names of the ``index`` variables a template declares (its inputs).
+
+    Templates included as ``include ${template_dir}/<file>`` (resolved next to
+    ``template``) contribute their variables too.
+    """
+    template = Path(template)
+    text = template.read_text()
+    names = _VAR_RE.findall(text)
+    for included in _INCLUDE_RE.findall(text):
+        names += [n for n in template_variables(template.parent / included) if n not in names]
+    return names
+
+
+def format_value(value) -> str:
+    """A ``-var`` value: floats with 17 significant digits, the rest as ``str``."""
+    if isinstance(value, bool):
+        return str(int(value))
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+def resolve_executable(name: str) -> str:
+    """Find ``name`` on PATH, else next to the running Python (an unactivated venv)."""
+    found = shutil.which(name)
+    if found:
+        return found
+    beside = Path(sys.executable).parent / name
+    if beside.exists():
+        return str(beside)
+    raise FileNotFoundError(f"lammps.executable: {name!r} is neither on PATH nor in {beside.parent}")
+
+
+def build_command(template: str | Path, variables: dict, executable: str = "lmp",
+                  launcher: str = "", ranks: int = 1, log_file: str = "log.lammps") -> list[str]:
+    """The argument list of a LAMMPS run.
+
+    Parameters
+    ----------
+    template : path
+        LAMMPS input script.
+    variables : dict
+        ``-var`` name/value pairs; every name must be declared by the template.
+    executable : str
+        LAMMPS binary.
+    launcher : str
+        MPI launcher prefix with ``{ranks}``, used when ``ranks > 1``.
+    ranks : int
+        Number of MPI ranks.
+    log_file : str
+        Log file name (relative to the run directory).
+    """
+    declared = set(template_variables(template))
+    unknown = sorted(set(variables) - declared)
+    if unknown:
+        raise ValueError(f"{template}: variables {unknown} are not declared in the template")
+    cmd = []
+    if ranks > 1:
+        if "{ranks}" not in launcher:
+            raise ValueError("lammps.launcher must contain {ranks} for a run with ranks > 1")
+        cmd += shlex.split(launcher.format(ranks=ranks))
+    cmd += [resolve_executable(part) if i == 0 else part
+            for i, part in enumerate(shlex.split(executable))]
+    cmd += ["-in", str(Path(template).resolve()), "-log", log_file, "-nocite"]
+    for name, value in variables.items():
+        cmd += ["-var", name, format_value(value)]
+    return cmd
+
+
+def run_lammps(template: str | Path, variables: dict, run_dir: str | Path,
+               executable: str = "lmp", launcher: str = "", ranks: int = 1,
+               log_file: str = "log.lammps") -> str:
+    """Run LAMMPS in ``run_dir`` and return its version string.
+
+    Screen output goes to ``run_dir/lammps.stdout``; the log to ``log_file``.
+
+    Raises
+    ------
+    LammpsError
+        If LAMMPS exits non-zero or its output contains an ``ERROR`` line; the
+        message quotes that line.
+    """
+    run_dir = Path(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    cmd = build_command(template, variables, executable, launcher, ranks, log_file)
+    env = dict(os.environ)
+    # one OpenMP thread per MPI rank unless the user asked for more
+    env.setdefault("OMP_NUM_THREADS", "1")
+    stdout_path = run_dir / "lammps.stdout"
+    with open(stdout_path, "w") as out:
+        proc = subprocess.run(cmd, cwd=run_dir, stdout=out, stderr=subprocess.STDOUT, env=env)
+    text = stdout_path.read_text(errors="replace")
+    log_path = run_dir / log_file
+    log_text = log_path.read_text(errors="replace") if log_path.exists() else ""
+    errors = [ln.strip() for ln in (text + "\n" + log_text).splitlines()
+              if ln.lstrip().startswith("ERROR")]
+    if proc.returncode != 0 or errors:
+        first = errors[0] if errors else f"exit code {proc.returncode}, no ERROR line"
+        raise LammpsError(f"LAMMPS failed in {run_dir} running {Path(template).name}: {first} "
+                          f"(log: {log_path})")
+    match = _VERSION_RE.search(log_text) or _VERSION_RE.search(text)
+    return match.group(1) if match else "unknown"
+
+
+def read_summary(path: str | Path) -> dict:
+    """Parse a template's ``key value`` summary file into floats (ints where integral)."""
+    values = {}
+    for line in Path(path).read_text().splitlines():
+        if not line.strip():
+            continue
+        key, value = line.split(None, 1)
+        num = float(value)
+        values[key] = int(num) if num.is_integer() and "." not in value and "e" not in value else num
+    return values
+
+
+def write_json_atomic(path: str | Path, data: dict) -> None:
+    """Write JSON to a temporary file and rename it, so a reader never sees half a file."""
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "w") as fh:
+        json.dump(data, fh, indent=2, sort_keys=True)
+        fh.write("\n")
+        fh.flush()
+        os.fsync(fh.fileno())
+    os.replace(tmp, path)

@@ -1,0 +1,385 @@
+"""The parameter model: one place where every derived number is computed.
+
+Units are LAMMPS ``lj`` units with the mean flow-disk diameter ``d_m = 1`` and
+the mass of a disk of diameter ``d_m`` equal to 1 (areal density ``4/pi``).
+Times are in the LAMMPS time unit ``tau``; speeds in ``d_m / tau``.
+
+The config (validated by :mod:`analysis.config`) holds only independent inputs
+(``k_n``, ``e_n``, ``mu``, ``nu``, wall speed, run lengths, ...).  Everything
+that follows from them -- the damping ``gamma_n`` for the requested
+restitution, the binary contact time ``t_c``, the time step, the lattice, the
+number of steps and the sampling interval -- is computed here and handed to
+LAMMPS as ``-var`` values, then recorded in each run's ``meta.json``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+#: Areal density that gives a disk of diameter 1 the mass 1 (``set density/disc``).
+DISK_DENSITY = 4.0 / math.pi
+#: Mean flow-disk diameter, the length unit.
+D_MEAN = 1.0
+#: Mass of a disk of the mean diameter, the mass unit.
+M_MEAN = DISK_DENSITY * math.pi * D_MEAN**2 / 4.0
+#: Reduced mass of the mean pair (two mean disks), used to define gamma_n and t_c.
+M_EFF_MEAN = M_MEAN / 2.0
+
+
+# --------------------------------------------------------------------------
+# contact model
+# --------------------------------------------------------------------------
+def gamma_n_analytic(e_n: float, k_n: float, m_eff: float = M_EFF_MEAN) -> float:
+    """Normal damping of the linear spring-dashpot for a restitution ``e_n``.
+
+    For ``m_eff x'' = -k_n x - m_eff gamma_n x'`` (LAMMPS ``gran/hooke``) the
+    restitution is ``exp(-gamma_n t_c / 2)`` with
+    ``t_c = pi / sqrt(k_n/m_eff - gamma_n^2/4)``, hence
+    ``gamma_n = 2 w0 |ln e| / sqrt(pi^2 + ln^2 e)``, ``w0 = sqrt(k_n/m_eff)``.
+
+    Parameters
+    ----------
+    e_n : float
+        Normal coefficient of restitution, in (0, 1].
+    k_n : float
+        Normal spring constant [m_d / tau^2].
+    m_eff : float
+        Reduced mass of the pair [m_d].
+
+    Returns
+    -------
+    float
+        ``gamma_n`` [1/tau].
+    """
+    _check_restitution(e_n)
+    w0 = math.sqrt(k_n / m_eff)
+    ln_e = math.log(e_n)
+    return 2.0 * w0 * abs(ln_e) / math.sqrt(math.pi**2 + ln_e**2)
+
+
+def contact_time(k_n: float, gamma_n: float, m_eff: float = M_EFF_MEAN) -> float:
+    """Duration of a binary collision of the linear spring-dashpot [tau].
+
+    Parameters
+    ----------
+    k_n : float
+        Normal spring constant [m_d / tau^2].
+    gamma_n : float
+        Normal damping [1/tau].
+    m_eff : float
+        Reduced mass [m_d].
+    """
+    w_sq = k_n / m_eff - 0.25 * gamma_n**2
+    if w_sq <= 0:
+        raise ValueError(f"overdamped contact: gamma_n={gamma_n} >= 2 sqrt(k_n/m_eff)")
+    return math.pi / math.sqrt(w_sq)
+
+
+def restitution_analytic(k_n: float, gamma_n: float, m_eff: float) -> float:
+    """Continuous-time restitution ``exp(-gamma_n t_c / 2)`` of a pair."""
+    return math.exp(-0.5 * gamma_n * contact_time(k_n, gamma_n, m_eff))
+
+
+def restitution_velocity_verlet(k_n: float, gamma_n: float, m_eff: float, dt: float,
+                                phase: float = 0.5) -> float:
+    """Restitution of one head-on collision integrated as LAMMPS does it.
+
+    LAMMPS's ``fix nve/sphere`` is velocity Verlet: half kick, drift, force
+    evaluation with the *half-step* velocity, half kick.  The restitution it
+    produces differs from the continuous one by an amount of first order in
+    ``dt`` that depends on where, within a step, the contact starts and ends.
+    This function integrates the relative coordinate exactly that way.
+
+    Parameters
+    ----------
+    k_n, gamma_n, m_eff, dt : float
+        Spring constant, damping, reduced mass, time step.
+    phase : float
+        Fraction of a step, in (0, 1], by which the pair already overlaps at
+        the first step of the contact.
+
+    Returns
+    -------
+    float
+        Ratio of separation to approach speed.
+    """
+    x, v, f = -(1.0 - phase) * dt, 1.0, 0.0  # overlap, its rate, force per m_eff
+    max_steps = int(20.0 * contact_time(k_n, gamma_n, m_eff) / dt) + 10
+    for _ in range(max_steps):
+        v += 0.5 * dt * f
+        x += dt * v
+        f = -(k_n / m_eff) * x - gamma_n * v if x > 0.0 else 0.0
+        v += 0.5 * dt * f
+        if x <= 0.0 and v < 0.0:
+            return -v
+    raise RuntimeError("collision did not end; check k_n, gamma_n and dt")
+
+
+#: Contact phases over which the discrete restitution is averaged (midpoints).
+N_PHASES = 32
+
+
+def restitution_phase_mean(k_n: float, gamma_n: float, m_eff: float, dt: float) -> float:
+    """Restitution of :func:`restitution_velocity_verlet` averaged over contact phases.
+
+    In a packing, contacts start at random points within a step, so this mean
+    is the restitution the system actually sees.
+    """
+    phases = [(i + 0.5) / N_PHASES for i in range(N_PHASES)]
+    return sum(restitution_velocity_verlet(k_n, gamma_n, m_eff, dt, p) for p in phases) / N_PHASES
+
+
+def gamma_n_discrete(e_n: float, k_n: float, dt: float, m_eff: float = M_EFF_MEAN) -> float:
+    """Damping for which the phase-averaged velocity-Verlet restitution equals ``e_n``.
+
+    Solved by bisection on :func:`restitution_phase_mean`.  For ``e_n = 1``
+    the answer is 0.
+
+    Parameters
+    ----------
+    e_n, k_n, dt, m_eff : float
+        Target restitution, spring constant, time step, reduced mass.
+    """
+    _check_restitution(e_n)
+    if e_n == 1.0:
+        return 0.0
+    lo, hi = 0.0, 2.0 * gamma_n_analytic(e_n, k_n, m_eff)
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        if restitution_phase_mean(k_n, mid, m_eff, dt) > e_n:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def _check_restitution(e_n: float) -> None:
+    if not 0.0 < e_n <= 1.0:
+        raise ValueError(f"e_n must lie in (0, 1], got {e_n}")
+
+
+@dataclass(frozen=True)
+class ContactModel:
+    """Derived constants of the ``gran/hooke`` contact law.
+
+    Attributes
+    ----------
+    k_n : float
+        Normal spring constant [m_d/tau^2].
+    e_n : float
+        Target restitution of the mean pair.
+    mu : float
+        Coulomb friction coefficient.
+    gamma_n : float
+        Normal damping used in LAMMPS [1/tau]; ``gamma_t = gamma_n / 2``.
+    t_c : float
+        Binary contact time of the mean pair [tau].
+    dt : float
+        Integration time step [tau].
+    """
+
+    k_n: float
+    e_n: float
+    mu: float
+    gamma_n: float
+    t_c: float
+    dt: float
+
+    @property
+    def gamma_t(self) -> float:
+        """Tangential damping [1/tau], ``gamma_n / 2`` as in the paper."""
+        return 0.5 * self.gamma_n
+
+    @property
+    def v_star_unit(self) -> float:
+        """Speed unit ``d_m sqrt(k_n / m_d)`` for the dimensionless speed ``v*``."""
+        return D_MEAN * math.sqrt(self.k_n / M_MEAN)
+
+    @classmethod
+    def from_config(cls, contact: dict) -> "ContactModel":
+        """Build from the ``contact`` section of a validated config.
+
+        The time step is ``dt_per_tc * t_c`` with ``t_c`` from the analytic
+        damping; with ``damping_correction: discrete`` gamma_n is then
+        re-solved so the velocity-Verlet restitution equals ``e_n`` at that dt.
+        """
+        k_n, e_n, mu = float(contact["k_n"]), float(contact["e_n"]), float(contact["mu"])
+        if k_n <= 0:
+            raise ValueError(f"contact.k_n must be > 0, got {k_n}")
+        if mu < 0:
+            raise ValueError(f"contact.mu must be >= 0, got {mu}")
+        gamma0 = gamma_n_analytic(e_n, k_n)
+        t_c = contact_time(k_n, gamma0)
+        dt = float(contact["dt_per_tc"]) * t_c
+        if contact.get("damping_correction", "discrete") == "discrete":
+            gamma = gamma_n_discrete(e_n, k_n, dt)
+        else:
+            gamma = gamma0
+        return cls(k_n=k_n, e_n=e_n, mu=mu, gamma_n=gamma, t_c=t_c, dt=dt)
+
+
+# --------------------------------------------------------------------------
+# geometry and preparation
+# --------------------------------------------------------------------------
+def mean_disk_area(size_dist: str, poly: float, ratio: float) -> float:
+    """Expected area of one flow disk [d_m^2] for the size distribution."""
+    if size_dist == "uniform":
+        mean_d2 = D_MEAN**2 * (1.0 + poly**2 / 3.0)
+    elif size_dist == "bidisperse":
+        d_s, d_l = bidisperse_diameters(ratio)
+        mean_d2 = 0.5 * (d_s**2 + d_l**2)
+    else:
+        raise ValueError(f"system.size_distribution must be uniform or bidisperse, got {size_dist!r}")
+    return math.pi * mean_d2 / 4.0
+
+
+def bidisperse_diameters(ratio: float) -> tuple[float, float]:
+    """Small and large diameters with mean ``d_m`` and ``d_l / d_s = ratio``."""
+    d_s = 2.0 * D_MEAN / (1.0 + ratio)
+    return d_s, ratio * d_s
+
+
+def max_diameter(system: dict) -> float:
+    """Largest flow-disk diameter the distribution can produce [d_m]."""
+    if system["size_distribution"] == "uniform":
+        return D_MEAN * (1.0 + system["polydispersity"])
+    return bidisperse_diameters(system["bidisperse_ratio"])[1]
+
+
+@dataclass(frozen=True)
+class Packing:
+    """Lattice and compression settings of the prepare stage.
+
+    Attributes
+    ----------
+    n_flow : int
+        Number of flow disks.
+    L_x : float
+        Wall length = periodic length in x [d_m].
+    n_wall : int
+        Disks per wall row; wall disk diameter ``L_x / n_wall``.
+    lattice_a : float
+        Initial lattice spacing [d_m].
+    n_col, n_row : int
+        Lattice columns and rows.
+    H_nominal : float
+        Gap for the target nu using the *expected* disk area [d_m]; the
+        template uses the actual area of the drawn disks.
+    """
+
+    n_flow: int
+    L_x: float
+    n_wall: int
+    lattice_a: float
+    n_col: int
+    n_row: int
+    H_nominal: float
+
+    @property
+    def d_wall(self) -> float:
+        """Wall disk diameter [d_m]."""
+        return self.L_x / self.n_wall
+
+
+def packing(system: dict, nu: float) -> Packing:
+    """Lattice for ``system`` (config section) and a target volume fraction.
+
+    Raises
+    ------
+    ValueError
+        If ``nu`` or ``n_flow`` are out of range, or the initial lattice
+        would already be denser than ``nu``.
+    """
+    if not 0.0 < nu < 0.92:
+        raise ValueError(f"nu must lie in (0, 0.92), got {nu}")
+    n_flow = int(system["n_flow"])
+    if n_flow < 1:
+        raise ValueError(f"system.n_flow must be >= 1, got {n_flow}")
+    L_x = float(system["wall_length"])
+    n_wall = int(round(L_x / D_MEAN))
+    a = float(system["lattice_spacing"]) * max_diameter(system)
+    n_col = int(L_x // a)
+    if n_col < 1:
+        raise ValueError(f"system.wall_length={L_x} is shorter than one lattice spacing {a:.3g}")
+    n_row = -(-n_flow // n_col)
+    area = n_flow * mean_disk_area(system["size_distribution"], system["polydispersity"],
+                                   system["bidisperse_ratio"])
+    H_nominal = area / (nu * L_x)
+    nu_lattice = area / (L_x * n_row * a)
+    if nu_lattice >= nu:
+        raise ValueError(f"nu={nu} is below the initial lattice volume fraction {nu_lattice:.3f}; "
+                         "lower system.lattice_spacing")
+    return Packing(n_flow, L_x, n_wall, a, n_col, n_row, H_nominal)
+
+
+# --------------------------------------------------------------------------
+# run lengths and sampling
+# --------------------------------------------------------------------------
+@dataclass(frozen=True)
+class RunLength:
+    """Number of steps and dump interval of a shear or ramp run.
+
+    Attributes
+    ----------
+    n_steps : int
+        Steps of the run (a multiple of ``sample_every``).
+    sample_every : int
+        Steps between dumped frames.
+    n_frames : int
+        Frames after the initial one.
+    strain : float
+        Shear strain ``v t / H`` the run covers.
+    capped : bool
+        True when ``max_time`` rather than ``strain`` set the length.
+    """
+
+    n_steps: int
+    sample_every: int
+    n_frames: int
+    strain: float
+    capped: bool
+
+
+def run_length(contact: ContactModel, v_wall: float, H: float, strain: float,
+               max_time: float, frames: int, min_sample_tc: float) -> RunLength:
+    """Steps and sampling for a run of ``strain`` at speed ``v_wall``, capped at ``max_time``.
+
+    Frames are never closer than ``min_sample_tc`` contact times (samples closer
+    than a collision are not independent), so a short run gets fewer frames.
+
+    Parameters
+    ----------
+    contact : ContactModel
+        Supplies ``dt`` and ``t_c``.
+    v_wall : float
+        Top-wall speed [d_m/tau], > 0.
+    H : float
+        Gap [d_m].
+    strain : float
+        Requested strain.
+    max_time : float
+        Cap on the simulated time [tau].
+    frames : int
+        Requested number of dumped frames.
+    min_sample_tc : float
+        Smallest allowed dump interval in units of ``t_c``.
+    """
+    if v_wall <= 0:
+        raise ValueError(f"wall speed must be > 0, got {v_wall}")
+    if frames < 1:
+        raise ValueError(f"frames must be >= 1, got {frames}")
+    t_strain = strain * H / v_wall
+    t_run = min(t_strain, max_time)
+    n_total = max(1, math.ceil(t_run / contact.dt))
+    min_every = max(1, math.ceil(min_sample_tc * contact.t_c / contact.dt))
+    every = max(min_every, n_total // frames)
+    n_frames = max(1, round(n_total / every))
+    n_steps = n_frames * every
+    return RunLength(n_steps, every, n_frames, v_wall * n_steps * contact.dt / H,
+                     t_strain > max_time)
+
+
+def as_dict(obj) -> dict:
+    """Dataclass to a plain dict (for meta.json)."""
+    return asdict(obj)

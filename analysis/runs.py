@@ -1,0 +1,192 @@
+"""The three simulation stages: prepare, shear, ramp.
+
+Each function turns a validated config into LAMMPS variables with
+:mod:`analysis.params`, runs the template with :mod:`analysis.lammps_runner`
+in its run directory and writes ``meta.json`` last (atomically), so a run
+directory with a ``meta.json`` is complete and one without it is not.
+
+``meta.json`` holds every parameter a later stage or the analysis needs; the
+analysis reads k_n, geometry and sampling from it, never from its own
+defaults.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from . import params
+from .config import template_dir
+from .lammps_runner import read_summary, run_lammps, write_json_atomic
+
+META = "meta.json"
+ATOMS_DUMP = "atoms.dump.gz"
+CONTACTS_DUMP = "contacts.dump.gz"
+RESTART = "prepared.restart"
+SNAPSHOT = "prepared.atoms.gz"
+SUMMARY = "summary.txt"
+LOG = "log.lammps"
+
+
+def read_meta(run_dir: str | Path) -> dict:
+    """The ``meta.json`` of a finished run.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the run has no ``meta.json`` (it did not finish).
+    """
+    path = Path(run_dir) / META
+    if not path.exists():
+        raise FileNotFoundError(f"{path}: no meta.json, the run did not finish")
+    with open(path) as fh:
+        return json.load(fh)
+
+
+def _contact_meta(contact: params.ContactModel) -> dict:
+    return {"k_n": contact.k_n, "gamma_n": contact.gamma_n, "gamma_t": contact.gamma_t,
+            "mu": contact.mu, "e_n": contact.e_n, "dt": contact.dt, "t_c": contact.t_c,
+            "v_star_unit": contact.v_star_unit}
+
+
+def _contact_vars(contact: params.ContactModel, skin: float) -> dict:
+    return {"k_n": contact.k_n, "gamma_n": contact.gamma_n, "mu": contact.mu,
+            "dt": contact.dt, "skin": float(skin)}
+
+
+def _lammps_kwargs(cfg: dict, parallel: bool) -> dict:
+    lm = cfg["lammps"]
+    return {"executable": lm["executable"], "launcher": lm["launcher"],
+            "ranks": lm["ranks"] if parallel else 1, "log_file": LOG}
+
+
+def prepare_variables(cfg: dict, nu: float, seed: int) -> tuple[dict, params.ContactModel, params.Packing]:
+    """LAMMPS variables of ``in.prepare.lmp`` for one packing."""
+    system = cfg["system"]
+    contact = params.ContactModel.from_config(cfg["contact"])
+    pk = params.packing(system, nu)
+    d_small, d_large = params.bidisperse_diameters(system["bidisperse_ratio"])
+    relax_steps = int(round(cfg["prepare"]["relax_time"] / contact.dt))
+    variables = {
+        "n_flow": pk.n_flow, "L_x": pk.L_x, "n_wall": pk.n_wall,
+        "size_dist": system["size_distribution"], "poly": float(system["polydispersity"]),
+        "d_small": d_small, "d_large": d_large, "density": params.DISK_DENSITY,
+        "lattice_a": pk.lattice_a, "n_col": pk.n_col, "n_row": pk.n_row,
+        "seed": int(seed), "T_init": float(system["initial_temperature"]),
+        **_contact_vars(contact, cfg["contact"]["skin"]),
+        "nu": float(nu), "v_compress": float(cfg["prepare"]["compression_speed"]),
+        "relax_steps": relax_steps, "thermo_every": max(1, relax_steps // 10),
+        "restart_file": RESTART, "snapshot_file": SNAPSHOT, "summary_file": SUMMARY,
+    }
+    return variables, contact, pk
+
+
+def prepare(cfg: dict, nu: float, seed: int, run_dir: str | Path) -> dict:
+    """Build and compress one packing; returns its meta dict.
+
+    Parameters
+    ----------
+    cfg : dict
+        Validated config.
+    nu : float
+        Target volume fraction, in (0, 0.92).
+    seed : int
+        Random seed for diameters and initial velocities.
+    run_dir : path
+        Output directory (created).
+    """
+    variables, contact, pk = prepare_variables(cfg, nu, seed)
+    version = run_lammps(template_dir(cfg) / "in.prepare.lmp", variables, run_dir,
+                         **_lammps_kwargs(cfg, parallel=False))
+    summary = read_summary(Path(run_dir) / SUMMARY)
+    if summary["n_flow_final"] != pk.n_flow:
+        raise RuntimeError(f"{run_dir}: {summary['n_flow_final']} flow disks after prepare, "
+                           f"expected {pk.n_flow}")
+    meta = {
+        "protocol": "prepare", **_contact_meta(contact),
+        "n_flow": pk.n_flow, "n_wall": pk.n_wall, "d_wall": summary["d_wall"], "L_x": pk.L_x,
+        "H": summary["H"], "nu": summary["nu"], "nu_target": float(nu),
+        "A_flow": summary["A_flow"], "y_bottom": summary["y_bottom"], "y_top": summary["y_top"],
+        "size_distribution": cfg["system"]["size_distribution"],
+        "polydispersity": cfg["system"]["polydispersity"],
+        "seed": int(seed), "lammps_version": version,
+        "n_compress_steps": summary["n_compress_steps"], "relax_steps": variables["relax_steps"],
+        "files": {"restart": RESTART, "snapshot": SNAPSHOT, "log": LOG},
+        "lammps_variables": variables,
+    }
+    write_json_atomic(Path(run_dir) / META, meta)
+    return meta
+
+
+def _shear_like(cfg: dict, packing_dir: str | Path, run_dir: str | Path, v_wall: float,
+                strain: float, max_time: float, protocol: str, nu_end: float = 0.0,
+                template: str = "in.shear.lmp") -> dict:
+    pmeta = read_meta(packing_dir)
+    contact = params.ContactModel.from_config(cfg["contact"])
+    out = cfg["output"]
+    length = params.run_length(contact, v_wall, pmeta["H"], strain, max_time,
+                               out["frames"], out["min_sample_tc"])
+    checkpoint_every = 0
+    if out["checkpoints"] > 0:
+        checkpoint_every = length.sample_every * max(1, length.n_frames // out["checkpoints"])
+    restart = (Path(packing_dir) / pmeta["files"]["restart"]).resolve()
+    variables = {
+        "restart_file": str(restart), **_contact_vars(contact, cfg["contact"]["skin"]),
+        "v_wall": float(v_wall), "nu_end": float(nu_end), "n_steps": length.n_steps,
+        "sample_every": length.sample_every, "thermo_every": length.sample_every,
+        "checkpoint_every": checkpoint_every, "checkpoint_file": "checkpoint.restart",
+        "atoms_dump": ATOMS_DUMP, "contacts_dump": CONTACTS_DUMP, "summary_file": SUMMARY,
+    }
+    if template == "in.ramp.lmp":
+        variables["template_dir"] = str(template_dir(cfg))
+    version = run_lammps(template_dir(cfg) / template, variables, run_dir,
+                         **_lammps_kwargs(cfg, parallel=True))
+    summary = read_summary(Path(run_dir) / SUMMARY)
+    meta = {
+        "protocol": protocol, **_contact_meta(contact),
+        **{k: pmeta[k] for k in ("n_flow", "n_wall", "d_wall", "L_x", "A_flow", "seed",
+                                 "size_distribution", "polydispersity")},
+        "H": pmeta["H"], "nu": pmeta["nu"], "nu_end": summary["nu_final"] if nu_end else pmeta["nu"],
+        "H_end": summary["H_final"], "vy_wall": summary["vy_wall"],
+        "v_wall": float(v_wall), "v_star": float(v_wall) / contact.v_star_unit,
+        "n_steps": length.n_steps, "sample_every": length.sample_every,
+        "n_frames": length.n_frames + 1, "strain": length.strain,
+        "time": length.n_steps * contact.dt, "capped_by_time": length.capped,
+        "strain_requested": float(strain), "max_time": float(max_time),
+        "checkpoint_every": checkpoint_every, "ranks": cfg["lammps"]["ranks"],
+        "lammps_version": version, "packing": str(Path(packing_dir)),
+        "files": {"atoms": ATOMS_DUMP, "contacts": CONTACTS_DUMP, "log": LOG},
+        "lammps_variables": variables,
+    }
+    write_json_atomic(Path(run_dir) / META, meta)
+    return meta
+
+
+def shear(cfg: dict, packing_dir: str | Path, run_dir: str | Path, v_wall: float,
+          strain: float, max_time: float, protocol: str = "shear") -> dict:
+    """Shear a prepared packing at constant top-wall speed; returns its meta dict.
+
+    Parameters
+    ----------
+    cfg : dict
+        Validated config.
+    packing_dir : path
+        Directory of a finished :func:`prepare` run.
+    run_dir : path
+        Output directory.
+    v_wall : float
+        Top-wall speed [d_m/tau].
+    strain, max_time : float
+        Requested strain and the cap on simulated time [tau].
+    protocol : str
+        Label stored in meta.json (``steady`` or ``sweep``).
+    """
+    return _shear_like(cfg, packing_dir, run_dir, v_wall, strain, max_time, protocol)
+
+
+def ramp(cfg: dict, packing_dir: str | Path, run_dir: str | Path) -> dict:
+    """Shear while compressing from the packing's nu to ``ramp.nu_end``; returns meta."""
+    r = cfg["ramp"]
+    strain = r["v_wall"] * r["time"] / read_meta(packing_dir)["H"]
+    return _shear_like(cfg, packing_dir, run_dir, r["v_wall"], strain, r["time"], "ramp",
+                       nu_end=r["nu_end"], template="in.ramp.lmp")

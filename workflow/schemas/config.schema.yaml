@@ -1,0 +1,291 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: granular-temperature study configuration
+description: >
+  Independent inputs of a study. Units: LAMMPS lj units with mean flow-disk
+  diameter d_m = 1, mass of a mean disk m_d = 1, time unit tau. Every derived
+  number (gamma_n, t_c, dt, H, steps, sampling) is computed by analysis.params.
+type: object
+additionalProperties: false
+required: [study]
+properties:
+  study:
+    type: string
+    pattern: "^[A-Za-z0-9_.-]+$"
+    description: Name of the study; results go to results/<study>/.
+  seeds:
+    type: array
+    items: {type: integer, minimum: 0, maximum: 900000000}
+    minItems: 1
+    default: [1]
+    description: Random seeds; every packing and run is repeated for each seed.
+
+  lammps:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      executable:
+        type: string
+        default: lmp
+        description: LAMMPS binary (the PyPI wheel's `lmp`, or a cluster module's binary).
+      launcher:
+        type: string
+        default: ""
+        description: >
+          MPI launcher prefix for runs with more than one rank, with {ranks} for the
+          number of ranks, e.g. "mpirun -np {ranks}" or "srun -n {ranks}". Empty: run serial.
+      ranks:
+        type: integer
+        minimum: 1
+        default: 1
+        description: MPI ranks per shear/ramp run (needs a launcher when > 1).
+      templates:
+        type: string
+        default: lammps_inputs
+        description: Directory holding in.prepare.lmp, in.shear.lmp, in.ramp.lmp.
+
+  system:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      n_flow:
+        type: integer
+        minimum: 1
+        default: 300
+        description: Number of flow disks.
+      wall_length:
+        type: number
+        minimum: 4
+        default: 20.0
+        description: Length of each wall = periodic length L_x [d_m]; the paper uses 50.
+      size_distribution:
+        enum: [uniform, bidisperse]
+        default: uniform
+        description: Flow-disk diameters uniform in d_m (1 +/- polydispersity), or two sizes.
+      polydispersity:
+        type: number
+        minimum: 0
+        maximum: 0.5
+        default: 0.1
+        description: Half-width of the uniform diameter distribution [d_m]; the paper uses 0.1.
+      bidisperse_ratio:
+        type: number
+        minimum: 1
+        maximum: 3
+        default: 1.4
+        description: Large/small diameter ratio for the bidisperse option (mean diameter d_m).
+      lattice_spacing:
+        type: number
+        minimum: 1.0
+        maximum: 3.0
+        default: 1.2
+        description: Initial square-lattice spacing in units of the largest diameter.
+      initial_temperature:
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+        description: Temperature of the random initial velocities [m_d (d_m/tau)^2].
+
+  contact:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      k_n:
+        type: number
+        exclusiveMinimum: 0
+        default: 2.0e5
+        description: Normal spring constant [m_d/tau^2].
+      e_n:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.5
+        description: Normal restitution of the mean pair (the paper uses 0.5).
+      mu:
+        type: number
+        minimum: 0
+        default: 0.5
+        description: Coulomb friction coefficient (the paper does not give it).
+      dt_per_tc:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.1
+        default: 0.02
+        description: Time step as a fraction of the binary contact time t_c.
+      damping_correction:
+        enum: [discrete, none]
+        default: discrete
+        description: >
+          discrete: gamma_n chosen so that LAMMPS's velocity-Verlet restitution,
+          averaged over contact phases, equals e_n at the chosen dt;
+          none: the continuous-time formula.
+      skin:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.2
+        description: Neighbour-list skin [d_m].
+
+  prepare:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      compression_speed:
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+        description: Top-wall speed during the slow compression [d_m/tau].
+      relax_time:
+        type: number
+        minimum: 0
+        default: 5.0
+        description: Relaxation after compression with both walls at rest [tau].
+
+  output:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      frames:
+        type: integer
+        minimum: 2
+        default: 100
+        description: Frames dumped per shear or ramp run.
+      min_sample_tc:
+        type: number
+        minimum: 0
+        default: 5.0
+        description: Smallest dump interval in contact times (closer samples are not independent).
+      checkpoints:
+        type: integer
+        minimum: 0
+        default: 4
+        description: Restart checkpoints written per run (0 = none).
+
+  steady:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Long shearing at fixed nu (paper Fig. 2).
+    properties:
+      nu:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.92}
+        default: [0.76, 0.80, 0.83, 0.86]
+      v_wall:
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+        description: Top-wall speed [d_m/tau].
+      strain:
+        type: number
+        exclusiveMinimum: 0
+        default: 4.0
+        description: Shear strain per run (v t / H).
+      max_time:
+        type: number
+        exclusiveMinimum: 0
+        default: 100.0
+        description: Cap on the simulated time per run [tau].
+
+  sweeps:
+    type: array
+    default: []
+    description: Shear-speed sweeps at fixed nu (paper Figs. 3, 4).
+    items:
+      type: object
+      additionalProperties: false
+      required: [nu, v_wall]
+      properties:
+        nu: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.92}
+        v_wall:
+          type: array
+          minItems: 2
+          items: {type: number, exclusiveMinimum: 0}
+          description: Top-wall speeds [d_m/tau].
+        strain:
+          type: number
+          exclusiveMinimum: 0
+          default: 2.0
+        max_time:
+          type: number
+          exclusiveMinimum: 0
+          default: 50.0
+          description: Cap on the simulated time per run [tau]; slow runs cover less strain.
+
+  ramp:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Shear while compressing slowly from nu_start to nu_end (paper Fig. 1).
+    properties:
+      enabled: {type: boolean, default: true}
+      nu_start: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.92, default: 0.65}
+      nu_end: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.92, default: 0.88}
+      v_wall: {type: number, exclusiveMinimum: 0, default: 1.0}
+      time:
+        type: number
+        exclusiveMinimum: 0
+        default: 100.0
+        description: Duration of the ramp [tau].
+      nu_bins:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.92}
+        minItems: 1
+        default: [0.70, 0.75, 0.80, 0.85]
+        description: Volume fractions at which profiles are drawn (each +/- nu_halfwidth).
+      nu_halfwidth: {type: number, exclusiveMinimum: 0, default: 0.01}
+
+  analysis:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      cell_width:
+        type: number
+        exclusiveMinimum: 0
+        default: 2.0
+        description: Width of the y-strips [d_m].
+      x_bins:
+        type: integer
+        minimum: 1
+        default: 1
+        description: Number of x-bins per strip.
+      window_frames:
+        type: integer
+        minimum: 1
+        default: 10
+        description: Frames per time window (N_t).
+      transient_fraction:
+        type: number
+        minimum: 0
+        exclusiveMaximum: 1
+        default: 0.25
+        description: Leading fraction of each steady/sweep run discarded as transient.
+      beta:
+        type: number
+        minimum: 0
+        default: 0.5
+        description: >
+          Rotational weight in T_k; 1/2 makes (beta/4) m d^2 omega^2 the rotational
+          energy of a uniform disk (the paper prints 1/4).
+      tm_form:
+        enum: [sqrt_ratio, printed]
+        default: sqrt_ratio
+        description: >
+          sqrt_ratio: T_m = sqrt(dU^2 / c_v) (solves dU/dT = dU^2/T^2);
+          printed: T_m = sqrt(dU^2) / c_v as printed in the paper.
+      fit_min_U:
+        type: number
+        minimum: 0
+        default: 0.0
+        description: Smallest U (per particle, scaled) included in the power-law fit.
+      slow_fraction:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.5
+        description: Fraction of the slowest speeds used for the ln(v) fits.
