@@ -95,7 +95,7 @@ properties:
       k_n:
         type: number
         exclusiveMinimum: 0
-        default: 2.0e5
+        default: 2.0e+5
         description: Normal spring constant [m_d/tau^2].
       e_n:
         type: number

@@ -1,0 +1,30 @@
+# Seconds-scale study for the tests: every protocol, tiny system, short runs.
+study: tiny
+seeds: [1]
+system:
+  n_flow: 60
+  wall_length: 10.0
+output:
+  frames: 12
+  min_sample_tc: 2.0
+  checkpoints: 2
+steady:
+  nu: [0.80, 0.86]
+  v_wall: 1.0
+  strain: 0.3
+  max_time: 2.0
+sweeps:
+  - nu: 0.86
+    v_wall: [0.1, 1.0, 10.0]
+    strain: 0.3
+    max_time: 2.0
+ramp:
+  nu_start: 0.70
+  nu_end: 0.86
+  v_wall: 1.0
+  time: 2.0
+  nu_bins: [0.75, 0.80, 0.85]
+  nu_halfwidth: 0.02
+analysis:
+  cell_width: 1.5
+  window_frames: 3

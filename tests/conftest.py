@@ -1,0 +1,42 @@
+"""Shared fixtures: configs and real (tiny) LAMMPS runs reused across tests."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from analysis import config, runs
+
+TESTS_DIR = Path(__file__).resolve().parent
+REPO_ROOT = TESTS_DIR.parent
+TINY_CONFIG = TESTS_DIR / "configs" / "tiny.yaml"
+
+
+@pytest.fixture(scope="session")
+def default_config() -> dict:
+    """The quick default study's config, validated, defaults filled."""
+    return config.load_config(REPO_ROOT / "config" / "config.yaml")
+
+
+@pytest.fixture(scope="session")
+def tiny_config() -> dict:
+    """The seconds-scale test study (60 disks, L_x = 10)."""
+    return config.load_config(TINY_CONFIG)
+
+
+@pytest.fixture(scope="session")
+def prepared_packing(tiny_config, tmp_path_factory) -> Path:
+    """A real packing from in.prepare.lmp at nu = 0.82, seed 1."""
+    run_dir = tmp_path_factory.mktemp("prepare") / "nu0.82"
+    runs.prepare(tiny_config, 0.82, 1, run_dir)
+    return run_dir
+
+
+@pytest.fixture(scope="session")
+def sheared_run(tiny_config, prepared_packing, tmp_path_factory) -> Path:
+    """A real shear run from in.shear.lmp on :func:`prepared_packing` at v = 1."""
+    run_dir = tmp_path_factory.mktemp("shear") / "v1"
+    runs.shear(tiny_config, prepared_packing, run_dir, v_wall=1.0, strain=0.5, max_time=2.0,
+               protocol="steady")
+    return run_dir
