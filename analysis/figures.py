@@ -1,0 +1,209 @@
+"""The paper's figures from the aggregate tables (matplotlib, PNG + PDF).
+
+Each ``fig*`` function takes tidy DataFrames (as written by the workflow's
+aggregate rules) and returns a :class:`matplotlib.figure.Figure`;
+:func:`save` writes it.  Energies are per particle in ``m_d (d_m/tau)^2``;
+Figs. 1 and 2 scale them by ``v^2`` as the paper does (the mean disk mass is
+1, so the paper's additional scaling by the mean mass is implicit).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only; works without a display (clusters, CI)
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+ENERGY_UNIT = r"$m_d (d_m/\tau)^2$"
+
+
+def save(fig, png: str | Path, pdf: str | Path | None = None, dpi: int = 150) -> None:
+    """Write ``fig`` as PNG (and PDF), via temporary names so no half-written figure remains."""
+    for path in (png, pdf):
+        if path is None:
+            continue
+        path = Path(path)
+        tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
+        fig.savefig(tmp, dpi=dpi, bbox_inches="tight")
+        tmp.replace(path)
+    plt.close(fig)
+
+
+def _empty(ax, what: str) -> None:
+    ax.text(0.5, 0.5, f"no {what} in this study", ha="center", va="center", transform=ax.transAxes)
+
+
+def fig1_profiles(profiles: pd.DataFrame):
+    """Paper Fig. 1: E_e/v^2 and T_k/v^2 against distance y from the shearing wall.
+
+    Parameters
+    ----------
+    profiles : DataFrame
+        Columns ``nu_bin, y_from_top, E_e, T_k, v_wall`` (one row per cell and nu bin).
+    """
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.8), sharex=True)
+    if profiles.empty:
+        for ax in axes:
+            _empty(ax, "ramp profiles")
+        return fig
+    colors = plt.cm.viridis(np.linspace(0, 0.9, profiles["nu_bin"].nunique()))
+    for color, (nu, grp) in zip(colors, profiles.groupby("nu_bin")):
+        grp = grp.sort_values("y_from_top")
+        v2 = grp["v_wall"].to_numpy() ** 2
+        axes[0].semilogy(grp["y_from_top"], grp["E_e"] / v2, "o-", color=color, ms=3, label=f"ν={nu:.2f}")
+        axes[1].semilogy(grp["y_from_top"], grp["T_k"] / v2, "s-", color=color, ms=3, label=f"ν={nu:.2f}")
+    axes[0].set_ylabel(r"$E_e / v^2$")
+    axes[1].set_ylabel(r"$T_k / v^2$")
+    for ax in axes:
+        ax.set_xlabel(r"distance from the shearing wall $y$ [$d_m$]")
+    axes[1].legend(fontsize=8)
+    fig.suptitle("Elastic energy and kinetic temperature across the gap (ramp in ν)")
+    return fig
+
+
+def fig2_timeseries(series: pd.DataFrame):
+    """Paper Fig. 2: T_k, T_e and <E_e> (scaled by v^2) against time for each steady nu.
+
+    Parameters
+    ----------
+    series : DataFrame
+        Columns ``nu, crossings, T_k, T_e, E_e_mean, v_wall`` (one row per window);
+        ``crossings`` is time in units of the wall's domain-crossing time ``L_x / v``.
+    """
+    nus = sorted(series["nu"].unique()) if not series.empty else []
+    n = max(1, len(nus))
+    fig, axes = plt.subplots(1, n, figsize=(3.2 * n, 3.4), sharey=True, squeeze=False)
+    axes = axes[0]
+    if not nus:
+        _empty(axes[0], "steady runs")
+        return fig
+    for ax, nu in zip(axes, nus):
+        grp = series[series["nu"] == nu].sort_values("crossings")
+        v2 = grp["v_wall"].to_numpy() ** 2
+        ax.semilogy(grp["crossings"], grp["T_k"] / v2, "-", label=r"$T_k$")
+        ax.semilogy(grp["crossings"], grp["T_e"] / v2, "--", label=r"$T_e$")
+        ax.semilogy(grp["crossings"], grp["E_e_mean"] / v2, ":", label=r"$\langle E_e\rangle$")
+        ax.set_title(f"ν = {nu:.3g}")
+        ax.set_xlabel(r"$t$ [$L_x / v$]")
+    axes[0].set_ylabel(r"energy / $v^2$")
+    axes[0].legend(fontsize=8)
+    return fig
+
+
+def _power_law(fit: pd.Series, t_g: np.ndarray) -> np.ndarray:
+    return fit["C"] * t_g ** fit["a"]
+
+
+def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
+    """Paper Fig. 3: T_g against U (log-log) per nu with the power-law fits U = C T_g^a.
+
+    The inset of the densest nu shows U and T_g against ln v for the slow speeds.
+
+    Parameters
+    ----------
+    sweep : DataFrame
+        Columns ``nu, v_wall, U, T_g`` (and ``U_err, T_g_err``).
+    fits : DataFrame
+        One row per nu: ``nu, a, a_err, C, U_fit_min, U_fit_max, slow_v_max``.
+    """
+    nus = sorted(sweep["nu"].unique()) if not sweep.empty else []
+    n = max(1, len(nus))
+    fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 3.8), squeeze=False)
+    axes = axes[0]
+    if not nus:
+        _empty(axes[0], "speed sweeps")
+        return fig
+    for ax, nu in zip(axes, nus):
+        grp = sweep[sweep["nu"] == nu].sort_values("v_wall")
+        ax.errorbar(grp["U"], grp["T_g"], xerr=grp.get("U_err"), yerr=grp.get("T_g_err"),
+                    fmt="o", ms=4, label="data")
+        fit = fits[fits["nu"] == nu]
+        if not fit.empty and np.isfinite(fit.iloc[0]["a"]):
+            f = fit.iloc[0]
+            t_g = np.geomspace(grp["T_g"].min(), grp["T_g"].max(), 50)
+            ax.plot(_power_law(f, t_g), t_g, "-",
+                    label=f"$U \\propto T_g^{{a}}$, a = {f['a']:.2f} ± {f['a_err']:.2f}")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(r"$U$ [" + ENERGY_UNIT + "]")
+        ax.set_ylabel(r"$T_g$ [" + ENERGY_UNIT + "]")
+        ax.set_title(f"ν = {nu:.3g}")
+        ax.legend(fontsize=7, loc="upper left")
+    # inset: U and T_g against ln v for slow shearing at the densest nu
+    nu = nus[-1]
+    grp = sweep[sweep["nu"] == nu].sort_values("v_wall")
+    fit = fits[fits["nu"] == nu]
+    if not fit.empty and "slow_v_max" in fit:
+        grp = grp[grp["v_wall"] <= fit.iloc[0]["slow_v_max"]]
+    if len(grp) >= 2:
+        ins = axes[-1].inset_axes([0.58, 0.1, 0.38, 0.33])
+        ln_v = np.log(grp["v_wall"])
+        ins.plot(ln_v, grp["U"], "o-", ms=3, label="U")
+        ins.plot(ln_v, grp["T_g"], "s--", ms=3, label=r"$T_g$")
+        ins.set_xlabel(r"$\ln v$", fontsize=7)
+        ins.tick_params(labelsize=6)
+        ins.legend(fontsize=6)
+    return fig
+
+
+def fig4_temperatures(sweep: pd.DataFrame):
+    """Paper Fig. 4: T_g, T_k and T_m against v per nu; inset E_kin and <E_e>.
+
+    Parameters
+    ----------
+    sweep : DataFrame
+        Columns ``nu, v_wall, T_g, T_k, T_m, E_kin, E_e_mean`` and ``*_err``.
+    """
+    nus = sorted(sweep["nu"].unique()) if not sweep.empty else []
+    n = max(1, len(nus))
+    fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 3.8), squeeze=False)
+    axes = axes[0]
+    if not nus:
+        _empty(axes[0], "speed sweeps")
+        return fig
+    for ax, nu in zip(axes, nus):
+        grp = sweep[sweep["nu"] == nu].sort_values("v_wall")
+        for col, marker, label in (("T_g", "o", r"$T_g$"), ("T_k", "s", r"$T_k$"), ("T_m", "^", r"$T_m$")):
+            ax.errorbar(grp["v_wall"], grp[col], yerr=grp.get(f"{col}_err"), fmt=marker + "-",
+                        ms=4, capsize=2, label=label)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel(r"wall speed $v$ [$d_m/\tau$]")
+        ax.set_ylabel("temperature [" + ENERGY_UNIT + "]")
+        ax.set_title(f"ν = {nu:.3g}")
+        ax.legend(fontsize=7, loc="upper left")
+        ins = ax.inset_axes([0.62, 0.1, 0.35, 0.3])
+        ins.loglog(grp["v_wall"], grp["E_kin"], "o-", ms=3, label=r"$E_{kin}$")
+        ins.loglog(grp["v_wall"], grp["E_e_mean"], "s-", ms=3, label=r"$\langle E_e\rangle$")
+        ins.tick_params(labelsize=6)
+        ins.legend(fontsize=6)
+    return fig
+
+
+def energy_distributions(dist: pd.DataFrame):
+    """Distributions of per-particle kinetic and elastic energies per steady nu.
+
+    Parameters
+    ----------
+    dist : DataFrame
+        Columns ``nu, kind ('kinetic' or 'elastic'), bin_lo, bin_hi, pdf``.
+    """
+    fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
+    if dist.empty:
+        for ax in axes:
+            _empty(ax, "energy distributions")
+        return fig
+    for ax, kind in zip(axes, ("kinetic", "elastic")):
+        sub = dist[dist["kind"] == kind]
+        for nu, grp in sub.groupby("nu"):
+            centre = np.sqrt(grp["bin_lo"] * grp["bin_hi"])
+            keep = grp["pdf"] > 0
+            ax.loglog(centre[keep], grp["pdf"][keep], "-", label=f"ν={nu:.3g}")
+        ax.set_xlabel(f"per-particle {kind} energy [" + ENERGY_UNIT + "]")
+        ax.set_ylabel("probability density")
+        ax.legend(fontsize=7)
+    return fig

@@ -1,0 +1,110 @@
+"""The run plan of a study: which packings, shear runs and ramps a config asks for.
+
+Kept free of Snakemake so it can be tested and used from notebooks; the rules in
+``workflow/rules`` only turn these lists into paths.  Paths name their
+parameters, e.g. ``steady/nu~0.86/v~1/seed~1``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+#: Figures the workflow draws (basename under results/<study>/figures/) and the
+#: aggregate tables each one is drawn from.
+FIGURE_INPUTS = {
+    "fig1_profiles": ("ramp_profiles",),
+    "fig2_timeseries": ("steady_timeseries",),
+    "fig3_tg_vs_u": ("sweep", "sweep_fits"),
+    "fig4_temperatures": ("sweep",),
+    "energy_distributions": ("energy_distributions",),
+}
+FIGURES = tuple(FIGURE_INPUTS)
+#: Aggregate tables (basename under results/<study>/tables/).
+TABLES = ("steady_runs", "steady_timeseries", "sweep_runs", "sweep", "sweep_fits",
+          "ramp_profiles", "energy_distributions")
+
+
+def fmt(value: float) -> str:
+    """Number as it appears in a path: shortest general form (0.8, 0.01, 10, 1e-05)."""
+    return f"{float(value):g}"
+
+
+@dataclass(frozen=True)
+class ShearRun:
+    """One shear run at fixed nu: ``protocol`` is ``steady`` or ``sweep``."""
+
+    protocol: str
+    nu: float
+    v_wall: float
+    seed: int
+    strain: float
+    max_time: float
+
+    @property
+    def path(self) -> str:
+        return f"{self.protocol}/nu~{fmt(self.nu)}/v~{fmt(self.v_wall)}/seed~{self.seed}"
+
+
+@dataclass(frozen=True)
+class RampRun:
+    """The shear-while-compressing run from ``nu_start`` to ``nu_end``."""
+
+    nu_start: float
+    nu_end: float
+    v_wall: float
+    seed: int
+
+    @property
+    def path(self) -> str:
+        return f"ramp/nu~{fmt(self.nu_start)}-{fmt(self.nu_end)}/v~{fmt(self.v_wall)}/seed~{self.seed}"
+
+
+@dataclass(frozen=True)
+class Plan:
+    """Every run of a study."""
+
+    steady: tuple[ShearRun, ...]
+    sweeps: tuple[ShearRun, ...]
+    ramps: tuple[RampRun, ...]
+
+    @property
+    def shear_runs(self) -> tuple[ShearRun, ...]:
+        return self.steady + self.sweeps
+
+    def packings(self) -> list[tuple[float, int]]:
+        """(nu, seed) of every packing any run starts from, in order, no repeats."""
+        wanted = [(r.nu, r.seed) for r in self.shear_runs] + [(r.nu_start, r.seed) for r in self.ramps]
+        return list(dict.fromkeys(wanted))
+
+    def find_shear(self, protocol: str, nu: str, v_wall: str, seed: str) -> ShearRun:
+        """The run whose path fields (as strings, e.g. from wildcards) match.
+
+        Raises
+        ------
+        KeyError
+            If the config asks for no such run.
+        """
+        for run in self.shear_runs:
+            if (run.protocol, fmt(run.nu), fmt(run.v_wall), run.seed) == (
+                    protocol, nu, v_wall, int(seed)):
+                return run
+        raise KeyError(f"no {protocol} run at nu={nu}, v={v_wall}, seed={seed} in the config")
+
+
+def plan(cfg: dict) -> Plan:
+    """The runs a validated config asks for."""
+    seeds = cfg["seeds"]
+    st = cfg["steady"]
+    steady = tuple(ShearRun("steady", nu, st["v_wall"], s, st["strain"], st["max_time"])
+                   for nu in st["nu"] for s in seeds)
+    sweeps = tuple(ShearRun("sweep", sw["nu"], v, s, sw["strain"], sw["max_time"])
+                   for sw in cfg["sweeps"] for v in sw["v_wall"] for s in seeds)
+    r = cfg["ramp"]
+    ramps = tuple(RampRun(r["nu_start"], r["nu_end"], r["v_wall"], s) for s in seeds) \
+        if r["enabled"] else ()
+    return Plan(steady, sweeps, ramps)
+
+
+def packing_path(nu: float, seed: int) -> str:
+    """Relative directory of the packing at ``nu`` and ``seed``."""
+    return f"prepare/nu~{fmt(nu)}/seed~{seed}"

@@ -1,0 +1,76 @@
+# Stage 3: per-run tables (cells x windows, and one row of system averages).
+# Stage 4: aggregate tables across runs (steady series, sweeps with fits and T_m, ramp profiles).
+
+
+rule analyze:
+    input:
+        meta=f"{RESULTS}/{{run}}/meta.json",
+        atoms=f"{RESULTS}/{{run}}/atoms.dump.gz",
+        contacts=f"{RESULTS}/{{run}}/contacts.dump.gz",
+    output:
+        cells=f"{RESULTS}/{{run}}/cells.csv",
+        system=f"{RESULTS}/{{run}}/system.csv",
+    wildcard_constraints:
+        run=r"(steady|sweep|ramp)/[^/]+/[^/]+/seed~[0-9]+",
+    log:
+        f"{RESULTS}/logs/analyze/{{run}}.log",
+    threads: 1
+    resources:
+        runtime=60,
+        mem_mb=2000,
+    script:
+        "../scripts/analyze.py"
+
+
+def run_tables(runs, name):
+    return [f"{RESULTS}/{r.path}/{name}.csv" for r in runs]
+
+
+rule aggregate_steady:
+    input:
+        system=run_tables(PLAN.steady, "system"),
+        cells=run_tables(PLAN.steady, "cells"),
+    output:
+        runs=f"{RESULTS}/tables/steady_runs.csv",
+        timeseries=f"{RESULTS}/tables/steady_timeseries.csv",
+    log:
+        f"{RESULTS}/logs/aggregate/steady.log",
+    script:
+        "../scripts/aggregate_steady.py"
+
+
+rule aggregate_sweeps:
+    input:
+        system=run_tables(PLAN.sweeps, "system"),
+    output:
+        runs=f"{RESULTS}/tables/sweep_runs.csv",
+        sweep=f"{RESULTS}/tables/sweep.csv",
+        fits=f"{RESULTS}/tables/sweep_fits.csv",
+    log:
+        f"{RESULTS}/logs/aggregate/sweeps.log",
+    script:
+        "../scripts/aggregate_sweeps.py"
+
+
+rule aggregate_ramp:
+    input:
+        cells=run_tables(PLAN.ramps, "cells"),
+    output:
+        profiles=f"{RESULTS}/tables/ramp_profiles.csv",
+    log:
+        f"{RESULTS}/logs/aggregate/ramp.log",
+    script:
+        "../scripts/aggregate_ramp.py"
+
+
+rule energy_distributions:
+    input:
+        meta=[f"{RESULTS}/{r.path}/meta.json" for r in PLAN.steady],
+        atoms=[f"{RESULTS}/{r.path}/atoms.dump.gz" for r in PLAN.steady],
+        contacts=[f"{RESULTS}/{r.path}/contacts.dump.gz" for r in PLAN.steady],
+    output:
+        table=f"{RESULTS}/tables/energy_distributions.csv",
+    log:
+        f"{RESULTS}/logs/aggregate/energy_distributions.log",
+    script:
+        "../scripts/energy_distributions.py"

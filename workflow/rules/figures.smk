@@ -1,0 +1,14 @@
+# Stage 5: the paper's figures (PNG and PDF) from the aggregate tables; all in the --report.
+
+rule figure:
+    input:
+        tables=lambda w: [f"{RESULTS}/tables/{t}.csv" for t in study.FIGURE_INPUTS[w.name]],
+    output:
+        png=report(f"{RESULTS}/figures/{{name}}.png", category="Figures"),
+        pdf=f"{RESULTS}/figures/{{name}}.pdf",
+    wildcard_constraints:
+        name="|".join(study.FIGURES),
+    log:
+        f"{RESULTS}/logs/figures/{{name}}.log",
+    script:
+        "../scripts/figure.py"

@@ -1,0 +1,15 @@
+# Stage 1: one packing per (nu, seed) -- lattice, slow compression, relaxation.
+
+
+rule prepare:
+    output:
+        meta=f"{RESULTS}/prepare/nu~{{nu}}/seed~{{seed}}/meta.json",
+        restart=f"{RESULTS}/prepare/nu~{{nu}}/seed~{{seed}}/prepared.restart",
+    log:
+        f"{RESULTS}/logs/prepare/nu~{{nu}}_seed~{{seed}}.log",
+    threads: 1
+    resources:
+        runtime=60,
+        mem_mb=1000,
+    script:
+        "../scripts/prepare.py"

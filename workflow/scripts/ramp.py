@@ -1,0 +1,17 @@
+"""Rule ramp: shear while compressing from nu_start to nu_end (analysis.runs.ramp)."""
+
+from pathlib import Path
+
+from analysis.rulelog import setup_logging
+from analysis import runs
+
+log = setup_logging(snakemake)  # noqa: F821 (injected by Snakemake)
+run_dir = Path(snakemake.output.meta).parent  # noqa: F821
+packing_dir = Path(snakemake.input.packing).parent  # noqa: F821
+try:
+    meta = runs.ramp(snakemake.config, packing_dir, run_dir)  # noqa: F821
+except Exception as exc:
+    log.error("%s", exc)
+    raise
+log.info("ramp nu %.4f -> %.4f at v=%g: %d steps, strain %.4g", meta["nu"], meta["nu_end"],
+         meta["v_wall"], meta["n_steps"], meta["strain"])
