@@ -380,6 +380,33 @@ def run_length(contact: ContactModel, v_wall: float, H: float, strain: float,
                      t_strain > max_time)
 
 
+def ramp_wall_speed(A_flow: float, L_x: float, H_start: float, nu_end: float,
+                    duration: float) -> float:
+    """Top-wall speed along y [d_m/tau] that takes the gap from ``H_start`` to nu_end's.
+
+    Parameters
+    ----------
+    A_flow : float
+        Total flow-disk area [d_m^2].
+    L_x : float
+        Wall length [d_m].
+    H_start : float
+        Gap at the start [d_m].
+    nu_end : float
+        Volume fraction at the end, in (0, 0.92).
+    duration : float
+        Duration of the ramp [tau].
+
+    Returns
+    -------
+    float
+        Negative for compression.
+    """
+    if not 0.0 < nu_end < 0.92:
+        raise ValueError(f"ramp.nu_end must lie in (0, 0.92), got {nu_end}")
+    return (A_flow / (nu_end * L_x) - H_start) / duration
+
+
 def as_dict(obj) -> dict:
     """Dataclass to a plain dict (for meta.json)."""
     return asdict(obj)

@@ -15,7 +15,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from . import params
+from . import checkpoints, params
 from .config import template_dir
 from .lammps_runner import read_summary, run_lammps, write_json_atomic
 
@@ -121,6 +121,8 @@ def prepare(cfg: dict, nu: float, seed: int, run_dir: str | Path) -> dict:
 def _shear_like(cfg: dict, packing_dir: str | Path, run_dir: str | Path, v_wall: float,
                 strain: float, max_time: float, protocol: str, nu_end: float = 0.0,
                 template: str = "in.shear.lmp") -> dict:
+    run_dir = Path(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
     pmeta = read_meta(packing_dir)
     contact = params.ContactModel.from_config(cfg["contact"])
     out = cfg["output"]
@@ -129,36 +131,62 @@ def _shear_like(cfg: dict, packing_dir: str | Path, run_dir: str | Path, v_wall:
     checkpoint_every = 0
     if out["checkpoints"] > 0:
         checkpoint_every = length.sample_every * max(1, length.n_frames // out["checkpoints"])
+    vy_wall = 0.0
+    if nu_end:
+        vy_wall = params.ramp_wall_speed(pmeta["A_flow"], pmeta["L_x"], pmeta["H"], nu_end,
+                                         length.n_steps * contact.dt)
     restart = (Path(packing_dir) / pmeta["files"]["restart"]).resolve()
+
+    # resume a killed run from its newest usable checkpoint, else start afresh
+    resume = checkpoints.choose_resume(run_dir, length.sample_every)
+    if resume is None:
+        checkpoints.clean(run_dir)
+        segments = [{"index": 0, "start": 0}]
+    else:
+        segments = checkpoints.read_segments(run_dir)
+        segments.append({"index": segments[-1]["index"] + 1, "start": resume[0]})
+    checkpoints.write_segments(run_dir, segments)
+    index = segments[-1]["index"]
     variables = {
-        "restart_file": str(restart), **_contact_vars(contact, cfg["contact"]["skin"]),
-        "v_wall": float(v_wall), "nu_end": float(nu_end), "n_steps": length.n_steps,
+        "restart_file": str(restart),
+        "resume_file": resume[1].name if resume else "none",
+        **_contact_vars(contact, cfg["contact"]["skin"]),
+        "v_wall": float(v_wall), "vy_wall": vy_wall, "n_steps": length.n_steps,
         "sample_every": length.sample_every, "thermo_every": length.sample_every,
-        "checkpoint_every": checkpoint_every, "checkpoint_file": "checkpoint.restart",
-        "atoms_dump": ATOMS_DUMP, "contacts_dump": CONTACTS_DUMP, "summary_file": SUMMARY,
+        "checkpoint_every": checkpoint_every, "checkpoint_file": checkpoints.checkpoint_pattern(),
+        "atoms_dump": checkpoints.segment_name("atoms", index),
+        "contacts_dump": checkpoints.segment_name("contacts", index),
+        "summary_file": SUMMARY,
     }
     if template == "in.ramp.lmp":
         variables["template_dir"] = str(template_dir(cfg))
+    # log.lammps is the latest attempt's; a killed attempt's log is kept beside it
+    if index > 0 and (run_dir / LOG).exists():
+        (run_dir / LOG).replace(run_dir / f"log.part{index - 1}.lammps")
     version = run_lammps(template_dir(cfg) / template, variables, run_dir,
                          **_lammps_kwargs(cfg, parallel=True))
-    summary = read_summary(Path(run_dir) / SUMMARY)
+    summary = read_summary(run_dir / SUMMARY)
+    for kind, name in (("atoms", ATOMS_DUMP), ("contacts", CONTACTS_DUMP)):
+        checkpoints.merge(run_dir, kind, name)
+    checkpoints.clean(run_dir)
     meta = {
         "protocol": protocol, **_contact_meta(contact),
         **{k: pmeta[k] for k in ("n_flow", "n_wall", "d_wall", "L_x", "A_flow", "seed",
                                  "size_distribution", "polydispersity")},
-        "H": pmeta["H"], "nu": pmeta["nu"], "nu_end": summary["nu_final"] if nu_end else pmeta["nu"],
-        "H_end": summary["H_final"], "vy_wall": summary["vy_wall"],
+        "H": pmeta["H"], "nu": pmeta["nu"], "nu_end": summary["nu_final"],
+        "H_end": summary["H_final"], "vy_wall": vy_wall,
         "v_wall": float(v_wall), "v_star": float(v_wall) / contact.v_star_unit,
         "n_steps": length.n_steps, "sample_every": length.sample_every,
         "n_frames": length.n_frames + 1, "strain": length.strain,
         "time": length.n_steps * contact.dt, "capped_by_time": length.capped,
         "strain_requested": float(strain), "max_time": float(max_time),
-        "checkpoint_every": checkpoint_every, "ranks": cfg["lammps"]["ranks"],
-        "lammps_version": version, "packing": str(Path(packing_dir)),
+        "checkpoint_every": checkpoint_every, "resumed_at_steps": [s["start"] for s in segments[1:]],
+        "ranks": cfg["lammps"]["ranks"], "lammps_version": version,
+        "packing": str(Path(packing_dir)),
         "files": {"atoms": ATOMS_DUMP, "contacts": CONTACTS_DUMP, "log": LOG},
         "lammps_variables": variables,
     }
-    write_json_atomic(Path(run_dir) / META, meta)
+    write_json_atomic(run_dir / META, meta)
     return meta
 
 

@@ -1,0 +1,157 @@
+"""Checkpointed runs: dump segments, the checkpoint to resume from, and the final merge.
+
+A shear or ramp run writes its dumps as segments ``atoms.part<k>.dump.gz`` and
+``contacts.part<k>.dump.gz`` (k = 0 for the fresh start, 1, 2, ... for each
+resume) and restart checkpoints ``checkpoint.<step>.restart``.  Only when LAMMPS
+has finished are the segments merged into ``atoms.dump.gz`` and
+``contacts.dump.gz``: Snakemake deletes the declared outputs of a failed job,
+so keeping the partial data under other names is what lets a killed run resume
+without losing the frames it had already written.
+
+Merging keeps, from segment k, the frames before the first step of segment
+k + 1 (the resumed run re-dumps the frame at its checkpoint step), and stops
+at a truncated frame of a killed segment.
+"""
+
+from __future__ import annotations
+
+import gzip
+import json
+import os
+import re
+from pathlib import Path
+
+SEGMENTS_FILE = "segments.json"
+_CHECKPOINT_RE = re.compile(r"^checkpoint\.(\d+)\.restart$")
+_COUNT_ITEMS = ("ITEM: NUMBER OF ATOMS", "ITEM: NUMBER OF ENTRIES")
+
+
+def checkpoint_pattern() -> str:
+    """LAMMPS ``restart`` file name; ``*`` is replaced by the step."""
+    return "checkpoint.*.restart"
+
+
+def list_checkpoints(run_dir: str | Path) -> list[tuple[int, Path]]:
+    """Checkpoints in ``run_dir`` as ``(step, path)``, oldest first."""
+    found = []
+    for path in Path(run_dir).glob("checkpoint.*.restart"):
+        match = _CHECKPOINT_RE.match(path.name)
+        if match:
+            found.append((int(match.group(1)), path))
+    return sorted(found)
+
+
+def segment_name(kind: str, index: int) -> str:
+    """File name of dump segment ``index`` of ``kind`` (``atoms`` or ``contacts``)."""
+    return f"{kind}.part{index}.dump.gz"
+
+
+def read_segments(run_dir: str | Path) -> list[dict]:
+    """Segments started so far: ``[{"index": k, "start": step}, ...]`` (empty if none)."""
+    path = Path(run_dir) / SEGMENTS_FILE
+    if not path.exists():
+        return []
+    with open(path) as fh:
+        return json.load(fh)
+
+
+def write_segments(run_dir: str | Path, segments: list[dict]) -> None:
+    """Record the segments (atomically)."""
+    path = Path(run_dir) / SEGMENTS_FILE
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(segments))
+    os.replace(tmp, path)
+
+
+def iter_dump_frames(path: str | Path):
+    """Yield ``(step, text)`` for each *complete* frame of a LAMMPS text dump (gzip).
+
+    Works for ``dump custom`` and ``dump local``.  Iteration ends silently at a
+    truncated frame or a truncated gzip stream: this is a scanner for
+    recovering killed runs, not the analysis reader (which raises instead).
+    """
+    try:
+        with gzip.open(path, "rt") as fh:
+            lines: list[str] = []
+            step = None
+            expected = None  # total lines of the current frame, once known
+            for line in fh:
+                if line.startswith("ITEM: TIMESTEP"):
+                    if step is not None and expected is not None and len(lines) == expected:
+                        yield step, "".join(lines)
+                    lines, step, expected = [line], None, None
+                    continue
+                lines.append(line)
+                if step is None and len(lines) == 2:
+                    step = int(line)
+                elif lines[-2].startswith(_COUNT_ITEMS) and expected is None:
+                    # header: TIMESTEP, step, NUMBER, n, BOX (4 lines), ITEM: ATOMS/ENTRIES
+                    expected = len(lines) + 5 + int(line)
+            if step is not None and expected is not None and len(lines) == expected:
+                yield step, "".join(lines)
+    except (EOFError, OSError, ValueError, gzip.BadGzipFile):
+        return
+
+
+def last_complete_step(path: str | Path) -> int | None:
+    """Step of the last complete frame in a dump, or None."""
+    last = None
+    for step, _ in iter_dump_frames(path):
+        last = step
+    return last
+
+
+def merge(run_dir: str | Path, kind: str, out_name: str) -> None:
+    """Merge the segments of ``kind`` into ``out_name`` (atomically) and delete them.
+
+    A run that was never resumed has one segment, which is simply renamed.
+    """
+    run_dir = Path(run_dir)
+    segments = read_segments(run_dir)
+    paths = [run_dir / segment_name(kind, s["index"]) for s in segments]
+    out = run_dir / out_name
+    if len(paths) == 1:
+        os.replace(paths[0], out)
+        return
+    tmp = out.with_name(out.name + ".tmp")
+    with gzip.open(tmp, "wt", compresslevel=6) as dst:
+        for seg, nxt, path in zip(segments, segments[1:] + [None], paths):
+            stop = nxt["start"] if nxt else None
+            for step, text in iter_dump_frames(path):
+                if stop is not None and step >= stop:
+                    break
+                dst.write(text)
+    os.replace(tmp, out)
+    for path in paths:
+        path.unlink()
+
+
+def choose_resume(run_dir: str | Path, sample_every: int) -> tuple[int, Path] | None:
+    """The checkpoint to resume a killed run from, or None to start afresh.
+
+    The newest checkpoint at step S qualifies if the current segment holds
+    every frame before S in both dumps (its last complete frame is at least
+    S - sample_every) and S lies after the segment's start.
+    """
+    segments = read_segments(run_dir)
+    checkpoints = list_checkpoints(run_dir)
+    if not segments or not checkpoints:
+        return None
+    current = segments[-1]
+    run_dir = Path(run_dir)
+    last = [last_complete_step(run_dir / segment_name(kind, current["index"]))
+            for kind in ("atoms", "contacts")]
+    if any(step is None for step in last):
+        return None
+    reach = min(last) + sample_every
+    usable = [(s, p) for s, p in checkpoints if current["start"] < s <= reach]
+    return usable[-1] if usable else None
+
+
+def clean(run_dir: str | Path) -> None:
+    """Remove segments, checkpoints and the segment record (fresh start or after merging)."""
+    run_dir = Path(run_dir)
+    for pattern in ("atoms.part*.dump.gz", "contacts.part*.dump.gz", "checkpoint.*.restart"):
+        for path in run_dir.glob(pattern):
+            path.unlink()
+    (run_dir / SEGMENTS_FILE).unlink(missing_ok=True)
