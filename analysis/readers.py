@@ -1,0 +1,400 @@
+"""Streaming readers of the LAMMPS dumps a shear run writes.
+
+Two files per run (see :mod:`analysis.runs`):
+
+``atoms.dump.gz``
+    ``dump custom``: ``id type radius mass x y z vx vy vz omegaz`` per atom,
+    sorted by id, 17 significant digits.
+``contacts.dump.gz``
+    ``dump local``: ``id1 id2 dist fn ft``, one row per touching pair.
+
+Both are read one frame at a time, so memory does not depend on the run
+length, and columns are found by *name* (a dump with its columns in another
+order gives identical results; a missing column is an error).  Units are
+LAMMPS ``lj`` with ``d_m = 1``, mean-disk mass 1, time ``tau``.
+
+Two per-atom back ends give identical numbers:
+
+``"numpy"`` (default)
+    A plain-text parser (``np.fromstring`` on each frame's block), about
+    ten times faster than the MDAnalysis reader (docs/analysis.md).
+``"mdanalysis"``
+    :class:`MDAnalysis.coordinates.LAMMPS.DumpReader`.  Its ``ts.positions``
+    and ``ts.velocities`` are float32 and shifted to the box origin; 17-digit
+    positions lose the overlaps (``x ~ 1e-6 d_m`` and below) in float32, so
+    every column is taken from ``ts.data`` through ``additional_columns``,
+    which MDAnalysis fills in float64 from the raw text.
+
+Every inconsistency raises :class:`DumpError` naming the file and the
+timestep (frame) where it was found: a truncated or corrupt gzip stream, a
+frame cut short, a timestep out of sequence or missing, atom and contact
+timesteps that do not match, contact ids that are not atoms.
+"""
+
+from __future__ import annotations
+
+import gzip
+import itertools
+import zlib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterator
+
+import numpy as np
+
+from . import runs
+
+#: Columns the analysis needs from the per-atom dump (z, vz are ignored in 2D).
+ATOM_COLUMNS = ("id", "type", "radius", "mass", "x", "y", "vx", "vy", "omegaz")
+#: Columns the analysis needs from the per-contact dump.
+CONTACT_COLUMNS = ("id1", "id2", "dist", "fn", "ft")
+#: Atom types written by the templates.
+TYPE_FLOW, TYPE_BOTTOM, TYPE_TOP = 1, 2, 3
+#: Lines of a dump frame before its rows: TIMESTEP x2, NUMBER x2, BOX BOUNDS x4, header.
+_HEADER_LINES = 9
+
+
+class DumpError(ValueError):
+    """A dump is truncated, corrupt or inconsistent; the message names file and timestep."""
+
+
+@dataclass
+class AtomFrame:
+    """One frame of the per-atom dump, rows sorted by id.
+
+    Attributes
+    ----------
+    timestep : int
+        LAMMPS step of the frame.
+    box : ndarray, shape (3, 2)
+        ``[[xlo, xhi], [ylo, yhi], [zlo, zhi]]`` [d_m].
+    id, type : ndarray of int64
+        Atom ids and types (1 flow, 2 bottom wall, 3 top wall).
+    radius, mass : ndarray of float64
+        [d_m] and [m_d].
+    x, y : ndarray of float64
+        Positions as LAMMPS writes them (x wrapped into the box) [d_m].
+    vx, vy : ndarray of float64
+        Velocities [d_m/tau].
+    omegaz : ndarray of float64
+        Angular velocity about z [1/tau].
+    """
+
+    timestep: int
+    box: np.ndarray
+    id: np.ndarray
+    type: np.ndarray
+    radius: np.ndarray
+    mass: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+    omegaz: np.ndarray
+
+    @property
+    def n_atoms(self) -> int:
+        """Number of atoms in the frame."""
+        return len(self.id)
+
+    @property
+    def L_x(self) -> float:
+        """Periodic box length in x [d_m]."""
+        return float(self.box[0, 1] - self.box[0, 0])
+
+
+@dataclass
+class ContactFrame:
+    """One frame of the per-contact dump (one row per touching pair).
+
+    Attributes
+    ----------
+    timestep : int
+        LAMMPS step of the frame.
+    id1, id2 : ndarray of int64
+        Atom ids of the pair.
+    dist : ndarray of float64
+        Centre distance [d_m].
+    fn, ft : ndarray of float64
+        Normal and tangential force magnitudes [m_d d_m / tau^2].
+    """
+
+    timestep: int
+    id1: np.ndarray
+    id2: np.ndarray
+    dist: np.ndarray
+    fn: np.ndarray
+    ft: np.ndarray
+
+    @property
+    def n_contacts(self) -> int:
+        """Number of touching pairs."""
+        return len(self.id1)
+
+
+# --------------------------------------------------------------------------
+# low level: frames of text
+# --------------------------------------------------------------------------
+def open_dump(path: str | Path):
+    """Open a dump for binary reading, gzip or plain (decided by the magic bytes)."""
+    path = Path(path)
+    with open(path, "rb") as fh:
+        magic = fh.read(2)
+    if magic == b"\x1f\x8b":
+        return gzip.open(path, "rb")
+    return open(path, "rb")
+
+
+def _column_index(path, timestep, header: str, item: str, needed) -> dict[str, int]:
+    """Positions of ``needed`` columns in an ``ITEM: ATOMS ...`` / ``ITEM: ENTRIES ...`` line."""
+    words = header.split()
+    if words[:2] != ["ITEM:", item]:
+        raise DumpError(f"{path}: timestep {timestep}: expected 'ITEM: {item} ...', got {header.strip()!r}")
+    cols = words[2:]
+    missing = [c for c in needed if c not in cols]
+    if missing:
+        raise DumpError(f"{path}: timestep {timestep}: column(s) {missing} missing; "
+                        f"the dump has {cols}")
+    return {c: cols.index(c) for c in needed} | {"_n": len(cols)}
+
+
+def iter_dump_blocks(path: str | Path, item: str, needed) -> Iterator[tuple[int, np.ndarray, dict, np.ndarray]]:
+    """Yield ``(timestep, box, column_index, table)`` for each frame of a dump.
+
+    Parameters
+    ----------
+    path : path
+        Dump file, gzip or plain.
+    item : str
+        ``"ATOMS"`` (dump custom) or ``"ENTRIES"`` (dump local).
+    needed : sequence of str
+        Column names that must be present.
+
+    Yields
+    ------
+    timestep : int
+    box : ndarray, shape (3, 2)
+    column_index : dict
+        Column name -> position in ``table``'s second axis.
+    table : ndarray of float64, shape (n_rows, n_columns)
+
+    Raises
+    ------
+    DumpError
+        On a truncated/corrupt gzip stream or a frame with the wrong layout.
+    """
+    count_item = "ATOMS" if item == "ATOMS" else "ENTRIES"
+    last = None
+    try:
+        with open_dump(path) as fh:
+            while True:
+                line = fh.readline()
+                if not line:
+                    return
+                if not line.startswith(b"ITEM: TIMESTEP"):
+                    raise DumpError(f"{path}: after timestep {last}: expected 'ITEM: TIMESTEP', "
+                                    f"got {line[:60]!r}")
+                head = list(itertools.islice(fh, _HEADER_LINES - 1))
+                where = f"{path}: timestep {head[0].strip().decode() if head else '?'}"
+                if len(head) < _HEADER_LINES - 1:
+                    raise DumpError(f"{where}: file ends inside the frame header (truncated)")
+                try:
+                    step = int(head[0])
+                    n_rows = int(head[2])
+                    box = np.array([head[4].split()[:2], head[5].split()[:2], head[6].split()[:2]],
+                                   dtype=float)
+                except ValueError as exc:
+                    raise DumpError(f"{where}: malformed frame header ({exc})") from None
+                if not head[1].startswith(b"ITEM: NUMBER OF " + count_item.encode()):
+                    raise DumpError(f"{where}: expected 'ITEM: NUMBER OF {count_item}', "
+                                    f"got {head[1].strip()!r}")
+                cols = _column_index(path, step, head[7].decode(), item, needed)
+                body = b"".join(itertools.islice(fh, n_rows))
+                values = np.fromstring(body.decode(), dtype=float, sep=" ") if n_rows else np.empty(0)
+                if values.size != n_rows * cols["_n"]:
+                    n_lines = body.count(b"\n")
+                    raise DumpError(f"{where}: frame has {n_lines} complete row(s) of "
+                                    f"{n_rows} announced, or malformed values (truncated?)")
+                last = step
+                yield step, box, cols, values.reshape(n_rows, cols["_n"])
+    except (EOFError, OSError, zlib.error) as exc:
+        raise DumpError(f"{path}: truncated or corrupt gzip stream after timestep {last}: {exc}") from None
+
+
+# --------------------------------------------------------------------------
+# per-atom frames
+# --------------------------------------------------------------------------
+def _atom_frame(path, step, box, cols, table) -> AtomFrame:
+    get = {c: table[:, cols[c]] for c in ATOM_COLUMNS}
+    ids = get["id"].astype(np.int64)
+    order = np.argsort(ids, kind="stable")
+    if np.any(np.diff(ids[order]) == 0):
+        raise DumpError(f"{path}: timestep {step}: duplicate atom ids")
+    return AtomFrame(timestep=step, box=box, id=ids[order],
+                     type=get["type"][order].astype(np.int64),
+                     **{c: np.ascontiguousarray(get[c][order]) for c in ATOM_COLUMNS[2:]})
+
+
+def iter_atom_frames(path: str | Path, backend: str = "numpy") -> Iterator[AtomFrame]:
+    """Stream the frames of a per-atom dump.
+
+    Parameters
+    ----------
+    path : path
+        ``dump custom`` file (gzip or plain) with at least the columns
+        :data:`ATOM_COLUMNS`, in any order.
+    backend : {"numpy", "mdanalysis"}
+        Parser; both give identical float64 values.
+
+    Yields
+    ------
+    AtomFrame
+        Rows sorted by atom id.
+
+    Raises
+    ------
+    DumpError
+        Truncated or corrupt file, missing column, changing atom count.
+    """
+    if backend == "numpy":
+        for step, box, cols, table in iter_dump_blocks(path, "ATOMS", ATOM_COLUMNS):
+            yield _atom_frame(path, step, box, cols, table)
+    elif backend == "mdanalysis":
+        yield from _iter_atom_frames_mda(path)
+    else:
+        raise ValueError(f"backend must be 'numpy' or 'mdanalysis', got {backend!r}")
+
+
+def _iter_atom_frames_mda(path: str | Path) -> Iterator[AtomFrame]:
+    from MDAnalysis.coordinates.LAMMPS import DumpReader
+
+    last = None
+    path = str(path)
+    with open_dump(path) as fh:  # MDAnalysis warns and skips absent columns; we refuse
+        for _ in range(_HEADER_LINES - 1):
+            fh.readline()
+        _column_index(path, "first", fh.readline().decode(), "ATOMS", ATOM_COLUMNS)
+    try:
+        # dt=1 only silences MDAnalysis's "no dt" warning: times come from timesteps
+        reader = DumpReader(path, additional_columns=list(ATOM_COLUMNS), dt=1.0)
+        with reader:
+            for ts in reader:
+                d = ts.data
+                step = int(d["step"])
+                # MDAnalysis keeps box lengths only, so this box is [0, L]; the
+                # analysis uses lengths (L_x), never the lower bounds
+                box = np.column_stack([np.zeros(3), ts.dimensions[:3]])
+                table = np.column_stack([d[c] for c in ATOM_COLUMNS])
+                cols = {c: i for i, c in enumerate(ATOM_COLUMNS)}
+                last = step
+                yield _atom_frame(path, step, box, cols, table)
+    except DumpError:
+        raise
+    except (EOFError, OSError, zlib.error, ValueError, IndexError) as exc:
+        raise DumpError(f"{path}: truncated, corrupt or inconsistent dump after timestep {last} "
+                        f"(MDAnalysis: {type(exc).__name__}: {exc})") from None
+
+
+# --------------------------------------------------------------------------
+# per-contact frames
+# --------------------------------------------------------------------------
+def iter_contact_frames(path: str | Path) -> Iterator[ContactFrame]:
+    """Stream the frames of a per-contact ``dump local`` file.
+
+    Parameters
+    ----------
+    path : path
+        Dump with at least the columns :data:`CONTACT_COLUMNS`, in any order.
+
+    Yields
+    ------
+    ContactFrame
+
+    Raises
+    ------
+    DumpError
+        Truncated or corrupt file, missing column.
+    """
+    for step, _box, cols, table in iter_dump_blocks(path, "ENTRIES", CONTACT_COLUMNS):
+        yield ContactFrame(timestep=step,
+                           id1=table[:, cols["id1"]].astype(np.int64),
+                           id2=table[:, cols["id2"]].astype(np.int64),
+                           **{c: np.ascontiguousarray(table[:, cols[c]]) for c in ("dist", "fn", "ft")})
+
+
+# --------------------------------------------------------------------------
+# a run: paired frames with consistency checks
+# --------------------------------------------------------------------------
+def contact_atom_index(atoms: AtomFrame, contacts: ContactFrame, path="contacts") -> tuple[np.ndarray, np.ndarray]:
+    """Row indices into ``atoms`` of both partners of every contact.
+
+    Raises
+    ------
+    DumpError
+        If a contact names an id that is not an atom of the frame.
+    """
+    i = np.searchsorted(atoms.id, contacts.id1)
+    j = np.searchsorted(atoms.id, contacts.id2)
+    n = atoms.n_atoms
+    ok_i = (i < n) & (atoms.id[np.minimum(i, n - 1)] == contacts.id1)
+    ok_j = (j < n) & (atoms.id[np.minimum(j, n - 1)] == contacts.id2)
+    if not (ok_i.all() and ok_j.all()):
+        bad = np.concatenate([contacts.id1[~ok_i], contacts.id2[~ok_j]])
+        raise DumpError(f"{path}: timestep {contacts.timestep}: contact id(s) "
+                        f"{sorted(set(bad.tolist()))[:10]} are not atoms of the atoms dump")
+    return i, j
+
+
+def iter_run_frames(run_dir: str | Path, backend: str = "numpy",
+                    meta: dict | None = None) -> Iterator[tuple[AtomFrame, ContactFrame]]:
+    """Paired ``(AtomFrame, ContactFrame)`` of a finished run, checked frame by frame.
+
+    Checks: both dumps have the same timesteps; timesteps are ``0, s, 2s, ...``
+    with ``s = meta['sample_every']`` (a missing frame is an error); the
+    number of frames equals ``meta['n_frames']``; the atom count is constant;
+    every contact id is an atom.
+
+    Parameters
+    ----------
+    run_dir : path
+        Directory with ``meta.json`` and the two dumps named in ``meta['files']``.
+    backend : {"numpy", "mdanalysis"}
+        Per-atom parser.
+    meta : dict, optional
+        The run's meta dict (read from ``run_dir`` if not given).
+
+    Raises
+    ------
+    DumpError
+        On the first inconsistency, naming the file and timestep.
+    """
+    run_dir = Path(run_dir)
+    meta = runs.read_meta(run_dir) if meta is None else meta
+    a_path = run_dir / meta["files"]["atoms"]
+    c_path = run_dir / meta["files"]["contacts"]
+    every = int(meta["sample_every"])
+    n_expected = int(meta["n_frames"])
+    n_atoms = None
+    k = -1
+    pairs = itertools.zip_longest(iter_atom_frames(a_path, backend), iter_contact_frames(c_path))
+    for k, (af, cf) in enumerate(pairs):
+        if af is None or cf is None:
+            short, other = (a_path, cf) if af is None else (c_path, af)
+            raise DumpError(f"{short}: ends before timestep {other.timestep} "
+                            f"(frame {k}) that the other dump has")
+        if af.timestep != cf.timestep:
+            raise DumpError(f"{c_path}: frame {k} is timestep {cf.timestep} but {a_path} has "
+                            f"timestep {af.timestep}")
+        if af.timestep != k * every:
+            raise DumpError(f"{a_path}: frame {k} is timestep {af.timestep}, expected {k * every} "
+                            f"(sample_every={every}): a frame is missing or out of order")
+        if n_atoms is None:
+            n_atoms = af.n_atoms
+        elif af.n_atoms != n_atoms:
+            raise DumpError(f"{a_path}: timestep {af.timestep}: {af.n_atoms} atoms, "
+                            f"the first frame had {n_atoms}")
+        contact_atom_index(af, cf, c_path)
+        yield af, cf
+    if k + 1 != n_expected:
+        raise DumpError(f"{a_path}: {k + 1} frames, meta.json announces n_frames={n_expected} "
+                        "(truncated run?)")

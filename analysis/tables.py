@@ -1,0 +1,291 @@
+"""Run tables: one row per cell x window, one row per run.
+
+:func:`analyze_run` streams a run's dumps once (:mod:`analysis.readers`),
+measures the gap from the walls in every frame (:mod:`analysis.cells`),
+attributes collisions to flow disks (:mod:`analysis.contacts`) and computes
+the cell-window energies (:mod:`analysis.energies`).  Only the current
+window's samples are held in memory, so memory does not grow with the run
+length.  Everything it needs (k_n, d_wall, L_x, wall speed, dt, sampling)
+comes from the run's ``meta.json``.
+
+Energies are per particle in ``m_d (d_m/tau)^2``, lengths in ``d_m``, times
+in ``tau``; nothing is scaled by ``v^2`` here (figures do that).
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterator
+
+import numpy as np
+import pandas as pd
+
+from . import cells, contacts, energies, readers, runs
+
+#: Quantities averaged to system values (particle-weighted) with block errors.
+SYSTEM_QUANTITIES = ("T_k", "T_e", "T_g", "E_e", "E_e_mean", "E_kin", "U", "dU2", "n_c", "x_mean")
+#: Window-identifying columns of the cells table.
+WINDOW_COLUMNS = ("window", "t_start", "t_end", "strain", "nu", "H")
+#: Analysis settings and their defaults (the config schema holds the same defaults;
+#: these apply only when a caller passes a partial dict, e.g. in a notebook).
+ANALYSIS_DEFAULTS = {"cell_width": 2.0, "x_bins": 1, "window_frames": 10, "transient_fraction": 0.25,
+                     "beta": energies.BETA_DISK}
+
+
+@dataclass
+class FrameSamples:
+    """One frame's flow-disk samples, cell-assigned, with their collisions.
+
+    Attributes
+    ----------
+    frame : int
+        Frame index in the dump (0 = step 0).
+    time : float
+        ``timestep * dt`` [tau].
+    H : float
+        Gap between the wall rows' inner edges in this frame [d_m].
+    nu : float
+        ``A_flow / (L_x H)``.
+    strain : float
+        Accumulated shear strain ``int v_wall / H dt`` since step 0.
+    cell : ndarray of int64
+        Flat cell id of each flow disk.
+    mass, radius, vx, vy, omegaz : ndarray
+        Per flow disk [m_d], [d_m], [d_m/tau], [1/tau].
+    inst_owner : ndarray of int64
+        Flow-disk index (into the arrays above) of each collision instance.
+    inst_x : ndarray
+        Compression of each instance [d_m].
+    """
+
+    frame: int
+    time: float
+    H: float
+    nu: float
+    strain: float
+    cell: np.ndarray
+    mass: np.ndarray
+    radius: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+    omegaz: np.ndarray
+    inst_owner: np.ndarray
+    inst_x: np.ndarray
+
+
+def _settings(analysis_cfg: dict) -> dict:
+    return {**ANALYSIS_DEFAULTS, **(analysis_cfg or {})}
+
+
+def cell_grid(meta: dict, analysis_cfg: dict) -> cells.CellGrid:
+    """The run's cell grid: strips from the smallest gap of the run (meta ``H``, ``H_end``)."""
+    cfg = _settings(analysis_cfg)
+    H_min = min(float(meta["H"]), float(meta.get("H_end", meta["H"])))
+    return cells.CellGrid(cells.n_strips(H_min, float(cfg["cell_width"])), int(cfg["x_bins"]),
+                          float(meta["L_x"]))
+
+
+def analysed_windows(meta: dict, analysis_cfg: dict) -> list[range]:
+    """Frame windows analysed: transient dropped for steady/sweep, nothing for ramp."""
+    cfg = _settings(analysis_cfg)
+    n_frames = int(meta["n_frames"])
+    skip = 0 if meta["protocol"] == "ramp" else cells.n_transient(n_frames, float(cfg["transient_fraction"]))
+    return cells.windows(n_frames, skip, int(cfg["window_frames"]))
+
+
+def iter_samples(run_dir: str | Path, analysis_cfg: dict, backend: str = "numpy",
+                 meta: dict | None = None, first_frame: int = 0) -> Iterator[FrameSamples]:
+    """Stream a run as :class:`FrameSamples`, one per frame from ``first_frame`` on.
+
+    Frames before ``first_frame`` are read (the strain is accumulated over
+    them) but not turned into samples.
+    """
+    meta = runs.read_meta(run_dir) if meta is None else meta
+    grid = cell_grid(meta, analysis_cfg)
+    d_wall, L_x = float(meta["d_wall"]), float(meta["L_x"])
+    v_wall, dt = float(meta["v_wall"]), float(meta["dt"])
+    strain, prev = 0.0, None
+    for k, (af, cf) in enumerate(readers.iter_run_frames(run_dir, backend, meta)):
+        bottom, top = cells.wall_edges(af, d_wall)
+        H = top - bottom
+        t = af.timestep * dt
+        if prev is not None:  # trapezoid rule: exact for constant H, second order for a ramp
+            strain += v_wall * (t - prev[0]) * 0.5 * (1.0 / H + 1.0 / prev[1])
+        prev = (t, H)
+        if k < first_frame:
+            continue
+        flow = af.type == readers.TYPE_FLOW
+        flow_index = np.cumsum(flow) - 1  # atom row -> flow-disk index
+        inst = contacts.contact_instances(af, cf)
+        yield FrameSamples(
+            frame=k, time=t, H=H, nu=cells.flow_area(af) / (L_x * H), strain=strain,
+            cell=grid.assign((af.y[flow] - bottom) / H, af.x[flow]),
+            mass=af.mass[flow], radius=af.radius[flow], vx=af.vx[flow], vy=af.vy[flow],
+            omegaz=af.omegaz[flow], inst_owner=flow_index[inst.owner], inst_x=inst.x)
+
+
+def _window_rows(buf: list[FrameSamples], w: int, grid: cells.CellGrid, k_n: float, beta: float) -> dict:
+    """Cell rows of one window from its buffered frames."""
+    offsets = np.cumsum([0] + [len(f.cell) for f in buf[:-1]])
+    cat = {name: np.concatenate([getattr(f, name) for f in buf])
+           for name in ("cell", "mass", "radius", "vx", "vy", "omegaz", "inst_x")}
+    inst_sample = np.concatenate([f.inst_owner + o for f, o in zip(buf, offsets)])
+    stats = energies.cell_window_stats(cat["cell"], cat["mass"], cat["radius"], cat["vx"], cat["vy"],
+                                       cat["omegaz"], inst_sample, cat["inst_x"], n_frames=len(buf),
+                                       n_cells=grid.n_cells, k_n=k_n, beta=beta)
+    H = float(np.mean([f.H for f in buf]))
+    strip, x_bin = grid.strip_and_bin(np.arange(grid.n_cells))
+    y_lo, y_hi = grid.y_bounds(H)
+    mid = 0.5 * (buf[0].time + buf[-1].time)
+    # strain at the window centre, interpolated between the frames around it
+    strain_mid = float(np.interp(mid, [f.time for f in buf], [f.strain for f in buf]))
+    return {"window": np.full(grid.n_cells, w), "t_start": buf[0].time, "t_end": buf[-1].time,
+            "strain": strain_mid, "nu": float(np.mean([f.nu for f in buf])), "H": H,
+            "cell": strip, "x_bin": x_bin, "y_lo": y_lo[strip], "y_hi": y_hi[strip], **stats}
+
+
+def analyze_run(run_dir: str | Path, analysis_cfg: dict, backend: str = "numpy") -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Cell-window table and system row of one finished run.
+
+    Parameters
+    ----------
+    run_dir : path
+        Run directory with ``meta.json`` and both dumps.
+    analysis_cfg : dict
+        The ``analysis`` section of a validated config; keys used here:
+        ``cell_width`` [d_m], ``x_bins``, ``window_frames`` (N_t),
+        ``transient_fraction`` (leading fraction of frames dropped for
+        steady/sweep; a ramp keeps all frames), ``beta``.
+    backend : {"numpy", "mdanalysis"}
+        Per-atom dump parser (identical results).
+
+    Returns
+    -------
+    cells_df : DataFrame
+        One row per cell x window: ``window, t_start, t_end`` [tau],
+        ``strain`` (at the window centre), ``nu``, ``H`` [d_m] (window means),
+        ``cell, x_bin``, ``y_lo, y_hi`` [d_m above the bottom wall's inner
+        edge, from the window-mean H], ``v_wall``, then
+        :data:`analysis.energies.STAT_COLUMNS`.
+    system_df : DataFrame
+        One row: see :func:`system_summary`.
+
+    Raises
+    ------
+    analysis.readers.DumpError
+        On truncated or inconsistent dumps.
+    """
+    meta = runs.read_meta(run_dir)
+    cfg = _settings(analysis_cfg)
+    grid = cell_grid(meta, cfg)
+    wins = analysed_windows(meta, cfg)
+    frame_to_window = {f: w for w, rng in enumerate(wins) for f in rng}
+    k_n, beta = float(meta["k_n"]), float(cfg["beta"])
+    rows, buf = [], []
+    for fs in iter_samples(run_dir, cfg, backend, meta, first_frame=wins[0].start):
+        w = frame_to_window.get(fs.frame)
+        if w is None:
+            continue  # the incomplete trailing window
+        buf.append(fs)
+        if len(buf) == len(wins[w]):
+            rows.append(pd.DataFrame(_window_rows(buf, w, grid, k_n, beta)))
+            buf = []
+    cells_df = pd.concat(rows, ignore_index=True)
+    cells_df.insert(6, "v_wall", float(meta["v_wall"]))
+    return cells_df, system_summary(cells_df, meta, cfg)
+
+
+def _weighted_by_window(cells_df: pd.DataFrame, quantities) -> pd.DataFrame:
+    """Per window, particle-weighted mean of each quantity over cells where it is defined."""
+    out = {}
+    n = cells_df["n_particles"].to_numpy()
+    for q in quantities:
+        v = cells_df[q].to_numpy()
+        ok = np.isfinite(v) & (n > 0)
+        wq = pd.DataFrame({"window": cells_df["window"], "wv": np.where(ok, n * v, 0.0), "w": np.where(ok, n, 0.0)})
+        g = wq.groupby("window").sum()
+        out[q] = g["wv"] / g["w"].where(g["w"] > 0)
+    return pd.DataFrame(out)
+
+
+def system_timeseries(cells_df: pd.DataFrame) -> pd.DataFrame:
+    """Per-window system values (particle-weighted averages over cells), e.g. for Fig. 2.
+
+    Returns
+    -------
+    DataFrame
+        One row per window: ``window, t_start, t_end, strain, nu, H``,
+        ``n_particles`` (total), and :data:`SYSTEM_QUANTITIES`.
+    """
+    first = cells_df.groupby("window")[list(WINDOW_COLUMNS[1:])].first()
+    total = cells_df.groupby("window")["n_particles"].sum()
+    ts = pd.concat([first, total, _weighted_by_window(cells_df, SYSTEM_QUANTITIES)], axis=1)
+    return ts.reset_index()
+
+
+def block_average(values) -> tuple[float, float]:
+    """Mean and block-average standard error ``std(ddof=1) / sqrt(n)`` of per-window values.
+
+    The error is NaN for a single window.
+    """
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    if v.size == 0:
+        return np.nan, np.nan
+    err = float(np.std(v, ddof=1) / np.sqrt(v.size)) if v.size > 1 else np.nan
+    return float(np.mean(v)), err
+
+
+def system_summary(cells_df: pd.DataFrame, meta: dict, analysis_cfg: dict | None = None) -> pd.DataFrame:
+    """The run's system row: window means of the system values with block errors.
+
+    Returns
+    -------
+    DataFrame
+        One row: ``protocol, nu`` (meta, the prepared packing's), ``nu_measured``
+        (mean over analysed windows), ``v_wall, v_star, seed, strain`` (whole
+        run), ``strain_analysed`` (covered by the analysed windows),
+        ``n_windows, window_frames, n_cells``, then ``Q`` and ``Q_err`` for each
+        of :data:`SYSTEM_QUANTITIES`.
+    """
+    cfg = _settings(analysis_cfg)
+    ts = system_timeseries(cells_df)
+    n_cells = int(cells_df.groupby("window").size().iloc[0])
+    t0, t1 = ts["t_start"].iloc[0], ts["t_end"].iloc[-1]
+    H_mean = float(ts["H"].mean())
+    row = {"protocol": meta["protocol"], "nu": float(meta["nu"]), "nu_measured": float(ts["nu"].mean()),
+           "v_wall": float(meta["v_wall"]), "v_star": float(meta.get("v_star", np.nan)),
+           "seed": int(meta["seed"]), "strain": float(meta["strain"]),
+           "strain_analysed": float(meta["v_wall"]) * (t1 - t0) / H_mean,
+           "n_windows": len(ts), "window_frames": int(cfg["window_frames"]), "n_cells": n_cells}
+    for q in SYSTEM_QUANTITIES:
+        row[q], row[q + "_err"] = block_average(ts[q])
+    return pd.DataFrame([row])
+
+
+def write_table(df: pd.DataFrame, path: str | Path) -> None:
+    """Write a table as CSV atomically (temporary file in the same directory, then rename).
+
+    Floats keep 17 significant digits so a table read back is the table written.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", newline="") as fh:
+            df.to_csv(fh, index=False, float_format="%.17g")
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def read_table(path: str | Path) -> pd.DataFrame:
+    """Read a table written by :func:`write_table`."""
+    return pd.read_csv(path)
