@@ -1,0 +1,321 @@
+"""Sweep thermodynamics at one volume fraction: U(T_g) fits, c_v and T_m.
+
+Input: the system rows (:func:`analysis.tables.system_summary`) of the runs
+of one shear-speed sweep at fixed nu.  Two fits give ``c_v = dU/dT_g``:
+
+power law (the paper's Fig. 3)
+    ``ln U = ln C + a ln T_g`` by ordinary least squares over the rows with
+    ``U >= fit_min_U``; ``c_v = dU/dT_g = a C T_g^(a-1)`` evaluated at each
+    row's measured ``T_g`` (the slope of the fitted curve, equal to
+    ``a U_fit / T_g``).
+slow shear (the paper's Fig. 3b inset)
+    ``U = A + B ln v`` and ``T_g = C' + D ln v`` over the slowest
+    ``slow_fraction`` of the speeds (at least two); ``c_v = B / D``, one value
+    for those rows.
+
+``T_m`` from the model relation ``dU/dT = dU^2 / T^2`` (paper eq. 5):
+
+``"sqrt_ratio"`` (default)
+    ``T_m = sqrt(dU2 / c_v)``, the solution of the relation for T.
+``"printed"``
+    ``T_m = sqrt(dU2) / c_v``, the form printed in the paper (it differs
+    from the former unless ``c_v = 1``, and is not dimensionally an energy).
+
+Errors: a fit's parameter covariance is ``s^2 (X^T X)^-1`` with
+``s^2 = RSS / (n - 2)`` (NaN for two points); the ``c_v`` error propagates
+it with the row's ``T_g`` error, and the ``T_m`` error combines the ``c_v``
+and block-average ``dU2`` errors in quadrature, as the paper's Fig. 4 error
+bars do ("statistical uncertainty ... as well as ... least square fits").
+Energies and temperatures are per particle in ``m_d (d_m/tau)^2``; speeds
+in ``d_m/tau``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+#: Columns carried from the system rows into the sweep table (with ``_err``).
+SWEEP_QUANTITIES = ("T_k", "T_e", "T_g", "U", "E_kin", "E_e_mean", "dU2")
+TM_FORMS = ("sqrt_ratio", "printed")
+
+
+@dataclass
+class LinearFit:
+    """``y = intercept + slope * x`` by ordinary least squares.
+
+    Attributes
+    ----------
+    intercept, slope : float
+    cov : ndarray, shape (2, 2)
+        Covariance of ``(intercept, slope)``; NaN for two points.
+    n : int
+        Points fitted.
+    rss : float
+        Residual sum of squares.
+    """
+
+    intercept: float
+    slope: float
+    cov: np.ndarray
+    n: int
+    rss: float
+
+    @property
+    def slope_err(self) -> float:
+        """Standard error of the slope."""
+        return float(math.sqrt(self.cov[1, 1]))
+
+    @property
+    def intercept_err(self) -> float:
+        """Standard error of the intercept."""
+        return float(math.sqrt(self.cov[0, 0]))
+
+
+def linear_fit(x, y) -> LinearFit:
+    """Ordinary least squares of ``y`` on ``x`` with standard errors.
+
+    Raises
+    ------
+    ValueError
+        With fewer than two points or all ``x`` equal.
+    """
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    if x.size < 2 or np.ptp(x) == 0:
+        raise ValueError(f"a line needs at least two distinct x values, got {x.tolist()}")
+    X = np.column_stack([np.ones_like(x), x])
+    coef, *_ = np.linalg.lstsq(X, y, rcond=None)
+    resid = y - X @ coef
+    rss = float(resid @ resid)
+    s2 = rss / (x.size - 2) if x.size > 2 else np.nan
+    cov = s2 * np.linalg.inv(X.T @ X)
+    return LinearFit(float(coef[0]), float(coef[1]), cov, int(x.size), rss)
+
+
+@dataclass
+class PowerLawFit:
+    """``U = C T_g^a`` fitted in log-log.
+
+    Attributes
+    ----------
+    a, a_err : float
+        Exponent and its standard error.
+    C : float
+        Prefactor [m_d (d_m/tau)^2]^(1-a).
+    ln_C_err : float
+        Standard error of ``ln C``.
+    cov : ndarray, shape (2, 2)
+        Covariance of ``(ln C, a)``.
+    U_min, U_max : float
+        Range of U fitted.
+    n : int
+        Rows fitted.
+    """
+
+    a: float
+    a_err: float
+    C: float
+    ln_C_err: float
+    cov: np.ndarray
+    U_min: float
+    U_max: float
+    n: int
+
+    def U(self, T_g):
+        """Fitted ``U`` at ``T_g``."""
+        return self.C * np.power(T_g, self.a)
+
+    def c_v(self, T_g, T_g_err=0.0) -> tuple[np.ndarray, np.ndarray]:
+        """``dU/dT_g = a C T_g^(a-1)`` and its error (fit covariance and ``T_g`` error).
+
+        ``ln c_v = ln a + ln C + (a - 1) ln T_g``, so its gradient with respect
+        to ``(ln C, a)`` is ``(1, 1/a + ln T_g)`` and with respect to ``ln T_g``
+        is ``a - 1``.
+        """
+        T_g = np.asarray(T_g, dtype=float)
+        cv = self.a * self.C * np.power(T_g, self.a - 1.0)
+        g = np.stack([np.ones_like(T_g), 1.0 / self.a + np.log(T_g)])
+        var_fit = np.einsum("i...,ij,j...->...", g, self.cov, g)
+        rel_T = np.asarray(T_g_err, dtype=float) / T_g
+        rel = np.sqrt(var_fit + ((self.a - 1.0) * np.nan_to_num(rel_T)) ** 2)
+        return cv, np.abs(cv) * rel
+
+
+def fit_power_law(T_g, U, U_min: float = 0.0) -> PowerLawFit:
+    """Least-squares ``ln U = ln C + a ln T_g`` over points with ``U >= U_min``.
+
+    Parameters
+    ----------
+    T_g, U : array_like
+        System values of the sweep (positive).
+    U_min : float
+        Smallest U included (the paper fits ``U > 1`` at nu = 0.86).
+
+    Raises
+    ------
+    ValueError
+        If fewer than two positive points remain.
+    """
+    T_g, U = np.asarray(T_g, dtype=float), np.asarray(U, dtype=float)
+    use = (U >= U_min) & (U > 0) & (T_g > 0) & np.isfinite(U) & np.isfinite(T_g)
+    if use.sum() < 2:
+        raise ValueError(f"power-law fit: {int(use.sum())} point(s) with U >= fit_min_U={U_min}; need 2")
+    f = linear_fit(np.log(T_g[use]), np.log(U[use]))
+    return PowerLawFit(a=f.slope, a_err=f.slope_err, C=math.exp(f.intercept), ln_C_err=f.intercept_err,
+                       cov=f.cov, U_min=float(U[use].min()), U_max=float(U[use].max()), n=f.n)
+
+
+@dataclass
+class LogSpeedFit:
+    """``U = A + B ln v`` and ``T_g = C' + D ln v`` over the slowest speeds.
+
+    Attributes
+    ----------
+    U_fit, T_g_fit : LinearFit
+        The two fits (``slope`` = B and D).
+    v_max : float
+        Fastest speed included [d_m/tau].
+    """
+
+    U_fit: LinearFit
+    T_g_fit: LinearFit
+    v_max: float
+
+    @property
+    def c_v(self) -> float:
+        """``B / D``."""
+        return self.U_fit.slope / self.T_g_fit.slope
+
+    @property
+    def c_v_err(self) -> float:
+        """Error of ``B/D`` from the two slope errors in quadrature."""
+        return abs(self.c_v) * math.hypot(self.U_fit.slope_err / self.U_fit.slope,
+                                          self.T_g_fit.slope_err / self.T_g_fit.slope)
+
+
+def slow_speeds(v, slow_fraction: float) -> np.ndarray:
+    """Mask of the slowest ``max(2, ceil(slow_fraction * n_speeds))`` distinct speeds."""
+    v = np.asarray(v, dtype=float)
+    speeds = np.unique(v)
+    n = min(len(speeds), max(2, math.ceil(slow_fraction * len(speeds))))
+    return v <= speeds[n - 1]
+
+
+def fit_log_speed(v, U, T_g, slow_fraction: float = 0.5) -> LogSpeedFit:
+    """Fit ``U`` and ``T_g`` linear in ``ln v`` over the slowest speeds."""
+    v, U, T_g = (np.asarray(a, dtype=float) for a in (v, U, T_g))
+    use = slow_speeds(v, slow_fraction)
+    lv = np.log(v[use])
+    return LogSpeedFit(linear_fit(lv, U[use]), linear_fit(lv, T_g[use]), float(v[use].max()))
+
+
+def model_temperature(dU2, c_v, dU2_err=0.0, c_v_err=0.0, form: str = "sqrt_ratio"):
+    """``T_m`` and its error from ``dU^2`` and ``c_v``.
+
+    Parameters
+    ----------
+    dU2, c_v : array_like
+        Energy variance [m_d^2 (d_m/tau)^4] and heat capacity (dimensionless).
+    dU2_err, c_v_err : array_like
+        Their standard errors, combined in quadrature (taken as independent).
+    form : {"sqrt_ratio", "printed"}
+        ``sqrt(dU2 / c_v)`` or ``sqrt(dU2) / c_v``.
+    """
+    dU2, c_v = np.asarray(dU2, dtype=float), np.asarray(c_v, dtype=float)
+    r_u = np.nan_to_num(np.asarray(dU2_err, dtype=float) / dU2)
+    r_c = np.nan_to_num(np.asarray(c_v_err, dtype=float) / np.abs(c_v))
+    with np.errstate(invalid="ignore"):
+        if form == "sqrt_ratio":
+            tm = np.sqrt(dU2 / c_v)
+            rel = 0.5 * np.hypot(r_u, r_c)
+        elif form == "printed":
+            tm = np.sqrt(dU2) / c_v
+            rel = np.hypot(0.5 * r_u, r_c)
+        else:
+            raise ValueError(f"tm_form must be one of {TM_FORMS}, got {form!r}")
+    return tm, np.abs(tm) * rel
+
+
+def _combine_runs(rows: pd.DataFrame) -> pd.DataFrame:
+    """One row per speed: mean over seeds, errors ``sqrt(sum err^2) / n``."""
+    def agg(g):
+        out = {"nu": g["nu"].mean(), "v_wall": g["v_wall"].iloc[0], "n_runs": len(g)}
+        for q in SWEEP_QUANTITIES:
+            out[q] = g[q].mean()
+            out[q + "_err"] = math.sqrt((g[q + "_err"].fillna(0.0) ** 2).sum()) / len(g)
+        return pd.Series(out)
+    return pd.DataFrame([agg(g) for _, g in rows.groupby("v_wall", sort=True)])
+
+
+def sweep_table(system_rows: pd.DataFrame, tm_form: str = "sqrt_ratio", fit_min_U: float = 0.0,
+                slow_fraction: float = 0.5) -> tuple[pd.DataFrame, dict]:
+    """c_v and T_m for every speed of a sweep at one nu.
+
+    Parameters
+    ----------
+    system_rows : DataFrame
+        System rows (one per run) with ``nu, v_wall`` and ``Q, Q_err`` for
+        :data:`SWEEP_QUANTITIES`; several seeds per speed are averaged.
+    tm_form : {"sqrt_ratio", "printed"}
+        Form of ``T_m`` (see the module docstring).
+    fit_min_U : float
+        Smallest U in the power-law fit [m_d (d_m/tau)^2].
+    slow_fraction : float
+        Fraction of the slowest speeds in the ln v fits.
+
+    Returns
+    -------
+    sweep : DataFrame
+        One row per ``v_wall``: ``nu, v_wall, n_runs``, the quantities with
+        ``_err``, ``in_power_fit``, ``c_v, c_v_err, T_m, T_m_err`` (power law),
+        ``in_lnv_fit``, ``c_v_lnv, c_v_lnv_err, T_m_lnv, T_m_lnv_err`` (ln v
+        fits; NaN outside the slow rows).
+    summary : dict
+        ``nu, n_speeds, tm_form``, power law ``a, a_err, C, ln_C_err,
+        U_fit_min, U_fit_max, n_power``; ln v fits ``A, B, B_err, C_prime, D,
+        D_err, c_v_lnv, c_v_lnv_err, v_slow_max, n_lnv`` (NaN when there are
+        fewer than two slow speeds).
+    """
+    if system_rows["nu"].round(6).nunique() != 1:
+        raise ValueError(f"sweep_table expects one nu, got {sorted(system_rows['nu'].unique())}")
+    sw = _combine_runs(system_rows)
+    pl = fit_power_law(sw["T_g"], sw["U"], fit_min_U)
+    sw["in_power_fit"] = (sw["U"] >= fit_min_U) & (sw["U"] > 0) & (sw["T_g"] > 0)
+    sw["c_v"], sw["c_v_err"] = pl.c_v(sw["T_g"].to_numpy(), sw["T_g_err"].to_numpy())
+    sw["T_m"], sw["T_m_err"] = model_temperature(sw["dU2"], sw["c_v"], sw["dU2_err"], sw["c_v_err"], tm_form)
+    summary = {"nu": float(sw["nu"].mean()), "n_speeds": len(sw), "tm_form": tm_form,
+               "a": pl.a, "a_err": pl.a_err, "C": pl.C, "ln_C_err": pl.ln_C_err,
+               "U_fit_min": pl.U_min, "U_fit_max": pl.U_max, "n_power": pl.n}
+    nan = float("nan")
+    lnv = dict.fromkeys(("A", "B", "B_err", "C_prime", "D", "D_err", "c_v_lnv", "c_v_lnv_err",
+                         "v_slow_max"), nan) | {"n_lnv": 0}
+    sw["in_lnv_fit"] = False
+    for c in ("c_v_lnv", "c_v_lnv_err", "T_m_lnv", "T_m_lnv_err"):
+        sw[c] = nan
+    if len(sw) >= 2:
+        lf = fit_log_speed(sw["v_wall"], sw["U"], sw["T_g"], slow_fraction)
+        slow = slow_speeds(sw["v_wall"], slow_fraction)
+        sw["in_lnv_fit"] = slow
+        sw.loc[slow, "c_v_lnv"], sw.loc[slow, "c_v_lnv_err"] = lf.c_v, lf.c_v_err
+        tm, tm_err = model_temperature(sw.loc[slow, "dU2"], lf.c_v, sw.loc[slow, "dU2_err"], lf.c_v_err, tm_form)
+        sw.loc[slow, "T_m_lnv"], sw.loc[slow, "T_m_lnv_err"] = tm, tm_err
+        lnv = {"A": lf.U_fit.intercept, "B": lf.U_fit.slope, "B_err": lf.U_fit.slope_err,
+               "C_prime": lf.T_g_fit.intercept, "D": lf.T_g_fit.slope, "D_err": lf.T_g_fit.slope_err,
+               "c_v_lnv": lf.c_v, "c_v_lnv_err": lf.c_v_err, "v_slow_max": lf.v_max, "n_lnv": lf.U_fit.n}
+    summary.update(lnv)
+    return sw.reset_index(drop=True), summary
+
+
+def sweep_from_config(system_rows: pd.DataFrame, analysis_cfg: dict) -> tuple[pd.DataFrame, dict]:
+    """:func:`sweep_table` with ``tm_form``, ``fit_min_U``, ``slow_fraction`` from the config's ``analysis`` section."""
+    return sweep_table(system_rows, tm_form=analysis_cfg.get("tm_form", "sqrt_ratio"),
+                       fit_min_U=float(analysis_cfg.get("fit_min_U", 0.0)),
+                       slow_fraction=float(analysis_cfg.get("slow_fraction", 0.5)))
+
+
+def fit_summary_frame(summaries) -> pd.DataFrame:
+    """Fit summaries (dicts from :func:`sweep_table`, one per nu) as a table."""
+    return pd.DataFrame([dict(s) for s in summaries])
