@@ -40,3 +40,12 @@ def sheared_run(tiny_config, prepared_packing, tmp_path_factory) -> Path:
     runs.shear(tiny_config, prepared_packing, run_dir, v_wall=1.0, strain=0.5, max_time=2.0,
                protocol="steady")
     return run_dir
+
+
+@pytest.fixture(scope="session")
+def ramp_run(tiny_config, tmp_path_factory) -> Path:
+    """A real ramp run from in.ramp.lmp: packing at ramp.nu_start, sheared up to ramp.nu_end."""
+    base = tmp_path_factory.mktemp("ramp")
+    runs.prepare(tiny_config, tiny_config["ramp"]["nu_start"], 1, base / "packing")
+    runs.ramp(tiny_config, base / "packing", base / "run")
+    return base / "run"
