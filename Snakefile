@@ -2,7 +2,7 @@
 # The default config is the quick study; `snakemake --cores 2 --configfile config/paper.yaml` runs the paper scale.
 from analysis.config import validate
 
-configfile: "config/config.yaml"
+configfile: f"{workflow.basedir}/config/config.yaml"
 
 # Fill defaults from workflow/schemas/config.schema.yaml and refuse bad values (naming the key)
 # before any rule runs.

@@ -108,7 +108,8 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
     sweep : DataFrame
         Columns ``nu, v_wall, U, T_g`` (and ``U_err, T_g_err``).
     fits : DataFrame
-        One row per nu: ``nu, a, a_err, C, U_fit_min, U_fit_max, slow_v_max``.
+        One row per nu: ``nu, a, a_err, C`` (power law) and ``A, B, C_prime, D, v_slow_max``
+        (``U = A + B ln v``, ``T_g = C_prime + D ln v`` for the slow speeds).
     """
     nus = sorted(sweep["nu"].unique()) if not sweep.empty else []
     n = max(1, len(nus))
@@ -137,13 +138,15 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
     nu = nus[-1]
     grp = sweep[sweep["nu"] == nu].sort_values("v_wall")
     fit = fits[fits["nu"] == nu]
-    if not fit.empty and "slow_v_max" in fit:
-        grp = grp[grp["v_wall"] <= fit.iloc[0]["slow_v_max"]]
-    if len(grp) >= 2:
+    if not fit.empty and np.isfinite(fit.iloc[0]["v_slow_max"]):
+        f = fit.iloc[0]
+        grp = grp[grp["v_wall"] <= f["v_slow_max"]]
         ins = axes[-1].inset_axes([0.58, 0.1, 0.38, 0.33])
-        ln_v = np.log(grp["v_wall"])
-        ins.plot(ln_v, grp["U"], "o-", ms=3, label="U")
-        ins.plot(ln_v, grp["T_g"], "s--", ms=3, label=r"$T_g$")
+        ln_v = np.log(grp["v_wall"].to_numpy())
+        ins.plot(ln_v, grp["U"], "o", ms=3, label="U")
+        ins.plot(ln_v, grp["T_g"], "s", ms=3, label=r"$T_g$")
+        ins.plot(ln_v, f["A"] + f["B"] * ln_v, "-", lw=1)
+        ins.plot(ln_v, f["C_prime"] + f["D"] * ln_v, "--", lw=1)
         ins.set_xlabel(r"$\ln v$", fontsize=7)
         ins.tick_params(labelsize=6)
         ins.legend(fontsize=6)

@@ -21,7 +21,7 @@ FIGURE_INPUTS = {
 FIGURES = tuple(FIGURE_INPUTS)
 #: Aggregate tables (basename under results/<study>/tables/).
 TABLES = ("steady_runs", "steady_timeseries", "sweep_runs", "sweep", "sweep_fits",
-          "ramp_profiles", "energy_distributions")
+          "ramp_profiles", "energy_distributions", "energy_moments")
 
 
 def fmt(value: float) -> str:

@@ -23,13 +23,15 @@ rule analyze:
 
 
 def run_tables(runs, name):
-    return [f"{RESULTS}/{r.path}/{name}.csv" for r in runs]
+    ext = "json" if name == "meta" else "csv"
+    return [f"{RESULTS}/{r.path}/{name}.{ext}" for r in runs]
 
 
 rule aggregate_steady:
     input:
         system=run_tables(PLAN.steady, "system"),
         cells=run_tables(PLAN.steady, "cells"),
+        meta=run_tables(PLAN.steady, "meta"),
     output:
         runs=f"{RESULTS}/tables/steady_runs.csv",
         timeseries=f"{RESULTS}/tables/steady_timeseries.csv",
@@ -70,6 +72,7 @@ rule energy_distributions:
         contacts=[f"{RESULTS}/{r.path}/contacts.dump.gz" for r in PLAN.steady],
     output:
         table=f"{RESULTS}/tables/energy_distributions.csv",
+        moments=f"{RESULTS}/tables/energy_moments.csv",
     log:
         f"{RESULTS}/logs/aggregate/energy_distributions.log",
     script:

@@ -1,0 +1,119 @@
+"""Tables across runs: steady series, sweeps with fits, ramp profiles, energy distributions.
+
+Thin functions over :mod:`analysis.tables`, :mod:`analysis.thermo` and
+:mod:`analysis.distributions`; the workflow's aggregate rules call them, and so
+can a notebook.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import distributions, runs, tables, thermo
+
+#: Quantities averaged into the ramp's y-profiles.
+PROFILE_QUANTITIES = ("E_e", "E_e_mean", "T_k", "T_e", "T_g", "n_c")
+
+
+def concat_tables(paths) -> pd.DataFrame:
+    """Concatenate per-run CSV tables (empty frame for no paths)."""
+    frames = [tables.read_table(p) for p in paths]
+    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+
+
+def steady_timeseries(cells_paths) -> pd.DataFrame:
+    """Per-window system values of each steady run, with time in wall crossings.
+
+    ``crossings`` = window-centre time divided by ``L_x / v``, the paper's time unit
+    (the time the shearing wall takes to cross the domain once).
+    """
+    out = []
+    for path in cells_paths:
+        meta = runs.read_meta(Path(path).parent)
+        ts = tables.system_timeseries(tables.read_table(path))
+        ts.insert(0, "nu_run", float(meta["nu"]))
+        ts.insert(1, "v_wall", float(meta["v_wall"]))
+        ts.insert(2, "seed", int(meta["seed"]))
+        t_mid = 0.5 * (ts["t_start"] + ts["t_end"])
+        ts["crossings"] = t_mid * float(meta["v_wall"]) / float(meta["L_x"])
+        out.append(ts)
+    if not out:
+        return pd.DataFrame()
+    ts = pd.concat(out, ignore_index=True)
+    # the run's nominal nu labels the series; the measured one stays in nu_measured
+    return ts.rename(columns={"nu": "nu_measured", "nu_run": "nu"})
+
+
+def sweeps(system_paths, analysis_cfg: dict) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
+    """Sweep tables: (all run rows, one row per nu and v with c_v and T_m, one fit row per nu)."""
+    rows = concat_tables(system_paths)
+    if rows.empty:
+        return rows, pd.DataFrame(), pd.DataFrame()
+    per_v, fits = [], []
+    for _, grp in rows.groupby(rows["nu"].round(6)):
+        sw, summary = thermo.sweep_from_config(grp, analysis_cfg)
+        per_v.append(sw)
+        fits.append(summary)
+    return rows, pd.concat(per_v, ignore_index=True), thermo.fit_summary_frame(fits)
+
+
+def ramp_profiles(cells: pd.DataFrame, nu_bins, halfwidth: float) -> pd.DataFrame:
+    """y-profiles of the ramp at given volume fractions (paper Fig. 1).
+
+    For each ``nu_bin``, the windows whose mean nu lies within ``halfwidth`` are
+    averaged per cell, weighted by the number of particles.  ``y_from_top`` is the
+    distance of the cell centre from the shearing (top) wall [d_m].
+
+    Returns
+    -------
+    DataFrame
+        ``nu_bin, n_windows, cell, y_lo, y_hi, y_from_top, v_wall`` and
+        :data:`PROFILE_QUANTITIES`; bins no window reaches are left out.
+    """
+    out = []
+    for nu_bin in nu_bins if not cells.empty else []:
+        sel = cells[(cells["nu"] - nu_bin).abs() <= halfwidth]
+        if sel.empty:
+            continue
+        w = sel["n_particles"]
+        grouped = sel.assign(**{q: sel[q] * w for q in PROFILE_QUANTITIES}, w=w).groupby("cell")
+        sums = grouped[[*PROFILE_QUANTITIES, "w"]].sum()
+        prof = sums[list(PROFILE_QUANTITIES)].div(sums["w"].where(sums["w"] > 0), axis=0)
+        geo = grouped[["y_lo", "y_hi", "H"]].mean()
+        prof = pd.concat([geo, prof], axis=1).reset_index()
+        prof["y_from_top"] = prof["H"] - 0.5 * (prof["y_lo"] + prof["y_hi"])
+        prof.insert(0, "nu_bin", float(nu_bin))
+        prof.insert(1, "n_windows", sel["window"].nunique())
+        prof["v_wall"] = float(sel["v_wall"].iloc[0])
+        out.append(prof)
+    return pd.concat(out, ignore_index=True) if out else pd.DataFrame(
+        columns=["nu_bin", "n_windows", "cell", "y_lo", "y_hi", "H", *PROFILE_QUANTITIES,
+                 "y_from_top", "v_wall"])
+
+
+#: Names of the two per-particle energies in the distribution table.
+ENERGY_KINDS = {"e_kin": "kinetic", "e_el": "elastic"}
+
+
+def energy_distribution_table(run_dirs, analysis_cfg: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Histograms and moments of per-particle energies for each run, labelled by nu."""
+    hists, moments = [], []
+    for run_dir in run_dirs:
+        meta = runs.read_meta(run_dir)
+        hist, mom = distributions.energy_distributions(run_dir, analysis_cfg)
+        hist = hist.assign(kind=hist["quantity"].map(ENERGY_KINDS), nu=float(meta["nu"]),
+                           v_wall=float(meta["v_wall"]), seed=int(meta["seed"]))
+        hists.append(hist)
+        moments.append(mom.assign(nu=float(meta["nu"]), v_wall=float(meta["v_wall"]),
+                                  seed=int(meta["seed"])))
+    if not hists:
+        return pd.DataFrame(), pd.DataFrame()
+    return pd.concat(hists, ignore_index=True), pd.concat(moments, ignore_index=True)
+
+
+def finite(df: pd.DataFrame, column: str) -> pd.DataFrame:
+    """Rows where ``column`` is finite (for plotting)."""
+    return df[np.isfinite(df[column])]

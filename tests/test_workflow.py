@@ -1,0 +1,99 @@
+"""The Snakemake workflow: dry runs of both configs, a tiny end-to-end study, a no-op rerun."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from analysis import study
+from analysis.config import load_config
+
+from conftest import REPO_ROOT, TINY_CONFIG
+
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+
+
+def _snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
+    proc = subprocess.run([*SNAKEMAKE, "--snakefile", str(REPO_ROOT / "Snakefile"),
+                           "--directory", str(workdir), *args],
+                          cwd=REPO_ROOT, capture_output=True, text=True, env=env)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}")
+    return proc
+
+
+@pytest.mark.parametrize("configfile", ["config/config.yaml", "config/paper.yaml"])
+def test_dry_run_plans_every_figure(configfile, tmp_path):
+    proc = _snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(REPO_ROOT / configfile))
+    cfg = load_config(REPO_ROOT / configfile)
+    plan = study.plan(cfg)
+    out = proc.stdout + proc.stderr
+    n_runs = len(plan.shear_runs) + len(plan.ramps)
+    counts = {}
+    for line in out.splitlines():
+        parts = line.split()
+        if len(parts) == 2 and parts[1].isdigit():
+            counts[parts[0]] = int(parts[1])
+    assert counts.get("prepare") == len(plan.packings())
+    assert counts.get("shear", 0) + counts.get("ramp", 0) == n_runs
+    assert counts.get("analyze") == n_runs
+    assert counts.get("figure") == len(study.FIGURES)
+
+
+@pytest.fixture(scope="module")
+def tiny_study(tmp_path_factory) -> Path:
+    """The tiny config run end to end by Snakemake in a scratch working directory."""
+    workdir = tmp_path_factory.mktemp("tiny_study")
+    _snakemake(workdir, "--cores", "2", "--configfile", str(TINY_CONFIG))
+    return workdir
+
+
+def test_tiny_study_makes_every_output(tiny_study):
+    cfg = load_config(TINY_CONFIG)
+    results = tiny_study / "results" / cfg["study"]
+    for name in study.FIGURES:
+        for ext in ("png", "pdf"):
+            path = results / "figures" / f"{name}.{ext}"
+            assert path.stat().st_size > 1000, path
+    for name in study.TABLES:
+        assert (results / "tables" / f"{name}.csv").exists(), name
+    plan = study.plan(cfg)
+    for run in plan.shear_runs + plan.ramps:
+        run_dir = results / run.path
+        for f in ("meta.json", "atoms.dump.gz", "contacts.dump.gz", "log.lammps", "cells.csv", "system.csv"):
+            assert (run_dir / f).exists(), run_dir / f
+
+
+def test_tiny_study_tables_are_sane(tiny_study):
+    cfg = load_config(TINY_CONFIG)
+    tables = tiny_study / "results" / cfg["study"] / "tables"
+    steady = pd.read_csv(tables / "steady_runs.csv")
+    assert sorted(steady["nu"].round(4)) == sorted(round(nu, 4) for nu in cfg["steady"]["nu"])
+    for col in ("T_k", "E_e", "T_g", "U"):
+        assert (steady[col] > 0).all(), col
+    assert (steady["T_e"] >= 0).all()
+    assert ((steady["T_g"] - steady["T_k"] - steady["T_e"]).abs() <= 1e-9 * steady["T_g"]).all()
+    # denser packings store more elastic energy at the same wall speed
+    ordered = steady.sort_values("nu")
+    assert ordered["E_e"].iloc[-1] > ordered["E_e"].iloc[0]
+    sweep = pd.read_csv(tables / "sweep.csv")
+    assert len(sweep) == sum(len(s["v_wall"]) for s in cfg["sweeps"])
+    assert (sweep["T_m"] > 0).all()
+
+
+def test_rerun_does_nothing(tiny_study):
+    proc = _snakemake(tiny_study, "-n", "--cores", "2", "--configfile", str(TINY_CONFIG))
+    assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
+def test_report_has_the_figures(tiny_study):
+    report = tiny_study / "report.html"
+    _snakemake(tiny_study, "--configfile", str(TINY_CONFIG), "--report", str(report))
+    assert report.stat().st_size > 10_000

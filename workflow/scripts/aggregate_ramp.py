@@ -1,0 +1,11 @@
+"""Rule aggregate_ramp: y-profiles of E_e and T_k at the configured nu bins (Fig. 1)."""
+
+from analysis import aggregate, tables
+from analysis.rulelog import setup_logging
+
+log = setup_logging(snakemake)  # noqa: F821 (injected by Snakemake)
+ramp = snakemake.config["ramp"]  # noqa: F821
+cells = aggregate.concat_tables(snakemake.input.cells)  # noqa: F821
+profiles = aggregate.ramp_profiles(cells, ramp["nu_bins"], ramp["nu_halfwidth"])
+tables.write_table(profiles, snakemake.output.profiles)  # noqa: F821
+log.info("ramp profiles at nu = %s", sorted(profiles["nu_bin"].unique()) if len(profiles) else "none")

@@ -1,0 +1,10 @@
+"""Rule aggregate_steady: system rows of the steady runs and their per-window series (Fig. 2)."""
+
+from analysis import aggregate, tables
+from analysis.rulelog import setup_logging
+
+log = setup_logging(snakemake)  # noqa: F821 (injected by Snakemake)
+tables.write_table(aggregate.concat_tables(snakemake.input.system), snakemake.output.runs)  # noqa: F821
+series = aggregate.steady_timeseries(snakemake.input.cells)  # noqa: F821
+tables.write_table(series, snakemake.output.timeseries)  # noqa: F821
+log.info("%d steady runs, %d windows", len(snakemake.input.system), len(series))  # noqa: F821

@@ -1,0 +1,13 @@
+"""Rule aggregate_sweeps: speed sweeps -> U(T_g) fits, c_v and T_m per speed (Figs. 3, 4)."""
+
+from analysis import aggregate, tables
+from analysis.rulelog import setup_logging
+
+log = setup_logging(snakemake)  # noqa: F821 (injected by Snakemake)
+rows, sweep, fits = aggregate.sweeps(snakemake.input.system, snakemake.config["analysis"])  # noqa: F821
+tables.write_table(rows, snakemake.output.runs)  # noqa: F821
+tables.write_table(sweep, snakemake.output.sweep)  # noqa: F821
+tables.write_table(fits, snakemake.output.fits)  # noqa: F821
+for _, fit in fits.iterrows():
+    log.info("nu=%.3f: U ~ T_g^a, a = %.3f +/- %.3f over %d speeds", fit["nu"], fit["a"], fit["a_err"],
+             fit["n_power"])

@@ -1,0 +1,15 @@
+"""Rule analyze: per-run tables (cells x windows; system row) from the dumps and meta.json."""
+
+from pathlib import Path
+
+from analysis import tables
+from analysis.rulelog import setup_logging
+
+log = setup_logging(snakemake)  # noqa: F821 (injected by Snakemake)
+run_dir = Path(snakemake.input.meta).parent  # noqa: F821
+cells, system = tables.analyze_run(run_dir, snakemake.config["analysis"])  # noqa: F821
+tables.write_table(cells, snakemake.output.cells)  # noqa: F821
+tables.write_table(system, snakemake.output.system)  # noqa: F821
+row = system.iloc[0]
+log.info("%s: %d windows; T_k=%.4g T_e=%.4g E_e=%.4g U=%.4g", run_dir, row["n_windows"], row["T_k"],
+         row["T_e"], row["E_e"], row["U"])
