@@ -373,7 +373,8 @@ def run_length(contact: ContactModel, v_wall: float, H: float, strain: float,
     t_run = min(t_strain, max_time)
     n_total = max(1, math.ceil(t_run / contact.dt))
     min_every = max(1, math.ceil(min_sample_tc * contact.t_c / contact.dt))
-    every = max(min_every, n_total // frames)
+    # ceil, not floor: n_total // frames can be 1 for short runs, giving up to 2x frames
+    every = max(min_every, math.ceil(n_total / frames))
     n_frames = max(1, round(n_total / every))
     n_steps = n_frames * every
     return RunLength(n_steps, every, n_frames, v_wall * n_steps * contact.dt / H,
