@@ -269,14 +269,16 @@ def system_summary(cells_df: pd.DataFrame, meta: dict, analysis_cfg: dict | None
 def write_table(df: pd.DataFrame, path: str | Path) -> None:
     """Write a table as CSV atomically (temporary file in the same directory, then rename).
 
-    Floats keep 17 significant digits so a table read back is the table written.
+    Floats are written as their shortest round-trip repr (pandas' default) and
+    pandas >= 3 parses them exactly, so a table read back is the table written
+    (tested).
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(fd, "w", newline="") as fh:
-            df.to_csv(fh, index=False, float_format="%.17g")
+            df.to_csv(fh, index=False)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)

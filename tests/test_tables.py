@@ -1,0 +1,107 @@
+"""A real LAMMPS shear run analysed end to end, plus table I/O and window logic."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from analysis import contacts, distributions, readers, runs, tables
+
+CELL_COLUMNS = ["window", "t_start", "t_end", "strain", "nu", "cell", "x_bin", "y_lo", "y_hi", "n_particles",
+                "n_c", "x_mean", "T_k", "E_e", "E_e_mean", "T_e", "T_g", "E_kin", "U", "dU2"]
+SYSTEM_ID = ["protocol", "nu", "v_wall", "seed", "strain", "n_windows"]
+
+
+@pytest.fixture(scope="module")
+def analysed(sheared_run, tiny_config):
+    return tables.analyze_run(sheared_run, tiny_config["analysis"])
+
+
+def test_compressions_cross_checked_on_the_real_run(sheared_run):
+    meta = runs.read_meta(sheared_run)
+    for af, cf in readers.iter_run_frames(sheared_run):
+        assert contacts.check_compressions(af, cf, meta["L_x"]).ok(atol=1e-12)
+
+
+def test_real_run_tables_are_sane(analysed, sheared_run, tiny_config):
+    cells_df, system_df = analysed
+    meta = runs.read_meta(sheared_run)
+    assert set(CELL_COLUMNS) <= set(cells_df.columns)
+    full = cells_df[cells_df["n_particles"] > 0]
+    assert (full["T_k"] > 0).all() and (full["E_e"] > 0).all() and (full["T_e"] >= 0).all()
+    np.testing.assert_allclose(full["E_e"], full["T_e"] + full["E_e_mean"], rtol=1e-9)
+    np.testing.assert_allclose(full["T_g"], full["T_k"] + full["T_e"], rtol=1e-12)
+    np.testing.assert_allclose(full["U"], full["E_kin"] + full["E_e_mean"], rtol=1e-12)
+    # every flow disk is in exactly one cell in every frame
+    np.testing.assert_allclose(cells_df.groupby("window")["n_particles"].sum(), meta["n_flow"])
+    n_y = max(1, round(meta["H"] / tiny_config["analysis"]["cell_width"]))
+    assert cells_df["cell"].nunique() == n_y
+    np.testing.assert_allclose(cells_df.groupby("window")["y_hi"].max(), cells_df.groupby("window")["H"].first())
+    assert (cells_df["t_end"] > cells_df["t_start"]).all()
+    row = system_df.iloc[0]
+    assert set(SYSTEM_ID) <= set(system_df.columns)
+    for q in tables.SYSTEM_QUANTITIES:
+        assert q + "_err" in system_df.columns
+    assert 1.0 <= row["n_c"] <= 6.0
+    assert row["T_k"] > 0 and row["E_e"] > 0 and row["T_e"] >= 0
+    assert row["E_e"] == pytest.approx(row["T_e"] + row["E_e_mean"], rel=1e-9)
+    assert row["protocol"] == "steady" and row["v_wall"] == 1.0 and row["nu"] == pytest.approx(0.82)
+    assert row["nu_measured"] == pytest.approx(meta["nu"], rel=1e-6)
+    assert 0 < row["strain_analysed"] < row["strain"]
+
+
+def test_system_timeseries_matches_system_row(analysed):
+    cells_df, system_df = analysed
+    ts = tables.system_timeseries(cells_df)
+    assert len(ts) == system_df["n_windows"].iloc[0]
+    for q in ("T_k", "E_e", "U", "dU2"):
+        assert ts[q].mean() == pytest.approx(system_df[q].iloc[0], rel=1e-12)
+    # particle weighting by hand for window 0
+    w0 = cells_df[cells_df["window"] == 0]
+    assert ts["T_e"].iloc[0] == pytest.approx(np.average(w0["T_e"], weights=w0["n_particles"]))
+
+
+def test_mdanalysis_backend_gives_identical_tables(analysed, sheared_run, tiny_config):
+    cells_df, system_df = tables.analyze_run(sheared_run, tiny_config["analysis"], backend="mdanalysis")
+    pd.testing.assert_frame_equal(cells_df, analysed[0])
+    pd.testing.assert_frame_equal(system_df, analysed[1])
+
+
+def test_distribution_means_equal_table_values(analysed, sheared_run, tiny_config):
+    """Mean fluctuating kinetic energy per disk is T_k (beta = 1/2); mean e_el is E_e."""
+    hist, mom = distributions.energy_distributions(sheared_run, tiny_config["analysis"], n_bins=20)
+    mom = mom.set_index("quantity")
+    sys_row = analysed[1].iloc[0]
+    assert mom.loc["e_kin", "mean"] == pytest.approx(sys_row["T_k"], rel=1e-9)
+    assert mom.loc["e_el", "mean"] == pytest.approx(sys_row["E_e"], rel=1e-9)
+    n = mom.loc["e_kin", "n"]
+    assert n == sys_row["n_windows"] * tiny_config["analysis"]["window_frames"] * runs.read_meta(sheared_run)["n_flow"]
+    kin = hist[hist["quantity"] == "e_kin"]
+    assert kin["count"].sum() + mom.loc["e_kin", "underflow"] + mom.loc["e_kin", "overflow"] == n
+    assert np.isfinite(mom["excess_kurtosis"]).all()
+
+
+def test_write_read_round_trip_is_exact_and_atomic(analysed, tmp_path):
+    cells_df, system_df = analysed
+    path = tmp_path / "out" / "cells.csv"
+    tables.write_table(cells_df, path)
+    pd.testing.assert_frame_equal(tables.read_table(path), cells_df, check_exact=True)
+    assert [p.name for p in path.parent.iterdir()] == ["cells.csv"]  # no temporary left
+
+    class Boom(pd.DataFrame):
+        def to_csv(self, *a, **k):
+            raise RuntimeError("disk full")
+    with pytest.raises(RuntimeError):
+        tables.write_table(Boom(system_df), tmp_path / "out" / "system.csv")
+    assert [p.name for p in path.parent.iterdir()] == ["cells.csv"]
+
+
+def test_ramp_keeps_all_frames_and_cells_from_smallest_gap():
+    meta = {"protocol": "ramp", "n_frames": 12, "H": 20.0, "H_end": 12.2, "L_x": 10.0}
+    cfg = {"cell_width": 2.0, "window_frames": 3, "transient_fraction": 0.25, "x_bins": 2}
+    assert tables.analysed_windows(meta, cfg)[0].start == 0
+    grid = tables.cell_grid(meta, cfg)
+    assert (grid.n_y, grid.n_x) == (6, 2)
+    steady = dict(meta, protocol="steady")
+    assert tables.analysed_windows(steady, cfg)[0].start == 3

@@ -1,0 +1,127 @@
+"""Sweep fits, c_v and T_m: the ideal 2D gas and synthetic sweeps with known answers."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from analysis import energies, tables, thermo
+
+
+def ideal_gas_run(T, rng, n_windows=4, n_cells=2, n_per_cell=20_000, n_frames=5):
+    """System row of a fake run: 2D Maxwellian disks, no rotation, no contacts, temperature T."""
+    rows = []
+    for w in range(n_windows):
+        n = n_cells * n_per_cell
+        cell = np.repeat(np.arange(n_cells), n_per_cell)
+        vx, vy = rng.normal(0, np.sqrt(T), (2, n))
+        s = energies.cell_window_stats(cell, np.ones(n), np.full(n, 0.5), vx, vy, np.zeros(n),
+                                       np.array([], int), np.array([]), n_frames=n_frames,
+                                       n_cells=n_cells, k_n=1.0)
+        rows.append(pd.DataFrame({"window": w, "t_start": w, "t_end": w + 1, "strain": w, "nu": 0.1,
+                                  "H": 10.0, "cell": np.arange(n_cells), **s}))
+    meta = {"protocol": "sweep", "nu": 0.1, "v_wall": T, "seed": 1, "strain": 1.0}
+    return tables.system_summary(pd.concat(rows, ignore_index=True), meta, {"window_frames": n_frames})
+
+
+def test_ideal_gas_model_temperature_equals_kinetic_temperature():
+    rng = np.random.default_rng(2)
+    temps = [0.01, 0.1, 1.0, 10.0, 100.0]
+    rows = pd.concat([ideal_gas_run(T, rng) for T in temps], ignore_index=True)
+    np.testing.assert_allclose(rows["T_k"], temps, rtol=0.02)
+    # no rotation, no contacts: U = E_kin, which exceeds T_k only by the sample mean flow (~T/N)
+    np.testing.assert_allclose(rows["U"], rows["T_k"], rtol=1e-3)
+    assert np.all(rows["U"] >= rows["T_k"])
+    np.testing.assert_allclose(rows["dU2"], np.square(temps), rtol=0.05)  # Var(m v^2/2) = T^2 in 2D
+    assert np.all(rows["T_k_err"] > 0)
+    sweep, fit = thermo.sweep_table(rows, tm_form="sqrt_ratio")
+    assert fit["a"] == pytest.approx(1.0, abs=0.01)
+    assert fit["a_err"] < 0.01
+    np.testing.assert_allclose(sweep["c_v"], 1.0, rtol=0.03)
+    np.testing.assert_allclose(sweep["T_m"], sweep["T_k"], rtol=0.04)
+    # the error bars are honest: T_m within 3 sigma of T_k
+    assert np.all(np.abs(sweep["T_m"] - sweep["T_k"]) < 3 * np.hypot(sweep["T_m_err"], sweep["T_k_err"]) + 1e-12)
+    # with c_v = 1 the printed form agrees too
+    printed, _ = thermo.sweep_table(rows, tm_form="printed")
+    np.testing.assert_allclose(printed["T_m"], sweep["T_k"], rtol=0.05)
+
+
+def _rows(v, U, T_g, rel_err=0.01, dU2=None):
+    n = len(v)
+    d = {"nu": 0.86, "v_wall": v, "U": U, "T_g": T_g, "T_k": 0.1 * T_g, "T_e": 0.9 * T_g, "E_kin": 0.2 * U,
+         "E_e_mean": 0.8 * U, "dU2": np.ones(n) if dU2 is None else dU2}
+    for q in thermo.SWEEP_QUANTITIES:
+        d[q + "_err"] = rel_err * np.abs(d[q])
+    return pd.DataFrame(d)
+
+
+def test_power_law_exact_data():
+    T = np.logspace(-3, 2, 8)
+    U = 3.0 * T ** 2.0
+    fit = thermo.fit_power_law(T, U)
+    assert fit.a == pytest.approx(2.0, abs=1e-12) and fit.C == pytest.approx(3.0, rel=1e-12)
+    assert fit.a_err == pytest.approx(0.0, abs=1e-10)
+    cv, cv_err = fit.c_v(T)
+    np.testing.assert_allclose(cv, 6.0 * T, rtol=1e-10)
+    # fit_min_U drops the small-U points
+    part = thermo.fit_power_law(T, U, U_min=1.0)
+    assert part.n == int(np.sum(U >= 1.0)) and part.U_min >= 1.0
+    with pytest.raises(ValueError, match="fit_min_U"):
+        thermo.fit_power_law(T, U, U_min=1e9)
+
+
+def test_power_law_error_matches_scatter():
+    """The reported standard error of a matches the spread of a over noisy realisations."""
+    rng = np.random.default_rng(0)
+    T = np.logspace(-2, 2, 10)
+    a_hat, a_err = [], []
+    for _ in range(2000):
+        U = 2.0 * T ** 1.5 * np.exp(rng.normal(0, 0.1, T.size))
+        f = thermo.fit_power_law(T, U)
+        a_hat.append(f.a)
+        a_err.append(f.a_err)
+    assert np.mean(a_hat) == pytest.approx(1.5, abs=0.005)
+    assert np.mean(a_err) == pytest.approx(np.std(a_hat), rel=0.1)
+
+
+def test_log_speed_fit_and_model_temperature_forms():
+    v = np.logspace(-4, 1, 6)
+    U = 5.0 + 0.4 * np.log(v)
+    T_g = 2.0 + 0.1 * np.log(v)
+    dU2 = np.full(6, 0.16)
+    lf = thermo.fit_log_speed(v, U, T_g, slow_fraction=0.5)
+    assert lf.c_v == pytest.approx(4.0) and lf.v_max == pytest.approx(v[2])
+    assert lf.U_fit.slope == pytest.approx(0.4) and lf.T_g_fit.intercept == pytest.approx(2.0)
+    sweep, fit = thermo.sweep_table(_rows(v, U, T_g, dU2=dU2), tm_form="sqrt_ratio", slow_fraction=0.5)
+    slow = sweep["in_lnv_fit"].to_numpy()
+    assert slow.tolist() == [True, True, True, False, False, False]
+    np.testing.assert_allclose(sweep.loc[slow, "c_v_lnv"], 4.0)
+    np.testing.assert_allclose(sweep.loc[slow, "T_m_lnv"], np.sqrt(0.16 / 4.0))   # sqrt(dU2/c_v)
+    assert sweep.loc[~slow, "T_m_lnv"].isna().all()
+    printed, _ = thermo.sweep_table(_rows(v, U, T_g, dU2=dU2), tm_form="printed", slow_fraction=0.5)
+    np.testing.assert_allclose(printed.loc[slow, "T_m_lnv"], np.sqrt(0.16) / 4.0)  # sqrt(dU2)/c_v
+    assert fit["B"] == pytest.approx(0.4) and fit["D"] == pytest.approx(0.1) and fit["n_lnv"] == 3
+
+
+def test_model_temperature_error_propagation():
+    tm, err = thermo.model_temperature(4.0, 1.0, dU2_err=0.4, c_v_err=0.1)
+    assert tm == pytest.approx(2.0)
+    assert err == pytest.approx(2.0 * 0.5 * np.hypot(0.1, 0.1))
+    tm, err = thermo.model_temperature(4.0, 2.0, dU2_err=0.4, c_v_err=0.2, form="printed")
+    assert tm == pytest.approx(1.0)
+    assert err == pytest.approx(1.0 * np.hypot(0.05, 0.1))
+    with pytest.raises(ValueError, match="tm_form"):
+        thermo.model_temperature(1.0, 1.0, form="other")
+
+
+def test_seeds_at_one_speed_are_combined_and_one_nu_required():
+    v = np.array([0.1, 0.1, 1.0, 10.0])
+    rows = _rows(v, np.array([1.0, 3.0, 10.0, 100.0]), np.array([1.0, 1.0, 5.0, 50.0]))
+    sweep, fit = thermo.sweep_table(rows)
+    assert sweep["v_wall"].tolist() == [0.1, 1.0, 10.0]
+    assert sweep["U"].iloc[0] == 2.0 and sweep["n_runs"].iloc[0] == 2
+    assert sweep["U_err"].iloc[0] == pytest.approx(np.hypot(0.01, 0.03) / 2)
+    rows.loc[0, "nu"] = 0.80
+    with pytest.raises(ValueError, match="one nu"):
+        thermo.sweep_table(rows)
