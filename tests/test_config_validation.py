@@ -1,0 +1,178 @@
+"""Bad input is refused before LAMMPS starts; LAMMPS errors surface with LAMMPS's own line."""
+
+from __future__ import annotations
+
+import copy
+from pathlib import Path
+
+import pytest
+import yaml
+
+from analysis import config, runs
+from analysis.config import ConfigError
+from analysis.lammps_runner import LammpsError, build_command, run_lammps, template_variables
+
+TESTS_DIR = Path(__file__).resolve().parent
+REPO_ROOT = TESTS_DIR.parent
+
+
+@pytest.fixture(scope="module")
+def raw_tiny() -> dict:
+    with open(TESTS_DIR / "configs" / "tiny.yaml") as fh:
+        return yaml.safe_load(fh)
+
+
+def _set(cfg: dict, path: str, value) -> dict:
+    """Copy of ``cfg`` with the dotted ``path`` set (list indices as numbers); DELETE removes."""
+    cfg = copy.deepcopy(cfg)
+    *parents, last = path.split(".")
+    node = cfg
+    for key in parents:
+        node = node[int(key)] if isinstance(node, list) else node.setdefault(key, {})
+    if isinstance(node, list):
+        last = int(last)
+    if value is DELETE:
+        del node[last]
+    else:
+        node[last] = value
+    return cfg
+
+
+DELETE = object()
+
+# (path, bad value, key the message must start with, other text the message must hold)
+BAD = [
+    ("steady.nu", [0.95], "steady.nu.0", "0.92"),
+    ("steady.nu", [0.0], "steady.nu.0", "minimum of 0"),
+    ("sweeps.0.nu", 0.92, "sweeps.0.nu", "0.92"),
+    ("ramp.nu_start", 1.2, "ramp.nu_start", "0.92"),
+    ("steady.nu", [0.3], "system", "lattice_spacing"),    # below the lattice's own nu
+    ("contact.e_n", 0.0, "contact.e_n", "minimum"),
+    ("contact.e_n", 1.5, "contact.e_n", "maximum of 1"),
+    ("contact.mu", -0.1, "contact.mu", "minimum of 0"),
+    ("contact.k_n", 0.0, "contact.k_n", "minimum"),
+    ("contact.k_n", "2.0e5", "contact.k_n", "2.0e+5"),     # YAML 1.1 reads 2.0e5 as text
+    ("contact.dt_per_tc", 0.2, "contact.dt_per_tc", "maximum of 0.1"),
+    ("contact.damping_correction", "exact", "contact.damping_correction", "discrete"),
+    ("system.n_flow", 0, "system.n_flow", "minimum of 1"),
+    ("system.n_flow", "60", "system.n_flow", "integer"),
+    ("system.n_flow", 60.5, "system.n_flow", "integer"),
+    ("system.polydispersity", 0.6, "system.polydispersity", "maximum of 0.5"),
+    ("system.size_distribution", "gaussian", "system.size_distribution", "bidisperse"),
+    ("system.colour", "red", "system", "'colour' was unexpected"),
+    ("stedy", {"nu": [0.8]}, "<top level>", "'stedy' was unexpected"),
+    ("steady.v_wall", -1.0, "steady.v_wall", "minimum of 0"),
+    ("steady.v_wall", 0.0, "steady.v_wall", "minimum of 0"),
+    ("sweeps.0.v_wall", [0.0, 1.0], "sweeps.0.v_wall.0", "minimum of 0"),
+    ("sweeps.0.v_wall", [1.0], "sweeps.0.v_wall", "too short"),
+    ("ramp.v_wall", 0.0, "ramp.v_wall", "minimum of 0"),
+    ("steady.strain", -2.0, "steady.strain", "minimum of 0"),
+    ("prepare.compression_speed", 0.0, "prepare.compression_speed", "minimum of 0"),
+    ("analysis.cell_width", 100.0, "analysis.cell_width", "gap H"),
+    ("analysis.window_frames", 50, "analysis.window_frames", "output.frames=12"),
+    ("output.checkpoints", 20, "output.checkpoints", "output.frames=12"),
+    ("output.frames", 1, "output.frames", "minimum of 2"),
+    ("lammps.templates", "/nonexistent/templates", "lammps.templates", "does not exist"),
+    ("ramp.nu_end", 0.70, "ramp.nu_end", "nu_start=0.7"),   # equal to nu_start
+    ("ramp.nu_end", 0.60, "ramp.nu_end", "nu_start=0.7"),
+    ("lammps.ranks", 4, "lammps.launcher", "{ranks}"),
+    ("lammps.ranks", 0, "lammps.ranks", "minimum of 1"),
+    ("seeds", [], "seeds", "should be non-empty"),
+    ("seeds", [-1], "seeds.0", "minimum of 0"),
+    ("study", "my study", "study", "does not match"),
+    ("study", DELETE, "<top level>", "'study' is a required property"),
+]
+
+
+@pytest.mark.parametrize("path, value, key, text", BAD,
+                         ids=[f"{p}={v!r}" if v is not DELETE else f"{p}-missing"
+                              for p, v, _, _ in BAD])
+def test_bad_config_refused_naming_the_key(raw_tiny, path, value, key, text):
+    bad = _set(raw_tiny, path, value)
+    with pytest.raises(ConfigError) as info:
+        config.validate(bad)
+    message = str(info.value)
+    assert message.startswith(key + ":"), message
+    assert text in message, message
+
+
+def test_bad_config_file_refused(raw_tiny, tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(_set(raw_tiny, "contact.e_n", 2.0)))
+    with pytest.raises(ConfigError, match="^contact.e_n:"):
+        config.load_config(path)
+
+
+def test_non_mapping_refused():
+    with pytest.raises(ConfigError, match="mapping"):
+        config.validate([1, 2, 3])
+
+
+def test_good_configs_pass_and_fill_defaults(raw_tiny):
+    cfg = config.validate(raw_tiny)
+    assert cfg["contact"] == {"k_n": 2.0e5, "e_n": 0.5, "mu": 0.5, "dt_per_tc": 0.02,
+                              "damping_correction": "discrete", "skin": 0.2}
+    assert raw_tiny.get("contact") is None                   # the input is not modified
+    for name in ("config.yaml", "paper.yaml"):
+        path = REPO_ROOT / "config" / name
+        if path.exists():
+            config.load_config(path)
+
+
+def test_ranks_with_launcher_accepted(raw_tiny):
+    cfg = _set(_set(raw_tiny, "lammps.ranks", 2), "lammps.launcher", "mpirun -np {ranks}")
+    assert config.validate(cfg)["lammps"]["ranks"] == 2
+
+
+def test_refused_config_never_reaches_lammps(raw_tiny, tmp_path, monkeypatch):
+    """The stages only ever see validated configs; validation itself starts no process."""
+    import subprocess
+
+    def no_process(*args, **kwargs):
+        raise AssertionError("a process was started during validation")
+
+    monkeypatch.setattr(subprocess, "run", no_process)
+    monkeypatch.setattr(subprocess, "Popen", no_process)
+    with pytest.raises(ConfigError):
+        config.validate(_set(raw_tiny, "contact.mu", -1.0))
+
+
+# ---------------------------------------------------------------------------
+# LAMMPS errors
+# ---------------------------------------------------------------------------
+def test_lammps_error_quotes_the_error_line(tmp_path):
+    template = tmp_path / "in.typo.lmp"
+    template.write_text("variable n index 3\nunits lj\natom_style sphere\n"
+                        "dimension 2\npair_styel gran/hooke 2e5 NULL 100 NULL 0.5 1\n")
+    run_dir = tmp_path / "run"
+    with pytest.raises(LammpsError) as info:
+        run_lammps(template, {"n": 4}, run_dir)
+    log_errors = [ln.strip() for ln in (run_dir / "log.lammps").read_text().splitlines()
+                  if ln.startswith("ERROR")]
+    assert log_errors and "pair_styel" in log_errors[0]
+    assert log_errors[0] in str(info.value)
+    assert str(run_dir / "log.lammps") in str(info.value)
+
+
+def test_lammps_error_from_a_real_template(tiny_config, tmp_path):
+    """in.shear.lmp with a missing restart: LAMMPS's own complaint reaches the caller."""
+    template = config.template_dir(tiny_config) / "in.shear.lmp"
+    with pytest.raises(LammpsError, match="ERROR.*(restart|open)"):
+        run_lammps(template, {"restart_file": str(tmp_path / "missing.restart")}, tmp_path / "run")
+
+
+def test_undeclared_variable_refused_before_lammps(tmp_path):
+    template = tmp_path / "in.small.lmp"
+    template.write_text("variable a index 1\nprint 'a = ${a}'\n")
+    assert template_variables(template) == ["a"]
+    with pytest.raises(ValueError, match=r"\['b'\].*not declared"):
+        build_command(template, {"a": 1, "b": 2})
+    with pytest.raises(ValueError, match="not declared"):
+        run_lammps(template, {"b": 2}, tmp_path / "run")
+    assert not (tmp_path / "run" / "log.lammps").exists()
+
+
+def test_prepare_with_unreachable_nu_refused_before_lammps(tiny_config, tmp_path):
+    with pytest.raises(ValueError, match="nu"):
+        runs.prepare(tiny_config, 0.92, 1, tmp_path / "run")
+    assert not (tmp_path / "run" / "log.lammps").exists()
