@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -49,3 +52,22 @@ def ramp_run(tiny_config, tmp_path_factory) -> Path:
     runs.prepare(tiny_config, tiny_config["ramp"]["nu_start"], 1, base / "packing")
     runs.ramp(tiny_config, base / "packing", base / "run")
     return base / "run"
+
+
+def run_snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+    """Run this project's Snakefile in ``workdir`` (results go there), with the venv's tools on PATH."""
+    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
+    proc = subprocess.run([sys.executable, "-m", "snakemake", "--snakefile", str(REPO_ROOT / "Snakefile"),
+                           "--directory", str(workdir), *args],
+                          cwd=REPO_ROOT, capture_output=True, text=True, env=env)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}")
+    return proc
+
+
+@pytest.fixture(scope="session")
+def tiny_study(tmp_path_factory) -> Path:
+    """The tiny config run end to end by Snakemake (--cores 2) in a scratch working directory."""
+    workdir = tmp_path_factory.mktemp("tiny_study")
+    run_snakemake(workdir, "--cores", "2", "--configfile", str(TINY_CONFIG))
+    return workdir

@@ -2,11 +2,6 @@
 
 from __future__ import annotations
 
-import os
-import shutil
-import subprocess
-import sys
-from pathlib import Path
 
 import pandas as pd
 import pytest
@@ -14,19 +9,8 @@ import pytest
 from analysis import study
 from analysis.config import load_config
 
-from conftest import REPO_ROOT, TINY_CONFIG
+from conftest import REPO_ROOT, TINY_CONFIG, run_snakemake as _snakemake
 
-SNAKEMAKE = [sys.executable, "-m", "snakemake"]
-
-
-def _snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
-    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
-    proc = subprocess.run([*SNAKEMAKE, "--snakefile", str(REPO_ROOT / "Snakefile"),
-                           "--directory", str(workdir), *args],
-                          cwd=REPO_ROOT, capture_output=True, text=True, env=env)
-    if check and proc.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}")
-    return proc
 
 
 @pytest.mark.parametrize("configfile", ["config/config.yaml", "config/paper.yaml"])
@@ -45,14 +29,6 @@ def test_dry_run_plans_every_figure(configfile, tmp_path):
     assert counts.get("shear", 0) + counts.get("ramp", 0) == n_runs
     assert counts.get("analyze") == n_runs
     assert counts.get("figure") == len(study.FIGURES)
-
-
-@pytest.fixture(scope="module")
-def tiny_study(tmp_path_factory) -> Path:
-    """The tiny config run end to end by Snakemake in a scratch working directory."""
-    workdir = tmp_path_factory.mktemp("tiny_study")
-    _snakemake(workdir, "--cores", "2", "--configfile", str(TINY_CONFIG))
-    return workdir
 
 
 def test_tiny_study_makes_every_output(tiny_study):
