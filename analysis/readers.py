@@ -16,8 +16,8 @@ LAMMPS ``lj`` with ``d_m = 1``, mean-disk mass 1, time ``tau``.
 Two per-atom back ends give identical numbers:
 
 ``"numpy"`` (default)
-    A plain-text parser (``np.fromstring`` on each frame's block), about
-    ten times faster than the MDAnalysis reader (docs/analysis.md).
+    A plain-text parser (pandas' C parser on the rows of several frames at a
+    time), several times faster than the MDAnalysis reader (docs/analysis.md).
 ``"mdanalysis"``
     :class:`MDAnalysis.coordinates.LAMMPS.DumpReader`.  Its ``ts.positions``
     and ``ts.velocities`` are float32 and shifted to the box origin; 17-digit
@@ -34,6 +34,7 @@ timesteps that do not match, contact ids that are not atoms.
 from __future__ import annotations
 
 import gzip
+import io
 import itertools
 import zlib
 from dataclasses import dataclass
@@ -41,6 +42,7 @@ from pathlib import Path
 from typing import Iterator
 
 import numpy as np
+import pandas as pd
 
 from . import runs
 
@@ -158,6 +160,33 @@ def _column_index(path, timestep, header: str, item: str, needed) -> dict[str, i
     return {c: cols.index(c) for c in needed} | {"_n": len(cols)}
 
 
+#: Text parsed per call: pandas' C parser has a fixed cost per call, so rows of
+#: several frames are parsed together (bounded: memory stays O(this), not O(run)).
+BATCH_BYTES = 1 << 20
+#: Read buffer over the gzip stream (C-level readline instead of gzip.py's).
+READ_BUFFER = 1 << 20
+
+
+def _parse_rows(path, frames, n_cols) -> list[np.ndarray]:
+    """Parse the row text of a batch of frames ``(step, n_rows, body)`` into float64 tables."""
+    total = sum(n for _, n, _ in frames)
+    if total == 0:
+        return [np.empty((0, n_cols)) for _ in frames]
+    try:
+        table = pd.read_csv(io.BytesIO(b"".join(b for _, _, b in frames)), sep=r"\s+", header=None,
+                            names=range(n_cols), dtype=np.float64, engine="c").to_numpy()
+    except (ValueError, pd.errors.ParserError) as exc:
+        steps = [f[0] for f in frames]
+        raise DumpError(f"{path}: malformed rows in timesteps {steps[0]}..{steps[-1]}: {exc}") from None
+    bounds = np.cumsum([0] + [n for _, n, _ in frames])
+    bad = np.isnan(table).any(axis=1) if table.shape[0] == total else None
+    if bad is None or bad.any():
+        first = 0 if bad is None else int(np.argmax(bad))
+        k = int(np.searchsorted(bounds, first, side="right") - 1)
+        raise DumpError(f"{path}: timestep {frames[k][0]}: a row has missing or non-numeric values")
+    return [table[bounds[k]:bounds[k + 1]] for k in range(len(frames))]
+
+
 def iter_dump_blocks(path: str | Path, item: str, needed) -> Iterator[tuple[int, np.ndarray, dict, np.ndarray]]:
     """Yield ``(timestep, box, column_index, table)`` for each frame of a dump.
 
@@ -183,42 +212,60 @@ def iter_dump_blocks(path: str | Path, item: str, needed) -> Iterator[tuple[int,
     DumpError
         On a truncated/corrupt gzip stream or a frame with the wrong layout.
     """
-    count_item = "ATOMS" if item == "ATOMS" else "ENTRIES"
     last = None
+    batch, batch_bytes, batch_cols = [], 0, None  # frames read, not yet parsed
+
+    def flush():
+        parsed = _parse_rows(path, [(st, n, body) for st, _, _, n, body in batch], batch_cols["_n"])
+        out = [(st, box, cols, tab) for (st, box, cols, _, _), tab in zip(batch, parsed)]
+        batch.clear()
+        return out
+
     try:
-        with open_dump(path) as fh:
+        with io.BufferedReader(open_dump(path), buffer_size=READ_BUFFER) as fh:
             while True:
-                line = fh.readline()
-                if not line:
-                    return
-                if not line.startswith(b"ITEM: TIMESTEP"):
-                    raise DumpError(f"{path}: after timestep {last}: expected 'ITEM: TIMESTEP', "
-                                    f"got {line[:60]!r}")
-                head = list(itertools.islice(fh, _HEADER_LINES - 1))
-                where = f"{path}: timestep {head[0].strip().decode() if head else '?'}"
-                if len(head) < _HEADER_LINES - 1:
-                    raise DumpError(f"{where}: file ends inside the frame header (truncated)")
-                try:
-                    step = int(head[0])
-                    n_rows = int(head[2])
-                    box = np.array([head[4].split()[:2], head[5].split()[:2], head[6].split()[:2]],
-                                   dtype=float)
-                except ValueError as exc:
-                    raise DumpError(f"{where}: malformed frame header ({exc})") from None
-                if not head[1].startswith(b"ITEM: NUMBER OF " + count_item.encode()):
-                    raise DumpError(f"{where}: expected 'ITEM: NUMBER OF {count_item}', "
-                                    f"got {head[1].strip()!r}")
-                cols = _column_index(path, step, head[7].decode(), item, needed)
+                head = list(itertools.islice(fh, _HEADER_LINES))
+                if not head:
+                    break
+                step, box, cols, n_rows = _frame_header(path, last, head, item, needed)
                 body = b"".join(itertools.islice(fh, n_rows))
-                values = np.fromstring(body.decode(), dtype=float, sep=" ") if n_rows else np.empty(0)
-                if values.size != n_rows * cols["_n"]:
-                    n_lines = body.count(b"\n")
-                    raise DumpError(f"{where}: frame has {n_lines} complete row(s) of "
-                                    f"{n_rows} announced, or malformed values (truncated?)")
+                n_lines = body.count(b"\n")
+                if n_lines != n_rows:
+                    raise DumpError(f"{path}: timestep {step}: file ends after {n_lines} "
+                                    f"of {n_rows} rows (truncated)")
                 last = step
-                yield step, box, cols, values.reshape(n_rows, cols["_n"])
+                if batch and cols != batch_cols:  # columns changed: parse what we have first
+                    yield from flush()
+                    batch_bytes = 0
+                batch.append((step, box, cols, n_rows, body))
+                batch_cols = cols
+                batch_bytes += len(body)
+                if batch_bytes >= BATCH_BYTES:
+                    yield from flush()
+                    batch_bytes = 0
     except (EOFError, OSError, zlib.error) as exc:
         raise DumpError(f"{path}: truncated or corrupt gzip stream after timestep {last}: {exc}") from None
+    if batch:
+        yield from flush()
+
+
+def _frame_header(path, last, head, item, needed):
+    """Timestep, box, column index and row count of a frame from its 9 header lines."""
+    count_item = "ATOMS" if item == "ATOMS" else "ENTRIES"
+    if not head[0].startswith(b"ITEM: TIMESTEP"):
+        raise DumpError(f"{path}: after timestep {last}: expected 'ITEM: TIMESTEP', got {head[0][:60]!r}")
+    where = f"{path}: timestep {head[1].strip().decode() if len(head) > 1 else '?'}"
+    if len(head) < _HEADER_LINES:
+        raise DumpError(f"{where}: file ends inside the frame header (truncated)")
+    try:
+        step = int(head[1])
+        n_rows = int(head[3])
+        box = np.array([head[5].split()[:2], head[6].split()[:2], head[7].split()[:2]], dtype=float)
+    except ValueError as exc:
+        raise DumpError(f"{where}: malformed frame header ({exc})") from None
+    if not head[2].startswith(b"ITEM: NUMBER OF " + count_item.encode()):
+        raise DumpError(f"{where}: expected 'ITEM: NUMBER OF {count_item}', got {head[2].strip()!r}")
+    return step, box, _column_index(path, step, head[8].decode(), item, needed), n_rows
 
 
 # --------------------------------------------------------------------------

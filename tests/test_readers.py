@@ -142,8 +142,19 @@ def test_frame_cut_short_in_plain_text(tmp_path):
     path = run / "contacts.dump"
     lines = path.read_text().splitlines(keepends=True)
     path.write_text("".join(lines[:-1]))  # last frame loses its last row
-    with pytest.raises(readers.DumpError, match=r"contacts\.dump: timestep 30: .*2 complete row\(s\) of 3"):
+    with pytest.raises(readers.DumpError, match=r"contacts\.dump: timestep 30: file ends after 2 of 3 rows"):
         list(readers.iter_contact_frames(path))
+
+
+def test_row_with_a_missing_value_names_its_timestep(tmp_path):
+    run = write_run(tmp_path / "r", synthetic_frames(), gz=False)
+    path = run / "atoms.dump"
+    lines = path.read_text().splitlines(keepends=True)
+    k = [i for i, ln in enumerate(lines) if ln.startswith("ITEM: TIMESTEP")][2] + 12
+    lines[k] = " ".join(lines[k].split()[:-1]) + "\n"  # a row of frame 2 loses omegaz
+    path.write_text("".join(lines))
+    with pytest.raises(readers.DumpError, match=r"atoms\.dump: timestep 20: a row has missing"):
+        list(readers.iter_atom_frames(path))
 
 
 def test_missing_frame_is_detected(tmp_path):
