@@ -10,6 +10,7 @@ against the run length, ramp direction, templates present).  Every error is a
 from __future__ import annotations
 
 import copy
+import re
 from pathlib import Path
 
 import jsonschema
@@ -21,6 +22,10 @@ from . import params
 REPO_ROOT = Path(__file__).resolve().parent.parent
 SCHEMA_PATH = REPO_ROOT / "workflow" / "schemas" / "config.schema.yaml"
 TEMPLATE_NAMES = ("in.prepare.lmp", "in.shear.lmp", "in.ramp.lmp")
+
+
+#: Exponent without sign or without a dot, which YAML 1.1 (PyYAML) leaves as a string.
+_YAML11_FLOAT_SLIP = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)[eE]\d+$")
 
 
 class ConfigError(ValueError):
@@ -52,11 +57,8 @@ def _key_path(error: jsonschema.ValidationError) -> str:
 
 def _hint(error: jsonschema.ValidationError) -> str:
     """Extra advice for the commonest YAML slip: 2.0e5 is a string in YAML 1.1."""
-    if error.validator == "type" and isinstance(error.instance, str):
-        try:
-            float(error.instance)
-        except ValueError:
-            return ""
+    if error.validator == "type" and isinstance(error.instance, str) \
+            and _YAML11_FLOAT_SLIP.match(error.instance):
         return " (YAML reads '2.0e5' as text: write 2.0e+5 or 200000)"
     return ""
 
@@ -95,6 +97,19 @@ def validate(config: dict, check_templates: bool = True) -> dict:
     return cfg
 
 
+def section_defaults(section: str) -> dict:
+    """Schema defaults of one config section (e.g. ``analysis``), for partial dicts in notebooks."""
+    schema = load_schema()["properties"][section]
+    filled: dict = {}
+    _fill_defaults(filled, schema)
+    return filled
+
+
+def with_defaults(section: str, values: dict | None) -> dict:
+    """``values`` of a config section completed with the schema's defaults."""
+    return {**section_defaults(section), **(values or {})}
+
+
 def load_config(path: str | Path, check_templates: bool = True) -> dict:
     """Read a YAML config file and :func:`validate` it."""
     with open(path) as fh:
@@ -102,10 +117,12 @@ def load_config(path: str | Path, check_templates: bool = True) -> dict:
     return validate(raw, check_templates)
 
 
-def _all_nu(cfg: dict) -> list[float]:
-    nus = list(cfg["steady"]["nu"]) + [s["nu"] for s in cfg["sweeps"]]
+def _all_nu(cfg: dict) -> list[tuple[str, float]]:
+    """Every volume fraction the study uses, with the key it comes from."""
+    nus = [(f"steady.nu.{i}", nu) for i, nu in enumerate(cfg["steady"]["nu"])]
+    nus += [(f"sweeps.{i}.nu", sw["nu"]) for i, sw in enumerate(cfg["sweeps"])]
     if cfg["ramp"]["enabled"]:
-        nus.append(cfg["ramp"]["nu_start"])
+        nus += [("ramp.nu_start", cfg["ramp"]["nu_start"]), ("ramp.nu_end", cfg["ramp"]["nu_end"])]
     return nus
 
 
@@ -115,19 +132,16 @@ def _check_relations(cfg: dict, check_templates: bool) -> None:
         params.ContactModel.from_config(cfg["contact"])
     except ValueError as exc:
         raise ConfigError(f"contact: {exc}") from None
-    # the gap at the densest state must hold at least one cell
-    nus = _all_nu(cfg)
     ramp = cfg["ramp"]
-    if ramp["enabled"]:
-        if ramp["nu_end"] <= ramp["nu_start"]:
-            raise ConfigError(f"ramp.nu_end: must be > ramp.nu_start={ramp['nu_start']}, "
-                              f"got {ramp['nu_end']}")
-        nus.append(ramp["nu_end"])
-    for nu in nus:
+    if ramp["enabled"] and ramp["nu_end"] <= ramp["nu_start"]:
+        raise ConfigError(f"ramp.nu_end: must be > ramp.nu_start={ramp['nu_start']}, "
+                          f"got {ramp['nu_end']}")
+    # every packing must be reachable from the lattice, and its gap must hold a cell
+    for key, nu in _all_nu(cfg):
         try:
             pk = params.packing(system, nu)
         except ValueError as exc:
-            raise ConfigError(f"system: {exc}") from None
+            raise ConfigError(f"{key}: {exc}") from None
         if cfg["analysis"]["cell_width"] > pk.H_nominal:
             raise ConfigError(f"analysis.cell_width: must be <= the gap H={pk.H_nominal:.3g} d_m "
                               f"at nu={nu}, got {cfg['analysis']['cell_width']}")

@@ -75,7 +75,8 @@ def prepare_variables(cfg: dict, nu: float, seed: int) -> tuple[dict, params.Con
         "seed": int(seed), "T_init": float(system["initial_temperature"]),
         **_contact_vars(contact, cfg["contact"]["skin"]),
         "nu": float(nu), "v_compress": float(cfg["prepare"]["compression_speed"]),
-        "relax_steps": relax_steps, "thermo_every": max(1, relax_steps // 10),
+        "relax_steps": relax_steps, "drag": float(cfg["prepare"]["quench_drag"]),
+        "thermo_every": max(1, relax_steps // 10),
         "restart_file": RESTART, "snapshot_file": SNAPSHOT, "summary_file": SUMMARY,
     }
     return variables, contact, pk

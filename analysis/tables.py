@@ -23,16 +23,12 @@ from typing import Iterator
 import numpy as np
 import pandas as pd
 
-from . import cells, contacts, energies, readers, runs
+from . import cells, config, contacts, energies, readers, runs
 
 #: Quantities averaged to system values (particle-weighted) with block errors.
 SYSTEM_QUANTITIES = ("T_k", "T_e", "T_g", "E_e", "E_e_mean", "E_kin", "U", "dU2", "n_c", "x_mean")
 #: Window-identifying columns of the cells table.
 WINDOW_COLUMNS = ("window", "t_start", "t_end", "strain", "nu", "H")
-#: Analysis settings and their defaults (the config schema holds the same defaults;
-#: these apply only when a caller passes a partial dict, e.g. in a notebook).
-ANALYSIS_DEFAULTS = {"cell_width": 2.0, "x_bins": 1, "window_frames": 10, "transient_fraction": 0.25,
-                     "beta": energies.BETA_DISK}
 
 
 @dataclass
@@ -77,7 +73,8 @@ class FrameSamples:
 
 
 def _settings(analysis_cfg: dict) -> dict:
-    return {**ANALYSIS_DEFAULTS, **(analysis_cfg or {})}
+    # a partial dict (e.g. from a notebook) is completed with the config schema's defaults
+    return config.with_defaults("analysis", analysis_cfg)
 
 
 def cell_grid(meta: dict, analysis_cfg: dict) -> cells.CellGrid:

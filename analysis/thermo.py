@@ -38,6 +38,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from . import config
+
 #: Columns carried from the system rows into the sweep table (with ``_err``).
 SWEEP_QUANTITIES = ("T_k", "T_e", "T_g", "U", "E_kin", "E_e_mean", "dU2")
 TM_FORMS = ("sqrt_ratio", "printed")
@@ -311,9 +313,9 @@ def sweep_table(system_rows: pd.DataFrame, tm_form: str = "sqrt_ratio", fit_min_
 
 def sweep_from_config(system_rows: pd.DataFrame, analysis_cfg: dict) -> tuple[pd.DataFrame, dict]:
     """:func:`sweep_table` with ``tm_form``, ``fit_min_U``, ``slow_fraction`` from the config's ``analysis`` section."""
-    return sweep_table(system_rows, tm_form=analysis_cfg.get("tm_form", "sqrt_ratio"),
-                       fit_min_U=float(analysis_cfg.get("fit_min_U", 0.0)),
-                       slow_fraction=float(analysis_cfg.get("slow_fraction", 0.5)))
+    cfg = config.with_defaults("analysis", analysis_cfg)
+    return sweep_table(system_rows, tm_form=cfg["tm_form"], fit_min_U=float(cfg["fit_min_U"]),
+                       slow_fraction=float(cfg["slow_fraction"]))
 
 
 def fit_summary_frame(summaries) -> pd.DataFrame:

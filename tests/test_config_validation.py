@@ -46,7 +46,7 @@ BAD = [
     ("steady.nu", [0.0], "steady.nu.0", "minimum of 0"),
     ("sweeps.0.nu", 0.92, "sweeps.0.nu", "0.92"),
     ("ramp.nu_start", 1.2, "ramp.nu_start", "0.92"),
-    ("steady.nu", [0.3], "system", "lattice_spacing"),    # below the lattice's own nu
+    ("steady.nu", [0.3], "steady.nu.0", "lattice_spacing"),    # below the lattice's own nu
     ("contact.e_n", 0.0, "contact.e_n", "minimum"),
     ("contact.e_n", 1.5, "contact.e_n", "maximum of 1"),
     ("contact.mu", -0.1, "contact.mu", "minimum of 0"),

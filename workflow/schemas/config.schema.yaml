@@ -142,7 +142,14 @@ properties:
         type: number
         minimum: 0
         default: 5.0
-        description: Relaxation after compression with both walls at rest [tau].
+        description: Quench after compression with both walls at rest [tau].
+      quench_drag:
+        type: number
+        minimum: 0
+        default: 10.0
+        description: >
+          Viscous drag coefficient during the quench [m_d/tau] (fix viscous); the flow
+          disks are then set to rest, so the shear starts from a packing at rest.
 
   output:
     type: object
