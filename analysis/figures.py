@@ -53,9 +53,10 @@ def fig1_profiles(profiles: pd.DataFrame):
     colors = plt.cm.viridis(np.linspace(0, 0.9, profiles["nu_bin"].nunique()))
     for color, (nu, grp) in zip(colors, profiles.groupby("nu_bin")):
         grp = grp.sort_values("y_from_top")
-        v2 = grp["v_wall"].to_numpy() ** 2
-        axes[0].semilogy(grp["y_from_top"], grp["E_e"] / v2, "o-", color=color, ms=3, label=f"ν={nu:.2f}")
-        axes[1].semilogy(grp["y_from_top"], grp["T_k"] / v2, "s-", color=color, ms=3, label=f"ν={nu:.2f}")
+        for ax, col, marker in ((axes[0], "E_e", "o-"), (axes[1], "T_k", "s-")):
+            sel = grp[grp[col] > 0]  # a cell without contacts has E_e = 0: no point on a log axis
+            ax.semilogy(sel["y_from_top"], sel[col] / sel["v_wall"] ** 2, marker, color=color, ms=3,
+                        label=f"ν={nu:.2f}")
     axes[0].set_ylabel(r"$E_e / v^2$")
     axes[1].set_ylabel(r"$T_k / v^2$")
     for ax in axes:
