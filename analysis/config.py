@@ -132,6 +132,11 @@ def _check_relations(cfg: dict, check_templates: bool) -> None:
         params.ContactModel.from_config(cfg["contact"])
     except ValueError as exc:
         raise ConfigError(f"contact: {exc}") from None
+    runs = [("steady", cfg["steady"])] + [(f"sweeps.{i}", sw) for i, sw in enumerate(cfg["sweeps"])]
+    for key, section in runs:
+        if section["min_time"] > section["max_time"]:
+            raise ConfigError(f"{key}.min_time: must be <= {key}.max_time={section['max_time']}, "
+                              f"got {section['min_time']}")
     ramp = cfg["ramp"]
     if ramp["enabled"] and ramp["nu_end"] <= ramp["nu_start"]:
         raise ConfigError(f"ramp.nu_end: must be > ramp.nu_start={ramp['nu_start']}, "

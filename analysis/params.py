@@ -342,8 +342,9 @@ class RunLength:
 
 
 def run_length(contact: ContactModel, v_wall: float, H: float, strain: float,
-               max_time: float, frames: int, min_sample_tc: float) -> RunLength:
-    """Steps and sampling for a run of ``strain`` at speed ``v_wall``, capped at ``max_time``.
+               max_time: float, frames: int, min_sample_tc: float,
+               min_time: float = 0.0) -> RunLength:
+    """Steps and sampling for a run of ``strain`` at speed ``v_wall``, within [min_time, max_time].
 
     Frames are never closer than ``min_sample_tc`` contact times (samples closer
     than a collision are not independent), so a short run gets fewer frames.
@@ -364,13 +365,18 @@ def run_length(contact: ContactModel, v_wall: float, H: float, strain: float,
         Requested number of dumped frames.
     min_sample_tc : float
         Smallest allowed dump interval in units of ``t_c``.
+    min_time : float
+        Floor on the simulated time [tau], so fast runs still span several windows.
     """
     if v_wall <= 0:
         raise ValueError(f"wall speed must be > 0, got {v_wall}")
     if frames < 1:
         raise ValueError(f"frames must be >= 1, got {frames}")
     t_strain = strain * H / v_wall
-    t_run = min(t_strain, max_time)
+    if min_time > max_time:
+        raise ValueError(f"min_time={min_time} exceeds max_time={max_time}")
+    # fast runs get at least min_time (enough windows), slow runs at most max_time
+    t_run = min(max(t_strain, min_time), max_time)
     n_total = max(1, math.ceil(t_run / contact.dt))
     min_every = max(1, math.ceil(min_sample_tc * contact.t_c / contact.dt))
     # ceil, not floor: n_total // frames can be 1 for short runs, giving up to 2x frames

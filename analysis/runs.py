@@ -121,14 +121,14 @@ def prepare(cfg: dict, nu: float, seed: int, run_dir: str | Path) -> dict:
 
 def _shear_like(cfg: dict, packing_dir: str | Path, run_dir: str | Path, v_wall: float,
                 strain: float, max_time: float, protocol: str, nu_end: float = 0.0,
-                template: str = "in.shear.lmp") -> dict:
+                template: str = "in.shear.lmp", min_time: float = 0.0) -> dict:
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     pmeta = read_meta(packing_dir)
     contact = params.ContactModel.from_config(cfg["contact"])
     out = cfg["output"]
     length = params.run_length(contact, v_wall, pmeta["H"], strain, max_time,
-                               out["frames"], out["min_sample_tc"])
+                               out["frames"], out["min_sample_tc"], min_time)
     checkpoint_every = 0
     if out["checkpoints"] > 0:
         checkpoint_every = length.sample_every * max(1, length.n_frames // out["checkpoints"])
@@ -181,6 +181,7 @@ def _shear_like(cfg: dict, packing_dir: str | Path, run_dir: str | Path, v_wall:
         "n_frames": length.n_frames + 1, "strain": length.strain,
         "time": length.n_steps * contact.dt, "capped_by_time": length.capped,
         "strain_requested": float(strain), "max_time": float(max_time),
+        "min_time": float(min_time),
         "checkpoint_every": checkpoint_every, "resumed_at_steps": [s["start"] for s in segments[1:]],
         "ranks": cfg["lammps"]["ranks"], "lammps_version": version,
         "packing": str(Path(packing_dir)),
@@ -192,7 +193,7 @@ def _shear_like(cfg: dict, packing_dir: str | Path, run_dir: str | Path, v_wall:
 
 
 def shear(cfg: dict, packing_dir: str | Path, run_dir: str | Path, v_wall: float,
-          strain: float, max_time: float, protocol: str = "shear") -> dict:
+          strain: float, max_time: float, protocol: str = "shear", min_time: float = 0.0) -> dict:
     """Shear a prepared packing at constant top-wall speed; returns its meta dict.
 
     Parameters
@@ -209,8 +210,11 @@ def shear(cfg: dict, packing_dir: str | Path, run_dir: str | Path, v_wall: float
         Requested strain and the cap on simulated time [tau].
     protocol : str
         Label stored in meta.json (``steady`` or ``sweep``).
+    min_time : float
+        Floor on the simulated time [tau].
     """
-    return _shear_like(cfg, packing_dir, run_dir, v_wall, strain, max_time, protocol)
+    return _shear_like(cfg, packing_dir, run_dir, v_wall, strain, max_time, protocol,
+                       min_time=min_time)
 
 
 def ramp(cfg: dict, packing_dir: str | Path, run_dir: str | Path) -> dict:

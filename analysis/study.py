@@ -39,6 +39,7 @@ class ShearRun:
     seed: int
     strain: float
     max_time: float
+    min_time: float = 0.0
 
     @property
     def path(self) -> str:
@@ -95,9 +96,10 @@ def plan(cfg: dict) -> Plan:
     """The runs a validated config asks for."""
     seeds = cfg["seeds"]
     st = cfg["steady"]
-    steady = tuple(ShearRun("steady", nu, st["v_wall"], s, st["strain"], st["max_time"])
+    steady = tuple(ShearRun("steady", nu, st["v_wall"], s, st["strain"], st["max_time"],
+                            st["min_time"])
                    for nu in st["nu"] for s in seeds)
-    sweeps = tuple(ShearRun("sweep", sw["nu"], v, s, sw["strain"], sw["max_time"])
+    sweeps = tuple(ShearRun("sweep", sw["nu"], v, s, sw["strain"], sw["max_time"], sw["min_time"])
                    for sw in cfg["sweeps"] for v in sw["v_wall"] for s in seeds)
     r = cfg["ramp"]
     ramps = tuple(RampRun(r["nu_start"], r["nu_end"], r["v_wall"], s) for s in seeds) \

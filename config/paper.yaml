@@ -1,6 +1,10 @@
-# Paper scale: ~2000 disks, wall length 50 d_m, the paper's volume fractions and a speed sweep
-# as wide as a 2-core machine allows in about two hours. Slow runs are capped by max_time,
-# so they cover less strain than fast ones; each run's meta.json and the tables say how much.
+# Paper scale (Kondic & Behringer): ~2000 disks, wall length 50 d_m, radius variability 10%,
+# e_n = 0.5, the paper's volume fractions, and a speed sweep as wide as a 2-core machine allows
+# in about an hour. Each sweep run starts from a packing at rest; slow runs are capped by
+# max_time, so they cover less strain than fast ones (each run's meta.json, the sweep tables
+# and docs/reproduction.md say how much).
+# Expected time: about an hour with `snakemake --cores 2` on a 2-core machine (measured figure
+# in docs/performance.md and docs/reproduction.md).
 study: paper
 seeds: [1]
 system:
@@ -16,25 +20,27 @@ output:
   frames: 100
   min_sample_tc: 5.0
 steady:
-  nu: [0.76, 0.80, 0.82, 0.86]
+  nu: [0.78, 0.80, 0.82, 0.86]
   v_wall: 1.0
-  strain: 2.0
-  max_time: 40.0
+  strain: 3.0
+  max_time: 150.0
 sweeps:
   - nu: 0.80
-    v_wall: [0.001, 0.01, 0.1, 1.0, 10.0, 40.0]
-    strain: 1.0
-    max_time: 20.0
+    v_wall: [0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0, 40.0]
+    strain: 0.5
+    max_time: 1000.0
+    min_time: 5.0
   - nu: 0.86
-    v_wall: [0.001, 0.01, 0.1, 1.0, 10.0, 40.0]
-    strain: 1.0
-    max_time: 20.0
+    v_wall: [0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0, 40.0]
+    strain: 0.5
+    max_time: 1000.0
+    min_time: 5.0
 ramp:
   nu_start: 0.65
   nu_end: 0.90
   v_wall: 1.0
-  time: 100.0
-  nu_bins: [0.70, 0.75, 0.80, 0.85, 0.88]
+  time: 200.0
+  nu_bins: [0.70, 0.75, 0.80, 0.84, 0.88]
 analysis:
   cell_width: 4.0
   window_frames: 10

@@ -42,6 +42,8 @@ DELETE = object()
 
 # (path, bad value, key the message must start with, other text the message must hold)
 BAD = [
+    ("sweeps.0.min_time", 1e6, "sweeps.0.min_time", "max_time"),
+    ("steady.min_time", 1e6, "steady.min_time", "max_time"),
     ("steady.nu", [0.95], "steady.nu.0", "0.92"),
     ("steady.nu", [0.0], "steady.nu.0", "minimum of 0"),
     ("sweeps.0.nu", 0.92, "sweeps.0.nu", "0.92"),

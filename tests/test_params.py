@@ -206,3 +206,16 @@ def test_ramp_wall_speed():
     assert params.ramp_wall_speed(40.0, 10.0, 6.0, 0.8, 2.0) == pytest.approx(-0.5)
     with pytest.raises(ValueError, match="nu_end"):
         params.ramp_wall_speed(40.0, 10.0, 6.0, 0.95, 2.0)
+
+
+def test_run_length_min_time_floor():
+    """A fast run is lengthened to min_time (and covers more strain); a slow one is unaffected."""
+    contact = default_contact()
+    fast = params.run_length(contact, 40.0, 10.0, 0.5, 100.0, 50, 5.0, min_time=5.0)
+    assert fast.n_steps * contact.dt >= 5.0 - fast.sample_every * contact.dt
+    assert fast.strain == pytest.approx(40.0 * fast.n_steps * contact.dt / 10.0)
+    assert fast.strain > 0.5
+    slow = params.run_length(contact, 0.1, 10.0, 0.5, 100.0, 50, 5.0, min_time=5.0)
+    assert slow.n_steps == params.run_length(contact, 0.1, 10.0, 0.5, 100.0, 50, 5.0).n_steps
+    with pytest.raises(ValueError, match="min_time"):
+        params.run_length(contact, 1.0, 10.0, 0.5, 1.0, 50, 5.0, min_time=2.0)

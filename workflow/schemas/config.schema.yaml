@@ -197,6 +197,11 @@ properties:
         exclusiveMinimum: 0
         default: 100.0
         description: Cap on the simulated time per run [tau].
+      min_time:
+        type: number
+        minimum: 0
+        default: 0.0
+        description: Floor on the simulated time per run [tau] (<= max_time).
 
   sweeps:
     type: array
@@ -222,6 +227,13 @@ properties:
           exclusiveMinimum: 0
           default: 50.0
           description: Cap on the simulated time per run [tau]; slow runs cover less strain.
+        min_time:
+          type: number
+          minimum: 0
+          default: 0.0
+          description: >
+            Floor on the simulated time per run [tau] (<= max_time), so fast runs span
+            enough windows; they then cover more strain than requested.
 
   ramp:
     type: object

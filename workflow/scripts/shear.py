@@ -11,7 +11,7 @@ run_dir = Path(snakemake.output.meta).parent  # noqa: F821
 packing_dir = Path(snakemake.input.packing).parent  # noqa: F821
 try:
     meta = runs.shear(snakemake.config, packing_dir, run_dir, run.v_wall, run.strain,  # noqa: F821
-                      run.max_time, protocol=run.protocol)
+                      run.max_time, protocol=run.protocol, min_time=run.min_time)
 except Exception as exc:
     log.error("%s", exc)
     raise
