@@ -12,3 +12,17 @@ rule figure:
         f"{RESULTS}/logs/figures/{{name}}.log",
     script:
         "../scripts/figure.py"
+
+
+rule docs_figures:
+    """Copy a study's PNG figures to docs/figures/<study>/ (not part of `all`):
+    `snakemake --cores 2 --configfile config/paper.yaml docs_figures`."""
+    input:
+        [f"{RESULTS}/figures/{name}.png" for name in study.FIGURES],
+    output:
+        [f"docs/figures/{STUDY}/{name}.png" for name in study.FIGURES],
+    run:
+        import shutil
+
+        for src, dst in zip(input, output):
+            shutil.copyfile(src, dst)
