@@ -16,7 +16,7 @@ rule figure:
 
 rule docs_figures:
     """Copy a study's PNG figures to docs/figures/<study>/ (not part of `all`):
-    `snakemake --cores 2 --configfile config/paper.yaml docs_figures`."""
+    `snakemake all docs_figures --cores 2 --configfile config/paper.yaml`."""
     input:
         [f"{RESULTS}/figures/{name}.png" for name in study.FIGURES],
     output:
