@@ -37,6 +37,19 @@ def _empty(ax, what: str) -> None:
     ax.text(0.5, 0.5, f"no {what} in this study", ha="center", va="center", transform=ax.transAxes)
 
 
+def _panels_per_nu(df: pd.DataFrame, what: str, width: float, height: float, sharey: bool = False):
+    """One panel per volume fraction in ``df['nu']``: (figure, axes, sorted nu values).
+
+    With no data, one panel saying so and an empty list of nu.
+    """
+    nus = sorted(df["nu"].unique()) if not df.empty else []
+    fig, axes = plt.subplots(1, max(1, len(nus)), figsize=(width * max(1, len(nus)), height),
+                             sharey=sharey, squeeze=False)
+    if not nus:
+        _empty(axes[0][0], what)
+    return fig, axes[0], nus
+
+
 def fig1_profiles(profiles: pd.DataFrame):
     """Paper Fig. 1: E_e/v^2 and T_k/v^2 against distance y from the shearing wall.
 
@@ -75,12 +88,8 @@ def fig2_timeseries(series: pd.DataFrame):
         Columns ``nu, crossings, T_k, T_e, E_e_mean, v_wall`` (one row per window);
         ``crossings`` is time in units of the wall's domain-crossing time ``L_x / v``.
     """
-    nus = sorted(series["nu"].unique()) if not series.empty else []
-    n = max(1, len(nus))
-    fig, axes = plt.subplots(1, n, figsize=(3.2 * n, 3.4), sharey=True, squeeze=False)
-    axes = axes[0]
+    fig, axes, nus = _panels_per_nu(series, "steady runs", 3.2, 3.4, sharey=True)
     if not nus:
-        _empty(axes[0], "steady runs")
         return fig
     for ax, nu in zip(axes, nus):
         grp = series[series["nu"] == nu].sort_values("crossings")
@@ -112,12 +121,8 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
         One row per nu: ``nu, a, a_err, C`` (power law) and ``A, B, C_prime, D, v_slow_max``
         (``U = A + B ln v``, ``T_g = C_prime + D ln v`` for the slow speeds).
     """
-    nus = sorted(sweep["nu"].unique()) if not sweep.empty else []
-    n = max(1, len(nus))
-    fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 3.8), squeeze=False)
-    axes = axes[0]
+    fig, axes, nus = _panels_per_nu(sweep, "speed sweeps", 4.2, 3.8)
     if not nus:
-        _empty(axes[0], "speed sweeps")
         return fig
     for ax, nu in zip(axes, nus):
         grp = sweep[sweep["nu"] == nu].sort_values("v_wall")
@@ -162,12 +167,8 @@ def fig4_temperatures(sweep: pd.DataFrame):
     sweep : DataFrame
         Columns ``nu, v_wall, T_g, T_k, T_m, E_kin, E_e_mean`` and ``*_err``.
     """
-    nus = sorted(sweep["nu"].unique()) if not sweep.empty else []
-    n = max(1, len(nus))
-    fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 3.8), squeeze=False)
-    axes = axes[0]
+    fig, axes, nus = _panels_per_nu(sweep, "speed sweeps", 4.2, 3.8)
     if not nus:
-        _empty(axes[0], "speed sweeps")
         return fig
     for ax, nu in zip(axes, nus):
         grp = sweep[sweep["nu"] == nu].sort_values("v_wall")
