@@ -11,6 +11,15 @@ without losing the frames it had already written.
 Merging keeps, from segment k, the frames before the first step of segment
 k + 1 (the resumed run re-dumps the frame at its checkpoint step), and stops
 at a truncated frame of a killed segment.
+
+A checkpoint is only resumed from if it is complete (LAMMPS ends a restart
+file with its magic string; a kill while it is written leaves it short), if
+the run's key (every LAMMPS variable of the run, the template text and the
+packing's restart, see :func:`write_run_key`) is the one it was written
+under, so a run whose config or template changed after a crash starts afresh
+instead of continuing another run's trajectory, and an attempt that died
+before writing a complete frame is dropped, so it does not cost the earlier
+segments.
 """
 
 from __future__ import annotations
@@ -22,6 +31,9 @@ import re
 from pathlib import Path
 
 SEGMENTS_FILE = "segments.json"
+RUN_KEY_FILE = "run_key.json"
+#: LAMMPS writes this at the start and at the end of every restart file.
+RESTART_MAGIC = b"LammpS RestartT\x00"
 _CHECKPOINT_RE = re.compile(r"^checkpoint\.(\d+)\.restart$")
 _COUNT_ITEMS = ("ITEM: NUMBER OF ATOMS", "ITEM: NUMBER OF ENTRIES")
 
@@ -41,6 +53,36 @@ def list_checkpoints(run_dir: str | Path) -> list[tuple[int, Path]]:
     return sorted(found)
 
 
+def is_complete_restart(path: str | Path) -> bool:
+    """True if a LAMMPS restart file ends with the magic string (it was written to the end)."""
+    try:
+        with open(path, "rb") as fh:
+            fh.seek(0, os.SEEK_END)
+            if fh.tell() < 2 * len(RESTART_MAGIC):
+                return False
+            fh.seek(-len(RESTART_MAGIC), os.SEEK_END)
+            return fh.read() == RESTART_MAGIC
+    except OSError:
+        return False
+
+
+def write_run_key(run_dir: str | Path, key: dict) -> None:
+    """Record what the run is (written at a fresh start; checked before resuming)."""
+    path = Path(run_dir) / RUN_KEY_FILE
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(json.dumps(key, sort_keys=True))
+    os.replace(tmp, path)
+
+
+def read_run_key(run_dir: str | Path) -> dict | None:
+    """The recorded run key, or None."""
+    path = Path(run_dir) / RUN_KEY_FILE
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
 def segment_name(kind: str, index: int) -> str:
     """File name of dump segment ``index`` of ``kind`` (``atoms`` or ``contacts``)."""
     return f"{kind}.part{index}.dump.gz"
@@ -53,6 +95,21 @@ def read_segments(run_dir: str | Path) -> list[dict]:
         return []
     with open(path) as fh:
         return json.load(fh)
+
+
+def kept_segments(run_dir: str | Path) -> list[dict]:
+    """:func:`read_segments` without trailing attempts that wrote no complete frame.
+
+    Such an attempt (killed or failed at start-up) holds no data; dropping it
+    lets the run resume from the checkpoint that attempt had started from.
+    """
+    run_dir = Path(run_dir)
+    segments = read_segments(run_dir)
+    while len(segments) > 1 and any(
+            last_complete_step(run_dir / segment_name(kind, segments[-1]["index"])) is None
+            for kind in ("atoms", "contacts")):
+        segments.pop()
+    return segments
 
 
 def write_segments(run_dir: str | Path, segments: list[dict]) -> None:
@@ -123,18 +180,23 @@ def merge(run_dir: str | Path, kind: str, out_name: str) -> None:
                 dst.write(text)
     os.replace(tmp, out)
     for path in paths:
-        path.unlink()
+        path.unlink(missing_ok=True)
 
 
-def choose_resume(run_dir: str | Path, sample_every: int) -> tuple[int, Path] | None:
+def choose_resume(run_dir: str | Path, sample_every: int,
+                  run_key: dict | None = None) -> tuple[int, Path] | None:
     """The checkpoint to resume a killed run from, or None to start afresh.
 
-    The newest checkpoint at step S qualifies if the current segment holds
-    every frame before S in both dumps (its last complete frame is at least
-    S - sample_every) and S lies after the segment's start.
+    The newest complete checkpoint at step S qualifies if the current segment
+    (the last of :func:`kept_segments`) holds every frame before S in both
+    dumps (its last complete frame is at least S - sample_every) and S lies
+    after the segment's start.  With ``run_key`` given, nothing qualifies
+    unless the run directory was started under the same key.
     """
-    segments = read_segments(run_dir)
-    checkpoints = list_checkpoints(run_dir)
+    if run_key is not None and read_run_key(run_dir) != json.loads(json.dumps(run_key, sort_keys=True)):
+        return None
+    segments = kept_segments(run_dir)
+    checkpoints = [(s, p) for s, p in list_checkpoints(run_dir) if is_complete_restart(p)]
     if not segments or not checkpoints:
         return None
     current = segments[-1]
@@ -144,7 +206,9 @@ def choose_resume(run_dir: str | Path, sample_every: int) -> tuple[int, Path] | 
     if any(step is None for step in last):
         return None
     reach = min(last) + sample_every
-    usable = [(s, p) for s, p in checkpoints if current["start"] < s <= reach]
+    # s == start: the current attempt was killed before its first checkpoint; resuming from the
+    # checkpoint it started from again costs nothing (its frames are re-dumped by the next one)
+    usable = [(s, p) for s, p in checkpoints if current["start"] <= s <= reach and s > 0]
     return usable[-1] if usable else None
 
 
@@ -155,3 +219,4 @@ def clean(run_dir: str | Path) -> None:
         for path in run_dir.glob(pattern):
             path.unlink()
     (run_dir / SEGMENTS_FILE).unlink(missing_ok=True)
+    (run_dir / RUN_KEY_FILE).unlink(missing_ok=True)

@@ -12,6 +12,7 @@ defaults.
 
 from __future__ import annotations
 
+import hashlib
 import json
 from pathlib import Path
 
@@ -41,6 +42,14 @@ def read_meta(run_dir: str | Path) -> dict:
         raise FileNotFoundError(f"{path}: no meta.json, the run did not finish")
     with open(path) as fh:
         return json.load(fh)
+
+
+def _sha256(path: str | Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
 
 
 def _contact_meta(contact: params.ContactModel) -> dict:
@@ -97,6 +106,7 @@ def prepare(cfg: dict, nu: float, seed: int, run_dir: str | Path) -> dict:
         Output directory (created).
     """
     variables, contact, pk = prepare_variables(cfg, nu, seed)
+    (Path(run_dir) / META).unlink(missing_ok=True)  # a rerun's directory is incomplete until it ends
     version = run_lammps(template_dir(cfg) / "in.prepare.lmp", variables, run_dir,
                          **_lammps_kwargs(cfg, parallel=False))
     summary = read_summary(Path(run_dir) / SUMMARY)
@@ -124,6 +134,7 @@ def _shear_like(cfg: dict, packing_dir: str | Path, run_dir: str | Path, v_wall:
                 template: str = "in.shear.lmp", min_time: float = 0.0) -> dict:
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
+    (run_dir / META).unlink(missing_ok=True)  # a rerun's directory is incomplete until it ends
     pmeta = read_meta(packing_dir)
     contact = params.ContactModel.from_config(cfg["contact"])
     out = cfg["output"]
@@ -138,29 +149,39 @@ def _shear_like(cfg: dict, packing_dir: str | Path, run_dir: str | Path, v_wall:
                                          length.n_steps * contact.dt)
     restart = (Path(packing_dir) / pmeta["files"]["restart"]).resolve()
 
-    # resume a killed run from its newest usable checkpoint, else start afresh
-    resume = checkpoints.choose_resume(run_dir, length.sample_every)
-    if resume is None:
-        checkpoints.clean(run_dir)
-        segments = [{"index": 0, "start": 0}]
-    else:
-        segments = checkpoints.read_segments(run_dir)
-        segments.append({"index": segments[-1]["index"] + 1, "start": resume[0]})
-    checkpoints.write_segments(run_dir, segments)
-    index = segments[-1]["index"]
     variables = {
         "restart_file": str(restart),
-        "resume_file": resume[1].name if resume else "none",
         **_contact_vars(contact, cfg["contact"]["skin"]),
         "v_wall": float(v_wall), "vy_wall": vy_wall, "n_steps": length.n_steps,
         "sample_every": length.sample_every, "thermo_every": length.sample_every,
         "checkpoint_every": checkpoint_every, "checkpoint_file": checkpoints.checkpoint_pattern(),
-        "atoms_dump": checkpoints.segment_name("atoms", index),
-        "contacts_dump": checkpoints.segment_name("contacts", index),
         "summary_file": SUMMARY,
     }
     if template == "in.ramp.lmp":
         variables["template_dir"] = str(template_dir(cfg))
+    # what this run is: a checkpoint written under another config, template or packing
+    # (a run edited after a crash) is never continued
+    sources = [template_dir(cfg) / template] + ([template_dir(cfg) / "in.shear.lmp"]
+                                                if template == "in.ramp.lmp" else [])
+    run_key = {"variables": variables, "packing_sha256": _sha256(restart),
+               "templates_sha256": [_sha256(p) for p in sources]}
+
+    # resume a killed run from its newest usable checkpoint, else start afresh
+    resume = checkpoints.choose_resume(run_dir, length.sample_every, run_key)
+    if resume is None:
+        checkpoints.clean(run_dir)
+        checkpoints.write_run_key(run_dir, run_key)
+        segments = [{"index": 0, "start": 0}]
+    else:
+        segments = checkpoints.kept_segments(run_dir)
+        segments.append({"index": segments[-1]["index"] + 1, "start": resume[0]})
+    checkpoints.write_segments(run_dir, segments)
+    index = segments[-1]["index"]
+    variables.update({
+        "resume_file": resume[1].name if resume else "none",
+        "atoms_dump": checkpoints.segment_name("atoms", index),
+        "contacts_dump": checkpoints.segment_name("contacts", index),
+    })
     # log.lammps is the latest attempt's; a killed attempt's log is kept beside it
     if index > 0 and (run_dir / LOG).exists():
         (run_dir / LOG).replace(run_dir / f"log.part{index - 1}.lammps")
