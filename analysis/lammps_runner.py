@@ -56,7 +56,7 @@ def resolve_executable(name: str) -> str:
     beside = Path(sys.executable).parent / name
     if beside.exists():
         return str(beside)
-    raise FileNotFoundError(f"lammps.executable: {name!r} is neither on PATH nor in {beside.parent}")
+    raise FileNotFoundError(f"lammps.executable/launcher: {name!r} is neither on PATH nor in {beside.parent}")
 
 
 def build_command(template: str | Path, variables: dict, executable: str = "lmp",
@@ -86,7 +86,9 @@ def build_command(template: str | Path, variables: dict, executable: str = "lmp"
     if ranks > 1:
         if "{ranks}" not in launcher:
             raise ValueError("lammps.launcher must contain {ranks} for a run with ranks > 1")
-        cmd += shlex.split(launcher.format(ranks=ranks))
+        # the launcher's program is found like the executable (mpirun beside an unactivated venv's python)
+        cmd += [resolve_executable(part) if i == 0 else part
+                for i, part in enumerate(shlex.split(launcher.format(ranks=ranks)))]
     cmd += [resolve_executable(part) if i == 0 else part
             for i, part in enumerate(shlex.split(executable))]
     cmd += ["-in", str(Path(template).resolve()), "-log", log_file, "-nocite"]
@@ -112,8 +114,12 @@ def run_lammps(template: str | Path, variables: dict, run_dir: str | Path,
     run_dir.mkdir(parents=True, exist_ok=True)
     cmd = build_command(template, variables, executable, launcher, ranks, log_file)
     env = dict(os.environ)
-    # one OpenMP thread per MPI rank unless the user asked for more
-    env.setdefault("OMP_NUM_THREADS", "1")
+    # one OpenMP thread per MPI rank unless the user asked for more; for an MPI run the rule's
+    # threads (which Snakemake exports as OMP_NUM_THREADS) are the ranks' cores, not extra threads
+    if ranks > 1:
+        env["OMP_NUM_THREADS"] = "1"
+    else:
+        env.setdefault("OMP_NUM_THREADS", "1")
     stdout_path = run_dir / "lammps.stdout"
     with open(stdout_path, "w") as out:
         proc = subprocess.run(cmd, cwd=run_dir, stdout=out, stderr=subprocess.STDOUT, env=env)

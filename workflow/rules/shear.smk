@@ -1,5 +1,25 @@
 # Stage 2: shear at fixed nu (steady runs and speed sweeps) and shear while compressing (ramp).
-# MPI ranks come from config lammps.ranks; each rank takes one of the --cores.
+#
+# MPI: config lammps.ranks and lammps.launcher are the single source. The rules mirror them in
+# resources so a scheduler reserves what LAMMPS uses:
+#   threads = ranks            locally each rank takes one of --cores
+#   tasks   = ranks            the SLURM plugin asks sbatch for --ntasks=tasks
+#   mpi     = launcher with {ranks} filled (e.g. "srun -n 4"), only when ranks > 1: the exact
+#             prefix analysis.lammps_runner puts before lmp, i.e. the command starts with
+#             {resources.mpi} as the plugin expects; the plugin then runs the job without its
+#             own `srun -n1` wrapper. Serial runs carry no `mpi` (the plugin refuses mpi jobs
+#             with tasks=1) and run as ordinary one-CPU jobs.
+# On SLURM the profile sets cpus_per_task: 1 for these rules (else it asks tasks x threads CPUs).
+# Change ranks/launcher in the config, not with --set-resources: meta.json records the config.
+
+
+def lammps_mpi_resources():
+    """``tasks`` and, for ranks > 1, ``mpi`` (the launcher prefix) of a LAMMPS rule."""
+    lm = config["lammps"]
+    res = {"tasks": lm["ranks"]}
+    if lm["ranks"] > 1:
+        res["mpi"] = lm["launcher"].format(ranks=lm["ranks"])
+    return res
 
 
 def packing_meta(wildcards):
@@ -19,10 +39,9 @@ rule shear:
         f"{RESULTS}/logs/{{protocol}}/nu~{{nu}}_v~{{v}}_seed~{{seed}}.log",
     threads: lammps_threads()
     resources:
-        tasks=lammps_threads(),
-        mpi=config["lammps"]["launcher"].split(" ")[0] if config["lammps"]["launcher"] else "",
         runtime=240,
         mem_mb=2000,
+        **lammps_mpi_resources(),
     script:
         "../scripts/shear.py"
 
@@ -38,9 +57,8 @@ rule ramp:
         f"{RESULTS}/logs/ramp/nu~{{nu_start}}-{{nu_end}}_v~{{v}}_seed~{{seed}}.log",
     threads: lammps_threads()
     resources:
-        tasks=lammps_threads(),
-        mpi=config["lammps"]["launcher"].split(" ")[0] if config["lammps"]["launcher"] else "",
         runtime=240,
         mem_mb=2000,
+        **lammps_mpi_resources(),
     script:
         "../scripts/ramp.py"
