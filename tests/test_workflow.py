@@ -73,3 +73,17 @@ def test_report_has_the_figures(tiny_study):
     report = tiny_study / "report.html"
     _snakemake(tiny_study, "--configfile", str(TINY_CONFIG), "--report", str(report))
     assert report.stat().st_size > 10_000
+
+
+def test_reproduction_report_from_the_tables(tiny_study):
+    from analysis import reproduction
+
+    results = tiny_study / "results" / load_config(TINY_CONFIG)["study"]
+    text = reproduction.report(results, compare=[results])
+    for heading in ("Steady runs", "Power-law and ln v fits", "Which T_m form", "Main numbers side by side"):
+        assert heading in text
+    ratios = reproduction.steady_ratios(results)
+    assert (ratios["T_e/T_k"] > 0).all()
+    # T_m/T_g of both forms at both sweep ends
+    tr = reproduction.temperature_ratios(results)
+    assert len(tr) == 2 and (tr["T_m/T_g (sqrt_ratio)"] > 0).all()

@@ -1,0 +1,185 @@
+"""The numbers a reproduction of the paper is judged by, from a study's tables.
+
+Each function reads the aggregate tables the workflow wrote under
+``results/<study>/tables`` and returns plain numbers; :func:`report` prints
+them all as Markdown.  Run ``python -m analysis.reproduction results/paper``
+(add ``--compare results/other ...`` for a side-by-side table of the main
+numbers, as in the sensitivity section of ``docs/reproduction.md``).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from . import tables, thermo
+
+
+def _table(results: Path, name: str) -> pd.DataFrame:
+    path = Path(results) / "tables" / f"{name}.csv"
+    return tables.read_table(path) if path.exists() and path.stat().st_size > 1 else pd.DataFrame()
+
+
+def crossover_nu(results: Path) -> float:
+    """Volume fraction where E_e overtakes T_k during the ramp (linear interpolation in nu of
+    log(E_e/T_k) over the ramp's per-window system values); NaN if it never crosses."""
+    cells_paths = sorted(Path(results).glob("ramp/*/*/seed~*/cells.csv"))
+    if not cells_paths:
+        return float("nan")
+    ts = tables.system_timeseries(tables.read_table(cells_paths[0])).sort_values("nu")
+    ratio = np.log(ts["E_e"].to_numpy() / ts["T_k"].to_numpy())
+    nu = ts["nu"].to_numpy()
+    above = np.flatnonzero(np.isfinite(ratio) & (ratio > 0))
+    if above.size == 0 or above[0] == 0:
+        return float("nan")
+    i = above[0]
+    return float(nu[i - 1] + (nu[i] - nu[i - 1]) * (0 - ratio[i - 1]) / (ratio[i] - ratio[i - 1]))
+
+
+def y_dependence(results: Path) -> pd.DataFrame:
+    """Across-gap variation of E_e and T_k at each ramp nu bin: max/min over cells."""
+    prof = _table(results, "ramp_profiles")
+    rows = []
+    for nu, grp in prof.groupby("nu_bin") if not prof.empty else []:
+        row = {"nu": nu, "cells": len(grp)}
+        for q in ("E_e", "T_k"):
+            vals = grp[q][grp[q] > 0]
+            row[f"{q}_max_over_min"] = float(vals.max() / vals.min()) if len(vals) else float("nan")
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def steady_ratios(results: Path) -> pd.DataFrame:
+    """T_e/T_k and E_e/T_k of each steady run."""
+    st = _table(results, "steady_runs")
+    if st.empty:
+        return st
+    return pd.DataFrame({"nu": st["nu"].round(4), "v_wall": st["v_wall"], "strain": st["strain"],
+                         "T_e/T_k": st["T_e"] / st["T_k"], "E_e/T_k": st["E_e"] / st["T_k"]})
+
+
+def fits(results: Path) -> pd.DataFrame:
+    """Power-law exponent a of U ~ T_g^a with its error and U range; ln v slopes per nu."""
+    ft = _table(results, "sweep_fits")
+    if ft.empty:
+        return ft
+    return ft[["nu", "a", "a_err", "U_fit_min", "U_fit_max", "n_power", "B", "B_err", "D", "D_err",
+               "v_slow_max", "n_lnv"]].assign(nu=ft["nu"].round(4))
+
+
+def lnv_quality(results: Path, slow_fraction: float = 0.5) -> pd.DataFrame:
+    """R^2 of the linear fits of U and T_g against ln v over the slowest speeds, per nu."""
+    sw = _table(results, "sweep")
+    rows = []
+    for nu, grp in sw.groupby(sw["nu"].round(4)) if not sw.empty else []:
+        grp = grp.sort_values("v_wall")
+        slow = grp[thermo.slow_speeds(grp["v_wall"], slow_fraction)]
+        row = {"nu": nu, "n_slow": len(slow)}
+        for q in ("U", "T_g"):
+            x, y = np.log(slow["v_wall"].to_numpy()), slow[q].to_numpy()
+            if len(slow) >= 3:
+                resid = y - np.polyval(np.polyfit(x, y, 1), x)
+                row[f"R2_{q}"] = float(1 - resid.var() / y.var())
+            else:
+                row[f"R2_{q}"] = float("nan")
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def temperature_ratios(results: Path) -> pd.DataFrame:
+    """T_k/T_g and T_m/T_g (both T_m forms) at the slowest and fastest speed of each sweep."""
+    runs = _table(results, "sweep_runs")
+    rows = []
+    for nu, grp in runs.groupby(runs["nu"].round(4)) if not runs.empty else []:
+        forms = {form: thermo.sweep_table(grp, tm_form=form)[0].sort_values("v_wall")
+                 for form in ("sqrt_ratio", "printed")}
+        base = forms["sqrt_ratio"]
+        for label, idx in (("slowest", 0), ("fastest", -1)):
+            r = base.iloc[idx]
+            rows.append({"nu": nu, "speed": label, "v_wall": r["v_wall"],
+                         "T_k/T_g": r["T_k"] / r["T_g"],
+                         "T_m/T_g (sqrt_ratio)": r["T_m"] / r["T_g"],
+                         "T_m/T_g (printed)": forms["printed"].iloc[idx]["T_m"] / r["T_g"],
+                         "T_m/T_k (sqrt_ratio)": r["T_m"] / r["T_k"]})
+    return pd.DataFrame(rows)
+
+
+def tm_form_agreement(results: Path) -> pd.DataFrame:
+    """Median |log10(T_m/T_g)| and |log10(T_m/T_k)| over each sweep for both T_m forms."""
+    runs = _table(results, "sweep_runs")
+    rows = []
+    for nu, grp in runs.groupby(runs["nu"].round(4)) if not runs.empty else []:
+        for form in ("sqrt_ratio", "printed"):
+            sw = thermo.sweep_table(grp, tm_form=form)[0]
+            rows.append({"nu": nu, "form": form,
+                         "median |log10 T_m/T_g|": float(np.median(np.abs(np.log10(sw["T_m"] / sw["T_g"])))),
+                         "median |log10 T_m/T_k|": float(np.median(np.abs(np.log10(sw["T_m"] / sw["T_k"]))))})
+    return pd.DataFrame(rows)
+
+
+def strains(results: Path) -> pd.DataFrame:
+    """Strain covered by each shear run (and whether max_time capped it)."""
+    runs = pd.concat([_table(results, "steady_runs"), _table(results, "sweep_runs")], ignore_index=True)
+    if runs.empty:
+        return runs
+    return runs[["protocol", "nu", "v_wall", "strain", "strain_analysed"]].assign(nu=runs["nu"].round(4))
+
+
+def main_numbers(results: Path) -> dict:
+    """The headline numbers of a study, for side-by-side comparisons."""
+    out = {"study": Path(results).name}
+    st = steady_ratios(results)
+    for _, r in st.iterrows():
+        out[f"T_e/T_k nu={r['nu']:g}"] = r["T_e/T_k"]
+    ft = fits(results)
+    for _, r in ft.iterrows():
+        out[f"a nu={r['nu']:g}"] = r["a"]
+    sw = _table(results, "sweep_runs")
+    for _, r in sw.iterrows():
+        key = f"nu={round(r['nu'], 4):g} v={r['v_wall']:g}"
+        out[f"T_k {key}"] = r["T_k"]
+        out[f"T_g {key}"] = r["T_g"]
+    return out
+
+
+def _md(df: pd.DataFrame) -> str:
+    if df.empty:
+        return "(no data)\n"
+    cols = list(df.columns)
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for _, r in df.iterrows():
+        lines.append("| " + " | ".join(f"{r[c]:.3g}" if isinstance(r[c], (float, np.floating)) else str(r[c])
+                                       for c in cols) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def report(results: Path, compare=()) -> str:
+    """Every reproduction number of ``results`` (and a comparison with other studies) as Markdown."""
+    parts = [f"# Reproduction numbers of {results}\n",
+             f"Crossover nu_c (E_e = T_k during the ramp): {crossover_nu(results):.4f}\n",
+             "## y-dependence (ramp profiles)\n", _md(y_dependence(results)),
+             "## Steady runs\n", _md(steady_ratios(results)),
+             "## Power-law and ln v fits\n", _md(fits(results)),
+             "## ln v fit quality (slow half of the speeds)\n", _md(lnv_quality(results)),
+             "## Temperature ratios at the sweep endpoints\n", _md(temperature_ratios(results)),
+             "## Which T_m form\n", _md(tm_form_agreement(results)),
+             "## Strain covered\n", _md(strains(results))]
+    if compare:
+        table = pd.DataFrame([main_numbers(Path(r)) for r in (results, *compare)]).set_index("study").T
+        parts += ["## Main numbers side by side\n", _md(table.reset_index().rename(columns={"index": "quantity"}))]
+    return "\n".join(parts)
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("results", type=Path, help="results/<study> directory")
+    ap.add_argument("--compare", type=Path, nargs="*", default=(), help="other results/<study> directories")
+    args = ap.parse_args(argv)
+    print(report(args.results, args.compare))
+
+
+if __name__ == "__main__":
+    main()
