@@ -113,7 +113,11 @@ def run_lammps(template: str | Path, variables: dict, run_dir: str | Path,
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     cmd = build_command(template, variables, executable, launcher, ranks, log_file)
-    env = dict(os.environ)
+    # Drop a PMI connection inherited from an enclosing launcher (e.g. the `srun -n1` step the SLURM
+    # plugin runs each job in): its file descriptor is not passed on, so a serial lmp would fail in
+    # MPI_Init ("PMIU_write error; fd=..."); without it lmp starts as an MPI singleton, and a launcher
+    # given in lammps.launcher sets up its own.
+    env = {k: v for k, v in os.environ.items() if not k.startswith(("PMI_", "PMIX_"))}
     # one OpenMP thread per MPI rank unless the user asked for more; for an MPI run the rule's
     # threads (which Snakemake exports as OMP_NUM_THREADS) are the ranks' cores, not extra threads
     if ranks > 1:
