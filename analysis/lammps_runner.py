@@ -3,6 +3,12 @@
 The runner never edits templates; it passes every variable on the command
 line, runs in the run directory, keeps LAMMPS's log, and turns a failed run
 into a :class:`LammpsError` carrying LAMMPS's own ``ERROR`` line.
+
+LAMMPS reads its input file line by line while it runs, so a template edited
+during a long run would be read half old, half new.  The runner therefore
+runs a copy: the template and the templates it includes are copied into the
+run directory's ``inputs/`` first, which also keeps with every run the exact
+input it ran.
 """
 
 from __future__ import annotations
@@ -25,17 +31,33 @@ class LammpsError(RuntimeError):
     """A LAMMPS run failed; ``str()`` holds LAMMPS's error line and the log path."""
 
 
+def included_templates(template: str | Path) -> list[Path]:
+    """Templates included as ``include ${template_dir}/<file>``, resolved next to ``template``."""
+    template = Path(template)
+    return [template.parent / name for name in _INCLUDE_RE.findall(template.read_text())]
+
+
+def stage_inputs(template: str | Path, run_dir: str | Path) -> Path:
+    """Copy ``template`` and its included templates into ``run_dir/inputs``; return the copy."""
+    template = Path(template)
+    dest = Path(run_dir) / "inputs"
+    dest.mkdir(parents=True, exist_ok=True)
+    for src in [template, *included_templates(template)]:
+        tmp = dest / f".{src.name}.tmp"
+        shutil.copyfile(src, tmp)
+        os.replace(tmp, dest / src.name)
+    return dest / template.name
+
+
 def template_variables(template: str | Path) -> list[str]:
     """Names of the ``index`` variables a template declares (its inputs).
 
     Templates included as ``include ${template_dir}/<file>`` (resolved next to
     ``template``) contribute their variables too.
     """
-    template = Path(template)
-    text = template.read_text()
-    names = _VAR_RE.findall(text)
-    for included in _INCLUDE_RE.findall(text):
-        names += [n for n in template_variables(template.parent / included) if n not in names]
+    names = _VAR_RE.findall(Path(template).read_text())
+    for included in included_templates(template):
+        names += [n for n in template_variables(included) if n not in names]
     return names
 
 
@@ -102,7 +124,8 @@ def run_lammps(template: str | Path, variables: dict, run_dir: str | Path,
                log_file: str = "log.lammps") -> str:
     """Run LAMMPS in ``run_dir`` and return its version string.
 
-    Screen output goes to ``run_dir/lammps.stdout``; the log to ``log_file``.
+    Runs a copy of the template (:func:`stage_inputs`).  Screen output goes to
+    ``run_dir/lammps.stdout``; the log to ``log_file``.
 
     Raises
     ------
@@ -112,7 +135,11 @@ def run_lammps(template: str | Path, variables: dict, run_dir: str | Path,
     """
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
-    cmd = build_command(template, variables, executable, launcher, ranks, log_file)
+    staged = stage_inputs(template, run_dir)
+    if "template_dir" in template_variables(staged):
+        # includes resolve to the staged copies, never to the live templates
+        variables = {**variables, "template_dir": str(staged.parent.resolve())}
+    cmd = build_command(staged, variables, executable, launcher, ranks, log_file)
     # Drop a PMI connection inherited from an enclosing launcher (e.g. the `srun -n1` step the SLURM
     # plugin runs each job in): its file descriptor is not passed on, so a serial lmp would fail in
     # MPI_Init ("PMIU_write error; fd=..."); without it lmp starts as an MPI singleton, and a launcher

@@ -417,3 +417,30 @@ def test_damaged_real_dumps_are_refused_naming_file_and_frame(tiny_config, shear
             fh.write("".join(text for k, (_, text) in enumerate(frames) if k != 3))
     with pytest.raises(readers.DumpError, match=r"frame 3 .*missing"):
         tables.analyze_run(dropped, tiny_config["analysis"])
+
+
+def test_editing_a_template_during_a_run_does_not_touch_the_run(long_cfg, prepared_packing, reference,
+                                                                tmp_path):
+    """LAMMPS reads its input while it runs; the runner runs a staged copy, so an edit of the
+    template in the middle of a run (a user changing the study) leaves the run intact."""
+    templates = tmp_path / "templates"
+    shutil.copytree(REPO_ROOT / "lammps_inputs", templates)
+    cfg = copy.deepcopy(long_cfg)
+    cfg["lammps"]["templates"] = str(templates)
+    run_dir = tmp_path / "run"
+    proc = _start_shear(cfg, prepared_packing, run_dir)
+    t0 = time.monotonic()
+    while _n_checkpoints(run_dir) < 1:
+        assert proc.poll() is None, "the run ended before the edit"
+        assert time.monotonic() - t0 < 60
+        time.sleep(0.005)
+    # rewrite the live template: shift every line, as an edit near the top would
+    live = templates / "in.shear.lmp"
+    live.write_text("# an edit made while a run uses this template\n" * 40 + live.read_text())
+    assert proc.wait(timeout=120) == 0
+    meta = runs.read_meta(run_dir)
+    assert meta["n_steps"] == runs.read_meta(reference)["n_steps"]
+    staged = run_dir / "inputs" / "in.shear.lmp"
+    assert staged.read_text() == (REPO_ROOT / "lammps_inputs" / "in.shear.lmp").read_text()
+    # same trajectory as the run that nobody disturbed
+    assert _frames(run_dir / runs.ATOMS_DUMP) == _frames(reference / runs.ATOMS_DUMP)
