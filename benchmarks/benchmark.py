@@ -80,34 +80,40 @@ def bench_cfg(n_flow: int, wall_length: float, frames: int) -> dict:
 
 
 def shear_vs_bare(work: Path, n_flow: int, wall_length: float, n_steps_time: float,
-                  ranks: int = 1) -> dict:
-    """Workflow shear stage against the bare input on the same packing (nu = 0.86)."""
+                  ranks: int = 1, lmp_args: tuple[str, ...] = ()) -> dict:
+    """Workflow shear stage against the bare input on the same packing (nu = 0.86).
+
+    ``lmp_args`` are extra LAMMPS command-line flags for both (e.g. the OpenMP suffix).
+    """
     cfg = bench_cfg(n_flow, wall_length, frames=100)
+    if lmp_args:
+        cfg["lammps"]["executable"] = " ".join(["lmp", *lmp_args])
     if ranks > 1:
         cfg["lammps"]["ranks"] = ranks
         cfg["lammps"]["launcher"] = f"{resolve_executable('mpirun')} -np {{ranks}}"
     pack = work / f"pack_{n_flow}"
     if not (pack / runs.META).exists():
         runs.prepare(cfg, 0.86, 1, pack)
-    run_dir = work / f"shear_{n_flow}_r{ranks}"
+    tag = f"{n_flow}_r{ranks}{'_omp' if lmp_args else ''}"
+    run_dir = work / f"shear_{tag}"
     shutil.rmtree(run_dir, ignore_errors=True)
     t0 = time.perf_counter()
     meta = runs.shear(cfg, pack, run_dir, 1.0, strain=1e9, max_time=n_steps_time, protocol="bench")
     wall_shear = time.perf_counter() - t0
     workflow_rate, _ = loop_throughput(run_dir / runs.LOG)
     contact = params.ContactModel.from_config(cfg["contact"])
-    bare_dir = work / f"bare_{n_flow}_r{ranks}"
+    bare_dir = work / f"bare_{tag}"
     bare_dir.mkdir(exist_ok=True)
     (bare_dir / "in.bare.lmp").write_text(BARE_INPUT.format(
         restart=(pack / runs.RESTART).resolve(), k_n=contact.k_n, gamma_n=contact.gamma_n,
         mu=contact.mu, skin=cfg["contact"]["skin"], dt=contact.dt, v_wall=1.0,
         n_steps=meta["n_steps"]))
-    cmd = [resolve_executable("lmp"), "-in", "in.bare.lmp", "-log", "log.lammps", "-screen", "none"]
+    cmd = [resolve_executable("lmp"), *lmp_args, "-in", "in.bare.lmp", "-log", "log.lammps", "-screen", "none"]
     if ranks > 1:
         cmd = [resolve_executable("mpirun"), "-np", str(ranks)] + cmd
     subprocess.run(cmd, cwd=bare_dir, check=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
     bare_rate, _ = loop_throughput(bare_dir / "log.lammps")
-    return {"n_flow": n_flow, "ranks": ranks, "n_steps": meta["n_steps"],
+    return {"n_flow": n_flow, "ranks": ranks, "openmp": " ".join(lmp_args) or "-", "n_steps": meta["n_steps"],
             "frames": meta["n_frames"], "workflow_atom_steps_per_s": workflow_rate,
             "bare_atom_steps_per_s": bare_rate, "ratio": workflow_rate / bare_rate,
             "shear_wall_s": wall_shear, "run_dir": run_dir}
@@ -196,6 +202,8 @@ def main() -> None:
     print("serial", serial, flush=True)
     mpi2 = shear_vs_bare(work, args.n_flow, wall, args.time, ranks=2)
     print("mpi2", mpi2, flush=True)
+    omp2 = shear_vs_bare(work, args.n_flow, wall, args.time, lmp_args=("-sf", "omp", "-pk", "omp", "2"))
+    print("omp2", omp2, flush=True)
     scaling = []
     for n in (500, 2000, 8000):
         r = serial if n == args.n_flow else shear_vs_bare(work, n, n / 40.0, args.time / 4)
@@ -210,11 +218,11 @@ def main() -> None:
         for cf in ("config/config.yaml", "config/paper.yaml"):
             studies[cf] = study_time(cf, work)
             print("study", cf, studies[cf], flush=True)
-    write_report(Path(args.out), serial, mpi2, scaling, cost, cores, studies)
+    write_report(Path(args.out), serial, mpi2, omp2, scaling, cost, cores, studies)
     shutil.rmtree(work, ignore_errors=True)
 
 
-def write_report(out: Path, serial, mpi2, scaling, cost, cores, studies) -> None:
+def write_report(out: Path, serial, mpi2, omp2, scaling, cost, cores, studies) -> None:
     lines = [
         "# Performance",
         "",
@@ -224,16 +232,17 @@ def write_report(out: Path, serial, mpi2, scaling, cost, cores, studies) -> None
         "",
         "## Shear stage against bare LAMMPS (nu = 0.86)",
         "",
-        "| system | ranks | steps | frames | workflow [atom-steps/s] | bare input [atom-steps/s] | ratio |",
-        "|---|---|---|---|---|---|---|",
+        "| system | MPI ranks | OpenMP | steps | frames | workflow [atom-steps/s] | bare input [atom-steps/s] | ratio |",
+        "|---|---|---|---|---|---|---|---|",
     ]
-    for r in (serial, mpi2):
-        lines.append(f"| {r['n_flow']} disks | {r['ranks']} | {r['n_steps']} | {r['frames']} | "
+    for r in (serial, mpi2, omp2):
+        lines.append(f"| {r['n_flow']} disks | {r['ranks']} | {r['openmp']} | {r['n_steps']} | {r['frames']} | "
                      f"{r['workflow_atom_steps_per_s']:.3g} | {r['bare_atom_steps_per_s']:.3g} | {r['ratio']:.3f} |")
     lines += [
         "",
-        f"2 MPI ranks against serial (workflow input): speedup "
-        f"{mpi2['workflow_atom_steps_per_s'] / serial['workflow_atom_steps_per_s']:.2f}.",
+        f"On 2 cores, against serial (workflow input): 2 MPI ranks speed up "
+        f"{mpi2['workflow_atom_steps_per_s'] / serial['workflow_atom_steps_per_s']:.2f}x, "
+        f"2 OpenMP threads {omp2['workflow_atom_steps_per_s'] / serial['workflow_atom_steps_per_s']:.2f}x.",
         "",
         "## Cost growth with N (serial, workflow input)",
         "",
