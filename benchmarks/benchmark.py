@@ -142,6 +142,23 @@ def analysis_cost(run_dir: Path, cfg: dict, sim_seconds: float) -> dict:
     return res
 
 
+def dump_heavy_run(work: Path, n_flow: int, wall_length: float, frames: int) -> tuple[Path, float]:
+    """A run with many frames (one per contact time) for the analysis throughput; (dir, LAMMPS s)."""
+    cfg = bench_cfg(n_flow, wall_length, frames=frames)
+    cfg["output"]["min_sample_tc"] = 1.0
+    contact = params.ContactModel.from_config(cfg["contact"])
+    every = -(-contact.t_c // contact.dt)
+    pack = work / f"pack_{n_flow}"
+    if not (pack / runs.META).exists():
+        runs.prepare(cfg, 0.86, 1, pack)
+    run_dir = work / f"dump_heavy_{n_flow}"
+    shutil.rmtree(run_dir, ignore_errors=True)
+    t0 = time.perf_counter()
+    runs.shear(cfg, pack, run_dir, 1.0, strain=1e9, max_time=frames * every * contact.dt,
+               protocol="bench")
+    return run_dir, time.perf_counter() - t0
+
+
 def snakemake_cores(work: Path) -> dict:
     """Wall time of a small sweep with --cores 1 and --cores 2."""
     cfg_path = work / "sweep.yaml"
@@ -193,6 +210,10 @@ def main() -> None:
     ap.add_argument("--studies", action="store_true", help="also time the default and paper studies")
     ap.add_argument("--n-flow", type=int, default=2000, help="disks of the dense benchmark system")
     ap.add_argument("--time", type=float, default=10.0, help="simulated time of each shear benchmark [tau]")
+    ap.add_argument("--scaling", type=int, nargs="+", default=[500, 2000, 8000],
+                    help="disk numbers of the cost-growth measurement")
+    ap.add_argument("--heavy-frames", type=int, default=2500,
+                    help="frames of the dump-heavy run for the analysis throughput")
     ap.add_argument("--out", default=str(REPO / "docs" / "performance.md"))
     args = ap.parse_args()
     work = Path(tempfile.mkdtemp(prefix="gt-bench-"))
@@ -205,12 +226,16 @@ def main() -> None:
     omp2 = shear_vs_bare(work, args.n_flow, wall, args.time, lmp_args=("-sf", "omp", "-pk", "omp", "2"))
     print("omp2", omp2, flush=True)
     scaling = []
-    for n in (500, 2000, 8000):
+    for n in args.scaling:
         r = serial if n == args.n_flow else shear_vs_bare(work, n, n / 40.0, args.time / 4)
         scaling.append((n, r["workflow_atom_steps_per_s"]))
         print("scaling", n, r["workflow_atom_steps_per_s"], flush=True)
+    # the ratio: a production-like run (100 frames); the throughput: >= 1e7 contact records
     cost = analysis_cost(serial["run_dir"], bench_cfg(args.n_flow, wall, 100), serial["shear_wall_s"])
     print("analysis", cost, flush=True)
+    heavy_dir, heavy_s = dump_heavy_run(work, args.n_flow, wall, args.heavy_frames)
+    heavy = analysis_cost(heavy_dir, bench_cfg(args.n_flow, wall, args.heavy_frames), heavy_s)
+    print("analysis (dump-heavy)", heavy, flush=True)
     cores = snakemake_cores(work)
     print("cores", cores, flush=True)
     studies = {}
@@ -218,11 +243,11 @@ def main() -> None:
         for cf in ("config/config.yaml", "config/paper.yaml"):
             studies[cf] = study_time(cf, work)
             print("study", cf, studies[cf], flush=True)
-    write_report(Path(args.out), serial, mpi2, omp2, scaling, cost, cores, studies)
+    write_report(Path(args.out), serial, mpi2, omp2, scaling, cost, heavy, cores, studies)
     shutil.rmtree(work, ignore_errors=True)
 
 
-def write_report(out: Path, serial, mpi2, omp2, scaling, cost, cores, studies) -> None:
+def write_report(out: Path, serial, mpi2, omp2, scaling, cost, heavy, cores, studies) -> None:
     lines = [
         "# Performance",
         "",
@@ -252,9 +277,15 @@ def write_report(out: Path, serial, mpi2, omp2, scaling, cost, cores, studies) -
         "",
         "## Analysis",
         "",
-        f"Run of {serial['n_flow']} disks, {cost['frames']} frames, {cost['contacts']:.3g} contact records: "
-        f"{cost['seconds']:.2f} s, {cost['contacts_per_s']:.3g} contacts/s, {cost['frames_per_s']:.3g} frames/s, "
-        f"peak RSS {cost['peak_rss_mb']:.0f} MB; analysis / simulation time = {cost['analysis_over_simulation']:.3f}.",
+        "| run | frames | contact records | analysis [s] | contacts/s | frames/s | peak RSS [MB] | analysis / simulation |",
+        "|---|---|---|---|---|---|---|---|",
+        *[f"| {label} | {c['frames']} | {c['contacts']:.3g} | {c['seconds']:.2f} | {c['contacts_per_s']:.3g} | "
+          f"{c['frames_per_s']:.3g} | {c['peak_rss_mb']:.0f} | {c['analysis_over_simulation']:.3f} |"
+          for label, c in (("shear run as the workflow samples it", cost),
+                           ("dump-heavy run (a frame per contact time)", heavy))],
+        "",
+        "The first row is the ratio that matters (the workflow's sampling); the second measures",
+        "throughput on >= 1e7 contact records, where the simulation itself is dominated by output.",
         "",
         "## Workflow scheduling",
         "",
