@@ -14,8 +14,8 @@ Measures, in one run:
 
 Usage (from the project root, in the project's venv)::
 
-    python benchmarks/benchmark.py            # items 1-4, about 10 minutes
-    python benchmarks/benchmark.py --studies  # also runs both studies end to end
+    python benchmarks/benchmark.py                       # items 1-4, about 15 minutes
+    python benchmarks/benchmark.py --studies config/config.yaml config/paper.yaml
 """
 
 from __future__ import annotations
@@ -207,7 +207,8 @@ def machine() -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--studies", action="store_true", help="also time the default and paper studies")
+    ap.add_argument("--studies", nargs="*", default=[], metavar="CONFIG",
+                    help="also time these studies end to end (e.g. config/config.yaml config/paper.yaml)")
     ap.add_argument("--n-flow", type=int, default=2000, help="disks of the dense benchmark system")
     ap.add_argument("--time", type=float, default=10.0, help="simulated time of each shear benchmark [tau]")
     ap.add_argument("--scaling", type=int, nargs="+", default=[500, 2000, 8000],
@@ -240,7 +241,7 @@ def main() -> None:
     print("cores", cores, flush=True)
     studies = {}
     if args.studies:
-        for cf in ("config/config.yaml", "config/paper.yaml"):
+        for cf in args.studies:
             studies[cf] = study_time(cf, work)
             print("study", cf, studies[cf], flush=True)
     write_report(Path(args.out), serial, mpi2, omp2, scaling, cost, heavy, cores, studies)
@@ -253,7 +254,7 @@ def write_report(out: Path, serial, mpi2, omp2, scaling, cost, heavy, cores, stu
         "",
         f"Machine: {machine()}.",
         f"Measured {time.strftime('%Y-%m-%d')} with `python benchmarks/benchmark.py"
-        f"{' --studies' if studies else ''}` (LAMMPS from the PyPI `lammps[mpi]` wheel).",
+        f"{' --studies ' + ' '.join(studies) if studies else ''}` (LAMMPS from the PyPI `lammps[mpi]` wheel).",
         "",
         "## Shear stage against bare LAMMPS (nu = 0.86)",
         "",
