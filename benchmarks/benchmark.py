@@ -229,8 +229,8 @@ def main() -> None:
     scaling = []
     for n in args.scaling:
         r = serial if n == args.n_flow else shear_vs_bare(work, n, n / 40.0, args.time / 4)
-        scaling.append((n, r["workflow_atom_steps_per_s"]))
-        print("scaling", n, r["workflow_atom_steps_per_s"], flush=True)
+        scaling.append((n, r["workflow_atom_steps_per_s"], r["bare_atom_steps_per_s"]))
+        print("scaling", n, r["workflow_atom_steps_per_s"], r["bare_atom_steps_per_s"], flush=True)
     # the ratio: a production-like run (100 frames); the throughput: >= 1e7 contact records
     cost = analysis_cost(serial["run_dir"], bench_cfg(args.n_flow, wall, 100), serial["shear_wall_s"])
     print("analysis", cost, flush=True)
@@ -270,11 +270,14 @@ def write_report(out: Path, serial, mpi2, omp2, scaling, cost, heavy, cores, stu
         f"{mpi2['workflow_atom_steps_per_s'] / serial['workflow_atom_steps_per_s']:.2f}x, "
         f"2 OpenMP threads {omp2['workflow_atom_steps_per_s'] / serial['workflow_atom_steps_per_s']:.2f}x.",
         "",
-        "## Cost growth with N (serial, workflow input)",
+        "## Cost growth with N (serial)",
         "",
-        "| disks | atom-steps/s |",
-        "|---|---|",
-        *[f"| {n} | {rate:.3g} |" for n, rate in scaling],
+        "Constant atom-steps/s means cost linear in N. The workflow column includes the dumps",
+        "(100 frames per run, so shorter runs sample more densely).",
+        "",
+        "| disks | bare input [atom-steps/s] | workflow input [atom-steps/s] |",
+        "|---|---|---|",
+        *[f"| {n} | {bare:.3g} | {rate:.3g} |" for n, rate, bare in scaling],
         "",
         "## Analysis",
         "",
