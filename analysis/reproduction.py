@@ -145,6 +145,38 @@ def main_numbers(results: Path) -> dict:
     return out
 
 
+#: Analysis settings varied by :func:`analysis_sensitivity` (factors on the study's values).
+SENSITIVITY_FACTORS = {"cell_width": (0.5, 2.0), "window_frames": (0.5, 2.0)}
+
+
+def analysis_sensitivity(results: Path, analysis_cfg: dict, runs_glob: str = "steady/*/*/seed~*") -> pd.DataFrame:
+    """How the system values of finished runs move when cells and windows change.
+
+    Each run matching ``runs_glob`` is re-analysed with ``cell_width`` and
+    ``window_frames`` multiplied by the factors of :data:`SENSITIVITY_FACTORS`
+    (one at a time); rows give T_k, T_e, E_e, T_g relative to the study's own
+    analysis.
+    """
+    rows = []
+    for run_dir in sorted(Path(results).glob(runs_glob)):
+        if not (run_dir / "meta.json").exists():
+            continue
+        base = tables.analyze_run(run_dir, analysis_cfg)[1].iloc[0]
+        for key, factors in SENSITIVITY_FACTORS.items():
+            for f in factors:
+                cfg = dict(analysis_cfg)
+                cfg[key] = max(1, int(round(cfg[key] * f))) if key == "window_frames" else cfg[key] * f
+                try:
+                    row = tables.analyze_run(run_dir, cfg)[1].iloc[0]
+                except ValueError as exc:  # e.g. fewer frames than one window
+                    rows.append({"run": run_dir.relative_to(results).as_posix(), "setting": f"{key}={cfg[key]:g}",
+                                 "error": str(exc)})
+                    continue
+                rows.append({"run": run_dir.relative_to(results).as_posix(), "setting": f"{key}={cfg[key]:g}",
+                             **{f"{q}/base": row[q] / base[q] for q in ("T_k", "T_e", "E_e", "T_g")}})
+    return pd.DataFrame(rows)
+
+
 def _md(df: pd.DataFrame) -> str:
     if df.empty:
         return "(no data)\n"
@@ -177,8 +209,17 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("results", type=Path, help="results/<study> directory")
     ap.add_argument("--compare", type=Path, nargs="*", default=(), help="other results/<study> directories")
+    ap.add_argument("--reanalyze", type=Path, metavar="CONFIG",
+                    help="also re-analyse the steady runs with other cell widths and windows "
+                         "(CONFIG: the study's config file, for its analysis settings)")
     args = ap.parse_args(argv)
     print(report(args.results, args.compare))
+    if args.reanalyze:
+        from .config import load_config
+
+        cfg = load_config(args.reanalyze)["analysis"]
+        print("## Sensitivity to the cell width and the window length (steady runs)\n")
+        print(_md(analysis_sensitivity(args.results, cfg)))
 
 
 if __name__ == "__main__":
