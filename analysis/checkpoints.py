@@ -28,6 +28,7 @@ import gzip
 import json
 import os
 import re
+import shutil
 from pathlib import Path
 
 SEGMENTS_FILE = "segments.json"
@@ -84,8 +85,23 @@ def read_run_key(run_dir: str | Path) -> dict | None:
 
 
 def segment_name(kind: str, index: int) -> str:
-    """File name of dump segment ``index`` of ``kind`` (``atoms`` or ``contacts``)."""
-    return f"{kind}.part{index}.dump.gz"
+    """File name of dump segment ``index`` of ``kind`` (``atoms`` or ``contacts``).
+
+    Segments are plain text: compressing inside LAMMPS's time loop (dump custom/gz)
+    cost more than the dynamics at the workflow's sampling (docs/performance.md), so
+    :func:`merge` compresses once the run has finished.
+    """
+    return f"{kind}.part{index}.dump"
+
+
+#: gzip level of the merged dumps: level 1 is several times faster than the default 6
+#: on these digit-heavy files and compresses them almost as well.
+MERGE_GZIP_LEVEL = 1
+
+
+def _open_text(path: str | Path):
+    """A dump opened as text, gzip-compressed or not (by its ``.gz`` suffix)."""
+    return gzip.open(path, "rt") if str(path).endswith(".gz") else open(path)
 
 
 def read_segments(run_dir: str | Path) -> list[dict]:
@@ -121,14 +137,14 @@ def write_segments(run_dir: str | Path, segments: list[dict]) -> None:
 
 
 def iter_dump_frames(path: str | Path):
-    """Yield ``(step, text)`` for each *complete* frame of a LAMMPS text dump (gzip).
+    """Yield ``(step, text)`` for each *complete* frame of a LAMMPS text dump (plain or gzip).
 
     Works for ``dump custom`` and ``dump local``.  Iteration ends silently at a
     truncated frame or a truncated gzip stream: this is a scanner for
     recovering killed runs, not the analysis reader (which raises instead).
     """
     try:
-        with gzip.open(path, "rt") as fh:
+        with _open_text(path) as fh:
             lines: list[str] = []
             step = None
             expected = None  # total lines of the current frame, once known
@@ -159,25 +175,26 @@ def last_complete_step(path: str | Path) -> int | None:
 
 
 def merge(run_dir: str | Path, kind: str, out_name: str) -> None:
-    """Merge the segments of ``kind`` into ``out_name`` (atomically) and delete them.
+    """Merge the segments of ``kind`` into the gzip file ``out_name`` (atomically); delete them.
 
-    A run that was never resumed has one segment, which is simply renamed.
+    A run that was never resumed has one complete segment, which is compressed as it is.
     """
     run_dir = Path(run_dir)
     segments = read_segments(run_dir)
     paths = [run_dir / segment_name(kind, s["index"]) for s in segments]
     out = run_dir / out_name
-    if len(paths) == 1:
-        os.replace(paths[0], out)
-        return
     tmp = out.with_name(out.name + ".tmp")
-    with gzip.open(tmp, "wt", compresslevel=6) as dst:
-        for seg, nxt, path in zip(segments, segments[1:] + [None], paths):
-            stop = nxt["start"] if nxt else None
-            for step, text in iter_dump_frames(path):
-                if stop is not None and step >= stop:
-                    break
-                dst.write(text)
+    if len(paths) == 1:
+        with open(paths[0], "rb") as src, gzip.open(tmp, "wb", compresslevel=MERGE_GZIP_LEVEL) as dst:
+            shutil.copyfileobj(src, dst, 1 << 20)
+    else:
+        with gzip.open(tmp, "wt", compresslevel=MERGE_GZIP_LEVEL) as dst:
+            for nxt, path in zip(segments[1:] + [None], paths):
+                stop = nxt["start"] if nxt else None
+                for step, text in iter_dump_frames(path):
+                    if stop is not None and step >= stop:
+                        break
+                    dst.write(text)
     os.replace(tmp, out)
     for path in paths:
         path.unlink(missing_ok=True)
@@ -215,7 +232,7 @@ def choose_resume(run_dir: str | Path, sample_every: int,
 def clean(run_dir: str | Path) -> None:
     """Remove segments, checkpoints and the segment record (fresh start or after merging)."""
     run_dir = Path(run_dir)
-    for pattern in ("atoms.part*.dump.gz", "contacts.part*.dump.gz", "checkpoint.*.restart"):
+    for pattern in ("atoms.part*.dump", "contacts.part*.dump", "checkpoint.*.restart"):
         for path in run_dir.glob(pattern):
             path.unlink()
     (run_dir / SEGMENTS_FILE).unlink(missing_ok=True)

@@ -113,9 +113,11 @@ def shear_vs_bare(work: Path, n_flow: int, wall_length: float, n_steps_time: flo
         cmd = [resolve_executable("mpirun"), "-np", str(ranks)] + cmd
     subprocess.run(cmd, cwd=bare_dir, check=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
     bare_rate, _ = loop_throughput(bare_dir / "log.lammps")
+    bare_seconds = meta["n_steps"] * (meta["n_flow"] + 2 * meta["n_wall"]) / bare_rate
     return {"n_flow": n_flow, "ranks": ranks, "openmp": " ".join(lmp_args) or "-", "n_steps": meta["n_steps"],
             "frames": meta["n_frames"], "workflow_atom_steps_per_s": workflow_rate,
             "bare_atom_steps_per_s": bare_rate, "ratio": workflow_rate / bare_rate,
+            "stage_ratio": bare_seconds / wall_shear,
             "shear_wall_s": wall_shear, "run_dir": run_dir}
 
 
@@ -258,12 +260,17 @@ def write_report(out: Path, serial, mpi2, omp2, scaling, cost, heavy, cores, stu
         "",
         "## Shear stage against bare LAMMPS (nu = 0.86)",
         "",
-        "| system | MPI ranks | OpenMP | steps | frames | workflow [atom-steps/s] | bare input [atom-steps/s] | ratio |",
-        "|---|---|---|---|---|---|---|---|",
+        "`ratio`: LAMMPS loop throughput of the workflow's input over the bare input's. `stage ratio`:",
+        "bare loop time over the whole shear stage's wall time (Python, LAMMPS start-up, and the gzip",
+        "of the dumps after the run included).",
+        "",
+        "| system | MPI ranks | OpenMP | steps | frames | workflow [atom-steps/s] | bare input [atom-steps/s] | ratio | stage ratio |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in (serial, mpi2, omp2):
         lines.append(f"| {r['n_flow']} disks | {r['ranks']} | {r['openmp']} | {r['n_steps']} | {r['frames']} | "
-                     f"{r['workflow_atom_steps_per_s']:.3g} | {r['bare_atom_steps_per_s']:.3g} | {r['ratio']:.3f} |")
+                     f"{r['workflow_atom_steps_per_s']:.3g} | {r['bare_atom_steps_per_s']:.3g} | {r['ratio']:.3f} | "
+                     f"{r['stage_ratio']:.3f} |")
     lines += [
         "",
         f"On 2 cores, against serial (workflow input): 2 MPI ranks speed up "

@@ -196,7 +196,7 @@ def test_lammps_errors_fail_the_rule_with_lammps_error_line(tmp_path):
     assert proc.returncode != 0
     assert "ERROR: Lost atoms: original 80 current" in out
     _assert_not_complete(work / RUN)
-    assert [p.name for p in work.glob(f"{RUN}/atoms.part*.dump.gz")]  # the partial data is kept aside
+    assert [p.name for p in work.glob(f"{RUN}/atoms.part*.dump")]  # the partial data is kept aside
 
 
 
