@@ -7,10 +7,10 @@
 #   sinfo; srun -n 2 hostname      # check
 #   sudo .ci/slurm/stop.sh
 #
-# State, logs and PID files go to $GT_SLURM_STATE (default /var/tmp/gt-slurm).
+# State, logs and PID files go to $GT_SLURM_STATE (default /var/lib/gt-slurm).
 set -euo pipefail
 HERE=$(cd "$(dirname "$0")" && pwd)
-STATE=${GT_SLURM_STATE:-/var/tmp/gt-slurm}
+STATE=${GT_SLURM_STATE:-/var/lib/gt-slurm}
 CONF=/etc/slurm/slurm.conf
 MARKER="# granular-temperature CI:"
 t0=$(date +%s)

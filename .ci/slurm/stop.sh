@@ -2,7 +2,7 @@
 # Stop the one-node SLURM cluster started by .ci/slurm/start.sh: slurmd, slurmctld, munged, by the
 # PIDs that start.sh recorded (nothing else is killed). Leaves /etc/slurm/slurm.conf in place.
 set -uo pipefail
-STATE=${GT_SLURM_STATE:-/var/tmp/gt-slurm}
+STATE=${GT_SLURM_STATE:-/var/lib/gt-slurm}
 [ "$(id -u)" = 0 ] || { echo "slurm/stop.sh: must run as root" >&2; exit 1; }
 command -v scancel >/dev/null && [ -f "$STATE/slurmctld.pid" ] && timeout 10 scancel --user=root 2>/dev/null
 for name in slurmd slurmctld munged; do
