@@ -18,7 +18,8 @@ from pathlib import Path
 
 from . import checkpoints, params
 from .config import template_dir
-from .lammps_runner import read_summary, run_lammps, write_json_atomic
+from .lammps_runner import (included_templates, read_summary, run_lammps, template_variables,
+                            write_json_atomic)
 
 META = "meta.json"
 ATOMS_DUMP = "atoms.dump.gz"
@@ -157,12 +158,13 @@ def _shear_like(cfg: dict, packing_dir: str | Path, run_dir: str | Path, v_wall:
         "checkpoint_every": checkpoint_every, "checkpoint_file": checkpoints.checkpoint_pattern(),
         "summary_file": SUMMARY,
     }
-    if template == "in.ramp.lmp":
+    template_path = template_dir(cfg) / template
+    if "template_dir" in template_variables(template_path):
+        # declared by in.ramp.lmp for its include; run_lammps points it at the staged copies
         variables["template_dir"] = str(template_dir(cfg))
     # what this run is: a checkpoint written under another config, template or packing
     # (a run edited after a crash) is never continued
-    sources = [template_dir(cfg) / template] + ([template_dir(cfg) / "in.shear.lmp"]
-                                                if template == "in.ramp.lmp" else [])
+    sources = [template_path, *included_templates(template_path)]
     run_key = {"variables": variables, "packing_sha256": _sha256(restart),
                "templates_sha256": [_sha256(p) for p in sources]}
 
@@ -185,8 +187,7 @@ def _shear_like(cfg: dict, packing_dir: str | Path, run_dir: str | Path, v_wall:
     # log.lammps is the latest attempt's; a killed attempt's log is kept beside it
     if index > 0 and (run_dir / LOG).exists():
         (run_dir / LOG).replace(run_dir / f"log.part{index - 1}.lammps")
-    version = run_lammps(template_dir(cfg) / template, variables, run_dir,
-                         **_lammps_kwargs(cfg, parallel=True))
+    version = run_lammps(template_path, variables, run_dir, **_lammps_kwargs(cfg, parallel=True))
     summary = read_summary(run_dir / SUMMARY)
     for kind, name in (("atoms", ATOMS_DUMP), ("contacts", CONTACTS_DUMP)):
         checkpoints.merge(run_dir, kind, name)
