@@ -146,33 +146,31 @@ def read_final(run_dir: str | Path) -> dict[str, np.ndarray]:
     return read_atom_frames(Path(run_dir) / "final.dump")[0][1]
 
 
-def read_atom_frames(path: str | Path) -> list[tuple[int, dict[str, np.ndarray]]]:
-    """All frames of a plain-text ``dump custom``: ``[(step, {column: array}), ...]``."""
+def _text_frames(path: str | Path):
+    """Yield ``(step, column names, rows x columns array)`` of a plain-text LAMMPS dump."""
     lines = Path(path).read_text().splitlines()
-    frames, k = [], 0
+    k = 0
     while k < len(lines):
         assert lines[k].startswith("ITEM: TIMESTEP"), (path, k, lines[k])
         step = int(lines[k + 1])
         n = int(lines[k + 3])
         cols = lines[k + 8].split()[2:]
         data = np.loadtxt(lines[k + 9:k + 9 + n], ndmin=2) if n else np.zeros((0, len(cols)))
-        frames.append((step, {c: data[:, m] for m, c in enumerate(cols)}))
+        yield step, cols, data
         k += 9 + n
-    return frames
+
+
+def read_atom_frames(path: str | Path) -> list[tuple[int, dict[str, np.ndarray]]]:
+    """All frames of a plain-text ``dump custom``: ``[(step, {column: array}), ...]``."""
+    return [(step, {c: data[:, m] for m, c in enumerate(cols)}) for step, cols, data in _text_frames(path)]
 
 
 def read_local_frames(path: str | Path, columns=CONTACT_COLUMNS) -> list[tuple[int, np.ndarray]]:
     """All frames of a plain-text ``dump local``: ``[(step, rows x columns array), ...]``."""
-    lines = Path(path).read_text().splitlines()
-    frames, k = [], 0
-    while k < len(lines):
-        assert lines[k].startswith("ITEM: TIMESTEP"), (path, k, lines[k])
-        step = int(lines[k + 1])
-        n = int(lines[k + 3])
-        data = (np.loadtxt(lines[k + 9:k + 9 + n], ndmin=2) if n
-                else np.zeros((0, len(columns))))
+    frames = []
+    for step, cols, data in _text_frames(path):
+        assert len(cols) == len(columns), (path, step, cols)
         frames.append((step, data))
-        k += 9 + n
     return frames
 
 
