@@ -9,7 +9,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from . import distributions, runs, tables, thermo
@@ -112,8 +111,3 @@ def energy_distribution_table(run_dirs, analysis_cfg: dict) -> tuple[pd.DataFram
     if not hists:
         return pd.DataFrame(), pd.DataFrame()
     return pd.concat(hists, ignore_index=True), pd.concat(moments, ignore_index=True)
-
-
-def finite(df: pd.DataFrame, column: str) -> pd.DataFrame:
-    """Rows where ``column`` is finite (for plotting)."""
-    return df[np.isfinite(df[column])]

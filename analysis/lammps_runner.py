@@ -81,6 +81,23 @@ def resolve_executable(name: str) -> str:
     raise FileNotFoundError(f"lammps.executable/launcher: {name!r} is neither on PATH nor in {beside.parent}")
 
 
+def launcher_prefix(launcher: str, ranks: int) -> str:
+    """The MPI launcher command for ``ranks`` ranks (``lammps.launcher`` with ``{ranks}`` filled).
+
+    The rules hand the same string to Snakemake as the ``mpi`` resource, so the scheduler
+    reserves exactly what the runner starts.
+    """
+    if "{ranks}" not in launcher:
+        raise ValueError("lammps.launcher must contain {ranks} for a run with ranks > 1")
+    return launcher.format(ranks=ranks)
+
+
+def _resolve_first(command: str) -> list[str]:
+    """``command`` split into arguments, its program resolved with :func:`resolve_executable`."""
+    parts = shlex.split(command)
+    return [resolve_executable(parts[0]), *parts[1:]] if parts else []
+
+
 def build_command(template: str | Path, variables: dict, executable: str = "lmp",
                   launcher: str = "", ranks: int = 1, log_file: str = "log.lammps") -> list[str]:
     """The argument list of a LAMMPS run.
@@ -106,13 +123,9 @@ def build_command(template: str | Path, variables: dict, executable: str = "lmp"
         raise ValueError(f"{template}: variables {unknown} are not declared in the template")
     cmd = []
     if ranks > 1:
-        if "{ranks}" not in launcher:
-            raise ValueError("lammps.launcher must contain {ranks} for a run with ranks > 1")
         # the launcher's program is found like the executable (mpirun beside an unactivated venv's python)
-        cmd += [resolve_executable(part) if i == 0 else part
-                for i, part in enumerate(shlex.split(launcher.format(ranks=ranks)))]
-    cmd += [resolve_executable(part) if i == 0 else part
-            for i, part in enumerate(shlex.split(executable))]
+        cmd += _resolve_first(launcher_prefix(launcher, ranks))
+    cmd += _resolve_first(executable)
     cmd += ["-in", str(Path(template).resolve()), "-log", log_file, "-nocite"]
     for name, value in variables.items():
         cmd += ["-var", name, format_value(value)]

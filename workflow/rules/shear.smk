@@ -13,12 +13,15 @@
 # Change ranks/launcher in the config, not with --set-resources: meta.json records the config.
 
 
+from analysis.lammps_runner import launcher_prefix
+
+
 def lammps_mpi_resources():
     """``tasks`` and, for ranks > 1, ``mpi`` (the launcher prefix) of a LAMMPS rule."""
     lm = config["lammps"]
     res = {"tasks": lm["ranks"]}
     if lm["ranks"] > 1:
-        res["mpi"] = lm["launcher"].format(ranks=lm["ranks"])
+        res["mpi"] = launcher_prefix(lm["launcher"], lm["ranks"])
     return res
 
 
