@@ -1,6 +1,6 @@
 # Kondic & Behringer granular-temperature study: prepare -> shear/ramp -> analyze -> aggregate -> figures.
 # The default config is the quick study; `snakemake --cores 2 --configfile config/paper.yaml` runs the paper scale.
-from analysis.config import validate
+from simulation.config import validate
 
 configfile: f"{workflow.basedir}/config/config.yaml"
 

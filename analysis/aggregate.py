@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import distributions, runs, tables, thermo
+from . import distributions, rundir, tables, thermo
 
 #: Quantities averaged into the ramp's y-profiles.
 PROFILE_QUANTITIES = ("E_e", "E_e_mean", "T_k", "T_e", "T_g", "n_c")
@@ -31,7 +31,7 @@ def steady_timeseries(cells_paths) -> pd.DataFrame:
     """
     out = []
     for path in cells_paths:
-        meta = runs.read_meta(Path(path).parent)
+        meta = rundir.read_meta(Path(path).parent)
         ts = tables.system_timeseries(tables.read_table(path))
         ts.insert(0, "nu_run", float(meta["nu"]))
         ts.insert(1, "v_wall", float(meta["v_wall"]))
@@ -46,14 +46,14 @@ def steady_timeseries(cells_paths) -> pd.DataFrame:
     return ts.rename(columns={"nu": "nu_measured", "nu_run": "nu"})
 
 
-def sweeps(system_paths, analysis_cfg: dict) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
+def sweeps(system_paths, settings=None) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
     """Sweep tables: (all run rows, one row per nu and v with c_v and T_m, one fit row per nu)."""
     rows = concat_tables(system_paths)
     if rows.empty:
         return rows, pd.DataFrame(), pd.DataFrame()
     per_v, fits = [], []
     for _, grp in rows.groupby(rows["nu"].round(6)):
-        sw, summary = thermo.sweep_from_config(grp, analysis_cfg)
+        sw, summary = thermo.sweep_from_settings(grp, settings)
         per_v.append(sw)
         fits.append(summary)
     return rows, pd.concat(per_v, ignore_index=True), thermo.fit_summary_frame(fits)
@@ -97,12 +97,12 @@ def ramp_profiles(cells: pd.DataFrame, nu_bins, halfwidth: float) -> pd.DataFram
 ENERGY_KINDS = {"e_kin": "kinetic", "e_el": "elastic"}
 
 
-def energy_distribution_table(run_dirs, analysis_cfg: dict) -> tuple[pd.DataFrame, pd.DataFrame]:
+def energy_distribution_table(run_dirs, settings=None) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Histograms and moments of per-particle energies for each run, labelled by nu."""
     hists, moments = [], []
     for run_dir in run_dirs:
-        meta = runs.read_meta(run_dir)
-        hist, mom = distributions.energy_distributions(run_dir, analysis_cfg)
+        meta = rundir.read_meta(run_dir)
+        hist, mom = distributions.energy_distributions(run_dir, settings)
         hist = hist.assign(kind=hist["quantity"].map(ENERGY_KINDS), nu=float(meta["nu"]),
                            v_wall=float(meta["v_wall"]), seed=int(meta["seed"]))
         hists.append(hist)

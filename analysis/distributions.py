@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import energies, runs, tables
+from . import energies, rundir, tables
 
 
 @dataclass
@@ -153,7 +153,7 @@ def window_energies(buf: list, n_cells: int, k_n: float) -> dict[str, np.ndarray
             "u": du, "v": dv}
 
 
-def energy_distributions(run_dir: str | Path, analysis_cfg: dict, n_bins: int = 60, log: bool = True,
+def energy_distributions(run_dir: str | Path, settings=None, n_bins: int = 60, log: bool = True,
                          kin_edges=None, el_edges=None, decades: tuple[float, float] = (-4.0, 2.0),
                          backend: str = "numpy") -> tuple[pd.DataFrame, pd.DataFrame]:
     """Histograms and moments of per-particle energies over a run's analysed windows.
@@ -162,8 +162,8 @@ def energy_distributions(run_dir: str | Path, analysis_cfg: dict, n_bins: int = 
     ----------
     run_dir : path
         Finished run.
-    analysis_cfg : dict
-        ``analysis`` config section (cells and windows as in :func:`tables.analyze_run`).
+    settings : AnalysisSettings or dict, optional
+        Cells and windows as in :func:`tables.analyze_run`.
     n_bins : int
         Bins per quantity when edges are not given.
     log : bool
@@ -184,21 +184,11 @@ def energy_distributions(run_dir: str | Path, analysis_cfg: dict, n_bins: int = 
         One row per quantity (``e_kin, e_el, u, v``): ``n, mean, variance,
         skewness, excess_kurtosis, n_zero, underflow, overflow``.
     """
-    meta = runs.read_meta(run_dir)
-    grid = tables.cell_grid(meta, analysis_cfg)
-    wins = tables.analysed_windows(meta, analysis_cfg)
-    frame_to_window = {f: w for w, rng in enumerate(wins) for f in rng}
+    meta = rundir.read_meta(run_dir)
+    grid = tables.cell_grid(meta, settings)
     hists, vel = {}, {"u": Moments(), "v": Moments()}
-    buf = []
-    for fs in tables.iter_samples(run_dir, analysis_cfg, backend, meta, first_frame=wins[0].start):
-        w = frame_to_window.get(fs.frame)
-        if w is None:
-            continue
-        buf.append(fs)
-        if len(buf) < len(wins[w]):
-            continue
+    for _, buf in tables.iter_windows(run_dir, settings, backend, meta):
         e = window_energies(buf, grid.n_cells, float(meta["k_n"]))
-        buf = []
         if not hists:
             for name, edges in (("e_kin", kin_edges), ("e_el", el_edges)):
                 if edges is None:

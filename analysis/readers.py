@@ -1,6 +1,6 @@
 """Streaming readers of the LAMMPS dumps a shear run writes.
 
-Two files per run (see :mod:`analysis.runs`):
+Two files per run (named in its ``meta.json``, see :mod:`analysis.rundir`):
 
 ``atoms.dump.gz``
     ``dump custom``: ``id type radius mass x y z vx vy vz omegaz`` per atom,
@@ -44,7 +44,7 @@ from typing import Iterator
 import numpy as np
 import pandas as pd
 
-from . import runs
+from . import rundir
 
 #: Columns the analysis needs from the per-atom dump (z, vz are ignored in 2D).
 ATOM_COLUMNS = ("id", "type", "radius", "mass", "x", "y", "vx", "vy", "omegaz")
@@ -187,6 +187,52 @@ def _parse_rows(path, frames, n_cols) -> list[np.ndarray]:
     return [table[bounds[k]:bounds[k + 1]] for k in range(len(frames))]
 
 
+def iter_raw_frames(path: str | Path) -> Iterator[tuple[int, list[bytes], int, bytes]]:
+    """Yield ``(timestep, header_lines, n_rows, row_bytes)`` for each frame of a text dump.
+
+    The one dump scanner of the project: :func:`iter_dump_blocks` parses its
+    frames, :func:`iter_complete_frames` recovers the frames of a killed run.
+    Works for ``dump custom`` (``ITEM: NUMBER OF ATOMS``) and ``dump local``
+    (``ITEM: NUMBER OF ENTRIES``), gzip or plain.
+
+    Raises
+    ------
+    DumpError
+        On a truncated or corrupt gzip stream, a frame cut short or a malformed header.
+    """
+    last = None
+    try:
+        with io.BufferedReader(open_dump(path), buffer_size=READ_BUFFER) as fh:
+            while True:
+                head = list(itertools.islice(fh, _HEADER_LINES))
+                if not head:
+                    break
+                step, n_rows = _frame_size(path, last, head)
+                body = b"".join(itertools.islice(fh, n_rows))
+                n_lines = body.count(b"\n")
+                if n_lines != n_rows:
+                    raise DumpError(f"{path}: timestep {step}: file ends after {n_lines} "
+                                    f"of {n_rows} rows (truncated)")
+                last = step
+                yield step, head, n_rows, body
+    except (EOFError, OSError, zlib.error) as exc:
+        raise DumpError(f"{path}: truncated or corrupt gzip stream after timestep {last}: {exc}") from None
+
+
+def iter_complete_frames(path: str | Path) -> Iterator[tuple[int, bytes]]:
+    """Yield ``(timestep, frame_bytes)`` of every frame up to the first damaged one.
+
+    The lenient form of :func:`iter_raw_frames`, for recovering the dump of a
+    killed run: iteration ends silently at a truncated frame or gzip stream
+    (or if the file does not exist), where the analysis readers raise instead.
+    """
+    try:
+        for step, head, _, body in iter_raw_frames(path):
+            yield step, b"".join(head) + body
+    except (DumpError, FileNotFoundError):
+        return
+
+
 def iter_dump_blocks(path: str | Path, item: str, needed) -> Iterator[tuple[int, np.ndarray, dict, np.ndarray]]:
     """Yield ``(timestep, box, column_index, table)`` for each frame of a dump.
 
@@ -212,7 +258,6 @@ def iter_dump_blocks(path: str | Path, item: str, needed) -> Iterator[tuple[int,
     DumpError
         On a truncated/corrupt gzip stream or a frame with the wrong layout.
     """
-    last = None
     batch, batch_bytes, batch_cols = [], 0, None  # frames read, not yet parsed
 
     def flush():
@@ -221,51 +266,44 @@ def iter_dump_blocks(path: str | Path, item: str, needed) -> Iterator[tuple[int,
         batch.clear()
         return out
 
-    try:
-        with io.BufferedReader(open_dump(path), buffer_size=READ_BUFFER) as fh:
-            while True:
-                head = list(itertools.islice(fh, _HEADER_LINES))
-                if not head:
-                    break
-                step, box, cols, n_rows = _frame_header(path, last, head, item, needed)
-                body = b"".join(itertools.islice(fh, n_rows))
-                n_lines = body.count(b"\n")
-                if n_lines != n_rows:
-                    raise DumpError(f"{path}: timestep {step}: file ends after {n_lines} "
-                                    f"of {n_rows} rows (truncated)")
-                last = step
-                if batch and cols != batch_cols:  # columns changed: parse what we have first
-                    yield from flush()
-                    batch_bytes = 0
-                batch.append((step, box, cols, n_rows, body))
-                batch_cols = cols
-                batch_bytes += len(body)
-                if batch_bytes >= BATCH_BYTES:
-                    yield from flush()
-                    batch_bytes = 0
-    except (EOFError, OSError, zlib.error) as exc:
-        raise DumpError(f"{path}: truncated or corrupt gzip stream after timestep {last}: {exc}") from None
+    for step, head, n_rows, body in iter_raw_frames(path):
+        box, cols = _frame_layout(path, step, head, item, needed)
+        if batch and cols != batch_cols:  # columns changed: parse what we have first
+            yield from flush()
+            batch_bytes = 0
+        batch.append((step, box, cols, n_rows, body))
+        batch_cols = cols
+        batch_bytes += len(body)
+        if batch_bytes >= BATCH_BYTES:
+            yield from flush()
+            batch_bytes = 0
     if batch:
         yield from flush()
 
 
-def _frame_header(path, last, head, item, needed):
-    """Timestep, box, column index and row count of a frame from its 9 header lines."""
-    count_item = "ATOMS" if item == "ATOMS" else "ENTRIES"
+def _frame_size(path, last, head) -> tuple[int, int]:
+    """Timestep and row count of a frame from its 9 header lines."""
     if not head[0].startswith(b"ITEM: TIMESTEP"):
         raise DumpError(f"{path}: after timestep {last}: expected 'ITEM: TIMESTEP', got {head[0][:60]!r}")
     where = f"{path}: timestep {head[1].strip().decode() if len(head) > 1 else '?'}"
     if len(head) < _HEADER_LINES:
         raise DumpError(f"{where}: file ends inside the frame header (truncated)")
     try:
-        step = int(head[1])
-        n_rows = int(head[3])
+        return int(head[1]), int(head[3])
+    except ValueError as exc:
+        raise DumpError(f"{where}: malformed frame header ({exc})") from None
+
+
+def _frame_layout(path, step, head, item, needed) -> tuple[np.ndarray, dict[str, int]]:
+    """Box and column index of a frame of kind ``item`` from its header lines."""
+    where = f"{path}: timestep {step}"
+    try:
         box = np.array([head[5].split()[:2], head[6].split()[:2], head[7].split()[:2]], dtype=float)
     except ValueError as exc:
         raise DumpError(f"{where}: malformed frame header ({exc})") from None
-    if not head[2].startswith(b"ITEM: NUMBER OF " + count_item.encode()):
-        raise DumpError(f"{where}: expected 'ITEM: NUMBER OF {count_item}', got {head[2].strip()!r}")
-    return step, box, _column_index(path, step, head[8].decode(), item, needed), n_rows
+    if not head[2].startswith(b"ITEM: NUMBER OF " + item.encode()):
+        raise DumpError(f"{where}: expected 'ITEM: NUMBER OF {item}', got {head[2].strip()!r}")
+    return box, _column_index(path, step, head[8].decode(), item, needed)
 
 
 # --------------------------------------------------------------------------
@@ -416,7 +454,7 @@ def iter_run_frames(run_dir: str | Path, backend: str = "numpy",
         On the first inconsistency, naming the file and timestep.
     """
     run_dir = Path(run_dir)
-    meta = runs.read_meta(run_dir) if meta is None else meta
+    meta = rundir.read_meta(run_dir) if meta is None else meta
     a_path = run_dir / meta["files"]["atoms"]
     c_path = run_dir / meta["files"]["contacts"]
     every = int(meta["sample_every"])

@@ -2,9 +2,10 @@
 
 Each function reads the aggregate tables the workflow wrote under
 ``results/<study>/tables`` and returns plain numbers; :func:`report` prints
-them all as Markdown.  Run ``python -m analysis.reproduction results/paper``
-(add ``--compare results/other ...`` for a side-by-side table of the main
-numbers, as in the sensitivity section of ``docs/reproduction.md``).
+them all as Markdown.  From the command line:
+``python -m simulation.reproduce results/paper`` (add ``--compare
+results/other ...`` for a side-by-side table of the main numbers, as in the
+sensitivity section of ``docs/reproduction.md``).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from . import tables, thermo
+from .settings import AnalysisSettings, resolve
 
 
 def _table(results: Path, name: str) -> pd.DataFrame:
@@ -149,7 +151,8 @@ def main_numbers(results: Path) -> dict:
 SENSITIVITY_FACTORS = {"cell_width": (0.5, 2.0), "window_frames": (0.5, 2.0)}
 
 
-def analysis_sensitivity(results: Path, analysis_cfg: dict, runs_glob: str = "steady/*/*/seed~*") -> pd.DataFrame:
+def analysis_sensitivity(results: Path, settings: AnalysisSettings | dict | None = None,
+                         runs_glob: str = "steady/*/*/seed~*") -> pd.DataFrame:
     """How the system values of finished runs move when cells and windows change.
 
     Each run matching ``runs_glob`` is re-analysed with ``cell_width`` and
@@ -161,23 +164,26 @@ def analysis_sensitivity(results: Path, analysis_cfg: dict, runs_glob: str = "st
     for run_dir in sorted(Path(results).glob(runs_glob)):
         if not (run_dir / "meta.json").exists():
             continue
-        base = tables.analyze_run(run_dir, analysis_cfg)[1].iloc[0]
+        base_settings = resolve(settings)
+        base = tables.analyze_run(run_dir, base_settings)[1].iloc[0]
+        run = run_dir.relative_to(results).as_posix()
         for key, factors in SENSITIVITY_FACTORS.items():
             for f in factors:
-                cfg = dict(analysis_cfg)
-                cfg[key] = max(1, int(round(cfg[key] * f))) if key == "window_frames" else cfg[key] * f
+                old = getattr(base_settings, key)
+                new = max(1, int(round(old * f))) if key == "window_frames" else old * f
+                label = f"{key}={new:g}"
                 try:
-                    row = tables.analyze_run(run_dir, cfg)[1].iloc[0]
+                    row = tables.analyze_run(run_dir, base_settings.replace(**{key: new}))[1].iloc[0]
                 except ValueError as exc:  # e.g. fewer frames than one window
-                    rows.append({"run": run_dir.relative_to(results).as_posix(), "setting": f"{key}={cfg[key]:g}",
-                                 "error": str(exc)})
+                    rows.append({"run": run, "setting": label, "error": str(exc)})
                     continue
-                rows.append({"run": run_dir.relative_to(results).as_posix(), "setting": f"{key}={cfg[key]:g}",
+                rows.append({"run": run, "setting": label,
                              **{f"{q}/base": row[q] / base[q] for q in ("T_k", "T_e", "E_e", "T_g")}})
     return pd.DataFrame(rows)
 
 
-def _md(df: pd.DataFrame) -> str:
+def markdown_table(df: pd.DataFrame) -> str:
+    """A table as Markdown, floats with 3 significant digits."""
     if df.empty:
         return "(no data)\n"
     cols = list(df.columns)
@@ -192,35 +198,14 @@ def report(results: Path, compare=()) -> str:
     """Every reproduction number of ``results`` (and a comparison with other studies) as Markdown."""
     parts = [f"# Reproduction numbers of {results}\n",
              f"Crossover nu_c (E_e = T_k during the ramp): {crossover_nu(results):.4f}\n",
-             "## y-dependence (ramp profiles)\n", _md(y_dependence(results)),
-             "## Steady runs\n", _md(steady_ratios(results)),
-             "## Power-law and ln v fits\n", _md(fits(results)),
-             "## ln v fit quality (slow half of the speeds)\n", _md(lnv_quality(results)),
-             "## Temperature ratios at the sweep endpoints\n", _md(temperature_ratios(results)),
-             "## Which T_m form\n", _md(tm_form_agreement(results)),
-             "## Strain covered\n", _md(strains(results))]
+             "## y-dependence (ramp profiles)\n", markdown_table(y_dependence(results)),
+             "## Steady runs\n", markdown_table(steady_ratios(results)),
+             "## Power-law and ln v fits\n", markdown_table(fits(results)),
+             "## ln v fit quality (slow half of the speeds)\n", markdown_table(lnv_quality(results)),
+             "## Temperature ratios at the sweep endpoints\n", markdown_table(temperature_ratios(results)),
+             "## Which T_m form\n", markdown_table(tm_form_agreement(results)),
+             "## Strain covered\n", markdown_table(strains(results))]
     if compare:
         table = pd.DataFrame([main_numbers(Path(r)) for r in (results, *compare)]).set_index("study").T
-        parts += ["## Main numbers side by side\n", _md(table.reset_index().rename(columns={"index": "quantity"}))]
+        parts += ["## Main numbers side by side\n", markdown_table(table.reset_index().rename(columns={"index": "quantity"}))]
     return "\n".join(parts)
-
-
-def main(argv=None) -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("results", type=Path, help="results/<study> directory")
-    ap.add_argument("--compare", type=Path, nargs="*", default=(), help="other results/<study> directories")
-    ap.add_argument("--reanalyze", type=Path, metavar="CONFIG",
-                    help="also re-analyse the steady runs with other cell widths and windows "
-                         "(CONFIG: the study's config file, for its analysis settings)")
-    args = ap.parse_args(argv)
-    print(report(args.results, args.compare))
-    if args.reanalyze:
-        from .config import load_config
-
-        cfg = load_config(args.reanalyze)["analysis"]
-        print("## Sensitivity to the cell width and the window length (steady runs)\n")
-        print(_md(analysis_sensitivity(args.results, cfg)))
-
-
-if __name__ == "__main__":
-    main()

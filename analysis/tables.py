@@ -14,8 +14,6 @@ in ``tau``; nothing is scaled by ``v^2`` here (figures do that).
 
 from __future__ import annotations
 
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterator
@@ -23,7 +21,8 @@ from typing import Iterator
 import numpy as np
 import pandas as pd
 
-from . import cells, config, contacts, energies, readers, runs
+from . import cells, contacts, energies, readers, rundir
+from .settings import AnalysisSettings, resolve
 
 #: Quantities averaged to system values (particle-weighted) with block errors.
 SYSTEM_QUANTITIES = ("T_k", "T_e", "T_g", "E_e", "E_e_mean", "E_kin", "U", "dU2", "n_c", "x_mean")
@@ -72,36 +71,31 @@ class FrameSamples:
     inst_x: np.ndarray
 
 
-def _settings(analysis_cfg: dict) -> dict:
-    # a partial dict (e.g. from a notebook) is completed with the config schema's defaults
-    return config.with_defaults("analysis", analysis_cfg)
-
-
-def cell_grid(meta: dict, analysis_cfg: dict) -> cells.CellGrid:
+def cell_grid(meta: dict, settings: AnalysisSettings | dict | None = None) -> cells.CellGrid:
     """The run's cell grid: strips from the smallest gap of the run (meta ``H``, ``H_end``)."""
-    cfg = _settings(analysis_cfg)
+    cfg = resolve(settings)
     H_min = min(float(meta["H"]), float(meta.get("H_end", meta["H"])))
-    return cells.CellGrid(cells.n_strips(H_min, float(cfg["cell_width"])), int(cfg["x_bins"]),
-                          float(meta["L_x"]))
+    return cells.CellGrid(cells.n_strips(H_min, cfg.cell_width), cfg.x_bins, float(meta["L_x"]))
 
 
-def analysed_windows(meta: dict, analysis_cfg: dict) -> list[range]:
+def analysed_windows(meta: dict, settings: AnalysisSettings | dict | None = None) -> list[range]:
     """Frame windows analysed: transient dropped for steady/sweep, nothing for ramp."""
-    cfg = _settings(analysis_cfg)
+    cfg = resolve(settings)
     n_frames = int(meta["n_frames"])
-    skip = 0 if meta["protocol"] == "ramp" else cells.n_transient(n_frames, float(cfg["transient_fraction"]))
-    return cells.windows(n_frames, skip, int(cfg["window_frames"]))
+    skip = 0 if meta["protocol"] == "ramp" else cells.n_transient(n_frames, cfg.transient_fraction)
+    return cells.windows(n_frames, skip, cfg.window_frames)
 
 
-def iter_samples(run_dir: str | Path, analysis_cfg: dict, backend: str = "numpy",
-                 meta: dict | None = None, first_frame: int = 0) -> Iterator[FrameSamples]:
+def iter_samples(run_dir: str | Path, settings: AnalysisSettings | dict | None = None,
+                 backend: str = "numpy", meta: dict | None = None,
+                 first_frame: int = 0) -> Iterator[FrameSamples]:
     """Stream a run as :class:`FrameSamples`, one per frame from ``first_frame`` on.
 
     Frames before ``first_frame`` are read (the strain is accumulated over
     them) but not turned into samples.
     """
-    meta = runs.read_meta(run_dir) if meta is None else meta
-    grid = cell_grid(meta, analysis_cfg)
+    meta = rundir.read_meta(run_dir) if meta is None else meta
+    grid = cell_grid(meta, settings)
     d_wall, L_x = float(meta["d_wall"]), float(meta["L_x"])
     v_wall, dt = float(meta["v_wall"]), float(meta["dt"])
     strain, prev = 0.0, None
@@ -144,18 +138,40 @@ def _window_rows(buf: list[FrameSamples], w: int, grid: cells.CellGrid, k_n: flo
             "cell": strip, "x_bin": x_bin, "y_lo": y_lo[strip], "y_hi": y_hi[strip], **stats}
 
 
-def analyze_run(run_dir: str | Path, analysis_cfg: dict, backend: str = "numpy") -> tuple[pd.DataFrame, pd.DataFrame]:
+def iter_windows(run_dir: str | Path, settings: AnalysisSettings | dict | None = None,
+                 backend: str = "numpy", meta: dict | None = None
+                 ) -> Iterator[tuple[int, list[FrameSamples]]]:
+    """Stream the analysed windows of a run: ``(window index, its frames' samples)``.
+
+    Only one window's samples are held at a time; the incomplete trailing
+    window and the transient (see :func:`analysed_windows`) are skipped.
+    """
+    meta = rundir.read_meta(run_dir) if meta is None else meta
+    wins = analysed_windows(meta, settings)
+    frame_to_window = {f: w for w, rng in enumerate(wins) for f in rng}
+    buf: list[FrameSamples] = []
+    for fs in iter_samples(run_dir, settings, backend, meta, first_frame=wins[0].start):
+        w = frame_to_window.get(fs.frame)
+        if w is None:
+            continue  # the incomplete trailing window
+        buf.append(fs)
+        if len(buf) == len(wins[w]):
+            yield w, buf
+            buf = []
+
+
+def analyze_run(run_dir: str | Path, settings: AnalysisSettings | dict | None = None,
+                backend: str = "numpy") -> tuple[pd.DataFrame, pd.DataFrame]:
     """Cell-window table and system row of one finished run.
 
     Parameters
     ----------
     run_dir : path
         Run directory with ``meta.json`` and both dumps.
-    analysis_cfg : dict
-        The ``analysis`` section of a validated config; keys used here:
-        ``cell_width`` [d_m], ``x_bins``, ``window_frames`` (N_t),
+    settings : AnalysisSettings or dict, optional
+        Used here: ``cell_width`` [d_m], ``x_bins``, ``window_frames`` (N_t),
         ``transient_fraction`` (leading fraction of frames dropped for
-        steady/sweep; a ramp keeps all frames), ``beta``.
+        steady/sweep; a ramp keeps all frames), ``beta``, ``du2``.
     backend : {"numpy", "mdanalysis"}
         Per-atom dump parser (identical results).
 
@@ -175,21 +191,12 @@ def analyze_run(run_dir: str | Path, analysis_cfg: dict, backend: str = "numpy")
     analysis.readers.DumpError
         On truncated or inconsistent dumps.
     """
-    meta = runs.read_meta(run_dir)
-    cfg = _settings(analysis_cfg)
+    meta = rundir.read_meta(run_dir)
+    cfg = resolve(settings)
     grid = cell_grid(meta, cfg)
-    wins = analysed_windows(meta, cfg)
-    frame_to_window = {f: w for w, rng in enumerate(wins) for f in rng}
-    k_n, beta = float(meta["k_n"]), float(cfg["beta"])
-    rows, buf = [], []
-    for fs in iter_samples(run_dir, cfg, backend, meta, first_frame=wins[0].start):
-        w = frame_to_window.get(fs.frame)
-        if w is None:
-            continue  # the incomplete trailing window
-        buf.append(fs)
-        if len(buf) == len(wins[w]):
-            rows.append(pd.DataFrame(_window_rows(buf, w, grid, k_n, beta)))
-            buf = []
+    k_n = float(meta["k_n"])
+    rows = [pd.DataFrame(_window_rows(buf, w, grid, k_n, cfg.beta))
+            for w, buf in iter_windows(run_dir, cfg, backend, meta)]
     cells_df = pd.concat(rows, ignore_index=True)
     cells_df.insert(6, "v_wall", float(meta["v_wall"]))
     return cells_df, system_summary(cells_df, meta, cfg)
@@ -236,7 +243,8 @@ def block_average(values) -> tuple[float, float]:
     return float(np.mean(v)), err
 
 
-def system_summary(cells_df: pd.DataFrame, meta: dict, analysis_cfg: dict | None = None) -> pd.DataFrame:
+def system_summary(cells_df: pd.DataFrame, meta: dict,
+                   settings: AnalysisSettings | dict | None = None) -> pd.DataFrame:
     """The run's system row: window means of the system values with block errors.
 
     Returns
@@ -248,7 +256,7 @@ def system_summary(cells_df: pd.DataFrame, meta: dict, analysis_cfg: dict | None
         ``n_windows, window_frames, n_cells``, then ``Q`` and ``Q_err`` for each
         of :data:`SYSTEM_QUANTITIES`.
     """
-    cfg = _settings(analysis_cfg)
+    cfg = resolve(settings)
     ts = system_timeseries(cells_df)
     n_cells = int(cells_df.groupby("window").size().iloc[0])
     t0, t1 = ts["t_start"].iloc[0], ts["t_end"].iloc[-1]
@@ -257,7 +265,7 @@ def system_summary(cells_df: pd.DataFrame, meta: dict, analysis_cfg: dict | None
            "v_wall": float(meta["v_wall"]), "v_star": float(meta.get("v_star", np.nan)),
            "seed": int(meta["seed"]), "strain": float(meta["strain"]),
            "strain_analysed": float(meta["v_wall"]) * (t1 - t0) / H_mean,
-           "n_windows": len(ts), "window_frames": int(cfg["window_frames"]), "n_cells": n_cells}
+           "n_windows": len(ts), "window_frames": cfg.window_frames, "n_cells": n_cells}
     for q in SYSTEM_QUANTITIES:
         row[q], row[q + "_err"] = block_average(ts[q])
     return pd.DataFrame([row])
@@ -270,19 +278,8 @@ def write_table(df: pd.DataFrame, path: str | Path) -> None:
     pandas >= 3 parses them exactly, so a table read back is the table written
     (tested).
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", newline="") as fh:
-            df.to_csv(fh, index=False)
-            fh.flush()
-            os.fsync(fh.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+    with rundir.atomic_write(path, newline="") as fh:
+        df.to_csv(fh, index=False)
 
 
 def read_table(path: str | Path) -> pd.DataFrame:

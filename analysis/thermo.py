@@ -38,11 +38,10 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from . import config
+from .settings import TM_FORMS, AnalysisSettings, resolve
 
 #: Columns carried from the system rows into the sweep table (with ``_err``).
 SWEEP_QUANTITIES = ("T_k", "T_e", "T_g", "U", "E_kin", "E_e_mean", "dU2")
-TM_FORMS = ("sqrt_ratio", "printed")
 
 
 @dataclass
@@ -311,11 +310,12 @@ def sweep_table(system_rows: pd.DataFrame, tm_form: str = "sqrt_ratio", fit_min_
     return sw.reset_index(drop=True), summary
 
 
-def sweep_from_config(system_rows: pd.DataFrame, analysis_cfg: dict) -> tuple[pd.DataFrame, dict]:
-    """:func:`sweep_table` with ``tm_form``, ``fit_min_U``, ``slow_fraction`` from the config's ``analysis`` section."""
-    cfg = config.with_defaults("analysis", analysis_cfg)
-    return sweep_table(system_rows, tm_form=cfg["tm_form"], fit_min_U=float(cfg["fit_min_U"]),
-                       slow_fraction=float(cfg["slow_fraction"]))
+def sweep_from_settings(system_rows: pd.DataFrame,
+                        settings: AnalysisSettings | dict | None = None) -> tuple[pd.DataFrame, dict]:
+    """:func:`sweep_table` with ``tm_form``, ``fit_min_U``, ``slow_fraction`` from the analysis settings."""
+    cfg = resolve(settings)
+    return sweep_table(system_rows, tm_form=cfg.tm_form, fit_min_U=cfg.fit_min_U,
+                       slow_fraction=cfg.slow_fraction)
 
 
 def fit_summary_frame(summaries) -> pd.DataFrame:

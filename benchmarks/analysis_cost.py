@@ -17,8 +17,9 @@ import time
 import tracemalloc
 from pathlib import Path
 
-from analysis import config, readers, tables
-from analysis import runs as stages
+from analysis import readers, rundir, tables
+from simulation import config
+from simulation import runs as stages
 
 REPO = Path(__file__).resolve().parent.parent
 
@@ -28,7 +29,7 @@ def make_run(work: Path, frames: int) -> tuple[Path, float]:
     cfg["system"].update(n_flow=300, wall_length=20.0)
     cfg["output"].update(frames=frames, min_sample_tc=1.0, checkpoints=0)
     pack = work / "pack083"
-    if not (pack / stages.META).exists():
+    if not (pack / rundir.META).exists():
         stages.prepare(cfg, 0.83, 1, pack)
     run = work / f"run{frames}"
     t0 = time.perf_counter()

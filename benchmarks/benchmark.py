@@ -36,8 +36,9 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
 
-from analysis import config, params, runs  # noqa: E402
-from analysis.lammps_runner import resolve_executable  # noqa: E402
+from analysis import rundir  # noqa: E402
+from simulation import config, params, runs  # noqa: E402
+from simulation.lammps_runner import resolve_executable  # noqa: E402
 
 LOOP_RE = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 
@@ -92,7 +93,7 @@ def shear_vs_bare(work: Path, n_flow: int, wall_length: float, n_steps_time: flo
         cfg["lammps"]["ranks"] = ranks
         cfg["lammps"]["launcher"] = f"{resolve_executable('mpirun')} -np {{ranks}}"
     pack = work / f"pack_{n_flow}"
-    if not (pack / runs.META).exists():
+    if not (pack / rundir.META).exists():
         runs.prepare(cfg, 0.86, 1, pack)
     tag = f"{n_flow}_r{ranks}{'_omp' if lmp_args else ''}"
     run_dir = work / f"shear_{tag}"
@@ -100,12 +101,12 @@ def shear_vs_bare(work: Path, n_flow: int, wall_length: float, n_steps_time: flo
     t0 = time.perf_counter()
     meta = runs.shear(cfg, pack, run_dir, 1.0, strain=1e9, max_time=n_steps_time, protocol="bench")
     wall_shear = time.perf_counter() - t0
-    workflow_rate, _ = loop_throughput(run_dir / runs.LOG)
+    workflow_rate, _ = loop_throughput(run_dir / rundir.LOG)
     contact = params.ContactModel.from_config(cfg["contact"])
     bare_dir = work / f"bare_{tag}"
     bare_dir.mkdir(exist_ok=True)
     (bare_dir / "in.bare.lmp").write_text(BARE_INPUT.format(
-        restart=(pack / runs.RESTART).resolve(), k_n=contact.k_n, gamma_n=contact.gamma_n,
+        restart=(pack / rundir.PACKING_RESTART).resolve(), k_n=contact.k_n, gamma_n=contact.gamma_n,
         mu=contact.mu, skin=cfg["contact"]["skin"], dt=contact.dt, v_wall=1.0,
         n_steps=meta["n_steps"]))
     cmd = [resolve_executable("lmp"), *lmp_args, "-in", "in.bare.lmp", "-log", "log.lammps", "-screen", "none"]
@@ -125,7 +126,7 @@ def analysis_cost(run_dir: Path, cfg: dict, sim_seconds: float) -> dict:
     """Analysis of one run: time, contacts/s, frames/s, peak memory (in a child process)."""
     code = (
         "import json, resource, sys, time\n"
-        "from analysis import config, tables, runs, readers\n"
+        "from analysis import readers, tables\n"
         "cfg = json.loads(sys.argv[2])\n"
         "t0 = time.perf_counter()\n"
         "cells, system = tables.analyze_run(sys.argv[1], cfg['analysis'])\n"
@@ -137,7 +138,7 @@ def analysis_cost(run_dir: Path, cfg: dict, sim_seconds: float) -> dict:
     out = subprocess.run([sys.executable, "-c", code, str(run_dir), json.dumps(cfg)],
                          capture_output=True, text=True, check=True, cwd=REPO)
     res = json.loads(out.stdout.strip().splitlines()[-1])
-    meta = runs.read_meta(run_dir)
+    meta = rundir.read_meta(run_dir)
     res.update(frames=meta["n_frames"], contacts_per_s=res["contacts"] / res["seconds"],
                frames_per_s=meta["n_frames"] / res["seconds"],
                analysis_over_simulation=res["seconds"] / sim_seconds)
@@ -151,7 +152,7 @@ def dump_heavy_run(work: Path, n_flow: int, wall_length: float, frames: int) -> 
     contact = params.ContactModel.from_config(cfg["contact"])
     every = -(-contact.t_c // contact.dt)
     pack = work / f"pack_{n_flow}"
-    if not (pack / runs.META).exists():
+    if not (pack / rundir.META).exists():
         runs.prepare(cfg, 0.86, 1, pack)
     run_dir = work / f"dump_heavy_{n_flow}"
     shutil.rmtree(run_dir, ignore_errors=True)

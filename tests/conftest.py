@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from analysis import config, runs
+from simulation import config, runs
 
 TESTS_DIR = Path(__file__).resolve().parent
 REPO_ROOT = TESTS_DIR.parent

@@ -3,7 +3,7 @@
 Each test builds a few disks with the project's contact model (the same
 ``pair_style gran/hooke k_n NULL gamma_n NULL mu 1``, ``fix nve/sphere disc``,
 ``fix enforce2d`` and ``set density/disc 4/pi`` as the templates), runs the
-real ``lmp`` through :func:`analysis.lammps_runner.run_lammps` and reads plain
+real ``lmp`` through :func:`simulation.lammps_runner.run_lammps` and reads plain
 text dumps with numpy.  Units: lj, d_m = 1, m(d_m) = 1.
 """
 
@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from analysis import params
-from analysis.lammps_runner import run_lammps
+from simulation import params
+from simulation.lammps_runner import run_lammps
 
 FLOAT = "%.17g"
 
@@ -181,7 +181,7 @@ def head_on_pairs(diameters: tuple[float, float], n_pairs: int, v_rel: float, dt
     Pair ``i`` starts with a gap ``(first_gap_steps + f_i) v_rel dt`` with
     ``f_i = 1 - (i + 1/2)/n_pairs``, so the overlap at its first contact step
     is the fraction ``phase_i = (i + 1/2) / n_pairs`` of ``v_rel dt`` (the
-    ``phase`` of :func:`analysis.params.restitution_velocity_verlet`).  The
+    ``phase`` of :func:`simulation.params.restitution_velocity_verlet`).  The
     centre of mass of each pair is at rest.
 
     Returns

@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from analysis import config, runs
-from analysis.config import ConfigError
-from analysis.lammps_runner import LammpsError, build_command, run_lammps, template_variables
+from simulation import config, runs
+from simulation.config import ConfigError
+from simulation.lammps_runner import LammpsError, build_command, run_lammps, template_variables
 
 TESTS_DIR = Path(__file__).resolve().parent
 REPO_ROOT = TESTS_DIR.parent

@@ -14,7 +14,7 @@ import math
 import numpy as np
 import pytest
 
-from analysis import config, params
+from simulation import config, params
 from lammps_snippets import (Disk, Snippet, applied_forces, head_on_pairs, pair_box,
                              read_atom_frames, read_final, read_local_frames)
 
@@ -87,7 +87,7 @@ def test_equal_pair_phase_averaged_restitution_is_e_n(tmp_path):
     assert np.all(e > 0.989 * model.e_n) and np.all(e < 1.02 * model.e_n)
     # ... and the band is real: the phase dependence exceeds 1% peak to peak
     assert e.max() - e.min() > 0.01 * model.e_n
-    # LAMMPS is exactly the velocity-Verlet recursion of analysis.params, phase by phase
+    # LAMMPS is exactly the velocity-Verlet recursion of simulation.params, phase by phase
     predicted = [params.restitution_velocity_verlet(model.k_n, model.gamma_n, m_eff, model.dt, p)
                  for p in phases]
     np.testing.assert_allclose(e, predicted, rtol=0, atol=1e-9)

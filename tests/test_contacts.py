@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from analysis import contacts, readers, runs
+from analysis import contacts, readers, rundir
+from simulation import runs
 from analysis.readers import AtomFrame, ContactFrame
 
 
@@ -68,7 +69,7 @@ def test_check_flags_a_wrong_compression():
 
 def test_real_lammps_contacts_agree_with_positions(sheared_run):
     """Every frame of a real run: same pairs, compressions equal to float64 rounding."""
-    meta = runs.read_meta(sheared_run)
+    meta = rundir.read_meta(sheared_run)
     n_frames = 0
     for af, cf in readers.iter_run_frames(sheared_run):
         check = contacts.check_compressions(af, cf, meta["L_x"])

@@ -23,8 +23,9 @@ import numpy as np
 import pytest
 import yaml
 
-from analysis import readers, runs, tables
-from analysis.lammps_runner import resolve_executable
+from analysis import readers, tables
+from simulation import runs
+from simulation.lammps_runner import resolve_executable
 
 from conftest import TINY_CONFIG, run_snakemake
 

@@ -1,4 +1,4 @@
-"""The parameter model (analysis.params): formulas against hand-computed values."""
+"""The parameter model (simulation.params): formulas against hand-computed values."""
 
 from __future__ import annotations
 
@@ -6,7 +6,7 @@ import math
 
 import pytest
 
-from analysis import config, params
+from simulation import config, params
 
 K_N = 2.0e5
 

@@ -22,8 +22,9 @@ import numpy as np
 import pytest
 import yaml
 
-from analysis import checkpoints, config, contacts, energies, params, readers, runs, tables
-from analysis.lammps_runner import LammpsError, run_lammps
+from analysis import contacts, energies, readers, rundir, tables
+from simulation import checkpoints, config, params, runs
+from simulation.lammps_runner import LammpsError, run_lammps
 
 from conftest import REPO_ROOT, TINY_CONFIG, run_snakemake
 
@@ -56,10 +57,10 @@ def reference(long_cfg, prepared_packing, tmp_path_factory) -> Path:
 # helpers
 # --------------------------------------------------------------------------
 def _start_shear(cfg: dict, packing: Path, run_dir: Path) -> subprocess.Popen:
-    """analysis.runs.shear in its own process group (so LAMMPS dies with it)."""
+    """simulation.runs.shear in its own process group (so LAMMPS dies with it)."""
     cfg_path = run_dir.parent / f"{run_dir.name}.cfg.json"
     cfg_path.write_text(json.dumps(cfg))
-    code = ("import json, sys; from analysis import runs; "
+    code = ("import json, sys; from simulation import runs; "
             "runs.shear(json.load(open(sys.argv[1])), sys.argv[2], sys.argv[3], **json.loads(sys.argv[4]))")
     return subprocess.Popen([sys.executable, "-c", code, str(cfg_path), str(packing), str(run_dir),
                              json.dumps(LONG)], start_new_session=True)
@@ -93,18 +94,18 @@ def _n_checkpoints(run_dir: Path) -> int:
 
 
 def _frames(path: Path) -> list[tuple[int, str]]:
-    return list(checkpoints.iter_dump_frames(path))
+    return list(readers.iter_complete_frames(path))
 
 
 def _assert_not_complete(run_dir: Path) -> None:
     """A failed or killed run never looks finished."""
-    for name in (runs.META, runs.ATOMS_DUMP, runs.CONTACTS_DUMP):
+    for name in (rundir.META, rundir.ATOMS_DUMP, rundir.CONTACTS_DUMP):
         assert not (run_dir / name).exists(), f"{run_dir / name} left behind"
 
 
 def _compare_with_reference(reference: Path, resumed: Path, cfg: dict, resume_step: int) -> dict:
     """Same timesteps; frames before the checkpoint byte-identical; tables within statistics."""
-    every = runs.read_meta(reference)["sample_every"]
+    every = rundir.read_meta(reference)["sample_every"]
     for kind in ("atoms", "contacts"):
         ref = _frames(reference / f"{kind}.dump.gz")
         res = _frames(resumed / f"{kind}.dump.gz")
@@ -227,7 +228,7 @@ def test_resume_survives_a_second_kill_and_a_failed_attempt(long_cfg, prepared_p
     run_dir = tmp_path / "run"
     _kill_group_when(_start_shear(long_cfg, prepared_packing, run_dir), lambda: _n_checkpoints(run_dir) >= 1)
     step = checkpoints.list_checkpoints(run_dir)[-1][0]
-    every = runs.read_meta(reference)["sample_every"]
+    every = rundir.read_meta(reference)["sample_every"]
     # an attempt that dies at start-up (no frame written)
     broken = copy.deepcopy(long_cfg)
     broken["lammps"]["executable"] = "false"
@@ -298,7 +299,7 @@ def test_snakemake_killed_during_shear_resumes_after_unlock(tmp_path):
     run_snakemake(work, "--unlock", "--configfile", str(cfgfile))
     # no --rerun-incomplete needed: the shear rule's declared outputs never existed
     run_snakemake(work, "--configfile", str(cfgfile), "--cores", "1", f"{RUN}/meta.json")
-    assert runs.read_meta(run_dir)["resumed_at_steps"] == [step]
+    assert rundir.read_meta(run_dir)["resumed_at_steps"] == [step]
 
 
 # --------------------------------------------------------------------------
@@ -322,13 +323,13 @@ def test_same_seed_same_dumps_and_tables_other_seed_differs(tiny_config, sheared
     ref_cells, ref_system = tables.analyze_run(sheared_run, tiny_config["analysis"])
     tables.write_table(ref_cells, tmp_path / "ref_cells.csv")
     tables.write_table(ref_system, tmp_path / "ref_system.csv")
-    for name in (runs.ATOMS_DUMP, runs.CONTACTS_DUMP):
+    for name in (rundir.ATOMS_DUMP, rundir.CONTACTS_DUMP):
         assert _gunzip(out[1] / name) == _gunzip(sheared_run / name)
         assert _gunzip(out[2] / name) != _gunzip(sheared_run / name)
     assert (out[1] / "cells.csv").read_bytes() == (tmp_path / "ref_cells.csv").read_bytes()
     assert (out[1] / "system.csv").read_bytes() == (tmp_path / "ref_system.csv").read_bytes()
     assert (out[2] / "system.csv").read_bytes() != (tmp_path / "ref_system.csv").read_bytes()
-    first = [next(readers.iter_atom_frames(out[s] / runs.ATOMS_DUMP)) for s in (1, 2)]
+    first = [next(readers.iter_atom_frames(out[s] / rundir.ATOMS_DUMP)) for s in (1, 2)]
     assert not np.array_equal(first[0].radius, first[1].radius)  # another packing, not only other velocities
 
 
@@ -375,7 +376,7 @@ def test_energy_is_conserved_without_damping_and_friction(tiny_config, prepared_
     n_steps = int(round(10.0 / contact.dt))
     script = tmp_path / "in.energy.lmp"
     script.write_text(ENERGY_SCRIPT.format(
-        restart=(prepared_packing / runs.RESTART).resolve(), k_n=contact.k_n, gamma_n=contact.gamma_n,
+        restart=(prepared_packing / rundir.PACKING_RESTART).resolve(), k_n=contact.k_n, gamma_n=contact.gamma_n,
         mu=contact.mu, dt=contact.dt, every=n_steps // 50, n_steps=n_steps))
     run_lammps(script, {}, tmp_path)
     energy, elastic = [], []
@@ -404,17 +405,17 @@ def test_energy_is_conserved_without_damping_and_friction(tiny_config, prepared_
 def test_damaged_real_dumps_are_refused_naming_file_and_frame(tiny_config, sheared_run, tmp_path):
     truncated = tmp_path / "truncated"
     shutil.copytree(sheared_run, truncated)
-    data = (truncated / runs.ATOMS_DUMP).read_bytes()
-    (truncated / runs.ATOMS_DUMP).write_bytes(data[: int(0.7 * len(data))])
+    data = (truncated / rundir.ATOMS_DUMP).read_bytes()
+    (truncated / rundir.ATOMS_DUMP).write_bytes(data[: int(0.7 * len(data))])
     with pytest.raises(readers.DumpError, match=r"atoms\.dump\.gz"):
         tables.analyze_run(truncated, tiny_config["analysis"])
 
     dropped = tmp_path / "dropped"
     shutil.copytree(sheared_run, dropped)
-    for name in (runs.ATOMS_DUMP, runs.CONTACTS_DUMP):
+    for name in (rundir.ATOMS_DUMP, rundir.CONTACTS_DUMP):
         frames = _frames(sheared_run / name)
-        with gzip.open(dropped / name, "wt") as fh:
-            fh.write("".join(text for k, (_, text) in enumerate(frames) if k != 3))
+        with gzip.open(dropped / name, "wb") as fh:
+            fh.write(b"".join(text for k, (_, text) in enumerate(frames) if k != 3))
     with pytest.raises(readers.DumpError, match=r"frame 3 .*missing"):
         tables.analyze_run(dropped, tiny_config["analysis"])
 
@@ -438,9 +439,9 @@ def test_editing_a_template_during_a_run_does_not_touch_the_run(long_cfg, prepar
     live = templates / "in.shear.lmp"
     live.write_text("# an edit made while a run uses this template\n" * 40 + live.read_text())
     assert proc.wait(timeout=120) == 0
-    meta = runs.read_meta(run_dir)
-    assert meta["n_steps"] == runs.read_meta(reference)["n_steps"]
+    meta = rundir.read_meta(run_dir)
+    assert meta["n_steps"] == rundir.read_meta(reference)["n_steps"]
     staged = run_dir / "inputs" / "in.shear.lmp"
     assert staged.read_text() == (REPO_ROOT / "lammps_inputs" / "in.shear.lmp").read_text()
     # same trajectory as the run that nobody disturbed
-    assert _frames(run_dir / runs.ATOMS_DUMP) == _frames(reference / runs.ATOMS_DUMP)
+    assert _frames(run_dir / rundir.ATOMS_DUMP) == _frames(reference / rundir.ATOMS_DUMP)

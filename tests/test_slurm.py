@@ -26,8 +26,8 @@ import pandas as pd
 import pytest
 import yaml
 
-from analysis import study
-from analysis.config import load_config
+from simulation import study
+from simulation.config import load_config
 
 from conftest import REPO_ROOT, TINY_CONFIG
 

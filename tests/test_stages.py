@@ -14,8 +14,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from analysis import config, params, runs
-from analysis.lammps_runner import template_variables
+from analysis import rundir
+from simulation import config, params, runs
+from simulation.lammps_runner import template_variables
 
 FLOW, BOTTOM, TOP = 1, 2, 3
 
@@ -53,7 +54,7 @@ def measured_nu(frame: dict) -> tuple[float, float]:
 # ---------------------------------------------------------------------------
 def test_prepare_reaches_target_nu(tiny_config, prepared_packing):
     """Measured nu = 0.82 within 0.5% (in fact to round-off: the wall stops on H_target)."""
-    meta = runs.read_meta(prepared_packing)
+    meta = rundir.read_meta(prepared_packing)
     (snap,) = read_dump_gz(prepared_packing / meta["files"]["snapshot"])
     t = snap["type"]
     n_flow, n_wall = tiny_config["system"]["n_flow"], meta["n_wall"]
@@ -92,7 +93,7 @@ def test_prepare_reaches_target_nu(tiny_config, prepared_packing):
 
 
 def test_prepare_same_seed_same_packing_other_seed_differs(tiny_config, prepared_packing, tmp_path):
-    meta = runs.read_meta(prepared_packing)
+    meta = rundir.read_meta(prepared_packing)
     snapshot = meta["files"]["snapshot"]
     runs.prepare(tiny_config, 0.82, 1, tmp_path / "again")
     runs.prepare(tiny_config, 0.82, 2, tmp_path / "seed2")
@@ -124,7 +125,7 @@ def test_refused_before_lammps_starts(tiny_config, tmp_path):
 # ---------------------------------------------------------------------------
 @pytest.fixture(scope="module")
 def shear_frames(sheared_run):
-    meta = runs.read_meta(sheared_run)
+    meta = rundir.read_meta(sheared_run)
     return meta, read_dump_gz(sheared_run / meta["files"]["atoms"])
 
 
@@ -140,7 +141,7 @@ def test_shear_frames_and_sampling(shear_frames):
 
 def test_shear_bottom_wall_never_moves(shear_frames, prepared_packing):
     meta, frames = shear_frames
-    snap = read_dump_gz(prepared_packing / runs.read_meta(prepared_packing)["files"]["snapshot"])[0]
+    snap = read_dump_gz(prepared_packing / rundir.read_meta(prepared_packing)["files"]["snapshot"])[0]
     bottom = snap["type"] == BOTTOM
     for f in frames:
         assert np.array_equal(f["id"], snap["id"])                  # sorted by id
@@ -174,7 +175,7 @@ def test_shear_top_wall_moves_at_v(shear_frames):
 # ---------------------------------------------------------------------------
 def test_ramp_reaches_nu_end(tiny_config, ramp_run):
     """nu goes from ramp.nu_start (0.70) to ramp.nu_end (0.86); H falls linearly in time."""
-    meta = runs.read_meta(ramp_run)
+    meta = rundir.read_meta(ramp_run)
     frames = read_dump_gz(ramp_run / meta["files"]["atoms"])
     r = tiny_config["ramp"]
     nu0, H0 = measured_nu(frames[0])
@@ -206,7 +207,7 @@ def test_meta_json_records_the_run(tiny_config, prepared_packing, sheared_run, r
     for run_dir, extra in ((prepared_packing, {"nu_target"}),
                            (sheared_run, {"v_wall", "sample_every", "n_steps", "strain"}),
                            (ramp_run, {"v_wall", "sample_every", "nu_end", "vy_wall"})):
-        meta = runs.read_meta(run_dir)
+        meta = rundir.read_meta(run_dir)
         missing = (COMMON_KEYS | extra) - set(meta)
         assert not missing, f"{run_dir}: meta.json lacks {missing}"
         assert meta["k_n"] == model.k_n and meta["e_n"] == model.e_n and meta["mu"] == model.mu
@@ -216,9 +217,9 @@ def test_meta_json_records_the_run(tiny_config, prepared_packing, sheared_run, r
         assert "22 Jul 2025" in meta["lammps_version"]
         for name in meta["files"].values():
             assert (Path(run_dir) / name).is_file(), name
-    shear_meta = runs.read_meta(sheared_run)
+    shear_meta = rundir.read_meta(sheared_run)
     assert {"atoms", "contacts"} <= set(shear_meta["files"])
-    assert shear_meta["H"] == runs.read_meta(prepared_packing)["H"]
+    assert shear_meta["H"] == rundir.read_meta(prepared_packing)["H"]
     assert shear_meta["v_wall"] == 1.0
     assert shear_meta["v_star"] == pytest.approx(1.0 / math.sqrt(2.0e5), rel=1e-12)
 
@@ -233,14 +234,14 @@ def test_prepare_passes_exactly_the_template_variables(tiny_config):
                                                 ("ramp_run", "in.ramp.lmp")])
 def test_shear_and_ramp_pass_exactly_the_template_variables(request, tiny_config, fixture,
                                                             template):
-    meta = runs.read_meta(request.getfixturevalue(fixture))
+    meta = rundir.read_meta(request.getfixturevalue(fixture))
     declared = template_variables(config.template_dir(tiny_config) / template)
     assert set(meta["lammps_variables"]) == set(declared)
 
 
 def test_lammps_used_the_passed_contact_law(tiny_config, sheared_run):
     """The log echoes the pair_style and timestep with the passed values (17 digits)."""
-    meta = runs.read_meta(sheared_run)
+    meta = rundir.read_meta(sheared_run)
     log = (sheared_run / meta["files"]["log"]).read_text()
     assert (f"pair_style     gran/hooke {meta['k_n']!r} NULL {meta['gamma_n']!r} NULL "
             f"{meta['mu']!r} 1") in log

@@ -6,7 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import contacts, distributions, readers, runs, tables
+from analysis import contacts, distributions, readers, rundir, tables
+from simulation import runs
 
 CELL_COLUMNS = ["window", "t_start", "t_end", "strain", "nu", "cell", "x_bin", "y_lo", "y_hi", "n_particles",
                 "n_c", "x_mean", "T_k", "E_e", "E_e_mean", "T_e", "T_g", "E_kin", "U", "dU2"]
@@ -19,14 +20,14 @@ def analysed(sheared_run, tiny_config):
 
 
 def test_compressions_cross_checked_on_the_real_run(sheared_run):
-    meta = runs.read_meta(sheared_run)
+    meta = rundir.read_meta(sheared_run)
     for af, cf in readers.iter_run_frames(sheared_run):
         assert contacts.check_compressions(af, cf, meta["L_x"]).ok(atol=1e-12)
 
 
 def test_real_run_tables_are_sane(analysed, sheared_run, tiny_config):
     cells_df, system_df = analysed
-    meta = runs.read_meta(sheared_run)
+    meta = rundir.read_meta(sheared_run)
     assert set(CELL_COLUMNS) <= set(cells_df.columns)
     full = cells_df[cells_df["n_particles"] > 0]
     assert (full["T_k"] > 0).all() and (full["E_e"] > 0).all() and (full["T_e"] >= 0).all()
@@ -76,7 +77,7 @@ def test_distribution_means_equal_table_values(analysed, sheared_run, tiny_confi
     assert mom.loc["e_kin", "mean"] == pytest.approx(sys_row["T_k"], rel=1e-9)
     assert mom.loc["e_el", "mean"] == pytest.approx(sys_row["E_e"], rel=1e-9)
     n = mom.loc["e_kin", "n"]
-    assert n == sys_row["n_windows"] * tiny_config["analysis"]["window_frames"] * runs.read_meta(sheared_run)["n_flow"]
+    assert n == sys_row["n_windows"] * tiny_config["analysis"]["window_frames"] * rundir.read_meta(sheared_run)["n_flow"]
     kin = hist[hist["quantity"] == "e_kin"]
     assert kin["count"].sum() + mom.loc["e_kin", "underflow"] + mom.loc["e_kin", "overflow"] == n
     assert np.isfinite(mom["excess_kurtosis"]).all()

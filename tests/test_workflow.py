@@ -6,8 +6,8 @@ from __future__ import annotations
 import pandas as pd
 import pytest
 
-from analysis import study
-from analysis.config import load_config
+from simulation import study
+from simulation.config import load_config
 
 from conftest import REPO_ROOT, TINY_CONFIG, run_snakemake as _snakemake
 

@@ -12,6 +12,8 @@ rule analyze:
         system=f"{RESULTS}/{{run}}/system.csv",
     wildcard_constraints:
         run=r"(steady|sweep|ramp)/[^/]+/[^/]+/seed~[0-9]+",
+    params:
+        code=ANALYSIS_CODE,
     log:
         f"{RESULTS}/logs/analyze/{{run}}.log",
     threads: 1
@@ -35,6 +37,8 @@ rule aggregate_steady:
     output:
         runs=f"{RESULTS}/tables/steady_runs.csv",
         timeseries=f"{RESULTS}/tables/steady_timeseries.csv",
+    params:
+        code=ANALYSIS_CODE,
     log:
         f"{RESULTS}/logs/aggregate/steady.log",
     script:
@@ -48,6 +52,8 @@ rule aggregate_sweeps:
         runs=f"{RESULTS}/tables/sweep_runs.csv",
         sweep=f"{RESULTS}/tables/sweep.csv",
         fits=f"{RESULTS}/tables/sweep_fits.csv",
+    params:
+        code=ANALYSIS_CODE,
     log:
         f"{RESULTS}/logs/aggregate/sweeps.log",
     script:
@@ -59,6 +65,8 @@ rule aggregate_ramp:
         cells=run_tables(PLAN.ramps, "cells"),
     output:
         profiles=f"{RESULTS}/tables/ramp_profiles.csv",
+    params:
+        code=ANALYSIS_CODE,
     log:
         f"{RESULTS}/logs/aggregate/ramp.log",
     script:
@@ -73,6 +81,8 @@ rule energy_distributions:
     output:
         table=f"{RESULTS}/tables/energy_distributions.csv",
         moments=f"{RESULTS}/tables/energy_moments.csv",
+    params:
+        code=ANALYSIS_CODE,
     log:
         f"{RESULTS}/logs/aggregate/energy_distributions.log",
     script:

@@ -1,11 +1,21 @@
-# Helpers shared by the rules: run lists, result paths, parameter look-ups.
+# Helpers shared by the rules: run lists, result paths, parameter look-ups, provenance digests.
 # Paths name their parameters: results/<study>/<protocol>/nu~<nu>/v~<v>/seed~<seed>/
-from analysis import study
+from simulation import provenance, study
 
 STUDY = config["study"]
 RESULTS = f"results/{STUDY}"
 SEEDS = config["seeds"]
 PLAN = study.plan(config)
+
+# An edit reruns what it affects (the `params` rerun trigger compares these digests with the
+# ones recorded with each job's outputs): a template edit reruns its LAMMPS stage and everything
+# after it; an edit of the analysis package reruns the analysis, aggregates and figures.
+ANALYSIS_CODE = provenance.analysis_code_digest()
+
+
+def template_digest(name):
+    return provenance.template_digest(config, name)
+
 
 wildcard_constraints:
     nu=r"[0-9.]+",

@@ -8,6 +8,8 @@ rule figure:
         pdf=f"{RESULTS}/figures/{{name}}.pdf",
     wildcard_constraints:
         name="|".join(study.FIGURES),
+    params:
+        code=ANALYSIS_CODE,
     log:
         f"{RESULTS}/logs/figures/{{name}}.log",
     script:

@@ -5,6 +5,8 @@ rule prepare:
     output:
         meta=f"{RESULTS}/prepare/nu~{{nu}}/seed~{{seed}}/meta.json",
         restart=f"{RESULTS}/prepare/nu~{{nu}}/seed~{{seed}}/prepared.restart",
+    params:
+        template=template_digest("in.prepare.lmp"),
     log:
         f"{RESULTS}/logs/prepare/nu~{{nu}}_seed~{{seed}}.log",
     threads: 1

@@ -5,7 +5,7 @@
 #   threads = ranks            locally each rank takes one of --cores
 #   tasks   = ranks            the SLURM plugin asks sbatch for --ntasks=tasks
 #   mpi     = launcher with {ranks} filled (e.g. "srun -n 4"), only when ranks > 1: the exact
-#             prefix analysis.lammps_runner puts before lmp, i.e. the command starts with
+#             prefix simulation.lammps_runner puts before lmp, i.e. the command starts with
 #             {resources.mpi} as the plugin expects; the plugin then runs the job without its
 #             own `srun -n1` wrapper. Serial runs carry no `mpi` (the plugin refuses mpi jobs
 #             with tasks=1) and run as ordinary one-CPU jobs.
@@ -13,7 +13,7 @@
 # Change ranks/launcher in the config, not with --set-resources: meta.json records the config.
 
 
-from analysis.lammps_runner import launcher_prefix
+from simulation.lammps_runner import launcher_prefix
 
 
 def lammps_mpi_resources():
@@ -25,19 +25,23 @@ def lammps_mpi_resources():
     return res
 
 
-def packing_meta(wildcards):
-    return f"{RESULTS}/{study.packing_path(float(wildcards.nu), int(wildcards.seed))}/meta.json"
+def shear_start(wildcards):
+    """meta.json of the start state: the packing at rest, or the next faster rung of a ladder."""
+    run = PLAN.find_shear(wildcards.protocol, wildcards.nu, wildcards.v, wildcards.seed)
+    return f"{RESULTS}/{run.start_path}/meta.json"
 
 
 rule shear:
     input:
-        packing=packing_meta,
+        start=shear_start,
     output:
         meta=f"{RESULTS}/{{protocol}}/nu~{{nu}}/v~{{v}}/seed~{{seed}}/meta.json",
         atoms=f"{RESULTS}/{{protocol}}/nu~{{nu}}/v~{{v}}/seed~{{seed}}/atoms.dump.gz",
         contacts=f"{RESULTS}/{{protocol}}/nu~{{nu}}/v~{{v}}/seed~{{seed}}/contacts.dump.gz",
+        final=f"{RESULTS}/{{protocol}}/nu~{{nu}}/v~{{v}}/seed~{{seed}}/final.restart",
     params:
         run=lambda w: PLAN.find_shear(w.protocol, w.nu, w.v, w.seed),
+        template=template_digest("in.shear.lmp"),
     log:
         f"{RESULTS}/logs/{{protocol}}/nu~{{nu}}_v~{{v}}_seed~{{seed}}.log",
     threads: lammps_threads()
@@ -56,6 +60,8 @@ rule ramp:
         meta=f"{RESULTS}/ramp/nu~{{nu_start}}-{{nu_end}}/v~{{v}}/seed~{{seed}}/meta.json",
         atoms=f"{RESULTS}/ramp/nu~{{nu_start}}-{{nu_end}}/v~{{v}}/seed~{{seed}}/atoms.dump.gz",
         contacts=f"{RESULTS}/ramp/nu~{{nu_start}}-{{nu_end}}/v~{{v}}/seed~{{seed}}/contacts.dump.gz",
+    params:
+        template=template_digest("in.ramp.lmp"),
     log:
         f"{RESULTS}/logs/ramp/nu~{{nu_start}}-{{nu_end}}_v~{{v}}_seed~{{seed}}.log",
     threads: lammps_threads()

@@ -3,7 +3,7 @@ title: granular-temperature study configuration
 description: >
   Independent inputs of a study. Units: LAMMPS lj units with mean flow-disk
   diameter d_m = 1, mass of a mean disk m_d = 1, time unit tau. Every derived
-  number (gamma_n, t_c, dt, H, steps, sampling) is computed by analysis.params.
+  number (gamma_n, t_c, dt, H, steps, sampling) is computed by simulation.params.
 type: object
 additionalProperties: false
 required: [study]
@@ -234,6 +234,14 @@ properties:
           description: >
             Floor on the simulated time per run [tau] (<= max_time), so fast runs span
             enough windows; they then cover more strain than requested.
+        start:
+          enum: [rest, ladder]
+          default: rest
+          description: >
+            rest: every speed starts from the packing at rest. ladder: the fastest
+            speed starts from rest and each slower speed continues from the final
+            state of the next faster one (same nu and seed), as a rheometer steps
+            its speed down; the runs then form a chain.
 
   ramp:
     type: object
@@ -291,6 +299,26 @@ properties:
         description: >
           Rotational weight in T_k; 1/2 makes (beta/4) m d^2 omega^2 the rotational
           energy of a uniform disk (the paper prints 1/4).
+      du2:
+        enum: [comoving, lab, system]
+        default: comoving
+        description: >
+          Definition of the energy fluctuation dU^2 (and its matching U):
+          comoving: per-particle variance with the kinetic energy taken about the
+          cell-window mean flow, as in T_k; lab: per-particle variance in the lab
+          frame (mean flow included); system: variance over frames of the total
+          energy of the flow disks, divided by their number.
+      steady_only:
+        type: boolean
+        default: true
+        description: Fit only the sweep points that pass the stationarity test.
+      steady_sigma:
+        type: number
+        exclusiveMinimum: 0
+        default: 3.0
+        description: >
+          Stationarity test: a run is steady when the drift of U, T_g, E_e and T_k
+          across its analysed windows is below steady_sigma standard errors.
       tm_form:
         enum: [sqrt_ratio, printed]
         default: sqrt_ratio

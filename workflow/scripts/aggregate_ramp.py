@@ -1,7 +1,7 @@
 """Rule aggregate_ramp: y-profiles of E_e and T_k at the configured nu bins (Fig. 1)."""
 
 from analysis import aggregate, tables
-from analysis.rulelog import setup_logging
+from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)  # noqa: F821 (injected by Snakemake)
 ramp = snakemake.config["ramp"]  # noqa: F821

@@ -1,7 +1,7 @@
 """Rule aggregate_steady: system rows of the steady runs and their per-window series (Fig. 2)."""
 
 from analysis import aggregate, tables
-from analysis.rulelog import setup_logging
+from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)  # noqa: F821 (injected by Snakemake)
 tables.write_table(aggregate.concat_tables(snakemake.input.system), snakemake.output.runs)  # noqa: F821

@@ -1,7 +1,7 @@
 """Rule aggregate_sweeps: speed sweeps -> U(T_g) fits, c_v and T_m per speed (Figs. 3, 4)."""
 
 from analysis import aggregate, tables
-from analysis.rulelog import setup_logging
+from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)  # noqa: F821 (injected by Snakemake)
 rows, sweep, fits = aggregate.sweeps(snakemake.input.system, snakemake.config["analysis"])  # noqa: F821

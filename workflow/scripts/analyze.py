@@ -3,7 +3,7 @@
 from pathlib import Path
 
 from analysis import tables
-from analysis.rulelog import setup_logging
+from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)  # noqa: F821 (injected by Snakemake)
 run_dir = Path(snakemake.input.meta).parent  # noqa: F821

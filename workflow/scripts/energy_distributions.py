@@ -3,7 +3,7 @@
 from pathlib import Path
 
 from analysis import aggregate, tables
-from analysis.rulelog import setup_logging
+from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)  # noqa: F821 (injected by Snakemake)
 run_dirs = [Path(p).parent for p in snakemake.input.meta]  # noqa: F821

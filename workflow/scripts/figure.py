@@ -1,7 +1,7 @@
 """Rule figure: draw one of the paper's figures from the aggregate tables."""
 
 from analysis import figures, tables
-from analysis.rulelog import setup_logging
+from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)  # noqa: F821 (injected by Snakemake)
 name = snakemake.wildcards.name  # noqa: F821

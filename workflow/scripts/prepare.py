@@ -1,9 +1,9 @@
-"""Rule prepare: build and compress one packing (analysis.runs.prepare)."""
+"""Rule prepare: build and compress one packing (simulation.runs.prepare)."""
 
 from pathlib import Path
 
-from analysis.rulelog import setup_logging
-from analysis import runs
+from simulation.rulelog import setup_logging
+from simulation import runs
 
 log = setup_logging(snakemake)  # noqa: F821 (injected by Snakemake)
 w = snakemake.wildcards  # noqa: F821

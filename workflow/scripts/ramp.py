@@ -1,9 +1,9 @@
-"""Rule ramp: shear while compressing from nu_start to nu_end (analysis.runs.ramp)."""
+"""Rule ramp: shear while compressing from nu_start to nu_end (simulation.runs.ramp)."""
 
 from pathlib import Path
 
-from analysis.rulelog import setup_logging
-from analysis import runs
+from simulation.rulelog import setup_logging
+from simulation import runs
 
 log = setup_logging(snakemake)  # noqa: F821 (injected by Snakemake)
 run_dir = Path(snakemake.output.meta).parent  # noqa: F821

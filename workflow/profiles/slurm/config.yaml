@@ -12,7 +12,7 @@ jobs: 100
 # shared file systems can show a finished job's outputs late
 latency-wait: 60
 # a shear/ramp run killed at its wall-clock limit (SLURM state TIMEOUT) is retried with more time and
-# resumes from its newest checkpoint.<step>.restart (analysis.runs does it; output.checkpoints per run)
+# resumes from its newest checkpoint.<step>.restart (simulation.runs does it; output.checkpoints per run)
 retries: 2
 rerun-incomplete: true
 keep-going: true

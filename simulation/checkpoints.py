@@ -31,12 +31,14 @@ import re
 import shutil
 from pathlib import Path
 
+from analysis.readers import iter_complete_frames
+from analysis.rundir import atomic_write
+
 SEGMENTS_FILE = "segments.json"
 RUN_KEY_FILE = "run_key.json"
 #: LAMMPS writes this at the start and at the end of every restart file.
 RESTART_MAGIC = b"LammpS RestartT\x00"
 _CHECKPOINT_RE = re.compile(r"^checkpoint\.(\d+)\.restart$")
-_COUNT_ITEMS = ("ITEM: NUMBER OF ATOMS", "ITEM: NUMBER OF ENTRIES")
 
 
 def checkpoint_pattern() -> str:
@@ -69,10 +71,8 @@ def is_complete_restart(path: str | Path) -> bool:
 
 def write_run_key(run_dir: str | Path, key: dict) -> None:
     """Record what the run is (written at a fresh start; checked before resuming)."""
-    path = Path(run_dir) / RUN_KEY_FILE
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(key, sort_keys=True))
-    os.replace(tmp, path)
+    with atomic_write(Path(run_dir) / RUN_KEY_FILE) as fh:
+        fh.write(json.dumps(key, sort_keys=True))
 
 
 def read_run_key(run_dir: str | Path) -> dict | None:
@@ -97,11 +97,6 @@ def segment_name(kind: str, index: int) -> str:
 #: gzip level of the merged dumps: level 1 is several times faster than the default 6
 #: on these digit-heavy files and compresses them almost as well.
 MERGE_GZIP_LEVEL = 1
-
-
-def _open_text(path: str | Path):
-    """A dump opened as text, gzip-compressed or not (by its ``.gz`` suffix)."""
-    return gzip.open(path, "rt") if str(path).endswith(".gz") else open(path)
 
 
 def read_segments(run_dir: str | Path) -> list[dict]:
@@ -130,46 +125,14 @@ def kept_segments(run_dir: str | Path) -> list[dict]:
 
 def write_segments(run_dir: str | Path, segments: list[dict]) -> None:
     """Record the segments (atomically)."""
-    path = Path(run_dir) / SEGMENTS_FILE
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(segments))
-    os.replace(tmp, path)
-
-
-def iter_dump_frames(path: str | Path):
-    """Yield ``(step, text)`` for each *complete* frame of a LAMMPS text dump (plain or gzip).
-
-    Works for ``dump custom`` and ``dump local``.  Iteration ends silently at a
-    truncated frame or a truncated gzip stream: this is a scanner for
-    recovering killed runs, not the analysis reader (which raises instead).
-    """
-    try:
-        with _open_text(path) as fh:
-            lines: list[str] = []
-            step = None
-            expected = None  # total lines of the current frame, once known
-            for line in fh:
-                if line.startswith("ITEM: TIMESTEP"):
-                    if step is not None and expected is not None and len(lines) == expected:
-                        yield step, "".join(lines)
-                    lines, step, expected = [line], None, None
-                    continue
-                lines.append(line)
-                if step is None and len(lines) == 2:
-                    step = int(line)
-                elif lines[-2].startswith(_COUNT_ITEMS) and expected is None:
-                    # header: TIMESTEP, step, NUMBER, n, BOX (4 lines), ITEM: ATOMS/ENTRIES
-                    expected = len(lines) + 5 + int(line)
-            if step is not None and expected is not None and len(lines) == expected:
-                yield step, "".join(lines)
-    except (EOFError, OSError, ValueError, gzip.BadGzipFile):
-        return
+    with atomic_write(Path(run_dir) / SEGMENTS_FILE) as fh:
+        fh.write(json.dumps(segments))
 
 
 def last_complete_step(path: str | Path) -> int | None:
     """Step of the last complete frame in a dump, or None."""
     last = None
-    for step, _ in iter_dump_frames(path):
+    for step, _ in iter_complete_frames(path):
         last = step
     return last
 
@@ -182,20 +145,19 @@ def merge(run_dir: str | Path, kind: str, out_name: str) -> None:
     run_dir = Path(run_dir)
     segments = read_segments(run_dir)
     paths = [run_dir / segment_name(kind, s["index"]) for s in segments]
-    out = run_dir / out_name
-    tmp = out.with_name(out.name + ".tmp")
-    if len(paths) == 1:
-        with open(paths[0], "rb") as src, gzip.open(tmp, "wb", compresslevel=MERGE_GZIP_LEVEL) as dst:
-            shutil.copyfileobj(src, dst, 1 << 20)
-    else:
-        with gzip.open(tmp, "wt", compresslevel=MERGE_GZIP_LEVEL) as dst:
+    with atomic_write(run_dir / out_name, "wb") as raw, \
+            gzip.GzipFile(filename="", fileobj=raw, mode="wb", compresslevel=MERGE_GZIP_LEVEL,
+                          mtime=0) as dst:
+        if len(paths) == 1:
+            with open(paths[0], "rb") as src:
+                shutil.copyfileobj(src, dst, 1 << 20)
+        else:
             for nxt, path in zip(segments[1:] + [None], paths):
                 stop = nxt["start"] if nxt else None
-                for step, text in iter_dump_frames(path):
+                for step, text in iter_complete_frames(path):
                     if stop is not None and step >= stop:
                         break
                     dst.write(text)
-    os.replace(tmp, out)
     for path in paths:
         path.unlink(missing_ok=True)
 

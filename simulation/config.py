@@ -16,9 +16,11 @@ from pathlib import Path
 import jsonschema
 import yaml
 
+from analysis.settings import AnalysisSettings, resolve
+
 from . import params
 
-#: Repository root (the package is installed in editable mode next to workflow/).
+#: Project root: run control belongs to this workflow and reads its schema and templates.
 REPO_ROOT = Path(__file__).resolve().parent.parent
 SCHEMA_PATH = REPO_ROOT / "workflow" / "schemas" / "config.schema.yaml"
 TEMPLATE_NAMES = ("in.prepare.lmp", "in.shear.lmp", "in.ramp.lmp")
@@ -108,6 +110,11 @@ def section_defaults(section: str) -> dict:
 def with_defaults(section: str, values: dict | None) -> dict:
     """``values`` of a config section completed with the schema's defaults."""
     return {**section_defaults(section), **(values or {})}
+
+
+def analysis_settings(cfg: dict) -> AnalysisSettings:
+    """The :class:`analysis.settings.AnalysisSettings` of a validated config."""
+    return resolve(cfg["analysis"])
 
 
 def load_config(path: str | Path, check_templates: bool = True) -> dict:

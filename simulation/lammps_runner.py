@@ -13,7 +13,6 @@ input it ran.
 
 from __future__ import annotations
 
-import json
 import os
 import re
 import shlex
@@ -190,15 +189,3 @@ def read_summary(path: str | Path) -> dict:
         num = float(value)
         values[key] = int(num) if num.is_integer() and "." not in value and "e" not in value else num
     return values
-
-
-def write_json_atomic(path: str | Path, data: dict) -> None:
-    """Write JSON to a temporary file and rename it, so a reader never sees half a file."""
-    path = Path(path)
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "w") as fh:
-        json.dump(data, fh, indent=2, sort_keys=True)
-        fh.write("\n")
-        fh.flush()
-        os.fsync(fh.fileno())
-    os.replace(tmp, path)

@@ -31,7 +31,11 @@ def fmt(value: float) -> str:
 
 @dataclass(frozen=True)
 class ShearRun:
-    """One shear run at fixed nu: ``protocol`` is ``steady`` or ``sweep``."""
+    """One shear run at fixed nu: ``protocol`` is ``steady`` or ``sweep``.
+
+    ``previous`` is the run whose final state this one continues from (the
+    next faster speed of a ladder), or None to start from the packing at rest.
+    """
 
     protocol: str
     nu: float
@@ -40,10 +44,21 @@ class ShearRun:
     strain: float
     max_time: float
     min_time: float = 0.0
+    previous: "ShearRun | None" = None
 
     @property
     def path(self) -> str:
         return f"{self.protocol}/nu~{fmt(self.nu)}/v~{fmt(self.v_wall)}/seed~{self.seed}"
+
+    @property
+    def start(self) -> str:
+        """``rest`` (from the packing) or ``ladder`` (from the previous run's final state)."""
+        return "rest" if self.previous is None else "ladder"
+
+    @property
+    def start_path(self) -> str:
+        """Relative directory of the start state: the packing or the previous run."""
+        return packing_path(self.nu, self.seed) if self.previous is None else self.previous.path
 
 
 @dataclass(frozen=True)
@@ -99,12 +114,26 @@ def plan(cfg: dict) -> Plan:
     steady = tuple(ShearRun("steady", nu, st["v_wall"], s, st["strain"], st["max_time"],
                             st["min_time"])
                    for nu in st["nu"] for s in seeds)
-    sweeps = tuple(ShearRun("sweep", sw["nu"], v, s, sw["strain"], sw["max_time"], sw["min_time"])
-                   for sw in cfg["sweeps"] for v in sw["v_wall"] for s in seeds)
+    sweeps = tuple(run for sw in cfg["sweeps"] for s in seeds for run in sweep_runs(sw, s))
     r = cfg["ramp"]
     ramps = tuple(RampRun(r["nu_start"], r["nu_end"], r["v_wall"], s) for s in seeds) \
         if r["enabled"] else ()
     return Plan(steady, sweeps, ramps)
+
+
+def sweep_runs(sweep: dict, seed: int) -> list[ShearRun]:
+    """The runs of one sweep (config section ``sweeps[i]``) for one seed, fastest first.
+
+    With ``start: ladder`` the fastest speed starts from the packing at rest and
+    every slower one continues from the final state of the next faster one, as a
+    rheometer steps its speed down; with ``start: rest`` every run starts from rest.
+    """
+    runs: list[ShearRun] = []
+    for v in sorted(sweep["v_wall"], reverse=True):
+        previous = runs[-1] if sweep["start"] == "ladder" and runs else None
+        runs.append(ShearRun("sweep", sweep["nu"], v, seed, sweep["strain"], sweep["max_time"],
+                             sweep["min_time"], previous))
+    return runs
 
 
 def packing_path(nu: float, seed: int) -> str:

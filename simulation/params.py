@@ -4,7 +4,7 @@ Units are LAMMPS ``lj`` units with the mean flow-disk diameter ``d_m = 1`` and
 the mass of a disk of diameter ``d_m`` equal to 1 (areal density ``4/pi``).
 Times are in the LAMMPS time unit ``tau``; speeds in ``d_m / tau``.
 
-The config (validated by :mod:`analysis.config`) holds only independent inputs
+The config (validated by :mod:`simulation.config`) holds only independent inputs
 (``k_n``, ``e_n``, ``mu``, ``nu``, wall speed, run lengths, ...).  Everything
 that follows from them -- the damping ``gamma_n`` for the requested
 restitution, the binary contact time ``t_c``, the time step, the lattice, the

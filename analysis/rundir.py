@@ -1,0 +1,101 @@
+"""The run-directory contract: file names, ``meta.json``, and the one atomic writer.
+
+A run directory (``results/<study>/<protocol>/nu~<nu>/v~<v>/seed~<seed>/``) is
+complete when it holds ``meta.json``: the simulation stages write it last,
+so a directory without it is a run that did not finish and is never read.
+``meta.json`` holds every parameter of the run (k_n, geometry, sampling,
+wall speed, the names of its dumps); the analysis takes every number it needs
+from there, never from defaults of its own.
+
+Every file the project writes goes through :func:`atomic_write`: the data go
+to a temporary file in the same directory, which is renamed over the target
+only once it is complete, so a reader never sees half a file and a killed
+writer leaves no half-written result.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+from pathlib import Path
+
+#: Written last by every stage: its presence marks a finished run.
+META = "meta.json"
+#: Per-atom dump of a shear or ramp run (gzip).
+ATOMS_DUMP = "atoms.dump.gz"
+#: Per-contact dump of a shear or ramp run (gzip).
+CONTACTS_DUMP = "contacts.dump.gz"
+#: Restart of a prepared packing.
+PACKING_RESTART = "prepared.restart"
+#: Per-atom snapshot of a prepared packing (gzip).
+PACKING_SNAPSHOT = "prepared.atoms.gz"
+#: Restart of the final state of a shear run (the start of the next rung of a ladder).
+FINAL_RESTART = "final.restart"
+#: LAMMPS log of the latest attempt.
+LOG = "log.lammps"
+#: Per-run analysis tables.
+CELLS_TABLE = "cells.csv"
+SYSTEM_TABLE = "system.csv"
+
+
+class IncompleteRun(FileNotFoundError):
+    """A run directory without ``meta.json``: the run did not finish."""
+
+
+def read_meta(run_dir: str | Path) -> dict:
+    """The ``meta.json`` of a finished run.
+
+    Raises
+    ------
+    IncompleteRun
+        If the run has no ``meta.json`` (it did not finish).
+    """
+    path = Path(run_dir) / META
+    if not path.exists():
+        raise IncompleteRun(f"{path}: no meta.json, the run did not finish")
+    with open(path) as fh:
+        return json.load(fh)
+
+
+@contextlib.contextmanager
+def atomic_write(path: str | Path, mode: str = "w", **open_kwargs):
+    """Open a temporary file beside ``path``; rename it to ``path`` when the block ends cleanly.
+
+    The temporary file is created with ``open`` (so it gets the process umask's
+    permissions, as any file the user writes, and group members on a shared
+    cluster can read results), flushed and fsync'ed before the rename.  On an
+    exception it is removed and ``path`` is left as it was.
+
+    Parameters
+    ----------
+    path : path
+        Target file; its directory is created.
+    mode : str
+        ``"w"`` (text) or ``"wb"`` (binary).
+    **open_kwargs
+        Passed to :func:`open` (e.g. ``newline=""``).
+
+    Yields
+    ------
+    file object
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        with open(tmp, mode, **open_kwargs) as fh:
+            yield fh
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+def write_json(path: str | Path, data) -> None:
+    """Write ``data`` as indented, key-sorted JSON atomically."""
+    with atomic_write(path) as fh:
+        json.dump(data, fh, indent=2, sort_keys=True)
+        fh.write("\n")

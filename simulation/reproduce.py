@@ -1,0 +1,37 @@
+"""Command line: print a study's reproduction numbers (:func:`analysis.reproduction.report`).
+
+``python -m simulation.reproduce results/paper [--compare results/other ...]
+[--reanalyze config/paper.yaml]``.  It lives here, not in ``analysis``,
+because ``--reanalyze`` reads the study's YAML config for its analysis settings.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from analysis import reproduction
+
+from .config import analysis_settings, load_config
+
+
+def main(argv=None) -> None:
+    """Parse the command line and print the report as Markdown."""
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("results", type=Path, help="results/<study> directory")
+    ap.add_argument("--compare", type=Path, nargs="*", default=(),
+                    help="other results/<study> directories")
+    ap.add_argument("--reanalyze", type=Path, metavar="CONFIG",
+                    help="also re-analyse the steady runs with other cell widths and windows "
+                         "(CONFIG: the study's config file, for its analysis settings)")
+    args = ap.parse_args(argv)
+    print(reproduction.report(args.results, args.compare))
+    if args.reanalyze:
+        settings = analysis_settings(load_config(args.reanalyze))
+        print("## Sensitivity to the cell width and the window length (steady runs)\n")
+        print(reproduction.markdown_table(reproduction.analysis_sensitivity(args.results, settings)))
+
+
+if __name__ == "__main__":
+    main()
