@@ -1,4 +1,4 @@
-"""Cell-window energies and temperatures (DESIGN section 5, the paper's eqs. 2-4).
+"""Cell-window energies and temperatures (the paper's eqs. 2-4; definitions in docs/analysis.md).
 
 Everything here is numpy in, numpy out, for one time window: the window's
 *samples* (one per flow disk per frame, flattened over its ``N_t`` frames)

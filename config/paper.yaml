@@ -1,10 +1,12 @@
 # Paper scale (Kondic & Behringer): ~2000 disks, wall length 50 d_m, radius variability 10%,
-# e_n = 0.5, the paper's volume fractions, and a speed sweep as wide as a 2-core machine allows
-# in about an hour. Each sweep run starts from a packing at rest; slow runs are capped by
-# max_time, so they cover less strain than fast ones (each run's meta.json, the sweep tables
-# and docs/reproduction.md say how much).
-# Expected time: about an hour with `snakemake --cores 2` on a 2-core machine (measured figure
-# in docs/performance.md and docs/reproduction.md).
+# e_n = 0.5, the paper's volume fractions. The speed sweeps are continuation ladders (the
+# fastest speed starts from rest, each slower one continues from the next faster one's final
+# state) with three seeds, from v = 40 down to v = 0.1. The slow end of the sweeps (down to
+# v = 0.001 at nu = 0.86) runs in a smaller system, config/paper_slow.yaml, because the cost of
+# a run is steps = strain * H / (v * dt): at v = 0.001 a strain of 0.4 across the 2000-disk gap
+# (H = 37 d_m) would take 1.5e8 steps, about 7 hours on one core.
+# The overlap speeds v = 0.1 ... 1 of the two studies measure the size effect
+# (docs/reproduction.md).
 study: paper
 seeds: [1]
 system:
@@ -26,12 +28,16 @@ steady:
   max_time: 150.0
 sweeps:
   - nu: 0.80
-    v_wall: [0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0, 40.0]
+    v_wall: [0.1, 0.3, 1.0, 3.0, 10.0, 40.0]
+    seeds: [1, 2, 3]
+    start: ladder
     strain: 0.5
     max_time: 1000.0
     min_time: 5.0
   - nu: 0.86
-    v_wall: [0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0, 40.0]
+    v_wall: [0.1, 0.3, 1.0, 3.0, 10.0, 40.0]
+    seeds: [1, 2, 3]
+    start: ladder
     strain: 0.5
     max_time: 1000.0
     min_time: 5.0

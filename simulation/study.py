@@ -114,7 +114,8 @@ def plan(cfg: dict) -> Plan:
     steady = tuple(ShearRun("steady", nu, st["v_wall"], s, st["strain"], st["max_time"],
                             st["min_time"])
                    for nu in st["nu"] for s in seeds)
-    sweeps = tuple(run for sw in cfg["sweeps"] for s in seeds for run in sweep_runs(sw, s))
+    sweeps = tuple(run for sw in cfg["sweeps"] for s in sw.get("seeds", seeds)
+                   for run in sweep_runs(sw, s))
     r = cfg["ramp"]
     ramps = tuple(RampRun(r["nu_start"], r["nu_end"], r["v_wall"], s) for s in seeds) \
         if r["enabled"] else ()

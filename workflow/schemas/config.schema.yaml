@@ -234,6 +234,13 @@ properties:
           description: >
             Floor on the simulated time per run [tau] (<= max_time), so fast runs span
             enough windows; they then cover more strain than requested.
+        seeds:
+          type: array
+          items: {type: integer, minimum: 0, maximum: 900000000}
+          minItems: 1
+          description: >
+            Seeds of this sweep (default: the study's seeds), e.g. more seeds for the
+            sweeps than for the steady runs.
         start:
           enum: [rest, ladder]
           default: rest
