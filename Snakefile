@@ -1,5 +1,9 @@
 # Kondic & Behringer granular-temperature study: prepare -> shear/ramp -> analyze -> aggregate -> figures.
 # The default config is the quick study; `snakemake --cores 2 --configfile config/paper.yaml` runs the paper scale.
+from snakemake.utils import min_version
+
+min_version("9.0")
+
 from simulation.config import validate
 
 configfile: f"{workflow.basedir}/config/config.yaml"

@@ -1,8 +1,10 @@
-"""granular-temperature: LAMMPS-driven study of elastic energy, energy fluctuations and
-temperature in sheared dense 2D granular packings (after Kondic & Behringer).
+"""granular-temperature analysis: post-processing of finished runs (after Kondic & Behringer).
 
-Modules: ``params`` (every derived number), ``config`` (schema validation), ``runs`` and
-``lammps_runner`` (the LAMMPS stages), ``checkpoints`` (resume), ``readers``, ``contacts``,
-``cells``, ``energies``, ``tables`` (per-run analysis), ``thermo`` (sweep fits, c_v, T_m),
-``distributions``, ``estimates``, ``aggregate``, ``figures``, ``reproduction``, ``study``.
+It reads dumps and ``meta.json`` only; it starts no process, parses no YAML and reads no
+schema (run control is the sibling package :mod:`simulation`).
+
+Modules: ``rundir`` (the run-directory contract, the atomic writer), ``settings`` (analysis
+settings and defaults), ``readers``, ``contacts``, ``cells``, ``energies``, ``tables``
+(per-run analysis), ``stationarity`` (steady-state test), ``thermo`` (sweep fits, c_v, T_m),
+``distributions``, ``estimates``, ``aggregate``, ``figures``, ``reproduction``.
 """

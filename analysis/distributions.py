@@ -132,24 +132,14 @@ class StreamingHistogram:
                              "count": self.counts, "pdf": self.counts / (n * width)})
 
 
-def _fluctuations(cell, weight, value, n_cells):
-    sw = np.bincount(cell, weights=weight, minlength=n_cells)
-    mean = np.bincount(cell, weights=weight * value, minlength=n_cells) / np.where(sw > 0, sw, 1.0)
-    return value - mean[cell]
-
-
 def window_energies(buf: list, n_cells: int, k_n: float) -> dict[str, np.ndarray]:
     """Per-sample ``e_kin``, ``e_el``, ``u'``, ``v'`` of one window's :class:`tables.FrameSamples`."""
-    cat = {k: np.concatenate([getattr(f, k) for f in buf]) for k in ("cell", "mass", "radius", "vx", "vy", "omegaz")}
-    offsets = np.cumsum([0] + [len(f.cell) for f in buf[:-1]])
-    inst = np.concatenate([f.inst_owner + o for f, o in zip(buf, offsets)])
-    x = np.concatenate([f.inst_x for f in buf])
-    c, m, r = cat["cell"], cat["mass"], cat["radius"]
-    du = _fluctuations(c, m, cat["vx"], n_cells)
-    dv = _fluctuations(c, m, cat["vy"], n_cells)
-    dw = _fluctuations(c, m * r * r, cat["omegaz"], n_cells)
+    cat = tables.window_samples(buf)
+    m, r = cat["mass"], cat["radius"]
+    du, dv, dw = energies.comoving_velocities(cat["cell"], m, r, cat["vx"], cat["vy"],
+                                              cat["omegaz"], n_cells=n_cells)
     return {"e_kin": energies.kinetic_energy(m, r, du, dv, dw),
-            "e_el": energies.elastic_energy(np.bincount(inst, weights=x * x, minlength=len(c)), k_n),
+            "e_el": energies.sample_elastic_energy(cat["inst_sample"], cat["inst_x"], len(m), k_n),
             "u": du, "v": dv}
 
 

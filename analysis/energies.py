@@ -7,7 +7,20 @@ and its *contact instances* (one per flow disk per collision, see
 (k_n in ``m_d/tau^2``, compressions in ``d_m``).  All averages ``<.>`` are
 population means over the cell-window samples (divide by ``N``, not ``N-1``).
 
-For cell ``l`` with ``N = sum_k n_l`` samples and ``N_c`` contact instances:
+Per-sample energies (one value per flow disk and frame):
+
+``e_kin = m (u^2 + v^2)/2 + (m r^2/2) omega^2/2``
+    Lab-frame kinetic energy, mean flow and rotation included
+    (:func:`kinetic_energy`).
+``e_kin' = m (u'^2 + v'^2)/2 + (m r^2/2) omega'^2/2``
+    Co-moving kinetic energy (:func:`comoving_kinetic_energy`): primes are the
+    deviations from the cell-window mean as in ``T_k`` below
+    (:func:`comoving_velocities`).
+``e_el = (k_n/2) sum_c x_c^2``
+    Over the disk's collisions in that frame (:func:`sample_elastic_energy`).
+
+For cell ``l`` with ``N = sum_k n_l`` samples and ``N_c`` contact instances,
+:func:`cell_window_stats` gives:
 
 ``T_k``
     ``1/(2N) [ sum m u'^2 + sum m v'^2 + (beta/4) sum m (d omega')^2 ]``,
@@ -18,9 +31,10 @@ For cell ``l`` with ``N = sum_k n_l`` samples and ``N_c`` contact instances:
     is removed.  ``beta = 1/2`` makes the last term the rotational energy of a
     uniform disk, ``I omega^2 / 2`` with ``I = m r^2/2`` (the paper prints 1/4).
 ``E_e`` (eq. 2)
-    ``(k_n/2) / N * sum over instances x^2``.  A flow-flow contact is counted
-    for both disks, so the cell total is *twice* the spring energy stored in
-    its flow-flow contacts; that is the paper's per-collision definition.
+    ``(k_n/2) / N * sum over instances x^2`` (``= <e_el>``).  A flow-flow
+    contact is counted for both disks, so the cell total is *twice* the spring
+    energy stored in its flow-flow contacts; that is the paper's
+    per-collision definition.
 ``n_c``, ``x_mean``
     ``N_c / N`` collisions per particle; ``<x_l> = sum x / N_c`` [d_m].
 ``E_e_mean`` (eq. 3)
@@ -31,16 +45,29 @@ For cell ``l`` with ``N = sum_k n_l`` samples and ``N_c`` contact instances:
 ``T_g``
     ``T_k + T_e``.
 ``E_kin``
-    ``<e_kin>`` with ``e_kin = m (u^2 + v^2)/2 + (m r^2/2) omega^2/2``: the
-    full kinetic energy, mean flow and rotation included.
+    ``<e_kin>``: the full kinetic energy, mean flow and rotation included.
 ``U``
     ``E_kin + E_e_mean`` (the paper's ``U = E_kin + <E_e>``).
-``dU2``
-    ``<(u - <u>)^2>`` over the cell-window samples (particle x frame) of the
-    per-particle energy ``u = e_kin + e_el``, ``e_el = (k_n/2) sum_c x_c^2``
-    over that particle's collisions in that frame.  For an ideal 2D gas
-    (no rotation, no contacts) ``u = m v^2/2`` is exponential with mean T, so
-    ``dU2 = T^2``, ``U = T``, ``c_v = 1`` and ``T_m = sqrt(dU2/c_v) = T_k``.
+``E_kin_comoving``
+    ``<e_kin'>``; equals ``T_k`` exactly for ``beta = 1/2``.
+``U_lab``, ``dU2_lab``
+    Mean and variance over the cell-window samples (particle x frame) of
+    ``e_kin + e_el``: ``U_lab = E_kin + E_e``.  The mean flow ``V`` enters
+    the variance through the cross term ``m V.v'``: for an ideal 2D gas
+    ``dU2_lab = T^2 + m V^2 T``.
+``U_comoving``, ``dU2_comoving``
+    Mean and variance over the cell-window samples of ``e_kin' + e_el``:
+    ``U_comoving = E_kin_comoving + E_e``.  For an ideal 2D gas (no rotation,
+    no contacts) ``e_kin'`` is exponential with mean T, so ``U = T``,
+    ``dU2 = T^2``, ``c_v = 1`` and ``T_m = sqrt(dU2/c_v) = T_k``.
+
+The variances leave out the variance *between* cells and windows.
+:func:`system_window_stats` gives the canonical, whole-system definition for
+one window: with ``E(t) = sum over the flow disks of (e_kin' + e_el)`` in
+frame ``t`` and ``N`` the mean number of flow disks per frame,
+``U_system = <E(t)>_t / N`` and ``dU2_system = Var_t E(t) / N``.  For
+particles that are independent from frame to frame, ``dU2_system`` is the
+particle-weighted mean of the cells' ``dU2_comoving``.
 """
 
 from __future__ import annotations
@@ -49,7 +76,10 @@ import numpy as np
 
 #: Output columns of :func:`cell_window_stats`, in table order.
 STAT_COLUMNS = ("n_particles", "n_c", "x_mean", "T_k", "E_e", "E_e_mean", "T_e", "T_g",
-                "E_kin", "U", "dU2")
+                "E_kin", "U", "E_kin_comoving", "U_lab", "dU2_lab", "U_comoving",
+                "dU2_comoving")
+#: Output keys of :func:`system_window_stats`.
+SYSTEM_STAT_KEYS = ("U_system", "dU2_system")
 #: Default rotational weight in T_k (uniform disk).
 BETA_DISK = 0.5
 
@@ -60,7 +90,8 @@ def kinetic_energy(mass, radius, vx, vy, omegaz) -> np.ndarray:
     ``e_kin = m (vx^2 + vy^2)/2 + I omegaz^2/2``.
     """
     mass = np.asarray(mass, dtype=float)
-    return 0.5 * mass * (np.square(vx) + np.square(vy)) + 0.25 * mass * np.square(radius) * np.square(omegaz)
+    return (0.5 * mass * (np.square(vx) + np.square(vy))
+            + 0.25 * mass * np.square(radius) * np.square(omegaz))
 
 
 def elastic_energy(sum_x2, k_n: float) -> np.ndarray:
@@ -68,18 +99,95 @@ def elastic_energy(sum_x2, k_n: float) -> np.ndarray:
     return 0.5 * k_n * np.asarray(sum_x2, dtype=float)
 
 
-def _weighted_deviation_sq(cell, n_cells, weight, value):
-    """Per cell: ``sum w (value - mean_w)^2`` with the w-weighted cell mean (two passes)."""
+def sample_elastic_energy(inst_sample, inst_x, n_samples: int, k_n: float) -> np.ndarray:
+    """Elastic energy ``e_el = (k_n/2) sum_c x_c^2`` of every sample [m_d (d_m/tau)^2].
+
+    Parameters
+    ----------
+    inst_sample : ndarray of int, shape (n_instances,)
+        Sample each contact instance belongs to.
+    inst_x : ndarray, shape (n_instances,)
+        Compression of each instance [d_m].
+    n_samples : int
+        Number of samples; samples without contacts get 0.
+    k_n : float
+        Normal spring constant [m_d/tau^2].
+
+    Returns
+    -------
+    ndarray, shape (n_samples,)
+    """
+    inst_x = np.asarray(inst_x, dtype=float)
+    sum_x2 = np.bincount(np.asarray(inst_sample, dtype=np.int64), weights=inst_x * inst_x,
+                         minlength=n_samples)
+    return elastic_energy(sum_x2, k_n)
+
+
+def _deviation(cell, n_cells, weight, value):
+    """Per sample: ``value`` minus the ``weight``-weighted mean of its cell (0 for zero weight)."""
     sw = np.bincount(cell, weights=weight, minlength=n_cells)
     swv = np.bincount(cell, weights=weight * value, minlength=n_cells)
     with np.errstate(invalid="ignore", divide="ignore"):
         mean = np.where(sw > 0, swv / sw, 0.0)
-    dev = value - mean[cell]
+    return value - mean[cell]
+
+
+def _weighted_deviation_sq(cell, n_cells, weight, value):
+    """Per cell: ``sum w (value - mean_w)^2`` with the w-weighted cell mean (two passes)."""
+    dev = _deviation(cell, n_cells, weight, value)
     return np.bincount(cell, weights=weight * dev * dev, minlength=n_cells)
 
 
+def comoving_velocities(cell, mass, radius, vx, vy, omegaz, *, n_cells: int
+                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Velocities and spins relative to the cell-window mean, as in ``T_k``.
+
+    Parameters
+    ----------
+    cell : ndarray of int, shape (n_samples,)
+        Cell of each sample, in ``[0, n_cells)``.
+    mass, radius : ndarray, shape (n_samples,)
+        [m_d], [d_m].
+    vx, vy : ndarray, shape (n_samples,)
+        Velocity [d_m/tau].
+    omegaz : ndarray, shape (n_samples,)
+        Angular velocity [1/tau].
+    n_cells : int
+        Number of cells.
+
+    Returns
+    -------
+    u, v : ndarray, shape (n_samples,)
+        ``vx``, ``vy`` minus the cell's mass-weighted (centre-of-mass) mean [d_m/tau].
+    w : ndarray, shape (n_samples,)
+        ``omegaz`` minus the cell's mean weighted by the inertia ``m d^2`` [1/tau].
+    """
+    cell = np.asarray(cell, dtype=np.int64)
+    mass = np.asarray(mass, dtype=float)
+    inert = mass * np.square(2.0 * np.asarray(radius, dtype=float))  # m d^2
+    return (_deviation(cell, n_cells, mass, np.asarray(vx, dtype=float)),
+            _deviation(cell, n_cells, mass, np.asarray(vy, dtype=float)),
+            _deviation(cell, n_cells, inert, np.asarray(omegaz, dtype=float)))
+
+
+def comoving_kinetic_energy(cell, mass, radius, vx, vy, omegaz, *, n_cells: int) -> np.ndarray:
+    """Per-sample kinetic energy in the frame co-moving with its cell [m_d (d_m/tau)^2].
+
+    ``e_kin' = m (u'^2 + v'^2)/2 + (m r^2/2) omega'^2/2`` with the primes of
+    :func:`comoving_velocities`; its cell mean is ``T_k`` for ``beta = 1/2``.
+    Parameters as in :func:`comoving_velocities`.
+
+    Returns
+    -------
+    ndarray, shape (n_samples,)
+    """
+    u, v, w = comoving_velocities(cell, mass, radius, vx, vy, omegaz, n_cells=n_cells)
+    return kinetic_energy(mass, radius, u, v, w)
+
+
 def cell_window_stats(cell, mass, radius, vx, vy, omegaz, inst_sample, inst_x, *,
-                      n_frames: int, n_cells: int, k_n: float, beta: float = BETA_DISK) -> dict[str, np.ndarray]:
+                      n_frames: int, n_cells: int, k_n: float, beta: float = BETA_DISK
+                      ) -> dict[str, np.ndarray]:
     """Energies and temperatures of every cell in one time window.
 
     Parameters
@@ -104,14 +212,17 @@ def cell_window_stats(cell, mass, radius, vx, vy, omegaz, inst_sample, inst_x, *
     k_n : float
         Normal spring constant [m_d/tau^2].
     beta : float
-        Rotational weight in ``T_k``; 1/2 for uniform disks.
+        Rotational weight in ``T_k``; 1/2 for uniform disks.  The energies
+        ``e_kin`` and ``e_kin'`` always use the disk inertia ``m r^2/2``.
 
     Returns
     -------
     dict of ndarray, shape (n_cells,)
         Keys :data:`STAT_COLUMNS` (definitions in the module docstring).
-        Empty cells are NaN; cells without contacts have ``x_mean`` NaN and
-        zero elastic terms.
+        ``n_particles`` is dimensionless, ``n_c`` collisions per particle,
+        ``x_mean`` [d_m], energies and temperatures [m_d (d_m/tau)^2],
+        ``dU2*`` [m_d^2 (d_m/tau)^4].  Empty cells are NaN; cells without
+        contacts have ``x_mean`` NaN and zero elastic terms.
     """
     cell = np.asarray(cell, dtype=np.int64)
     mass = np.asarray(mass, dtype=float)
@@ -120,26 +231,98 @@ def cell_window_stats(cell, mass, radius, vx, vy, omegaz, inst_sample, inst_x, *
     n_s = len(cell)
     N = np.bincount(cell, minlength=n_cells).astype(float)
     inert = mass * np.square(2.0 * np.asarray(radius, dtype=float))  # m d^2
-    kin2 = (_weighted_deviation_sq(cell, n_cells, mass, np.asarray(vx, dtype=float))
-            + _weighted_deviation_sq(cell, n_cells, mass, np.asarray(vy, dtype=float))
-            + 0.25 * beta * _weighted_deviation_sq(cell, n_cells, inert, np.asarray(omegaz, dtype=float)))
+    u, v, w = comoving_velocities(cell, mass, radius, vx, vy, omegaz, n_cells=n_cells)
+    kin2 = np.bincount(cell, weights=mass * (u * u + v * v) + 0.25 * beta * inert * w * w,
+                       minlength=n_cells)
     e_kin = kinetic_energy(mass, radius, vx, vy, omegaz)
-    e_el = elastic_energy(np.bincount(inst_sample, weights=inst_x * inst_x, minlength=n_s), k_n)
+    e_kin_c = kinetic_energy(mass, radius, u, v, w)
+    e_el = sample_elastic_energy(inst_sample, inst_x, n_s, k_n)
     inst_cell = cell[inst_sample]
     n_inst = np.bincount(inst_cell, minlength=n_cells).astype(float)
     ones = np.ones(n_s)
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(divide="ignore"):
         inv_N = np.where(N > 0, 1.0 / N, np.nan)
+
+    def cell_mean(values):  # <values> per cell
+        return np.bincount(cell, weights=values, minlength=n_cells) * inv_N
+
+    def cell_var(values):  # population variance per cell, two-pass
+        return _weighted_deviation_sq(cell, n_cells, ones, values) * inv_N
+
+    with np.errstate(invalid="ignore", divide="ignore"):
         x_mean = np.bincount(inst_cell, weights=inst_x, minlength=n_cells) / n_inst
+        t_e = _weighted_deviation_sq(inst_cell, n_cells, np.ones(len(inst_x)), inst_x)
         out = {"n_particles": N / n_frames, "n_c": n_inst * inv_N, "x_mean": x_mean,
                "T_k": 0.5 * kin2 * inv_N,
-               "E_e": 0.5 * k_n * np.bincount(inst_cell, weights=inst_x * inst_x, minlength=n_cells) * inv_N,
-               "T_e": 0.5 * k_n * _weighted_deviation_sq(inst_cell, n_cells, np.ones(len(inst_x)), inst_x) * inv_N,
-               "E_kin": np.bincount(cell, weights=e_kin, minlength=n_cells) * inv_N,
-               "dU2": _weighted_deviation_sq(cell, n_cells, ones, e_kin + e_el) * inv_N}
+               "E_e": cell_mean(e_el),
+               "T_e": 0.5 * k_n * t_e * inv_N,
+               "E_kin": cell_mean(e_kin),
+               "E_kin_comoving": cell_mean(e_kin_c),
+               "dU2_lab": cell_var(e_kin + e_el),
+               "dU2_comoving": cell_var(e_kin_c + e_el)}
     # no contacts -> no elastic energy (0, not NaN); empty cell -> NaN like the rest
     e_mean = np.where(n_inst > 0, 0.5 * k_n * out["n_c"] * np.nan_to_num(x_mean) ** 2, 0.0)
     out["E_e_mean"] = np.where(N > 0, e_mean, np.nan)
     out["T_g"] = out["T_k"] + out["T_e"]
     out["U"] = out["E_kin"] + out["E_e_mean"]
+    out["U_lab"] = out["E_kin"] + out["E_e"]
+    out["U_comoving"] = out["E_kin_comoving"] + out["E_e"]
     return {k: out[k] for k in STAT_COLUMNS}
+
+
+def system_window_stats(frame, cell, mass, radius, vx, vy, omegaz, inst_sample, inst_x, *,
+                        n_frames: int, n_cells: int, k_n: float) -> dict[str, float]:
+    """Whole-system energy and its fluctuation over the frames of one window.
+
+    In each frame ``t`` the total ``E(t) = sum over the flow disks of
+    (e_kin' + e_el)`` is taken, ``e_kin'`` about each disk's cell-window mean
+    (as in :func:`comoving_kinetic_energy`), and with ``N`` the mean number
+    of flow disks per frame::
+
+        U_system   = mean_t E(t) / N
+        dU2_system = Var_t E(t) / N      (population variance over the frames)
+
+    ``U_system`` equals the particle-weighted mean of the cells'
+    ``U_comoving``.
+
+    Parameters
+    ----------
+    frame : ndarray of int, shape (n_samples,)
+        Frame of each sample within the window, in ``[0, n_frames)``.
+    cell, mass, radius, vx, vy, omegaz, inst_sample, inst_x
+        As in :func:`cell_window_stats`.
+    n_frames : int
+        ``N_t``, frames in the window; a frame without samples counts with ``E = 0``.
+    n_cells : int
+        Number of cells.
+    k_n : float
+        Normal spring constant [m_d/tau^2].
+
+    Returns
+    -------
+    dict of float
+        ``U_system`` [m_d (d_m/tau)^2] and ``dU2_system`` [m_d^2 (d_m/tau)^4]
+        (keys :data:`SYSTEM_STAT_KEYS`); NaN without samples.
+
+    Raises
+    ------
+    ValueError
+        If ``frame`` has another length than ``cell`` or a value outside
+        ``[0, n_frames)``.
+    """
+    frame = np.asarray(frame, dtype=np.int64)
+    n_s = len(np.asarray(cell))
+    if frame.shape != (n_s,):
+        raise ValueError(f"frame: expected shape ({n_s},), got {frame.shape}")
+    if n_s and (frame.min() < 0 or frame.max() >= n_frames):
+        raise ValueError(f"frame: values must lie in [0, {n_frames}), "
+                         f"got [{frame.min()}, {frame.max()}]")
+    if n_s == 0:
+        return {"U_system": float("nan"), "dU2_system": float("nan")}
+    energy = (comoving_kinetic_energy(cell, mass, radius, vx, vy, omegaz, n_cells=n_cells)
+              + sample_elastic_energy(inst_sample, inst_x, n_s, k_n))
+    total = np.bincount(frame, weights=energy, minlength=n_frames)  # E(t)
+    n_mean = n_s / n_frames
+    dev = total - total.mean()
+    return {"U_system": float(total.mean() / n_mean),
+            "dU2_system": float(np.mean(dev * dev) / n_mean)}

@@ -18,19 +18,37 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from .rundir import atomic_write  # noqa: E402
+
 ENERGY_UNIT = r"$m_d (d_m/\tau)^2$"
 
 
 def save(fig, png: str | Path, pdf: str | Path | None = None, dpi: int = 150) -> None:
-    """Write ``fig`` as PNG (and PDF), via temporary names so no half-written figure remains."""
+    """Write ``fig`` as PNG (and PDF) atomically, so no half-written figure remains."""
     for path in (png, pdf):
         if path is None:
             continue
-        path = Path(path)
-        tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
-        fig.savefig(tmp, dpi=dpi, bbox_inches="tight")
-        tmp.replace(path)
+        with atomic_write(path, "wb") as fh:
+            fig.savefig(fh, format=Path(path).suffix.lstrip("."), dpi=dpi, bbox_inches="tight")
     plt.close(fig)
+
+
+def _steady_mask(grp: pd.DataFrame) -> np.ndarray:
+    """Rows of a sweep table that passed the stationarity test (all, if the table has no flag)."""
+    if "steady" not in grp:
+        return np.ones(len(grp), dtype=bool)
+    return grp["steady"].astype(bool).to_numpy()
+
+
+def _errorbar_by_steadiness(ax, x, y, xerr, yerr, steady, fmt, label, **kw):
+    """Steady points filled, unsteady ones open (and labelled once), same colour."""
+    line = ax.errorbar(x[steady], y[steady], xerr=None if xerr is None else xerr[steady],
+                       yerr=None if yerr is None else yerr[steady], fmt=fmt, label=label, **kw)
+    if (~steady).any():
+        color = line[0].get_color()
+        ax.errorbar(x[~steady], y[~steady], xerr=None if xerr is None else xerr[~steady],
+                    yerr=None if yerr is None else yerr[~steady], fmt=fmt.replace("-", ""),
+                    mfc="none", color=color, label=f"{label} (not steady)", **kw)
 
 
 def _empty(ax, what: str) -> None:
@@ -104,6 +122,11 @@ def fig2_timeseries(series: pd.DataFrame):
     return fig
 
 
+def _col(df: pd.DataFrame, name: str):
+    """A column as an array, or None if the table lacks it."""
+    return df[name].to_numpy() if name in df else None
+
+
 def _power_law(fit: pd.Series, t_g: np.ndarray) -> np.ndarray:
     return fit["C"] * t_g ** fit["a"]
 
@@ -112,6 +135,8 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
     """Paper Fig. 3: T_g against U (log-log) per nu with the power-law fits U = C T_g^a.
 
     The inset of the densest nu shows U and T_g against ln v for the slow speeds.
+    Open markers: speeds whose runs did not pass the stationarity test (not fitted
+    when ``analysis.steady_only``).
 
     Parameters
     ----------
@@ -126,8 +151,9 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
         return fig
     for ax, nu in zip(axes, nus):
         grp = sweep[sweep["nu"] == nu].sort_values("v_wall")
-        ax.errorbar(grp["U"], grp["T_g"], xerr=grp.get("U_err"), yerr=grp.get("T_g_err"),
-                    fmt="o", ms=4, label="data")
+        _errorbar_by_steadiness(ax, grp["U"].to_numpy(), grp["T_g"].to_numpy(),
+                                _col(grp, "U_err"), _col(grp, "T_g_err"), _steady_mask(grp),
+                                "o", "data", ms=4)
         fit = fits[fits["nu"] == nu]
         if not fit.empty and np.isfinite(fit.iloc[0]["a"]):
             f = fit.iloc[0]
@@ -162,6 +188,8 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
 def fig4_temperatures(sweep: pd.DataFrame):
     """Paper Fig. 4: T_g, T_k and T_m against v per nu; inset E_kin and <E_e>.
 
+    Open markers: speeds whose runs did not pass the stationarity test.
+
     Parameters
     ----------
     sweep : DataFrame
@@ -172,9 +200,12 @@ def fig4_temperatures(sweep: pd.DataFrame):
         return fig
     for ax, nu in zip(axes, nus):
         grp = sweep[sweep["nu"] == nu].sort_values("v_wall")
-        for col, marker, label in (("T_g", "o", r"$T_g$"), ("T_k", "s", r"$T_k$"), ("T_m", "^", r"$T_m$")):
-            ax.errorbar(grp["v_wall"], grp[col], yerr=grp.get(f"{col}_err"), fmt=marker + "-",
-                        ms=4, capsize=2, label=label)
+        steady = _steady_mask(grp)
+        for col, marker, label in (("T_g", "o", r"$T_g$"), ("T_k", "s", r"$T_k$"),
+                                   ("T_m", "^", r"$T_m$")):
+            _errorbar_by_steadiness(ax, grp["v_wall"].to_numpy(), grp[col].to_numpy(), None,
+                                    _col(grp, f"{col}_err"), steady, marker + "-", label,
+                                    ms=4, capsize=2)
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(r"wall speed $v$ [$d_m/\tau$]")

@@ -21,11 +21,16 @@ from typing import Iterator
 import numpy as np
 import pandas as pd
 
-from . import cells, contacts, energies, readers, rundir
+from . import cells, contacts, energies, readers, rundir, stationarity
 from .settings import AnalysisSettings, resolve
 
-#: Quantities averaged to system values (particle-weighted) with block errors.
-SYSTEM_QUANTITIES = ("T_k", "T_e", "T_g", "E_e", "E_e_mean", "E_kin", "U", "dU2", "n_c", "x_mean")
+#: Quantities averaged to system values (particle-weighted over cells) with block errors.
+#: ``dU2`` and ``U_cv`` are the fluctuation and its matching energy of the ``du2`` setting.
+CELL_QUANTITIES = ("T_k", "T_e", "T_g", "E_e", "E_e_mean", "E_kin", "U", "n_c", "x_mean",
+                   "E_kin_comoving", "U_lab", "dU2_lab", "U_comoving", "dU2_comoving")
+#: Whole-system values of a window (one per window, the same in each of its cells' rows).
+WINDOW_QUANTITIES = energies.SYSTEM_STAT_KEYS
+SYSTEM_QUANTITIES = CELL_QUANTITIES + WINDOW_QUANTITIES + ("U_cv", "dU2")
 #: Window-identifying columns of the cells table.
 WINDOW_COLUMNS = ("window", "t_start", "t_end", "strain", "nu", "H")
 
@@ -78,12 +83,38 @@ def cell_grid(meta: dict, settings: AnalysisSettings | dict | None = None) -> ce
     return cells.CellGrid(cells.n_strips(H_min, cfg.cell_width), cfg.x_bins, float(meta["L_x"]))
 
 
-def analysed_windows(meta: dict, settings: AnalysisSettings | dict | None = None) -> list[range]:
-    """Frame windows analysed: transient dropped for steady/sweep, nothing for ramp."""
+def all_windows(meta: dict, settings: AnalysisSettings | dict | None = None) -> list[range]:
+    """Every complete window of ``window_frames`` frames from the first frame of the run."""
+    return cells.windows(int(meta["n_frames"]), 0, resolve(settings).window_frames)
+
+
+def n_transient_windows(meta: dict, settings: AnalysisSettings | dict | None = None) -> int:
+    """Leading windows that hold a frame of the transient (none for a ramp).
+
+    The transient is the first ``transient_fraction`` of the frames of a steady or
+    sweep run; a window with any frame in it is transient.
+
+    Raises
+    ------
+    ValueError
+        If no complete window is left after the transient.
+    """
     cfg = resolve(settings)
     n_frames = int(meta["n_frames"])
-    skip = 0 if meta["protocol"] == "ramp" else cells.n_transient(n_frames, cfg.transient_fraction)
-    return cells.windows(n_frames, skip, cfg.window_frames)
+    if meta["protocol"] == "ramp":
+        return 0
+    skip = cells.n_transient(n_frames, cfg.transient_fraction)
+    n_skip = -(-skip // cfg.window_frames)
+    if n_frames // cfg.window_frames <= n_skip:
+        raise ValueError(f"{n_frames} frames with {skip} discarded leave no complete window of "
+                         f"{cfg.window_frames} frames; lower analysis.window_frames or "
+                         "transient_fraction")
+    return n_skip
+
+
+def analysed_windows(meta: dict, settings: AnalysisSettings | dict | None = None) -> list[range]:
+    """Frame windows analysed: the transient windows dropped for steady/sweep, none for a ramp."""
+    return all_windows(meta, settings)[n_transient_windows(meta, settings):]
 
 
 def iter_samples(run_dir: str | Path, settings: AnalysisSettings | dict | None = None,
@@ -118,15 +149,32 @@ def iter_samples(run_dir: str | Path, settings: AnalysisSettings | dict | None =
             omegaz=af.omegaz[flow], inst_owner=flow_index[inst.owner], inst_x=inst.x)
 
 
-def _window_rows(buf: list[FrameSamples], w: int, grid: cells.CellGrid, k_n: float, beta: float) -> dict:
+#: Per-sample arrays of :class:`FrameSamples`, in the argument order of
+#: :func:`analysis.energies.cell_window_stats`.
+SAMPLE_ARRAYS = ("cell", "mass", "radius", "vx", "vy", "omegaz")
+
+
+def window_samples(buf: list[FrameSamples]) -> dict[str, np.ndarray]:
+    """One window's frames as flat arrays: :data:`SAMPLE_ARRAYS`, ``frame`` (index in the
+    window of each sample), ``inst_sample`` (sample of each contact instance), ``inst_x``."""
+    sizes = [len(f.cell) for f in buf]
+    offsets = np.cumsum([0] + sizes[:-1])
+    out = {name: np.concatenate([getattr(f, name) for f in buf]) for name in SAMPLE_ARRAYS}
+    out["frame"] = np.repeat(np.arange(len(buf)), sizes)
+    out["inst_sample"] = np.concatenate([f.inst_owner + o for f, o in zip(buf, offsets)])
+    out["inst_x"] = np.concatenate([f.inst_x for f in buf])
+    return out
+
+
+def _window_rows(buf: list[FrameSamples], w: int, grid: cells.CellGrid, k_n: float,
+                 beta: float) -> dict:
     """Cell rows of one window from its buffered frames."""
-    offsets = np.cumsum([0] + [len(f.cell) for f in buf[:-1]])
-    cat = {name: np.concatenate([getattr(f, name) for f in buf])
-           for name in ("cell", "mass", "radius", "vx", "vy", "omegaz", "inst_x")}
-    inst_sample = np.concatenate([f.inst_owner + o for f, o in zip(buf, offsets)])
-    stats = energies.cell_window_stats(cat["cell"], cat["mass"], cat["radius"], cat["vx"], cat["vy"],
-                                       cat["omegaz"], inst_sample, cat["inst_x"], n_frames=len(buf),
-                                       n_cells=grid.n_cells, k_n=k_n, beta=beta)
+    cat = window_samples(buf)
+    args = [cat[name] for name in (*SAMPLE_ARRAYS, "inst_sample", "inst_x")]
+    stats = energies.cell_window_stats(*args, n_frames=len(buf), n_cells=grid.n_cells, k_n=k_n,
+                                       beta=beta)
+    whole = energies.system_window_stats(cat["frame"], *args, n_frames=len(buf),
+                                         n_cells=grid.n_cells, k_n=k_n)
     H = float(np.mean([f.H for f in buf]))
     strip, x_bin = grid.strip_and_bin(np.arange(grid.n_cells))
     y_lo, y_hi = grid.y_bounds(H)
@@ -135,22 +183,26 @@ def _window_rows(buf: list[FrameSamples], w: int, grid: cells.CellGrid, k_n: flo
     strain_mid = float(np.interp(mid, [f.time for f in buf], [f.strain for f in buf]))
     return {"window": np.full(grid.n_cells, w), "t_start": buf[0].time, "t_end": buf[-1].time,
             "strain": strain_mid, "nu": float(np.mean([f.nu for f in buf])), "H": H,
-            "cell": strip, "x_bin": x_bin, "y_lo": y_lo[strip], "y_hi": y_hi[strip], **stats}
+            "cell": strip, "x_bin": x_bin, "y_lo": y_lo[strip], "y_hi": y_hi[strip], **stats,
+            **whole}
 
 
 def iter_windows(run_dir: str | Path, settings: AnalysisSettings | dict | None = None,
-                 backend: str = "numpy", meta: dict | None = None
+                 backend: str = "numpy", meta: dict | None = None, include_transient: bool = False
                  ) -> Iterator[tuple[int, list[FrameSamples]]]:
-    """Stream the analysed windows of a run: ``(window index, its frames' samples)``.
+    """Stream the windows of a run: ``(window index, its frames' samples)``.
 
-    Only one window's samples are held at a time; the incomplete trailing
-    window and the transient (see :func:`analysed_windows`) are skipped.
+    Windows are counted from the first frame of the run (index 0); only one
+    window's samples are held at a time.  The incomplete trailing window is
+    skipped, and so are the transient windows (:func:`n_transient_windows`)
+    unless ``include_transient``.
     """
     meta = rundir.read_meta(run_dir) if meta is None else meta
-    wins = analysed_windows(meta, settings)
-    frame_to_window = {f: w for w, rng in enumerate(wins) for f in rng}
+    wins = all_windows(meta, settings)
+    first = 0 if include_transient else n_transient_windows(meta, settings)
+    frame_to_window = {f: w for w, rng in enumerate(wins) if w >= first for f in rng}
     buf: list[FrameSamples] = []
-    for fs in iter_samples(run_dir, settings, backend, meta, first_frame=wins[0].start):
+    for fs in iter_samples(run_dir, settings, backend, meta, first_frame=wins[first].start):
         w = frame_to_window.get(fs.frame)
         if w is None:
             continue  # the incomplete trailing window
@@ -195,10 +247,12 @@ def analyze_run(run_dir: str | Path, settings: AnalysisSettings | dict | None = 
     cfg = resolve(settings)
     grid = cell_grid(meta, cfg)
     k_n = float(meta["k_n"])
+    n_transient = n_transient_windows(meta, cfg)
     rows = [pd.DataFrame(_window_rows(buf, w, grid, k_n, cfg.beta))
-            for w, buf in iter_windows(run_dir, cfg, backend, meta)]
+            for w, buf in iter_windows(run_dir, cfg, backend, meta, include_transient=True)]
     cells_df = pd.concat(rows, ignore_index=True)
     cells_df.insert(6, "v_wall", float(meta["v_wall"]))
+    cells_df.insert(7, "transient", cells_df["window"] < n_transient)
     return cells_df, system_summary(cells_df, meta, cfg)
 
 
@@ -224,9 +278,12 @@ def system_timeseries(cells_df: pd.DataFrame) -> pd.DataFrame:
         One row per window: ``window, t_start, t_end, strain, nu, H``,
         ``n_particles`` (total), and :data:`SYSTEM_QUANTITIES`.
     """
-    first = cells_df.groupby("window")[list(WINDOW_COLUMNS[1:])].first()
+    window_cols = [c for c in (*WINDOW_COLUMNS[1:], "transient", *WINDOW_QUANTITIES)
+                   if c in cells_df]
+    first = cells_df.groupby("window")[window_cols].first()
     total = cells_df.groupby("window")["n_particles"].sum()
-    ts = pd.concat([first, total, _weighted_by_window(cells_df, SYSTEM_QUANTITIES)], axis=1)
+    weighted = [q for q in CELL_QUANTITIES if q in cells_df]
+    ts = pd.concat([first, total, _weighted_by_window(cells_df, weighted)], axis=1)
     return ts.reset_index()
 
 
@@ -247,17 +304,29 @@ def system_summary(cells_df: pd.DataFrame, meta: dict,
                    settings: AnalysisSettings | dict | None = None) -> pd.DataFrame:
     """The run's system row: window means of the system values with block errors.
 
+    Only the analysed windows (not ``transient``) enter the means.  The
+    stationarity test (:func:`analysis.stationarity.stationarity`) is applied to
+    their per-window U, T_g, E_e and T_k against strain, and the strain a run
+    needed to reach its stationary part is estimated from all its windows
+    (:func:`analysis.stationarity.equilibration_strain` on U and T_g, the larger).
+
     Returns
     -------
     DataFrame
         One row: ``protocol, nu`` (meta, the prepared packing's), ``nu_measured``
         (mean over analysed windows), ``v_wall, v_star, seed, strain`` (whole
-        run), ``strain_analysed`` (covered by the analysed windows),
-        ``n_windows, window_frames, n_cells``, then ``Q`` and ``Q_err`` for each
-        of :data:`SYSTEM_QUANTITIES`.
+        run), ``start`` (``rest`` or ``ladder``), ``strain_before`` (shear the
+        packing had seen before this run), ``strain_analysed`` (covered by the
+        analysed windows), ``n_windows, window_frames, n_cells``, ``steady``,
+        ``drift_Q, drift_Q_err, drift_Q_t`` (Q = U, T_g, E_e, T_k),
+        ``strain_to_steady``, then ``Q`` and ``Q_err`` for each of
+        :data:`SYSTEM_QUANTITIES`.
     """
     cfg = resolve(settings)
-    ts = system_timeseries(cells_df)
+    full = system_timeseries(cells_df)
+    # the fluctuation chosen by the du2 setting and the mean of the same energy (for c_v)
+    full["dU2"], full["U_cv"] = full[f"dU2_{cfg.du2}"], full[f"U_{cfg.du2}"]
+    ts = full[~full["transient"].astype(bool)] if "transient" in full else full
     n_cells = int(cells_df.groupby("window").size().iloc[0])
     t0, t1 = ts["t_start"].iloc[0], ts["t_end"].iloc[-1]
     H_mean = float(ts["H"].mean())
@@ -265,9 +334,15 @@ def system_summary(cells_df: pd.DataFrame, meta: dict,
            "v_wall": float(meta["v_wall"]), "v_star": float(meta.get("v_star", np.nan)),
            "seed": int(meta["seed"]), "strain": float(meta["strain"]),
            "strain_analysed": float(meta["v_wall"]) * (t1 - t0) / H_mean,
-           "n_windows": len(ts), "window_frames": cfg.window_frames, "n_cells": n_cells}
+           "start": meta.get("start", "rest"), "strain_before": float(meta.get("strain_before", 0.0)),
+           "n_windows": len(ts), "window_frames": cfg.window_frames, "n_cells": n_cells,
+           "du2": cfg.du2}
+    row.update(stationarity.stationarity(ts, sigma=cfg.steady_sigma))
+    row["strain_to_steady"] = max(stationarity.equilibration_strain(full["strain"], full[q])
+                                  for q in ("U", "T_g"))
     for q in SYSTEM_QUANTITIES:
-        row[q], row[q + "_err"] = block_average(ts[q])
+        if q in ts:  # hand-built cell tables (tests, notebooks) may lack the window columns
+            row[q], row[q + "_err"] = block_average(ts[q])
     return pd.DataFrame([row])
 
 
@@ -283,5 +358,9 @@ def write_table(df: pd.DataFrame, path: str | Path) -> None:
 
 
 def read_table(path: str | Path) -> pd.DataFrame:
-    """Read a table written by :func:`write_table`."""
-    return pd.read_csv(path)
+    """Read a table written by :func:`write_table` (an empty table, e.g. of a study with no
+    steady runs, reads back as an empty frame)."""
+    try:
+        return pd.read_csv(path)
+    except pd.errors.EmptyDataError:
+        return pd.DataFrame()

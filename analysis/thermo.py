@@ -21,6 +21,19 @@ slow shear (the paper's Fig. 3b inset)
     ``T_m = sqrt(dU2) / c_v``, the form printed in the paper (it differs
     from the former unless ``c_v = 1``, and is not dimensionally an energy).
 
+Which energy: the exponent ``a`` and the ln v slopes are those of the paper's
+``U = E_kin + <E_e>``.  ``c_v`` for ``T_m`` is the slope of ``U_cv``, the mean of
+the energy whose fluctuation ``dU2`` is (the pair chosen by the ``du2`` analysis
+setting, see :mod:`analysis.energies`), fitted in the same form.
+
+Steady points: with ``steady_only`` the fits use only the speeds whose runs
+all passed the stationarity test (:mod:`analysis.stationarity`).
+
+Seeds: runs at the same speed are averaged; each error is the larger of the
+statistical error and the seed-to-seed standard error, and with several seeds
+every fit is repeated seed by seed, so ``a``, the ln v slopes and ``T_m`` carry
+packing-to-packing scatter as well.
+
 Errors: a fit's parameter covariance is ``s^2 (X^T X)^-1`` with
 ``s^2 = RSS / (n - 2)`` (NaN for two points); the ``c_v`` error propagates
 it with the row's ``T_g`` error, and the ``T_m`` error combines the ``c_v``
@@ -41,7 +54,7 @@ import pandas as pd
 from .settings import TM_FORMS, AnalysisSettings, resolve
 
 #: Columns carried from the system rows into the sweep table (with ``_err``).
-SWEEP_QUANTITIES = ("T_k", "T_e", "T_g", "U", "E_kin", "E_e_mean", "dU2")
+SWEEP_QUANTITIES = ("T_k", "T_e", "T_g", "U", "U_cv", "E_kin", "E_e_mean", "dU2")
 
 
 @dataclass
@@ -240,73 +253,157 @@ def model_temperature(dU2, c_v, dU2_err=0.0, c_v_err=0.0, form: str = "sqrt_rati
     return tm, np.abs(tm) * rel
 
 
+def _seed_sem(values) -> float:
+    """Standard error of the mean over seeds (NaN for fewer than two finite values)."""
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    return float(np.std(v, ddof=1) / np.sqrt(v.size)) if v.size > 1 else float("nan")
+
+
+def _larger(a, b):
+    """Elementwise larger of two errors, ignoring a NaN on either side."""
+    return np.fmax(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
+
+
 def _combine_runs(rows: pd.DataFrame) -> pd.DataFrame:
-    """One row per speed: mean over seeds, errors ``sqrt(sum err^2) / n``."""
+    """One row per speed: means over the runs (seeds) at that speed.
+
+    A quantity's error is the larger of the combined statistical error
+    ``sqrt(sum err^2) / n`` and the seed-to-seed standard error of the mean
+    ``std / sqrt(n)``, so packing-to-packing scatter is never hidden.
+    ``steady`` is True when every run at that speed passed the stationarity test
+    (rows without a ``steady`` column count as steady).
+    """
+    quantities = [q for q in SWEEP_QUANTITIES if q in rows]
+
     def agg(g):
-        out = {"nu": g["nu"].mean(), "v_wall": g["v_wall"].iloc[0], "n_runs": len(g)}
-        for q in SWEEP_QUANTITIES:
+        steady = g["steady"].astype(bool) if "steady" in g else pd.Series(True, index=g.index)
+        out = {"nu": g["nu"].mean(), "v_wall": g["v_wall"].iloc[0], "n_runs": len(g),
+               "n_steady": int(steady.sum()), "steady": bool(steady.all())}
+        for q in quantities:
+            stat = math.sqrt((g[q + "_err"].fillna(0.0) ** 2).sum()) / len(g)
             out[q] = g[q].mean()
-            out[q + "_err"] = math.sqrt((g[q + "_err"].fillna(0.0) ** 2).sum()) / len(g)
+            out[q + "_err"] = float(_larger(stat, _seed_sem(g[q])))
         return pd.Series(out)
-    return pd.DataFrame([agg(g) for _, g in rows.groupby("v_wall", sort=True)])
+    sw = pd.DataFrame([agg(g) for _, g in rows.groupby("v_wall", sort=True)])
+    if "U_cv" not in sw:  # tables without a separate c_v energy: the paper's U serves both
+        sw["U_cv"], sw["U_cv_err"] = sw["U"], sw["U_err"]
+    return sw
+
+
+_NAN = float("nan")
+_LNV_KEYS = ("A", "B", "B_err", "C_prime", "D", "D_err", "c_v_lnv", "c_v_lnv_err", "v_slow_max")
+
+
+def _fit_sweep(sw: pd.DataFrame, use: np.ndarray, tm_form: str, fit_min_U: float,
+               slow_fraction: float) -> tuple[dict, dict]:
+    """Fits over the rows ``use`` of a combined sweep; (new columns, summary).
+
+    ``a`` is the exponent of the paper's ``U`` (Fig. 3); ``c_v = dU_cv/dT_g`` from
+    the same power-law form fitted to ``U_cv``, the mean of the energy whose
+    fluctuation is ``dU2``, so that ``T_m`` pairs them consistently.
+    """
+    n = len(sw)
+    cols = {c: np.full(n, _NAN) for c in ("c_v", "c_v_err", "T_m", "T_m_err", "c_v_lnv",
+                                           "c_v_lnv_err", "T_m_lnv", "T_m_lnv_err")}
+    summary = {"a": _NAN, "a_err": _NAN, "C": _NAN, "ln_C_err": _NAN, "U_fit_min": _NAN,
+               "U_fit_max": _NAN, "n_power": 0} | dict.fromkeys(_LNV_KEYS, _NAN) | {"n_lnv": 0}
+    cols["in_power_fit"] = use & (sw["U"] >= fit_min_U).to_numpy() & (sw["U"] > 0).to_numpy()
+    cols["in_lnv_fit"] = np.zeros(n, dtype=bool)
+    fit = sw[use]
+    try:
+        pl = fit_power_law(fit["T_g"], fit["U"], fit_min_U)
+        pl_cv = fit_power_law(fit["T_g"], fit["U_cv"], fit_min_U)
+    except ValueError:
+        return cols, summary  # fewer than two usable points: no fit, said by n_power = 0
+    T_g, T_g_err = sw["T_g"].to_numpy(), sw["T_g_err"].to_numpy()
+    cols["c_v"], cols["c_v_err"] = pl_cv.c_v(T_g, T_g_err)
+    cols["T_m"], cols["T_m_err"] = model_temperature(sw["dU2"], cols["c_v"], sw["dU2_err"],
+                                                     cols["c_v_err"], tm_form)
+    summary.update({"a": pl.a, "a_err": pl.a_err, "C": pl.C, "ln_C_err": pl.ln_C_err,
+                    "U_fit_min": pl.U_min, "U_fit_max": pl.U_max, "n_power": pl.n})
+    if len(np.unique(fit["v_wall"])) >= 2:
+        lf = fit_log_speed(fit["v_wall"], fit["U"], fit["T_g"], slow_fraction)
+        lf_cv = fit_log_speed(fit["v_wall"], fit["U_cv"], fit["T_g"], slow_fraction)
+        slow = use & (sw["v_wall"] <= lf.v_max).to_numpy()
+        cols["in_lnv_fit"] = slow
+        cols["c_v_lnv"][slow], cols["c_v_lnv_err"][slow] = lf_cv.c_v, lf_cv.c_v_err
+        cols["T_m_lnv"][slow], cols["T_m_lnv_err"][slow] = model_temperature(
+            sw.loc[slow, "dU2"], lf_cv.c_v, sw.loc[slow, "dU2_err"], lf_cv.c_v_err, tm_form)
+        summary.update({"A": lf.U_fit.intercept, "B": lf.U_fit.slope, "B_err": lf.U_fit.slope_err,
+                        "C_prime": lf.T_g_fit.intercept, "D": lf.T_g_fit.slope,
+                        "D_err": lf.T_g_fit.slope_err, "c_v_lnv": lf_cv.c_v,
+                        "c_v_lnv_err": lf_cv.c_v_err, "v_slow_max": lf.v_max, "n_lnv": lf.U_fit.n})
+    return cols, summary
+
+
+#: Fit results whose error also gets the seed-to-seed scatter of per-seed fits.
+_SEED_SPREAD = ("a", "B", "D", "c_v_lnv")
 
 
 def sweep_table(system_rows: pd.DataFrame, tm_form: str = "sqrt_ratio", fit_min_U: float = 0.0,
-                slow_fraction: float = 0.5) -> tuple[pd.DataFrame, dict]:
+                slow_fraction: float = 0.5, steady_only: bool = False) -> tuple[pd.DataFrame, dict]:
     """c_v and T_m for every speed of a sweep at one nu.
 
     Parameters
     ----------
     system_rows : DataFrame
         System rows (one per run) with ``nu, v_wall`` and ``Q, Q_err`` for
-        :data:`SWEEP_QUANTITIES`; several seeds per speed are averaged.
+        :data:`SWEEP_QUANTITIES` (``U_cv`` optional: without it ``U`` serves for
+        c_v too); several seeds per speed are averaged; ``steady`` and ``seed``
+        are used when present.
     tm_form : {"sqrt_ratio", "printed"}
         Form of ``T_m`` (see the module docstring).
     fit_min_U : float
         Smallest U in the power-law fit [m_d (d_m/tau)^2].
     slow_fraction : float
-        Fraction of the slowest speeds in the ln v fits.
+        Fraction of the slowest fitted speeds in the ln v fits.
+    steady_only : bool
+        Fit only the speeds whose runs all passed the stationarity test; the
+        others stay in the table (``steady`` False, ``in_power_fit`` False).
 
     Returns
     -------
     sweep : DataFrame
-        One row per ``v_wall``: ``nu, v_wall, n_runs``, the quantities with
-        ``_err``, ``in_power_fit``, ``c_v, c_v_err, T_m, T_m_err`` (power law),
-        ``in_lnv_fit``, ``c_v_lnv, c_v_lnv_err, T_m_lnv, T_m_lnv_err`` (ln v
-        fits; NaN outside the slow rows).
+        One row per ``v_wall``: ``nu, v_wall, n_runs, n_steady, steady``, the
+        quantities with ``_err``, ``in_power_fit``, ``c_v, c_v_err, T_m,
+        T_m_err`` (power law), ``in_lnv_fit``, ``c_v_lnv, c_v_lnv_err, T_m_lnv,
+        T_m_lnv_err`` (ln v fits; NaN outside the slow rows).
     summary : dict
-        ``nu, n_speeds, tm_form``, power law ``a, a_err, C, ln_C_err,
-        U_fit_min, U_fit_max, n_power``; ln v fits ``A, B, B_err, C_prime, D,
-        D_err, c_v_lnv, c_v_lnv_err, v_slow_max, n_lnv`` (NaN when there are
-        fewer than two slow speeds).
+        ``nu, n_speeds, n_seeds, tm_form, steady_only``, power law ``a, a_err,
+        C, ln_C_err, U_fit_min, U_fit_max, n_power``; ln v fits ``A, B, B_err,
+        C_prime, D, D_err, c_v_lnv, c_v_lnv_err, v_slow_max, n_lnv`` (NaN when
+        fewer than two speeds can be fitted).  With several seeds, the same fits
+        are made seed by seed: ``a_seed_err`` etc. are the standard errors of the
+        mean of the per-seed results, and ``a_err``, ``B_err``, ``D_err``,
+        ``c_v_lnv_err`` and the ``T_m_err`` column are the larger of the fit
+        error and that seed-to-seed error.
     """
     if system_rows["nu"].round(6).nunique() != 1:
         raise ValueError(f"sweep_table expects one nu, got {sorted(system_rows['nu'].unique())}")
     sw = _combine_runs(system_rows)
-    pl = fit_power_law(sw["T_g"], sw["U"], fit_min_U)
-    sw["in_power_fit"] = (sw["U"] >= fit_min_U) & (sw["U"] > 0) & (sw["T_g"] > 0)
-    sw["c_v"], sw["c_v_err"] = pl.c_v(sw["T_g"].to_numpy(), sw["T_g_err"].to_numpy())
-    sw["T_m"], sw["T_m_err"] = model_temperature(sw["dU2"], sw["c_v"], sw["dU2_err"], sw["c_v_err"], tm_form)
-    summary = {"nu": float(sw["nu"].mean()), "n_speeds": len(sw), "tm_form": tm_form,
-               "a": pl.a, "a_err": pl.a_err, "C": pl.C, "ln_C_err": pl.ln_C_err,
-               "U_fit_min": pl.U_min, "U_fit_max": pl.U_max, "n_power": pl.n}
-    nan = float("nan")
-    lnv = dict.fromkeys(("A", "B", "B_err", "C_prime", "D", "D_err", "c_v_lnv", "c_v_lnv_err",
-                         "v_slow_max"), nan) | {"n_lnv": 0}
-    sw["in_lnv_fit"] = False
-    for c in ("c_v_lnv", "c_v_lnv_err", "T_m_lnv", "T_m_lnv_err"):
-        sw[c] = nan
-    if len(sw) >= 2:
-        lf = fit_log_speed(sw["v_wall"], sw["U"], sw["T_g"], slow_fraction)
-        slow = slow_speeds(sw["v_wall"], slow_fraction)
-        sw["in_lnv_fit"] = slow
-        sw.loc[slow, "c_v_lnv"], sw.loc[slow, "c_v_lnv_err"] = lf.c_v, lf.c_v_err
-        tm, tm_err = model_temperature(sw.loc[slow, "dU2"], lf.c_v, sw.loc[slow, "dU2_err"], lf.c_v_err, tm_form)
-        sw.loc[slow, "T_m_lnv"], sw.loc[slow, "T_m_lnv_err"] = tm, tm_err
-        lnv = {"A": lf.U_fit.intercept, "B": lf.U_fit.slope, "B_err": lf.U_fit.slope_err,
-               "C_prime": lf.T_g_fit.intercept, "D": lf.T_g_fit.slope, "D_err": lf.T_g_fit.slope_err,
-               "c_v_lnv": lf.c_v, "c_v_lnv_err": lf.c_v_err, "v_slow_max": lf.v_max, "n_lnv": lf.U_fit.n}
-    summary.update(lnv)
+    use = sw["steady"].to_numpy(dtype=bool) if steady_only else np.ones(len(sw), dtype=bool)
+    cols, summary = _fit_sweep(sw, use, tm_form, fit_min_U, slow_fraction)
+    for name, values in cols.items():
+        sw[name] = values
+    seeds = sorted(system_rows["seed"].unique()) if "seed" in system_rows else []
+    summary = {"nu": float(sw["nu"].mean()), "n_speeds": len(sw), "n_seeds": max(1, len(seeds)),
+               "tm_form": tm_form, "steady_only": bool(steady_only)} | summary
+    if len(seeds) > 1:
+        per_seed, tm_seed = [], []
+        for seed in seeds:
+            one = _combine_runs(system_rows[system_rows["seed"] == seed])
+            one_use = one["steady"].to_numpy(dtype=bool) if steady_only else np.ones(len(one), bool)
+            c, smry = _fit_sweep(one, one_use, tm_form, fit_min_U, slow_fraction)
+            per_seed.append(smry)
+            tm_seed.append(pd.Series(c["T_m"], index=one["v_wall"].to_numpy()))
+        for key in _SEED_SPREAD:
+            summary[f"{key}_seed_err"] = _seed_sem([s[key] for s in per_seed])
+            err = "c_v_lnv_err" if key == "c_v_lnv" else f"{key}_err"
+            summary[err] = float(_larger(summary[err], summary[f"{key}_seed_err"]))
+        tm = pd.concat(tm_seed, axis=1).reindex(sw["v_wall"].to_numpy())
+        sw["T_m_seed_err"] = [_seed_sem(row) for row in tm.to_numpy()]
+        sw["T_m_err"] = _larger(sw["T_m_err"], sw["T_m_seed_err"])
     return sw.reset_index(drop=True), summary
 
 
@@ -315,7 +412,7 @@ def sweep_from_settings(system_rows: pd.DataFrame,
     """:func:`sweep_table` with ``tm_form``, ``fit_min_U``, ``slow_fraction`` from the analysis settings."""
     cfg = resolve(settings)
     return sweep_table(system_rows, tm_form=cfg.tm_form, fit_min_U=cfg.fit_min_U,
-                       slow_fraction=cfg.slow_fraction)
+                       slow_fraction=cfg.slow_fraction, steady_only=cfg.steady_only)
 
 
 def fit_summary_frame(summaries) -> pd.DataFrame:

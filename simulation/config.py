@@ -26,8 +26,8 @@ SCHEMA_PATH = REPO_ROOT / "workflow" / "schemas" / "config.schema.yaml"
 TEMPLATE_NAMES = ("in.prepare.lmp", "in.shear.lmp", "in.ramp.lmp")
 
 
-#: Exponent without sign or without a dot, which YAML 1.1 (PyYAML) leaves as a string.
-_YAML11_FLOAT_SLIP = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)[eE]\d+$")
+#: Exponent numbers YAML 1.1 (PyYAML) leaves as strings: 2.0e5, 2e5, 2e+5 (only 2.0e+5 parses).
+_YAML11_FLOAT_SLIP = re.compile(r"^[+-]?(\d+\.?\d*|\.\d+)[eE][+-]?\d+$")
 
 
 class ConfigError(ValueError):

@@ -21,6 +21,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from analysis.rundir import atomic_write
+
 _VAR_RE = re.compile(r"^\s*variable\s+(\S+)\s+index\s", re.MULTILINE)
 _VERSION_RE = re.compile(r"^LAMMPS \((.+?)\)", re.MULTILINE)
 _INCLUDE_RE = re.compile(r"^\s*include\s+\$\{template_dir\}/(\S+)", re.MULTILINE)
@@ -42,9 +44,8 @@ def stage_inputs(template: str | Path, run_dir: str | Path) -> Path:
     dest = Path(run_dir) / "inputs"
     dest.mkdir(parents=True, exist_ok=True)
     for src in [template, *included_templates(template)]:
-        tmp = dest / f".{src.name}.tmp"
-        shutil.copyfile(src, tmp)
-        os.replace(tmp, dest / src.name)
+        with open(src, "rb") as fin, atomic_write(dest / src.name, "wb") as fout:
+            shutil.copyfileobj(fin, fout)
     return dest / template.name
 
 

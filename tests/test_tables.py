@@ -10,7 +10,8 @@ from analysis import contacts, distributions, readers, rundir, tables
 from simulation import runs
 
 CELL_COLUMNS = ["window", "t_start", "t_end", "strain", "nu", "cell", "x_bin", "y_lo", "y_hi", "n_particles",
-                "n_c", "x_mean", "T_k", "E_e", "E_e_mean", "T_e", "T_g", "E_kin", "U", "dU2"]
+                "n_c", "x_mean", "T_k", "E_e", "E_e_mean", "T_e", "T_g", "E_kin", "U", "E_kin_comoving",
+                "U_lab", "dU2_lab", "U_comoving", "dU2_comoving", "U_system", "dU2_system"]
 SYSTEM_ID = ["protocol", "nu", "v_wall", "seed", "strain", "n_windows"]
 
 
@@ -54,13 +55,20 @@ def test_real_run_tables_are_sane(analysed, sheared_run, tiny_config):
 
 def test_system_timeseries_matches_system_row(analysed):
     cells_df, system_df = analysed
-    ts = tables.system_timeseries(cells_df)
+    all_windows = tables.system_timeseries(cells_df)
+    # cells.csv keeps the transient windows (flagged); the system row averages the others
+    assert all_windows["transient"].tolist() == [True] + [False] * (len(all_windows) - 1)
+    ts = all_windows[~all_windows["transient"]]
     assert len(ts) == system_df["n_windows"].iloc[0]
-    for q in ("T_k", "E_e", "U", "dU2"):
+    for q in ("T_k", "E_e", "U", "dU2_comoving", "dU2_system", "U_system"):
         assert ts[q].mean() == pytest.approx(system_df[q].iloc[0], rel=1e-12)
+    # the default du2 definition is the co-moving one, paired with its own U for c_v
+    row = system_df.iloc[0]
+    assert row["du2"] == "comoving"
+    assert (row["dU2"], row["U_cv"]) == (row["dU2_comoving"], row["U_comoving"])
     # particle weighting by hand for window 0
     w0 = cells_df[cells_df["window"] == 0]
-    assert ts["T_e"].iloc[0] == pytest.approx(np.average(w0["T_e"], weights=w0["n_particles"]))
+    assert all_windows["T_e"].iloc[0] == pytest.approx(np.average(w0["T_e"], weights=w0["n_particles"]))
 
 
 def test_mdanalysis_backend_gives_identical_tables(analysed, sheared_run, tiny_config):

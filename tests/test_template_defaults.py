@@ -15,14 +15,15 @@ from __future__ import annotations
 
 import math
 import re
+import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
-from lammps_snippets import Disk, Snippet, head_on_pairs, read_final
+from lammps_snippets import Snippet, head_on_pairs, read_final
 
 from simulation import config, params, runs
-from simulation.lammps_runner import included_templates, run_lammps, template_variables
+from simulation.lammps_runner import included_templates, resolve_executable, template_variables
 
 TEMPLATE_DIR = Path(__file__).resolve().parent.parent / "lammps_inputs"
 TEMPLATES = ("in.prepare.lmp", "in.shear.lmp", "in.ramp.lmp")
@@ -89,12 +90,12 @@ def test_lammps_sees_the_parsed_defaults(tmp_path, name):
     defaults = index_defaults(TEMPLATE_DIR / name)
     lines = [line for _, _, line in _index_lines(TEMPLATE_DIR / name)]
     lines += [f'print "DEFAULT {var}=${{{var}}}"' for var in defaults]
-    script = tmp_path / "in.defaults"
-    script.write_text("\n".join(lines) + "\n")
-    run_lammps(script, {}, tmp_path)
+    (tmp_path / "in.defaults").write_text("\n".join(lines) + "\n")
+    # plain lmp without any -var (run_lammps would pass template_dir)
+    proc = subprocess.run([resolve_executable("lmp"), "-in", "in.defaults", "-log", "none",
+                           "-nocite"], cwd=tmp_path, capture_output=True, text=True, check=True)
     printed = dict(line.split(" ", 1)[1].split("=", 1)
-                   for line in (tmp_path / "lammps.stdout").read_text().splitlines()
-                   if line.startswith("DEFAULT "))
+                   for line in proc.stdout.splitlines() if line.startswith("DEFAULT "))
     assert printed == defaults
 
 
@@ -118,7 +119,8 @@ def test_prepare_defaults_are_the_workflows_values():
                 assert re.fullmatch(r"[+-]?\d+", text), f"{var}: integer default written as {text}"
             compared += 1
         else:
-            assert text == str(expected), f"in.prepare.lmp default {var} = {text}, workflow {expected}"
+            assert text == str(expected), (
+                f"in.prepare.lmp default {var} = {text}, workflow passes {expected!r}")
     assert compared >= 20
 
 
@@ -167,13 +169,17 @@ def test_template_defaults_are_underdamped(name):
 
 @pytest.mark.parametrize("name", TEMPLATES)
 def test_template_defaults_give_the_stated_restitution(tmp_path, name):
-    """Two unit disks (m = 1) head-on at v_rel = 1: e = 0.5017 at contact phase 1/2 (LAMMPS 22Jul2025)."""
+    """Two unit disks (m = 1, m_eff = 1/2) head-on at v_rel = 1, contact phase 1/2.
+
+    Measured with LAMMPS 22Jul2025: e = 0.494989 for all three templates (-1.0%;
+    the single-phase band at t_c/50 is -1.1% ... +1.9%, the phase mean is 0.5),
+    equal to the velocity-Verlet recursion of simulation.params to 3e-15.
+    """
     defaults = index_defaults(TEMPLATE_DIR / name)
     k_n, gamma_n, mu, dt = (float(defaults[v]) for v in ("k_n", "gamma_n", "mu", "dt"))
     v_rel = 1.0
-    disks, _ = head_on_pairs((1.0, 1.0), 1, v_rel, dt)
-    assert len(disks) == 2 and all(isinstance(d, Disk) and d.mass == pytest.approx(1.0)
-                                   for d in disks)
+    disks, phases = head_on_pairs((1.0, 1.0), 1, v_rel, dt)
+    assert [d.mass for d in disks] == pytest.approx([1.0, 1.0], rel=1e-12)
     m_eff = disks[0].mass * disks[1].mass / (disks[0].mass + disks[1].mass)
     t_c = params.contact_time(k_n, gamma_n, m_eff)
     n_steps = int(5 + 2 * t_c / dt)
@@ -184,5 +190,7 @@ def test_template_defaults_give_the_stated_restitution(tmp_path, name):
     assert final["x"][1] - final["x"][0] > 1.0
     e = (final["vx"][1] - final["vx"][0]) / v_rel
     assert e == pytest.approx(0.5, rel=0.02)
+    assert e == pytest.approx(
+        params.restitution_velocity_verlet(k_n, gamma_n, m_eff, dt, phases[0]), abs=1e-9)
     # the centre of mass stays at rest
     assert abs(final["vx"][0] + final["vx"][1]) < 1e-12

@@ -52,7 +52,8 @@ def _rows(v, U, T_g, rel_err=0.01, dU2=None):
     d = {"nu": 0.86, "v_wall": v, "U": U, "T_g": T_g, "T_k": 0.1 * T_g, "T_e": 0.9 * T_g, "E_kin": 0.2 * U,
          "E_e_mean": 0.8 * U, "dU2": np.ones(n) if dU2 is None else dU2}
     for q in thermo.SWEEP_QUANTITIES:
-        d[q + "_err"] = rel_err * np.abs(d[q])
+        if q in d:  # no U_cv: the paper's U serves for c_v too
+            d[q + "_err"] = rel_err * np.abs(d[q])
     return pd.DataFrame(d)
 
 
@@ -121,7 +122,49 @@ def test_seeds_at_one_speed_are_combined_and_one_nu_required():
     sweep, fit = thermo.sweep_table(rows)
     assert sweep["v_wall"].tolist() == [0.1, 1.0, 10.0]
     assert sweep["U"].iloc[0] == 2.0 and sweep["n_runs"].iloc[0] == 2
-    assert sweep["U_err"].iloc[0] == pytest.approx(np.hypot(0.01, 0.03) / 2)
+    # the seeds disagree (1 and 3): the seed-to-seed error std/sqrt(2) = 1 beats the statistical
+    # sqrt(0.01^2 + 0.03^2)/2; where they agree (T_g 1 and 1) the statistical error stays
+    assert sweep["U_err"].iloc[0] == pytest.approx(1.0)
+    assert sweep["T_g_err"].iloc[0] == pytest.approx(np.hypot(0.01, 0.01) / 2)
     rows.loc[0, "nu"] = 0.80
     with pytest.raises(ValueError, match="one nu"):
         thermo.sweep_table(rows)
+
+
+def _seeded_sweep(a_by_seed, steady=None):
+    """Exact power laws U = T_g^a, one system row per seed and speed (four speeds)."""
+    v = np.array([0.1, 1.0, 10.0, 100.0])
+    T_g = np.array([0.01, 0.1, 1.0, 10.0])
+    frames = []
+    for seed, a in enumerate(a_by_seed, start=1):
+        rows = _rows(v, T_g ** a, T_g, rel_err=1e-6)
+        rows["seed"] = seed
+        rows["steady"] = True if steady is None else steady[seed - 1]
+        frames.append(rows)
+    return pd.concat(frames, ignore_index=True)
+
+
+def test_exponent_error_includes_seed_to_seed_scatter():
+    """Three packings with exact exponents 1.9, 2.0, 2.1: a's error is their SEM, not the fit's."""
+    rows = _seeded_sweep([1.9, 2.0, 2.1])
+    _, fit = thermo.sweep_table(rows)
+    assert fit["n_seeds"] == 3
+    sem = np.std([1.9, 2.0, 2.1], ddof=1) / np.sqrt(3)  # 0.0577
+    assert fit["a_seed_err"] == pytest.approx(sem, rel=1e-6)
+    assert fit["a_err"] == pytest.approx(sem, rel=1e-6)  # the pooled fit alone is near-exact
+    # one seed: no seed error, the fit error
+    _, one = thermo.sweep_table(rows[rows["seed"] == 2])
+    assert one["a"] == pytest.approx(2.0, abs=1e-9) and one["a_err"] < 1e-6
+    assert "a_seed_err" not in one
+
+
+def test_steady_only_fits_exclude_unsteady_speeds():
+    rows = _seeded_sweep([2.0])
+    rows.loc[rows["v_wall"] == 100.0, "U"] *= 10  # an unsteady point far off the law
+    rows.loc[rows["v_wall"] == 100.0, "steady"] = False
+    sweep, fit = thermo.sweep_table(rows, steady_only=True)
+    assert fit["a"] == pytest.approx(2.0, abs=1e-9) and fit["n_power"] == 3
+    assert sweep["steady"].tolist() == [True, True, True, False]
+    assert sweep["in_power_fit"].tolist() == [True, True, True, False]
+    _, all_points = thermo.sweep_table(rows, steady_only=False)
+    assert all_points["a"] > 2.1 and all_points["n_power"] == 4

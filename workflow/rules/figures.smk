@@ -4,7 +4,13 @@ rule figure:
     input:
         tables=lambda w: [f"{RESULTS}/tables/{t}.csv" for t in study.FIGURE_INPUTS[w.name]],
     output:
-        png=report(f"{RESULTS}/figures/{{name}}.png", category="Figures"),
+        png=report(
+            f"{RESULTS}/figures/{{name}}.png",
+            # one caption file for all figures (caption paths take no wildcards); its Jinja2
+            # text picks the section by {name}, with a generic text for a figure it lacks
+            caption="../report/figure.rst",
+            category="Figures",
+        ),
         pdf=f"{RESULTS}/figures/{{name}}.pdf",
     wildcard_constraints:
         name="|".join(study.FIGURES),

@@ -1,0 +1,394 @@
+"""Is the analysed part of a shear run a steady state, and how much strain does it need?
+
+A run is analysed in consecutive time windows; each window gives one value per
+system quantity (``U``, ``T_g``, ``E_e``, ``T_k``: positive energies in
+``m_d (d_m/tau)^2``) and the strain at the window centre (dimensionless).
+Successive windows are correlated (the windows are short compared with the
+slowest relaxation of a dense packing), so every error below is inflated by the
+statistical inefficiency ``g`` of the series it is computed from.
+
+* :func:`statistical_inefficiency` -- ``g`` of one series (Chodera et al. 2007).
+* :func:`detect_equilibration` -- start of the stationary part (Chodera 2016).
+* :func:`drift_test` -- OLS slope of a quantity against strain with a
+  correlation-aware error, and the relative drift over the analysed span.
+* :func:`stationarity` -- the drift test for several quantities and a verdict.
+* :func:`equilibration_strain` -- strain after which a series is stationary.
+
+Series are taken in the order given, which must be time order (window index):
+the autocorrelation, and hence ``g``, depends on it.
+
+References
+----------
+.. [1] J. D. Chodera, W. C. Swope, J. W. Pitera, C. Seok and K. A. Dill, "Use of the
+   weighted histogram analysis method for the analysis of simulated and parallel
+   tempering simulations", J. Chem. Theory Comput. 3, 26 (2007).
+.. [2] J. D. Chodera, "A simple method for automated equilibration detection in
+   molecular simulations", J. Chem. Theory Comput. 12, 1799 (2016).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Default quantities tested by :func:`stationarity`.
+DEFAULT_QUANTITIES = ("U", "T_g", "E_e", "T_k")
+
+#: Fewest points for which a slope *and* its error are defined (n - 2 >= 1 dof).
+MIN_POINTS = 3
+
+
+def _as_1d(x, name: str) -> np.ndarray:
+    """``x`` as a 1-D float64 array (ValueError otherwise)."""
+    arr = np.asarray(x, dtype=np.float64)
+    if arr.ndim != 1:
+        raise ValueError(f"{name} must be one-dimensional, got shape {arr.shape}")
+    return arr
+
+
+def _require_finite(x: np.ndarray, name: str) -> None:
+    # Dropping NaNs inside a time series would silently change the lags of the
+    # autocorrelation, so the index-based functions refuse them instead.
+    if not np.all(np.isfinite(x)):
+        raise ValueError(f"{name} contains NaN or inf; drop those windows first")
+
+
+def _autocorrelation(x: np.ndarray) -> np.ndarray:
+    """Normalised fluctuation autocorrelation ``C(t)``, ``t = 0 .. N-1``.
+
+    ``C(t) = sum_i dx_i dx_{i+t} / ((N - t) sigma^2)`` with ``dx = x - mean(x)`` and
+    the biased variance ``sigma^2 = mean(dx^2)``, so that ``C(0) = 1`` exactly (the
+    normalisation of pymbar).  The caller guarantees ``sigma^2 > 0``.
+    """
+    n = x.size
+    dx = x - x.mean()
+    sigma2 = np.mean(dx * dx)
+    # np.correlate(.., 'full')[n-1+t] = sum_i dx_i dx_{i+t}: O(N^2) in C, which is
+    # plenty for tens to a few thousand windows.
+    lagged = np.correlate(dx, dx, mode="full")[n - 1:]
+    return lagged / ((n - np.arange(n)) * sigma2)
+
+
+def statistical_inefficiency(x, mintime: int = 3) -> float:
+    """Statistical inefficiency ``g = 1 + 2 sum_t (1 - t/N) C(t)`` of a time series.
+
+    The estimator of Chodera et al. (2007) [1]_, identical to
+    ``pymbar.timeseries.statisticalInefficiency(x, fast=False, mintime=3)``: the
+    normalised autocorrelation ``C(t)`` is summed over lags ``t = 1, 2, ...,
+    N - 2`` and the sum stops at the first lag ``t > mintime`` with ``C(t) <= 0``
+    (beyond that the estimate is dominated by noise).  Lags up to ``mintime`` are
+    always included, as in pymbar.  ``N / g`` is the effective number of
+    independent samples.
+
+    Parameters
+    ----------
+    x : array_like, shape (N,)
+        Time series in time order (any units; ``g`` is dimensionless).  Must be finite.
+    mintime : int, optional
+        Lags always summed before the first non-positive ``C(t)`` may stop the sum
+        (pymbar's default, 3).  ``mintime=0`` stops at the very first ``C(t) <= 0``.
+
+    Returns
+    -------
+    float
+        ``g >= 1``; ``1.0`` for ``N < 3`` or a constant series.
+
+    Raises
+    ------
+    ValueError
+        If ``x`` is not one-dimensional or contains NaN/inf.
+    """
+    x = _as_1d(x, "x")
+    _require_finite(x, "x")
+    n = x.size
+    # Nothing to correlate: too short, or no fluctuation at all (pymbar raises here;
+    # for a steady-state test a constant series is simply uncorrelated).
+    if n < 3 or np.ptp(x) == 0.0:
+        return 1.0
+    c = _autocorrelation(x)
+    lags = np.arange(1, n - 1)  # pymbar's loop: t = 1 .. N-2
+    c_lag = c[1: n - 1]
+    stop = np.flatnonzero((c_lag <= 0.0) & (lags > mintime))
+    last = stop[0] if stop.size else lags.size  # number of lags that are summed
+    g = 1.0 + 2.0 * np.sum((1.0 - lags[:last] / n) * c_lag[:last])
+    # A strongly anticorrelated short series can give g < 1; it is clamped (pymbar).
+    return float(max(g, 1.0))
+
+
+def detect_equilibration(x, mintime: int = 3) -> tuple[int, float, float]:
+    """Start of the stationary part of a series by maximising the effective sample size.
+
+    Chodera (2016) [2]_: for every candidate start ``t0 = 0 .. N-3`` compute
+    ``g(t0) = statistical_inefficiency(x[t0:])`` and ``n_eff(t0) = (N - t0) /
+    g(t0)``; the equilibrated part begins at the ``t0`` maximising ``n_eff`` (the
+    first such ``t0`` on ties).  Discarding the transient lowers ``g`` more than it
+    lowers ``N - t0``, until only stationary data remain.
+
+    Same convention as ``pymbar.timeseries.detect_equilibration`` (``x[t0:]`` is
+    the stationary part), with two deliberate differences: ``g`` uses the full
+    (``fast=False``) estimator, and ``n_eff = (N - t0) / g`` rather than pymbar's
+    ``(N - t0 + 1) / g``.  The last candidate is ``N - 3`` so that every tail has
+    the 3 points :func:`statistical_inefficiency` needs.  A constant tail has
+    ``g = 1`` (pymbar instead gives it ``n_eff = 1``).
+
+    Parameters
+    ----------
+    x : array_like, shape (N,)
+        Time series in time order, finite.
+    mintime : int, optional
+        Passed to :func:`statistical_inefficiency`.
+
+    Returns
+    -------
+    t0 : int
+        Index of the first stationary point.
+    g : float
+        Statistical inefficiency of ``x[t0:]``.
+    n_eff : float
+        ``(N - t0) / g``, effective number of independent samples in ``x[t0:]``.
+        For ``N < 3`` the result is ``(0, 1.0, N)``.
+
+    Raises
+    ------
+    ValueError
+        If ``x`` is not one-dimensional or contains NaN/inf.
+    """
+    x = _as_1d(x, "x")
+    _require_finite(x, "x")
+    n = x.size
+    if n < 3:
+        return 0, 1.0, float(n)
+    starts = np.arange(n - 2)  # t0 = 0 .. N-3
+    g = np.array([statistical_inefficiency(x[t0:], mintime=mintime) for t0 in starts])
+    n_eff = (n - starts) / g
+    best = int(np.argmax(n_eff))  # argmax returns the first maximum on ties
+    return best, float(g[best]), float(n_eff[best])
+
+
+@dataclass(frozen=True)
+class DriftResult:
+    """Linear drift of a quantity against position (see :func:`drift_test`).
+
+    Attributes
+    ----------
+    slope : float
+        OLS slope ``d values / d position`` [units of values per unit position;
+        energy per unit strain when position is strain].
+    slope_err : float
+        Standard error of ``slope`` inflated by ``g`` (``sqrt(g) * slope_err_ols``,
+        or the larger, error-propagated variance when ``errors`` are given).
+    slope_err_ols : float
+        Naive OLS standard error, assuming independent residuals.
+    t : float
+        ``slope / slope_err``; ``0.0`` for a constant series, ``+-inf`` for an exact
+        non-constant line.
+    drift : float
+        Relative drift over the span, ``slope * (max(position) - min(position)) /
+        mean(values)`` (dimensionless; 0.3 = the quantity changes by 30 % of its
+        mean across the analysed part).
+    drift_err : float
+        ``slope_err * span / |mean(values)|``.
+    g : float
+        Statistical inefficiency of the residuals, in input order.
+    n : int
+        Number of finite points used.
+    """
+
+    slope: float
+    slope_err: float
+    slope_err_ols: float
+    t: float
+    drift: float
+    drift_err: float
+    g: float
+    n: int
+
+    @classmethod
+    def undefined(cls, n: int) -> DriftResult:
+        """All-NaN result for too few (or degenerate) points."""
+        nan = math.nan
+        return cls(nan, nan, nan, nan, nan, nan, nan, int(n))
+
+
+def _finite_points(position, values, errors):
+    """Arrays restricted to the entries where every given array is finite."""
+    x = _as_1d(position, "position")
+    y = _as_1d(values, "values")
+    arrays = [x, y]
+    if errors is not None:
+        arrays.append(np.abs(_as_1d(errors, "errors")))
+    if any(a.size != x.size for a in arrays):
+        raise ValueError(f"position, values (and errors) differ in length: "
+                         f"{[a.size for a in arrays]}")
+    keep = np.logical_and.reduce([np.isfinite(a) for a in arrays])
+    out = [a[keep] for a in arrays]
+    return out[0], out[1], (out[2] if errors is not None else None)
+
+
+def _ratio(num: float, den: float) -> float:
+    """``num / den`` with 0/0 -> 0 (no drift, no noise) and x/0 -> +-inf."""
+    if den > 0.0:
+        return num / den
+    return 0.0 if num == 0.0 else math.copysign(math.inf, num)
+
+
+def drift_test(position, values, errors=None) -> DriftResult:
+    """Ordinary least-squares drift of ``values`` against ``position``, correlation-aware.
+
+    Fits ``values = a + slope * position`` by OLS.  The naive slope variance
+    ``s^2 / S_xx`` (``s^2`` = residual sum of squares / (n - 2), ``S_xx = sum (x -
+    mean x)^2``) assumes independent residuals, but successive windows of a run
+    are correlated, which would make the test flag steady runs as drifting.  The
+    variance is therefore **inflated by the statistical inefficiency g of the
+    residuals** (taken in input order, :func:`statistical_inefficiency`): ``var =
+    g s^2 / S_xx``.  For a smooth regressor such as a linear strain this is the
+    leading-order variance of the OLS slope under correlated noise.
+
+    Parameters
+    ----------
+    position : array_like, shape (N,)
+        Regressor, e.g. the strain at the window centres (dimensionless).  In time
+        order.
+    values : array_like, shape (N,)
+        Per-window values, e.g. ``U`` [m_d (d_m/tau)^2].
+    errors : array_like, shape (N,), optional
+        Standard errors of ``values`` (same units).  When given, the slope variance
+        propagated from them, ``sum_i w_i^2 err_i^2`` with ``w_i = (x_i - mean x) /
+        S_xx``, is used if it exceeds the residual-based ``s^2 / S_xx`` (the
+        residual scatter of a few windows can be small by chance); the result is
+        then inflated by ``g`` as above.  The slope itself stays unweighted OLS.
+
+    Returns
+    -------
+    DriftResult
+        Slope, its inflated and naive errors, ``t = slope / slope_err``, relative
+        drift over the span and its error, ``g`` and the number of points.  All NaN
+        (with ``n`` set) when fewer than 3 finite points remain or the positions do
+        not vary.
+
+    Notes
+    -----
+    Entries where ``position``, ``values`` or ``errors`` is NaN or inf are ignored;
+    the remaining points keep their order for ``g``.  ``drift`` is NaN when
+    ``mean(values) == 0``.
+    """
+    x, y, err = _finite_points(position, values, errors)
+    n = x.size
+    if n < MIN_POINTS or np.ptp(x) == 0.0:
+        return DriftResult.undefined(n)
+
+    span = float(np.ptp(x))
+    mean_y = float(np.mean(y))
+    if np.ptp(y) == 0.0:
+        # Exactly constant: zero slope and zero error; computed, the ratio would be
+        # round-off over round-off.
+        rel = 0.0 if mean_y != 0.0 else math.nan
+        return DriftResult(0.0, 0.0, 0.0, 0.0, rel, rel, 1.0, n)
+
+    dx = x - x.mean()
+    sxx = float(np.sum(dx * dx))
+    slope = float(np.sum(dx * (y - mean_y)) / sxx)
+    residuals = y - (mean_y + slope * dx)
+    var_ols = float(np.sum(residuals * residuals)) / (n - 2) / sxx
+    var = var_ols
+    if err is not None:
+        var = max(var, float(np.sum((dx / sxx) ** 2 * err * err)))
+    g = statistical_inefficiency(residuals)
+    slope_err = math.sqrt(g * var)
+
+    drift = slope * span / mean_y if mean_y != 0.0 else math.nan
+    drift_err = slope_err * span / abs(mean_y) if mean_y != 0.0 else math.nan
+    return DriftResult(slope=slope, slope_err=slope_err, slope_err_ols=math.sqrt(var_ols),
+                       t=_ratio(slope, slope_err), drift=drift, drift_err=drift_err,
+                       g=g, n=n)
+
+
+def _column(series, name: str) -> np.ndarray:
+    """One column of a DataFrame or dict of arrays, as float64 (KeyError if absent)."""
+    try:
+        col = series[name]
+    except KeyError:
+        raise KeyError(f"stationarity: no column {name!r} in the series") from None
+    return _as_1d(col, name)
+
+
+def stationarity(series, quantities=DEFAULT_QUANTITIES, position: str = "strain",
+                 sigma: float = 3.0) -> dict:
+    """Drift test of several quantities against strain, and a steady-state verdict.
+
+    Each quantity gets :func:`drift_test` against ``series[position]``.  The part of
+    the run given is called steady when no quantity drifts significantly:
+    ``|t| < sigma`` for every quantity whose ``t`` is defined (not NaN; an
+    infinite ``t`` counts as a drift), with at least one quantity tested on at
+    least 3 windows.
+
+    Parameters
+    ----------
+    series : pandas.DataFrame or dict of array_like
+        One row per window, in time order, e.g. :func:`analysis.tables.system_timeseries`.
+        Must contain ``position`` and every name in ``quantities``.
+    quantities : sequence of str, optional
+        Columns to test (energies in m_d (d_m/tau)^2).
+    position : str, optional
+        Regressor column, by default the window-centre strain (dimensionless).
+    sigma : float, optional
+        Threshold on ``|t|`` (number of standard errors), > 0.
+
+    Returns
+    -------
+    dict
+        ``steady`` (bool), ``n_windows_tested`` (int, the most windows any quantity's
+        test used), and for each quantity ``q``: ``drift_{q}`` (relative drift over
+        the analysed span), ``drift_{q}_err`` and ``drift_{q}_t`` (floats, NaN when
+        the test is undefined).
+
+    Raises
+    ------
+    KeyError
+        If a column is missing.
+    ValueError
+        If ``sigma <= 0``.
+    """
+    if not sigma > 0:
+        raise ValueError(f"sigma must be > 0, got {sigma}")
+    x = _column(series, position)
+    results = {q: drift_test(x, _column(series, q)) for q in quantities}
+
+    defined_t = [r.t for r in results.values() if not math.isnan(r.t)]
+    n_tested = max((r.n for r in results.values()), default=0)
+    # "False otherwise": nothing testable (too few windows) is not evidence of a steady state
+    steady = (n_tested >= MIN_POINTS and bool(defined_t)
+              and all(abs(t) < sigma for t in defined_t))
+
+    out: dict = {"steady": bool(steady), "n_windows_tested": int(n_tested)}
+    for q, r in results.items():
+        out[f"drift_{q}"] = float(r.drift)
+        out[f"drift_{q}_err"] = float(r.drift_err)
+        out[f"drift_{q}_t"] = float(r.t)
+    return out
+
+
+def equilibration_strain(strain, values) -> float:
+    """Strain after which ``values`` is stationary: ``strain[t0]`` of :func:`detect_equilibration`.
+
+    Parameters
+    ----------
+    strain : array_like, shape (N,)
+        Window-centre strain (dimensionless), in time order.
+    values : array_like, shape (N,)
+        Per-window values of one quantity, e.g. ``U`` [m_d (d_m/tau)^2].
+
+    Returns
+    -------
+    float
+        Strain at the first window of the stationary part; NaN when fewer than 3
+        windows have finite strain and value (non-finite ones are dropped first,
+        so ``t0`` indexes the remaining windows).
+    """
+    x, y, _ = _finite_points(strain, values, None)
+    if x.size < MIN_POINTS:
+        return math.nan
+    t0, _, _ = detect_equilibration(y)
+    return float(x[t0])
