@@ -88,9 +88,23 @@ def ramp_profiles(cells: pd.DataFrame, nu_bins, halfwidth: float) -> pd.DataFram
         prof.insert(1, "n_windows", sel["window"].nunique())
         prof["v_wall"] = float(sel["v_wall"].iloc[0])
         out.append(prof)
-    return pd.concat(out, ignore_index=True) if out else pd.DataFrame(
-        columns=["nu_bin", "n_windows", "cell", "y_lo", "y_hi", "H", *PROFILE_QUANTITIES,
-                 "y_from_top", "v_wall"])
+    return (
+        pd.concat(out, ignore_index=True)
+        if out
+        else pd.DataFrame(
+            columns=[
+                "nu_bin",
+                "n_windows",
+                "cell",
+                "y_lo",
+                "y_hi",
+                "H",
+                *PROFILE_QUANTITIES,
+                "y_from_top",
+                "v_wall",
+            ]
+        )
+    )
 
 
 #: Names of the two per-particle energies in the distribution table.
@@ -103,11 +117,16 @@ def energy_distribution_table(run_dirs, settings=None) -> tuple[pd.DataFrame, pd
     for run_dir in run_dirs:
         meta = rundir.read_meta(run_dir)
         hist, mom = distributions.energy_distributions(run_dir, settings)
-        hist = hist.assign(kind=hist["quantity"].map(ENERGY_KINDS), nu=float(meta["nu"]),
-                           v_wall=float(meta["v_wall"]), seed=int(meta["seed"]))
+        hist = hist.assign(
+            kind=hist["quantity"].map(ENERGY_KINDS),
+            nu=float(meta["nu"]),
+            v_wall=float(meta["v_wall"]),
+            seed=int(meta["seed"]),
+        )
         hists.append(hist)
-        moments.append(mom.assign(nu=float(meta["nu"]), v_wall=float(meta["v_wall"]),
-                                  seed=int(meta["seed"])))
+        moments.append(
+            mom.assign(nu=float(meta["nu"]), v_wall=float(meta["v_wall"]), seed=int(meta["seed"]))
+        )
     if not hists:
         return pd.DataFrame(), pd.DataFrame()
     return pd.concat(hists, ignore_index=True), pd.concat(moments, ignore_index=True)

@@ -33,7 +33,9 @@ def wall_edges(atoms: AtomFrame, d_wall: float) -> tuple[float, float]:
     bottom = atoms.y[atoms.type == TYPE_BOTTOM]
     top = atoms.y[atoms.type == TYPE_TOP]
     if bottom.size == 0 or top.size == 0:
-        raise ValueError(f"timestep {atoms.timestep}: no wall disks of type {TYPE_BOTTOM} or {TYPE_TOP}")
+        raise ValueError(
+            f"timestep {atoms.timestep}: no wall disks of type {TYPE_BOTTOM} or {TYPE_TOP}"
+        )
     return float(bottom.mean() + 0.5 * d_wall), float(top.mean() - 0.5 * d_wall)
 
 
@@ -120,9 +122,13 @@ def windows(n_frames: int, n_skip: int, window_frames: int) -> list[range]:
         raise ValueError(f"window_frames must be >= 1, got {window_frames}")
     n_win = (n_frames - n_skip) // window_frames
     if n_win < 1:
-        raise ValueError(f"{n_frames} frames with {n_skip} discarded leave no complete window of "
-                         f"{window_frames} frames; lower analysis.window_frames or transient_fraction")
-    return [range(n_skip + k * window_frames, n_skip + (k + 1) * window_frames) for k in range(n_win)]
+        raise ValueError(
+            f"{n_frames} frames with {n_skip} discarded leave no complete window of "
+            f"{window_frames} frames; lower analysis.window_frames or transient_fraction"
+        )
+    return [
+        range(n_skip + k * window_frames, n_skip + (k + 1) * window_frames) for k in range(n_win)
+    ]
 
 
 def n_transient(n_frames: int, fraction: float) -> int:

@@ -79,7 +79,9 @@ def contact_counts(atoms: AtomFrame, contacts: ContactFrame) -> np.ndarray:
     return np.bincount(np.concatenate([i, j]), minlength=atoms.n_atoms)
 
 
-def per_particle_sums(inst: ContactInstances, n_atoms: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def per_particle_sums(
+    inst: ContactInstances, n_atoms: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Per-atom number of collisions, sum of x and sum of x^2 over them.
 
     Returns
@@ -96,7 +98,9 @@ def per_particle_sums(inst: ContactInstances, n_atoms: int) -> tuple[np.ndarray,
 # --------------------------------------------------------------------------
 # independent check from positions
 # --------------------------------------------------------------------------
-def recompute_contacts(atoms: AtomFrame, L_x: float, chunk: int = 512) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def recompute_contacts(
+    atoms: AtomFrame, L_x: float, chunk: int = 512
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Touching pairs from the positions alone: brute force, minimum image in x.
 
     Wall-wall pairs are excluded, as in the LAMMPS neighbour list.  Cost is
@@ -127,7 +131,9 @@ def recompute_contacts(atoms: AtomFrame, L_x: float, chunk: int = 512) -> tuple[
         dx -= L_x * np.round(dx / L_x)  # minimum image
         dy = atoms.y[rows, None] - atoms.y[None, :]
         x = atoms.radius[rows, None] + atoms.radius[None, :] - np.hypot(dx, dy)
-        keep = (x > 0) & (rows[:, None] < np.arange(n)[None, :]) & ~(wall[rows, None] & wall[None, :])
+        keep = (
+            (x > 0) & (rows[:, None] < np.arange(n)[None, :]) & ~(wall[rows, None] & wall[None, :])
+        )
         r, c = np.nonzero(keep)
         out_i.append(rows[r])
         out_j.append(c)
@@ -166,8 +172,9 @@ class CompressionCheck:
         return self.n_only_dump == 0 and self.n_only_positions == 0 and self.max_abs_diff <= atol
 
 
-def check_compressions(atoms: AtomFrame, contacts: ContactFrame, L_x: float,
-                       tol: float = 1e-12) -> CompressionCheck:
+def check_compressions(
+    atoms: AtomFrame, contacts: ContactFrame, L_x: float, tol: float = 1e-12
+) -> CompressionCheck:
     """Compare the dump's compressions with ones recomputed from positions.
 
     Pairs with ``x <= tol`` on one side only are not counted as mismatches:
@@ -192,7 +199,10 @@ def check_compressions(atoms: AtomFrame, contacts: ContactFrame, L_x: float,
     only_p = np.setdiff1d(np.arange(len(key_p)), id_p)
     diff = np.abs(x_dump[id_d] - x_pos[id_p])
     return CompressionCheck(
-        n_dump=len(key_d), n_positions=len(key_p),
-        n_only_dump=int(np.sum(x_dump[only_d] > tol)), n_only_positions=int(np.sum(x_pos[only_p] > tol)),
+        n_dump=len(key_d),
+        n_positions=len(key_p),
+        n_only_dump=int(np.sum(x_dump[only_d] > tol)),
+        n_only_positions=int(np.sum(x_pos[only_p] > tol)),
         max_abs_diff=float(diff.max()) if diff.size else 0.0,
-        max_x=float(max(x_dump.max(initial=0.0), x_pos.max(initial=0.0))))
+        max_x=float(max(x_dump.max(initial=0.0), x_pos.max(initial=0.0))),
+    )

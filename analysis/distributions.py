@@ -50,15 +50,23 @@ class Moments:
             return
         nb, mb = v.size, float(v.mean())
         d = v - mb
-        M2b, M3b, M4b = float(d @ d), float(np.sum(d ** 3)), float(np.sum(d ** 4))
+        M2b, M3b, M4b = float(d @ d), float(np.sum(d**3)), float(np.sum(d**4))
         na, n = self.n, self.n + nb
         delta = mb - self.mean
-        M4 = (self.M4 + M4b + delta ** 4 * na * nb * (na * na - na * nb + nb * nb) / n ** 3
-              + 6 * delta ** 2 * (na * na * M2b + nb * nb * self.M2) / n ** 2
-              + 4 * delta * (na * M3b - nb * self.M3) / n)
-        M3 = (self.M3 + M3b + delta ** 3 * na * nb * (na - nb) / n ** 2
-              + 3 * delta * (na * M2b - nb * self.M2) / n)
-        self.M2, self.M3, self.M4 = self.M2 + M2b + delta ** 2 * na * nb / n, M3, M4
+        M4 = (
+            self.M4
+            + M4b
+            + delta**4 * na * nb * (na * na - na * nb + nb * nb) / n**3
+            + 6 * delta**2 * (na * na * M2b + nb * nb * self.M2) / n**2
+            + 4 * delta * (na * M3b - nb * self.M3) / n
+        )
+        M3 = (
+            self.M3
+            + M3b
+            + delta**3 * na * nb * (na - nb) / n**2
+            + 3 * delta * (na * M2b - nb * self.M2) / n
+        )
+        self.M2, self.M3, self.M4 = self.M2 + M2b + delta**2 * na * nb / n, M3, M4
         self.mean += delta * nb / n
         self.n = n
 
@@ -70,12 +78,12 @@ class Moments:
     @property
     def skewness(self) -> float:
         """``m3 / m2^(3/2)``."""
-        return (self.M3 / self.n) / self.variance ** 1.5 if self.n and self.M2 > 0 else np.nan
+        return (self.M3 / self.n) / self.variance**1.5 if self.n and self.M2 > 0 else np.nan
 
     @property
     def excess_kurtosis(self) -> float:
         """``m4 / m2^2 - 3`` (0 for a Gaussian)."""
-        return (self.M4 / self.n) / self.variance ** 2 - 3.0 if self.n and self.M2 > 0 else np.nan
+        return (self.M4 / self.n) / self.variance**2 - 3.0 if self.n and self.M2 > 0 else np.nan
 
 
 def energy_bins(lo: float, hi: float, n_bins: int, log: bool = True) -> np.ndarray:
@@ -128,24 +136,42 @@ class StreamingHistogram:
         """Bins as a table: ``quantity, bin_lo, bin_hi, count, pdf`` (pdf normalised over all samples)."""
         width = np.diff(self.edges)
         n = max(self.moments.n, 1)
-        return pd.DataFrame({"quantity": name, "bin_lo": self.edges[:-1], "bin_hi": self.edges[1:],
-                             "count": self.counts, "pdf": self.counts / (n * width)})
+        return pd.DataFrame(
+            {
+                "quantity": name,
+                "bin_lo": self.edges[:-1],
+                "bin_hi": self.edges[1:],
+                "count": self.counts,
+                "pdf": self.counts / (n * width),
+            }
+        )
 
 
 def window_energies(buf: list, n_cells: int, k_n: float) -> dict[str, np.ndarray]:
     """Per-sample ``e_kin``, ``e_el``, ``u'``, ``v'`` of one window's :class:`tables.FrameSamples`."""
     cat = tables.window_samples(buf)
     m, r = cat["mass"], cat["radius"]
-    du, dv, dw = energies.comoving_velocities(cat["cell"], m, r, cat["vx"], cat["vy"],
-                                              cat["omegaz"], n_cells=n_cells)
-    return {"e_kin": energies.kinetic_energy(m, r, du, dv, dw),
-            "e_el": energies.sample_elastic_energy(cat["inst_sample"], cat["inst_x"], len(m), k_n),
-            "u": du, "v": dv}
+    du, dv, dw = energies.comoving_velocities(
+        cat["cell"], m, r, cat["vx"], cat["vy"], cat["omegaz"], n_cells=n_cells
+    )
+    return {
+        "e_kin": energies.kinetic_energy(m, r, du, dv, dw),
+        "e_el": energies.sample_elastic_energy(cat["inst_sample"], cat["inst_x"], len(m), k_n),
+        "u": du,
+        "v": dv,
+    }
 
 
-def energy_distributions(run_dir: str | Path, settings=None, n_bins: int = 60, log: bool = True,
-                         kin_edges=None, el_edges=None, decades: tuple[float, float] = (-4.0, 2.0),
-                         backend: str = "numpy") -> tuple[pd.DataFrame, pd.DataFrame]:
+def energy_distributions(
+    run_dir: str | Path,
+    settings=None,
+    n_bins: int = 60,
+    log: bool = True,
+    kin_edges=None,
+    el_edges=None,
+    decades: tuple[float, float] = (-4.0, 2.0),
+    backend: str = "numpy",
+) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Histograms and moments of per-particle energies over a run's analysed windows.
 
     Parameters
@@ -183,8 +209,11 @@ def energy_distributions(run_dir: str | Path, settings=None, n_bins: int = 60, l
             for name, edges in (("e_kin", kin_edges), ("e_el", el_edges)):
                 if edges is None:
                     mean = float(np.mean(e[name])) or 1.0
-                    edges = (energy_bins(mean * 10 ** decades[0], mean * 10 ** decades[1], n_bins, True)
-                             if log else energy_bins(0.0, 10.0 * mean, n_bins, False))
+                    edges = (
+                        energy_bins(mean * 10 ** decades[0], mean * 10 ** decades[1], n_bins, True)
+                        if log
+                        else energy_bins(0.0, 10.0 * mean, n_bins, False)
+                    )
                 hists[name] = StreamingHistogram(edges)
         for name in hists:
             hists[name].add(e[name])
@@ -192,9 +221,20 @@ def energy_distributions(run_dir: str | Path, settings=None, n_bins: int = 60, l
             vel[name].add(e[name])
     hist = pd.concat([h.table(k) for k, h in hists.items()], ignore_index=True)
     rows = []
-    for name, mom, h in [(k, h.moments, h) for k, h in hists.items()] + [(k, m, None) for k, m in vel.items()]:
-        rows.append({"quantity": name, "n": mom.n, "mean": mom.mean, "variance": mom.variance,
-                     "skewness": mom.skewness, "excess_kurtosis": mom.excess_kurtosis,
-                     "n_zero": h.n_zero if h else 0, "underflow": h.underflow if h else 0,
-                     "overflow": h.overflow if h else 0})
+    for name, mom, h in [(k, h.moments, h) for k, h in hists.items()] + [
+        (k, m, None) for k, m in vel.items()
+    ]:
+        rows.append(
+            {
+                "quantity": name,
+                "n": mom.n,
+                "mean": mom.mean,
+                "variance": mom.variance,
+                "skewness": mom.skewness,
+                "excess_kurtosis": mom.excess_kurtosis,
+                "n_zero": h.n_zero if h else 0,
+                "underflow": h.underflow if h else 0,
+                "overflow": h.overflow if h else 0,
+            }
+        )
     return hist, pd.DataFrame(rows)

@@ -75,9 +75,23 @@ from __future__ import annotations
 import numpy as np
 
 #: Output columns of :func:`cell_window_stats`, in table order.
-STAT_COLUMNS = ("n_particles", "n_c", "x_mean", "T_k", "E_e", "E_e_mean", "T_e", "T_g",
-                "E_kin", "U", "E_kin_comoving", "U_lab", "dU2_lab", "U_comoving",
-                "dU2_comoving")
+STAT_COLUMNS = (
+    "n_particles",
+    "n_c",
+    "x_mean",
+    "T_k",
+    "E_e",
+    "E_e_mean",
+    "T_e",
+    "T_g",
+    "E_kin",
+    "U",
+    "E_kin_comoving",
+    "U_lab",
+    "dU2_lab",
+    "U_comoving",
+    "dU2_comoving",
+)
 #: Output keys of :func:`system_window_stats`.
 SYSTEM_STAT_KEYS = ("U_system", "dU2_system")
 #: Default rotational weight in T_k (uniform disk).
@@ -90,8 +104,9 @@ def kinetic_energy(mass, radius, vx, vy, omegaz) -> np.ndarray:
     ``e_kin = m (vx^2 + vy^2)/2 + I omegaz^2/2``.
     """
     mass = np.asarray(mass, dtype=float)
-    return (0.5 * mass * (np.square(vx) + np.square(vy))
-            + 0.25 * mass * np.square(radius) * np.square(omegaz))
+    return 0.5 * mass * (np.square(vx) + np.square(vy)) + 0.25 * mass * np.square(
+        radius
+    ) * np.square(omegaz)
 
 
 def elastic_energy(sum_x2, k_n: float) -> np.ndarray:
@@ -118,8 +133,9 @@ def sample_elastic_energy(inst_sample, inst_x, n_samples: int, k_n: float) -> np
     ndarray, shape (n_samples,)
     """
     inst_x = np.asarray(inst_x, dtype=float)
-    sum_x2 = np.bincount(np.asarray(inst_sample, dtype=np.int64), weights=inst_x * inst_x,
-                         minlength=n_samples)
+    sum_x2 = np.bincount(
+        np.asarray(inst_sample, dtype=np.int64), weights=inst_x * inst_x, minlength=n_samples
+    )
     return elastic_energy(sum_x2, k_n)
 
 
@@ -138,8 +154,9 @@ def _weighted_deviation_sq(cell, n_cells, weight, value):
     return np.bincount(cell, weights=weight * dev * dev, minlength=n_cells)
 
 
-def comoving_velocities(cell, mass, radius, vx, vy, omegaz, *, n_cells: int
-                        ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def comoving_velocities(
+    cell, mass, radius, vx, vy, omegaz, *, n_cells: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Velocities and spins relative to the cell-window mean, as in ``T_k``.
 
     Parameters
@@ -165,9 +182,11 @@ def comoving_velocities(cell, mass, radius, vx, vy, omegaz, *, n_cells: int
     cell = np.asarray(cell, dtype=np.int64)
     mass = np.asarray(mass, dtype=float)
     inert = mass * np.square(2.0 * np.asarray(radius, dtype=float))  # m d^2
-    return (_deviation(cell, n_cells, mass, np.asarray(vx, dtype=float)),
-            _deviation(cell, n_cells, mass, np.asarray(vy, dtype=float)),
-            _deviation(cell, n_cells, inert, np.asarray(omegaz, dtype=float)))
+    return (
+        _deviation(cell, n_cells, mass, np.asarray(vx, dtype=float)),
+        _deviation(cell, n_cells, mass, np.asarray(vy, dtype=float)),
+        _deviation(cell, n_cells, inert, np.asarray(omegaz, dtype=float)),
+    )
 
 
 def comoving_kinetic_energy(cell, mass, radius, vx, vy, omegaz, *, n_cells: int) -> np.ndarray:
@@ -185,9 +204,21 @@ def comoving_kinetic_energy(cell, mass, radius, vx, vy, omegaz, *, n_cells: int)
     return kinetic_energy(mass, radius, u, v, w)
 
 
-def cell_window_stats(cell, mass, radius, vx, vy, omegaz, inst_sample, inst_x, *,
-                      n_frames: int, n_cells: int, k_n: float, beta: float = BETA_DISK
-                      ) -> dict[str, np.ndarray]:
+def cell_window_stats(
+    cell,
+    mass,
+    radius,
+    vx,
+    vy,
+    omegaz,
+    inst_sample,
+    inst_x,
+    *,
+    n_frames: int,
+    n_cells: int,
+    k_n: float,
+    beta: float = BETA_DISK,
+) -> dict[str, np.ndarray]:
     """Energies and temperatures of every cell in one time window.
 
     Parameters
@@ -232,8 +263,9 @@ def cell_window_stats(cell, mass, radius, vx, vy, omegaz, inst_sample, inst_x, *
     N = np.bincount(cell, minlength=n_cells).astype(float)
     inert = mass * np.square(2.0 * np.asarray(radius, dtype=float))  # m d^2
     u, v, w = comoving_velocities(cell, mass, radius, vx, vy, omegaz, n_cells=n_cells)
-    kin2 = np.bincount(cell, weights=mass * (u * u + v * v) + 0.25 * beta * inert * w * w,
-                       minlength=n_cells)
+    kin2 = np.bincount(
+        cell, weights=mass * (u * u + v * v) + 0.25 * beta * inert * w * w, minlength=n_cells
+    )
     e_kin = kinetic_energy(mass, radius, vx, vy, omegaz)
     e_kin_c = kinetic_energy(mass, radius, u, v, w)
     e_el = sample_elastic_energy(inst_sample, inst_x, n_s, k_n)
@@ -252,14 +284,18 @@ def cell_window_stats(cell, mass, radius, vx, vy, omegaz, inst_sample, inst_x, *
     with np.errstate(invalid="ignore", divide="ignore"):
         x_mean = np.bincount(inst_cell, weights=inst_x, minlength=n_cells) / n_inst
         t_e = _weighted_deviation_sq(inst_cell, n_cells, np.ones(len(inst_x)), inst_x)
-        out = {"n_particles": N / n_frames, "n_c": n_inst * inv_N, "x_mean": x_mean,
-               "T_k": 0.5 * kin2 * inv_N,
-               "E_e": cell_mean(e_el),
-               "T_e": 0.5 * k_n * t_e * inv_N,
-               "E_kin": cell_mean(e_kin),
-               "E_kin_comoving": cell_mean(e_kin_c),
-               "dU2_lab": cell_var(e_kin + e_el),
-               "dU2_comoving": cell_var(e_kin_c + e_el)}
+        out = {
+            "n_particles": N / n_frames,
+            "n_c": n_inst * inv_N,
+            "x_mean": x_mean,
+            "T_k": 0.5 * kin2 * inv_N,
+            "E_e": cell_mean(e_el),
+            "T_e": 0.5 * k_n * t_e * inv_N,
+            "E_kin": cell_mean(e_kin),
+            "E_kin_comoving": cell_mean(e_kin_c),
+            "dU2_lab": cell_var(e_kin + e_el),
+            "dU2_comoving": cell_var(e_kin_c + e_el),
+        }
     # no contacts -> no elastic energy (0, not NaN); empty cell -> NaN like the rest
     e_mean = np.where(n_inst > 0, 0.5 * k_n * out["n_c"] * np.nan_to_num(x_mean) ** 2, 0.0)
     out["E_e_mean"] = np.where(N > 0, e_mean, np.nan)
@@ -270,8 +306,21 @@ def cell_window_stats(cell, mass, radius, vx, vy, omegaz, inst_sample, inst_x, *
     return {k: out[k] for k in STAT_COLUMNS}
 
 
-def system_window_stats(frame, cell, mass, radius, vx, vy, omegaz, inst_sample, inst_x, *,
-                        n_frames: int, n_cells: int, k_n: float) -> dict[str, float]:
+def system_window_stats(
+    frame,
+    cell,
+    mass,
+    radius,
+    vx,
+    vy,
+    omegaz,
+    inst_sample,
+    inst_x,
+    *,
+    n_frames: int,
+    n_cells: int,
+    k_n: float,
+) -> dict[str, float]:
     """Whole-system energy and its fluctuation over the frames of one window.
 
     In each frame ``t`` the total ``E(t) = sum over the flow disks of
@@ -315,14 +364,18 @@ def system_window_stats(frame, cell, mass, radius, vx, vy, omegaz, inst_sample, 
     if frame.shape != (n_s,):
         raise ValueError(f"frame: expected shape ({n_s},), got {frame.shape}")
     if n_s and (frame.min() < 0 or frame.max() >= n_frames):
-        raise ValueError(f"frame: values must lie in [0, {n_frames}), "
-                         f"got [{frame.min()}, {frame.max()}]")
+        raise ValueError(
+            f"frame: values must lie in [0, {n_frames}), got [{frame.min()}, {frame.max()}]"
+        )
     if n_s == 0:
         return {"U_system": float("nan"), "dU2_system": float("nan")}
-    energy = (comoving_kinetic_energy(cell, mass, radius, vx, vy, omegaz, n_cells=n_cells)
-              + sample_elastic_energy(inst_sample, inst_x, n_s, k_n))
+    energy = comoving_kinetic_energy(
+        cell, mass, radius, vx, vy, omegaz, n_cells=n_cells
+    ) + sample_elastic_energy(inst_sample, inst_x, n_s, k_n)
     total = np.bincount(frame, weights=energy, minlength=n_frames)  # E(t)
     n_mean = n_s / n_frames
     dev = total - total.mean()
-    return {"U_system": float(total.mean() / n_mean),
-            "dU2_system": float(np.mean(dev * dev) / n_mean)}
+    return {
+        "U_system": float(total.mean() / n_mean),
+        "dU2_system": float(np.mean(dev * dev) / n_mean),
+    }

@@ -42,13 +42,28 @@ def _steady_mask(grp: pd.DataFrame) -> np.ndarray:
 
 def _errorbar_by_steadiness(ax, x, y, xerr, yerr, steady, fmt, label, **kw):
     """Steady points filled, unsteady ones open (and labelled once), same colour."""
-    line = ax.errorbar(x[steady], y[steady], xerr=None if xerr is None else xerr[steady],
-                       yerr=None if yerr is None else yerr[steady], fmt=fmt, label=label, **kw)
+    line = ax.errorbar(
+        x[steady],
+        y[steady],
+        xerr=None if xerr is None else xerr[steady],
+        yerr=None if yerr is None else yerr[steady],
+        fmt=fmt,
+        label=label,
+        **kw,
+    )
     if (~steady).any():
         color = line[0].get_color()
-        ax.errorbar(x[~steady], y[~steady], xerr=None if xerr is None else xerr[~steady],
-                    yerr=None if yerr is None else yerr[~steady], fmt=fmt.replace("-", ""),
-                    mfc="none", color=color, label=f"{label} (not steady)", **kw)
+        ax.errorbar(
+            x[~steady],
+            y[~steady],
+            xerr=None if xerr is None else xerr[~steady],
+            yerr=None if yerr is None else yerr[~steady],
+            fmt=fmt.replace("-", ""),
+            mfc="none",
+            color=color,
+            label=f"{label} (not steady)",
+            **kw,
+        )
 
 
 def _empty(ax, what: str) -> None:
@@ -61,8 +76,13 @@ def _panels_per_nu(df: pd.DataFrame, what: str, width: float, height: float, sha
     With no data, one panel saying so and an empty list of nu.
     """
     nus = sorted(df["nu"].unique()) if not df.empty else []
-    fig, axes = plt.subplots(1, max(1, len(nus)), figsize=(width * max(1, len(nus)), height),
-                             sharey=sharey, squeeze=False)
+    fig, axes = plt.subplots(
+        1,
+        max(1, len(nus)),
+        figsize=(width * max(1, len(nus)), height),
+        sharey=sharey,
+        squeeze=False,
+    )
     if not nus:
         _empty(axes[0][0], what)
     return fig, axes[0], nus
@@ -86,8 +106,14 @@ def fig1_profiles(profiles: pd.DataFrame):
         grp = grp.sort_values("y_from_top")
         for ax, col, marker in ((axes[0], "E_e", "o-"), (axes[1], "T_k", "s-")):
             sel = grp[grp[col] > 0]  # a cell without contacts has E_e = 0: no point on a log axis
-            ax.semilogy(sel["y_from_top"], sel[col] / sel["v_wall"] ** 2, marker, color=color, ms=3,
-                        label=f"ν={nu:.2f}")
+            ax.semilogy(
+                sel["y_from_top"],
+                sel[col] / sel["v_wall"] ** 2,
+                marker,
+                color=color,
+                ms=3,
+                label=f"ν={nu:.2f}",
+            )
     axes[0].set_ylabel(r"$E_e / v^2$")
     axes[1].set_ylabel(r"$T_k / v^2$")
     for ax in axes:
@@ -151,15 +177,27 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
         return fig
     for ax, nu in zip(axes, nus):
         grp = sweep[sweep["nu"] == nu].sort_values("v_wall")
-        _errorbar_by_steadiness(ax, grp["U"].to_numpy(), grp["T_g"].to_numpy(),
-                                _col(grp, "U_err"), _col(grp, "T_g_err"), _steady_mask(grp),
-                                "o", "data", ms=4)
+        _errorbar_by_steadiness(
+            ax,
+            grp["U"].to_numpy(),
+            grp["T_g"].to_numpy(),
+            _col(grp, "U_err"),
+            _col(grp, "T_g_err"),
+            _steady_mask(grp),
+            "o",
+            "data",
+            ms=4,
+        )
         fit = fits[fits["nu"] == nu]
         if not fit.empty and np.isfinite(fit.iloc[0]["a"]):
             f = fit.iloc[0]
             t_g = np.geomspace(grp["T_g"].min(), grp["T_g"].max(), 50)
-            ax.plot(_power_law(f, t_g), t_g, "-",
-                    label=f"$U \\propto T_g^{{a}}$, a = {f['a']:.2f} ± {f['a_err']:.2f}")
+            ax.plot(
+                _power_law(f, t_g),
+                t_g,
+                "-",
+                label=f"$U \\propto T_g^{{a}}$, a = {f['a']:.2f} ± {f['a_err']:.2f}",
+            )
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(r"$U$ [" + ENERGY_UNIT + "]")
@@ -201,11 +239,23 @@ def fig4_temperatures(sweep: pd.DataFrame):
     for ax, nu in zip(axes, nus):
         grp = sweep[sweep["nu"] == nu].sort_values("v_wall")
         steady = _steady_mask(grp)
-        for col, marker, label in (("T_g", "o", r"$T_g$"), ("T_k", "s", r"$T_k$"),
-                                   ("T_m", "^", r"$T_m$")):
-            _errorbar_by_steadiness(ax, grp["v_wall"].to_numpy(), grp[col].to_numpy(), None,
-                                    _col(grp, f"{col}_err"), steady, marker + "-", label,
-                                    ms=4, capsize=2)
+        for col, marker, label in (
+            ("T_g", "o", r"$T_g$"),
+            ("T_k", "s", r"$T_k$"),
+            ("T_m", "^", r"$T_m$"),
+        ):
+            _errorbar_by_steadiness(
+                ax,
+                grp["v_wall"].to_numpy(),
+                grp[col].to_numpy(),
+                None,
+                _col(grp, f"{col}_err"),
+                steady,
+                marker + "-",
+                label,
+                ms=4,
+                capsize=2,
+            )
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlabel(r"wall speed $v$ [$d_m/\tau$]")

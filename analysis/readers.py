@@ -151,12 +151,15 @@ def _column_index(path, timestep, header: str, item: str, needed) -> dict[str, i
     """Positions of ``needed`` columns in an ``ITEM: ATOMS ...`` / ``ITEM: ENTRIES ...`` line."""
     words = header.split()
     if words[:2] != ["ITEM:", item]:
-        raise DumpError(f"{path}: timestep {timestep}: expected 'ITEM: {item} ...', got {header.strip()!r}")
+        raise DumpError(
+            f"{path}: timestep {timestep}: expected 'ITEM: {item} ...', got {header.strip()!r}"
+        )
     cols = words[2:]
     missing = [c for c in needed if c not in cols]
     if missing:
-        raise DumpError(f"{path}: timestep {timestep}: column(s) {missing} missing; "
-                        f"the dump has {cols}")
+        raise DumpError(
+            f"{path}: timestep {timestep}: column(s) {missing} missing; the dump has {cols}"
+        )
     return {c: cols.index(c) for c in needed} | {"_n": len(cols)}
 
 
@@ -173,18 +176,26 @@ def _parse_rows(path, frames, n_cols) -> list[np.ndarray]:
     if total == 0:
         return [np.empty((0, n_cols)) for _ in frames]
     try:
-        table = pd.read_csv(io.BytesIO(b"".join(b for _, _, b in frames)), sep=r"\s+", header=None,
-                            names=range(n_cols), dtype=np.float64, engine="c").to_numpy()
+        table = pd.read_csv(
+            io.BytesIO(b"".join(b for _, _, b in frames)),
+            sep=r"\s+",
+            header=None,
+            names=range(n_cols),
+            dtype=np.float64,
+            engine="c",
+        ).to_numpy()
     except (ValueError, pd.errors.ParserError) as exc:
         steps = [f[0] for f in frames]
-        raise DumpError(f"{path}: malformed rows in timesteps {steps[0]}..{steps[-1]}: {exc}") from None
+        raise DumpError(
+            f"{path}: malformed rows in timesteps {steps[0]}..{steps[-1]}: {exc}"
+        ) from None
     bounds = np.cumsum([0] + [n for _, n, _ in frames])
     bad = np.isnan(table).any(axis=1) if table.shape[0] == total else None
     if bad is None or bad.any():
         first = 0 if bad is None else int(np.argmax(bad))
         k = int(np.searchsorted(bounds, first, side="right") - 1)
         raise DumpError(f"{path}: timestep {frames[k][0]}: a row has missing or non-numeric values")
-    return [table[bounds[k]:bounds[k + 1]] for k in range(len(frames))]
+    return [table[bounds[k] : bounds[k + 1]] for k in range(len(frames))]
 
 
 def iter_raw_frames(path: str | Path) -> Iterator[tuple[int, list[bytes], int, bytes]]:
@@ -211,12 +222,16 @@ def iter_raw_frames(path: str | Path) -> Iterator[tuple[int, list[bytes], int, b
                 body = b"".join(itertools.islice(fh, n_rows))
                 n_lines = body.count(b"\n")
                 if n_lines != n_rows:
-                    raise DumpError(f"{path}: timestep {step}: file ends after {n_lines} "
-                                    f"of {n_rows} rows (truncated)")
+                    raise DumpError(
+                        f"{path}: timestep {step}: file ends after {n_lines} "
+                        f"of {n_rows} rows (truncated)"
+                    )
                 last = step
                 yield step, head, n_rows, body
     except (EOFError, OSError, zlib.error) as exc:
-        raise DumpError(f"{path}: truncated or corrupt gzip stream after timestep {last}: {exc}") from None
+        raise DumpError(
+            f"{path}: truncated or corrupt gzip stream after timestep {last}: {exc}"
+        ) from None
 
 
 def iter_complete_frames(path: str | Path) -> Iterator[tuple[int, bytes]]:
@@ -233,7 +248,9 @@ def iter_complete_frames(path: str | Path) -> Iterator[tuple[int, bytes]]:
         return
 
 
-def iter_dump_blocks(path: str | Path, item: str, needed) -> Iterator[tuple[int, np.ndarray, dict, np.ndarray]]:
+def iter_dump_blocks(
+    path: str | Path, item: str, needed
+) -> Iterator[tuple[int, np.ndarray, dict, np.ndarray]]:
     """Yield ``(timestep, box, column_index, table)`` for each frame of a dump.
 
     Parameters
@@ -284,7 +301,9 @@ def iter_dump_blocks(path: str | Path, item: str, needed) -> Iterator[tuple[int,
 def _frame_size(path, last, head) -> tuple[int, int]:
     """Timestep and row count of a frame from its 9 header lines."""
     if not head[0].startswith(b"ITEM: TIMESTEP"):
-        raise DumpError(f"{path}: after timestep {last}: expected 'ITEM: TIMESTEP', got {head[0][:60]!r}")
+        raise DumpError(
+            f"{path}: after timestep {last}: expected 'ITEM: TIMESTEP', got {head[0][:60]!r}"
+        )
     where = f"{path}: timestep {head[1].strip().decode() if len(head) > 1 else '?'}"
     if len(head) < _HEADER_LINES:
         raise DumpError(f"{where}: file ends inside the frame header (truncated)")
@@ -315,9 +334,13 @@ def _atom_frame(path, step, box, cols, table) -> AtomFrame:
     order = np.argsort(ids, kind="stable")
     if np.any(np.diff(ids[order]) == 0):
         raise DumpError(f"{path}: timestep {step}: duplicate atom ids")
-    return AtomFrame(timestep=step, box=box, id=ids[order],
-                     type=get["type"][order].astype(np.int64),
-                     **{c: np.ascontiguousarray(get[c][order]) for c in ATOM_COLUMNS[2:]})
+    return AtomFrame(
+        timestep=step,
+        box=box,
+        id=ids[order],
+        type=get["type"][order].astype(np.int64),
+        **{c: np.ascontiguousarray(get[c][order]) for c in ATOM_COLUMNS[2:]},
+    )
 
 
 def iter_atom_frames(path: str | Path, backend: str = "numpy") -> Iterator[AtomFrame]:
@@ -376,8 +399,10 @@ def _iter_atom_frames_mda(path: str | Path) -> Iterator[AtomFrame]:
     except DumpError:
         raise
     except (EOFError, OSError, zlib.error, ValueError, IndexError) as exc:
-        raise DumpError(f"{path}: truncated, corrupt or inconsistent dump after timestep {last} "
-                        f"(MDAnalysis: {type(exc).__name__}: {exc})") from None
+        raise DumpError(
+            f"{path}: truncated, corrupt or inconsistent dump after timestep {last} "
+            f"(MDAnalysis: {type(exc).__name__}: {exc})"
+        ) from None
 
 
 # --------------------------------------------------------------------------
@@ -401,16 +426,20 @@ def iter_contact_frames(path: str | Path) -> Iterator[ContactFrame]:
         Truncated or corrupt file, missing column.
     """
     for step, _box, cols, table in iter_dump_blocks(path, "ENTRIES", CONTACT_COLUMNS):
-        yield ContactFrame(timestep=step,
-                           id1=table[:, cols["id1"]].astype(np.int64),
-                           id2=table[:, cols["id2"]].astype(np.int64),
-                           **{c: np.ascontiguousarray(table[:, cols[c]]) for c in ("dist", "fn", "ft")})
+        yield ContactFrame(
+            timestep=step,
+            id1=table[:, cols["id1"]].astype(np.int64),
+            id2=table[:, cols["id2"]].astype(np.int64),
+            **{c: np.ascontiguousarray(table[:, cols[c]]) for c in ("dist", "fn", "ft")},
+        )
 
 
 # --------------------------------------------------------------------------
 # a run: paired frames with consistency checks
 # --------------------------------------------------------------------------
-def contact_atom_index(atoms: AtomFrame, contacts: ContactFrame, path="contacts") -> tuple[np.ndarray, np.ndarray]:
+def contact_atom_index(
+    atoms: AtomFrame, contacts: ContactFrame, path="contacts"
+) -> tuple[np.ndarray, np.ndarray]:
     """Row indices into ``atoms`` of both partners of every contact.
 
     Raises
@@ -425,13 +454,16 @@ def contact_atom_index(atoms: AtomFrame, contacts: ContactFrame, path="contacts"
     ok_j = (j < n) & (atoms.id[np.minimum(j, n - 1)] == contacts.id2)
     if not (ok_i.all() and ok_j.all()):
         bad = np.concatenate([contacts.id1[~ok_i], contacts.id2[~ok_j]])
-        raise DumpError(f"{path}: timestep {contacts.timestep}: contact id(s) "
-                        f"{sorted(set(bad.tolist()))[:10]} are not atoms of the atoms dump")
+        raise DumpError(
+            f"{path}: timestep {contacts.timestep}: contact id(s) "
+            f"{sorted(set(bad.tolist()))[:10]} are not atoms of the atoms dump"
+        )
     return i, j
 
 
-def iter_run_frames(run_dir: str | Path, backend: str = "numpy",
-                    meta: dict | None = None) -> Iterator[tuple[AtomFrame, ContactFrame]]:
+def iter_run_frames(
+    run_dir: str | Path, backend: str = "numpy", meta: dict | None = None
+) -> Iterator[tuple[AtomFrame, ContactFrame]]:
     """Paired ``(AtomFrame, ContactFrame)`` of a finished run, checked frame by frame.
 
     Checks: both dumps have the same timesteps; timesteps are ``0, s, 2s, ...``
@@ -465,21 +497,30 @@ def iter_run_frames(run_dir: str | Path, backend: str = "numpy",
     for k, (af, cf) in enumerate(pairs):
         if af is None or cf is None:
             short, other = (a_path, cf) if af is None else (c_path, af)
-            raise DumpError(f"{short}: ends before timestep {other.timestep} "
-                            f"(frame {k}) that the other dump has")
+            raise DumpError(
+                f"{short}: ends before timestep {other.timestep} "
+                f"(frame {k}) that the other dump has"
+            )
         if af.timestep != cf.timestep:
-            raise DumpError(f"{c_path}: frame {k} is timestep {cf.timestep} but {a_path} has "
-                            f"timestep {af.timestep}")
+            raise DumpError(
+                f"{c_path}: frame {k} is timestep {cf.timestep} but {a_path} has "
+                f"timestep {af.timestep}"
+            )
         if af.timestep != k * every:
-            raise DumpError(f"{a_path}: frame {k} is timestep {af.timestep}, expected {k * every} "
-                            f"(sample_every={every}): a frame is missing or out of order")
+            raise DumpError(
+                f"{a_path}: frame {k} is timestep {af.timestep}, expected {k * every} "
+                f"(sample_every={every}): a frame is missing or out of order"
+            )
         if n_atoms is None:
             n_atoms = af.n_atoms
         elif af.n_atoms != n_atoms:
-            raise DumpError(f"{a_path}: timestep {af.timestep}: {af.n_atoms} atoms, "
-                            f"the first frame had {n_atoms}")
+            raise DumpError(
+                f"{a_path}: timestep {af.timestep}: {af.n_atoms} atoms, "
+                f"the first frame had {n_atoms}"
+            )
         contact_atom_index(af, cf, c_path)
         yield af, cf
     if k + 1 != n_expected:
-        raise DumpError(f"{a_path}: {k + 1} frames, meta.json announces n_frames={n_expected} "
-                        "(truncated run?)")
+        raise DumpError(
+            f"{a_path}: {k + 1} frames, meta.json announces n_frames={n_expected} (truncated run?)"
+        )

@@ -10,7 +10,6 @@ sensitivity section of ``docs/reproduction.md``).
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import numpy as np
@@ -59,8 +58,15 @@ def steady_ratios(results: Path) -> pd.DataFrame:
     st = _table(results, "steady_runs")
     if st.empty:
         return st
-    return pd.DataFrame({"nu": st["nu"].round(4), "v_wall": st["v_wall"], "strain": st["strain"],
-                         "T_e/T_k": st["T_e"] / st["T_k"], "E_e/T_k": st["E_e"] / st["T_k"]})
+    return pd.DataFrame(
+        {
+            "nu": st["nu"].round(4),
+            "v_wall": st["v_wall"],
+            "strain": st["strain"],
+            "T_e/T_k": st["T_e"] / st["T_k"],
+            "E_e/T_k": st["E_e"] / st["T_k"],
+        }
+    )
 
 
 def fits(results: Path) -> pd.DataFrame:
@@ -68,8 +74,22 @@ def fits(results: Path) -> pd.DataFrame:
     ft = _table(results, "sweep_fits")
     if ft.empty:
         return ft
-    return ft[["nu", "a", "a_err", "U_fit_min", "U_fit_max", "n_power", "B", "B_err", "D", "D_err",
-               "v_slow_max", "n_lnv"]].assign(nu=ft["nu"].round(4))
+    return ft[
+        [
+            "nu",
+            "a",
+            "a_err",
+            "U_fit_min",
+            "U_fit_max",
+            "n_power",
+            "B",
+            "B_err",
+            "D",
+            "D_err",
+            "v_slow_max",
+            "n_lnv",
+        ]
+    ].assign(nu=ft["nu"].round(4))
 
 
 def lnv_quality(results: Path, slow_fraction: float = 0.5) -> pd.DataFrame:
@@ -96,16 +116,24 @@ def temperature_ratios(results: Path) -> pd.DataFrame:
     runs = _table(results, "sweep_runs")
     rows = []
     for nu, grp in runs.groupby(runs["nu"].round(4)) if not runs.empty else []:
-        forms = {form: thermo.sweep_table(grp, tm_form=form)[0].sort_values("v_wall")
-                 for form in ("sqrt_ratio", "printed")}
+        forms = {
+            form: thermo.sweep_table(grp, tm_form=form)[0].sort_values("v_wall")
+            for form in ("sqrt_ratio", "printed")
+        }
         base = forms["sqrt_ratio"]
         for label, idx in (("slowest", 0), ("fastest", -1)):
             r = base.iloc[idx]
-            rows.append({"nu": nu, "speed": label, "v_wall": r["v_wall"],
-                         "T_k/T_g": r["T_k"] / r["T_g"],
-                         "T_m/T_g (sqrt_ratio)": r["T_m"] / r["T_g"],
-                         "T_m/T_g (printed)": forms["printed"].iloc[idx]["T_m"] / r["T_g"],
-                         "T_m/T_k (sqrt_ratio)": r["T_m"] / r["T_k"]})
+            rows.append(
+                {
+                    "nu": nu,
+                    "speed": label,
+                    "v_wall": r["v_wall"],
+                    "T_k/T_g": r["T_k"] / r["T_g"],
+                    "T_m/T_g (sqrt_ratio)": r["T_m"] / r["T_g"],
+                    "T_m/T_g (printed)": forms["printed"].iloc[idx]["T_m"] / r["T_g"],
+                    "T_m/T_k (sqrt_ratio)": r["T_m"] / r["T_k"],
+                }
+            )
     return pd.DataFrame(rows)
 
 
@@ -116,18 +144,31 @@ def tm_form_agreement(results: Path) -> pd.DataFrame:
     for nu, grp in runs.groupby(runs["nu"].round(4)) if not runs.empty else []:
         for form in ("sqrt_ratio", "printed"):
             sw = thermo.sweep_table(grp, tm_form=form)[0]
-            rows.append({"nu": nu, "form": form,
-                         "median |log10 T_m/T_g|": float(np.median(np.abs(np.log10(sw["T_m"] / sw["T_g"])))),
-                         "median |log10 T_m/T_k|": float(np.median(np.abs(np.log10(sw["T_m"] / sw["T_k"]))))})
+            rows.append(
+                {
+                    "nu": nu,
+                    "form": form,
+                    "median |log10 T_m/T_g|": float(
+                        np.median(np.abs(np.log10(sw["T_m"] / sw["T_g"])))
+                    ),
+                    "median |log10 T_m/T_k|": float(
+                        np.median(np.abs(np.log10(sw["T_m"] / sw["T_k"])))
+                    ),
+                }
+            )
     return pd.DataFrame(rows)
 
 
 def strains(results: Path) -> pd.DataFrame:
     """Strain covered by each shear run (and whether max_time capped it)."""
-    runs = pd.concat([_table(results, "steady_runs"), _table(results, "sweep_runs")], ignore_index=True)
+    runs = pd.concat(
+        [_table(results, "steady_runs"), _table(results, "sweep_runs")], ignore_index=True
+    )
     if runs.empty:
         return runs
-    return runs[["protocol", "nu", "v_wall", "strain", "strain_analysed"]].assign(nu=runs["nu"].round(4))
+    return runs[["protocol", "nu", "v_wall", "strain", "strain_analysed"]].assign(
+        nu=runs["nu"].round(4)
+    )
 
 
 def main_numbers(results: Path) -> dict:
@@ -151,8 +192,11 @@ def main_numbers(results: Path) -> dict:
 SENSITIVITY_FACTORS = {"cell_width": (0.5, 2.0), "window_frames": (0.5, 2.0)}
 
 
-def analysis_sensitivity(results: Path, settings: AnalysisSettings | dict | None = None,
-                         runs_glob: str = "steady/*/*/seed~*") -> pd.DataFrame:
+def analysis_sensitivity(
+    results: Path,
+    settings: AnalysisSettings | dict | None = None,
+    runs_glob: str = "steady/*/*/seed~*",
+) -> pd.DataFrame:
     """How the system values of finished runs move when cells and windows change.
 
     Each run matching ``runs_glob`` is re-analysed with ``cell_width`` and
@@ -173,12 +217,19 @@ def analysis_sensitivity(results: Path, settings: AnalysisSettings | dict | None
                 new = max(1, int(round(old * f))) if key == "window_frames" else old * f
                 label = f"{key}={new:g}"
                 try:
-                    row = tables.analyze_run(run_dir, base_settings.replace(**{key: new}))[1].iloc[0]
+                    row = tables.analyze_run(run_dir, base_settings.replace(**{key: new}))[1].iloc[
+                        0
+                    ]
                 except ValueError as exc:  # e.g. fewer frames than one window
                     rows.append({"run": run, "setting": label, "error": str(exc)})
                     continue
-                rows.append({"run": run, "setting": label,
-                             **{f"{q}/base": row[q] / base[q] for q in ("T_k", "T_e", "E_e", "T_g")}})
+                rows.append(
+                    {
+                        "run": run,
+                        "setting": label,
+                        **{f"{q}/base": row[q] / base[q] for q in ("T_k", "T_e", "E_e", "T_g")},
+                    }
+                )
     return pd.DataFrame(rows)
 
 
@@ -189,23 +240,42 @@ def markdown_table(df: pd.DataFrame) -> str:
     cols = list(df.columns)
     lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     for _, r in df.iterrows():
-        lines.append("| " + " | ".join(f"{r[c]:.3g}" if isinstance(r[c], (float, np.floating)) else str(r[c])
-                                       for c in cols) + " |")
+        lines.append(
+            "| "
+            + " | ".join(
+                f"{r[c]:.3g}" if isinstance(r[c], (float, np.floating)) else str(r[c]) for c in cols
+            )
+            + " |"
+        )
     return "\n".join(lines) + "\n"
 
 
 def report(results: Path, compare=()) -> str:
     """Every reproduction number of ``results`` (and a comparison with other studies) as Markdown."""
-    parts = [f"# Reproduction numbers of {results}\n",
-             f"Crossover nu_c (E_e = T_k during the ramp): {crossover_nu(results):.4f}\n",
-             "## y-dependence (ramp profiles)\n", markdown_table(y_dependence(results)),
-             "## Steady runs\n", markdown_table(steady_ratios(results)),
-             "## Power-law and ln v fits\n", markdown_table(fits(results)),
-             "## ln v fit quality (slow half of the speeds)\n", markdown_table(lnv_quality(results)),
-             "## Temperature ratios at the sweep endpoints\n", markdown_table(temperature_ratios(results)),
-             "## Which T_m form\n", markdown_table(tm_form_agreement(results)),
-             "## Strain covered\n", markdown_table(strains(results))]
+    parts = [
+        f"# Reproduction numbers of {results}\n",
+        f"Crossover nu_c (E_e = T_k during the ramp): {crossover_nu(results):.4f}\n",
+        "## y-dependence (ramp profiles)\n",
+        markdown_table(y_dependence(results)),
+        "## Steady runs\n",
+        markdown_table(steady_ratios(results)),
+        "## Power-law and ln v fits\n",
+        markdown_table(fits(results)),
+        "## ln v fit quality (slow half of the speeds)\n",
+        markdown_table(lnv_quality(results)),
+        "## Temperature ratios at the sweep endpoints\n",
+        markdown_table(temperature_ratios(results)),
+        "## Which T_m form\n",
+        markdown_table(tm_form_agreement(results)),
+        "## Strain covered\n",
+        markdown_table(strains(results)),
+    ]
     if compare:
-        table = pd.DataFrame([main_numbers(Path(r)) for r in (results, *compare)]).set_index("study").T
-        parts += ["## Main numbers side by side\n", markdown_table(table.reset_index().rename(columns={"index": "quantity"}))]
+        table = (
+            pd.DataFrame([main_numbers(Path(r)) for r in (results, *compare)]).set_index("study").T
+        )
+        parts += [
+            "## Main numbers side by side\n",
+            markdown_table(table.reset_index().rename(columns={"index": "quantity"})),
+        ]
     return "\n".join(parts)

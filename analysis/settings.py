@@ -69,14 +69,17 @@ class AnalysisSettings:
         if self.window_frames < 1:
             raise ValueError(f"analysis.window_frames: must be >= 1, got {self.window_frames}")
         if not 0.0 <= self.transient_fraction < 1.0:
-            raise ValueError(f"analysis.transient_fraction: must lie in [0, 1), "
-                             f"got {self.transient_fraction}")
+            raise ValueError(
+                f"analysis.transient_fraction: must lie in [0, 1), got {self.transient_fraction}"
+            )
         if self.du2 not in DU2_DEFINITIONS:
             raise ValueError(f"analysis.du2: must be one of {DU2_DEFINITIONS}, got {self.du2!r}")
         if self.tm_form not in TM_FORMS:
             raise ValueError(f"analysis.tm_form: must be one of {TM_FORMS}, got {self.tm_form!r}")
         if not 0.0 < self.slow_fraction <= 1.0:
-            raise ValueError(f"analysis.slow_fraction: must lie in (0, 1], got {self.slow_fraction}")
+            raise ValueError(
+                f"analysis.slow_fraction: must lie in (0, 1], got {self.slow_fraction}"
+            )
         if self.steady_sigma <= 0:
             raise ValueError(f"analysis.steady_sigma: must be > 0, got {self.steady_sigma}")
 

@@ -67,7 +67,7 @@ def _autocorrelation(x: np.ndarray) -> np.ndarray:
     sigma2 = np.mean(dx * dx)
     # np.correlate(.., 'full')[n-1+t] = sum_i dx_i dx_{i+t}: O(N^2) in C, which is
     # plenty for tens to a few thousand windows.
-    lagged = np.correlate(dx, dx, mode="full")[n - 1:]
+    lagged = np.correlate(dx, dx, mode="full")[n - 1 :]
     return lagged / ((n - np.arange(n)) * sigma2)
 
 
@@ -109,7 +109,7 @@ def statistical_inefficiency(x, mintime: int = 3) -> float:
         return 1.0
     c = _autocorrelation(x)
     lags = np.arange(1, n - 1)  # pymbar's loop: t = 1 .. N-2
-    c_lag = c[1: n - 1]
+    c_lag = c[1 : n - 1]
     stop = np.flatnonzero((c_lag <= 0.0) & (lags > mintime))
     last = stop[0] if stop.size else lags.size  # number of lags that are summed
     g = 1.0 + 2.0 * np.sum((1.0 - lags[:last] / n) * c_lag[:last])
@@ -220,8 +220,9 @@ def _finite_points(position, values, errors):
     if errors is not None:
         arrays.append(np.abs(_as_1d(errors, "errors")))
     if any(a.size != x.size for a in arrays):
-        raise ValueError(f"position, values (and errors) differ in length: "
-                         f"{[a.size for a in arrays]}")
+        raise ValueError(
+            f"position, values (and errors) differ in length: {[a.size for a in arrays]}"
+        )
     keep = np.logical_and.reduce([np.isfinite(a) for a in arrays])
     out = [a[keep] for a in arrays]
     return out[0], out[1], (out[2] if errors is not None else None)
@@ -300,9 +301,16 @@ def drift_test(position, values, errors=None) -> DriftResult:
 
     drift = slope * span / mean_y if mean_y != 0.0 else math.nan
     drift_err = slope_err * span / abs(mean_y) if mean_y != 0.0 else math.nan
-    return DriftResult(slope=slope, slope_err=slope_err, slope_err_ols=math.sqrt(var_ols),
-                       t=_ratio(slope, slope_err), drift=drift, drift_err=drift_err,
-                       g=g, n=n)
+    return DriftResult(
+        slope=slope,
+        slope_err=slope_err,
+        slope_err_ols=math.sqrt(var_ols),
+        t=_ratio(slope, slope_err),
+        drift=drift,
+        drift_err=drift_err,
+        g=g,
+        n=n,
+    )
 
 
 def _column(series, name: str) -> np.ndarray:
@@ -314,8 +322,9 @@ def _column(series, name: str) -> np.ndarray:
     return _as_1d(col, name)
 
 
-def stationarity(series, quantities=DEFAULT_QUANTITIES, position: str = "strain",
-                 sigma: float = 3.0) -> dict:
+def stationarity(
+    series, quantities=DEFAULT_QUANTITIES, position: str = "strain", sigma: float = 3.0
+) -> dict:
     """Drift test of several quantities against strain, and a steady-state verdict.
 
     Each quantity gets :func:`drift_test` against ``series[position]``.  The part of
@@ -359,8 +368,7 @@ def stationarity(series, quantities=DEFAULT_QUANTITIES, position: str = "strain"
     defined_t = [r.t for r in results.values() if not math.isnan(r.t)]
     n_tested = max((r.n for r in results.values()), default=0)
     # "False otherwise": nothing testable (too few windows) is not evidence of a steady state
-    steady = (n_tested >= MIN_POINTS and bool(defined_t)
-              and all(abs(t) < sigma for t in defined_t))
+    steady = n_tested >= MIN_POINTS and bool(defined_t) and all(abs(t) < sigma for t in defined_t)
 
     out: dict = {"steady": bool(steady), "n_windows_tested": int(n_tested)}
     for q, r in results.items():

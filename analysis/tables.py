@@ -26,8 +26,22 @@ from .settings import AnalysisSettings, resolve
 
 #: Quantities averaged to system values (particle-weighted over cells) with block errors.
 #: ``dU2`` and ``U_cv`` are the fluctuation and its matching energy of the ``du2`` setting.
-CELL_QUANTITIES = ("T_k", "T_e", "T_g", "E_e", "E_e_mean", "E_kin", "U", "n_c", "x_mean",
-                   "E_kin_comoving", "U_lab", "dU2_lab", "U_comoving", "dU2_comoving")
+CELL_QUANTITIES = (
+    "T_k",
+    "T_e",
+    "T_g",
+    "E_e",
+    "E_e_mean",
+    "E_kin",
+    "U",
+    "n_c",
+    "x_mean",
+    "E_kin_comoving",
+    "U_lab",
+    "dU2_lab",
+    "U_comoving",
+    "dU2_comoving",
+)
 #: Whole-system values of a window (one per window, the same in each of its cells' rows).
 WINDOW_QUANTITIES = energies.SYSTEM_STAT_KEYS
 SYSTEM_QUANTITIES = CELL_QUANTITIES + WINDOW_QUANTITIES + ("U_cv", "dU2")
@@ -106,20 +120,26 @@ def n_transient_windows(meta: dict, settings: AnalysisSettings | dict | None = N
     skip = cells.n_transient(n_frames, cfg.transient_fraction)
     n_skip = -(-skip // cfg.window_frames)
     if n_frames // cfg.window_frames <= n_skip:
-        raise ValueError(f"{n_frames} frames with {skip} discarded leave no complete window of "
-                         f"{cfg.window_frames} frames; lower analysis.window_frames or "
-                         "transient_fraction")
+        raise ValueError(
+            f"{n_frames} frames with {skip} discarded leave no complete window of "
+            f"{cfg.window_frames} frames; lower analysis.window_frames or "
+            "transient_fraction"
+        )
     return n_skip
 
 
 def analysed_windows(meta: dict, settings: AnalysisSettings | dict | None = None) -> list[range]:
     """Frame windows analysed: the transient windows dropped for steady/sweep, none for a ramp."""
-    return all_windows(meta, settings)[n_transient_windows(meta, settings):]
+    return all_windows(meta, settings)[n_transient_windows(meta, settings) :]
 
 
-def iter_samples(run_dir: str | Path, settings: AnalysisSettings | dict | None = None,
-                 backend: str = "numpy", meta: dict | None = None,
-                 first_frame: int = 0) -> Iterator[FrameSamples]:
+def iter_samples(
+    run_dir: str | Path,
+    settings: AnalysisSettings | dict | None = None,
+    backend: str = "numpy",
+    meta: dict | None = None,
+    first_frame: int = 0,
+) -> Iterator[FrameSamples]:
     """Stream a run as :class:`FrameSamples`, one per frame from ``first_frame`` on.
 
     Frames before ``first_frame`` are read (the strain is accumulated over
@@ -143,10 +163,20 @@ def iter_samples(run_dir: str | Path, settings: AnalysisSettings | dict | None =
         flow_index = np.cumsum(flow) - 1  # atom row -> flow-disk index
         inst = contacts.contact_instances(af, cf)
         yield FrameSamples(
-            frame=k, time=t, H=H, nu=cells.flow_area(af) / (L_x * H), strain=strain,
+            frame=k,
+            time=t,
+            H=H,
+            nu=cells.flow_area(af) / (L_x * H),
+            strain=strain,
             cell=grid.assign((af.y[flow] - bottom) / H, af.x[flow]),
-            mass=af.mass[flow], radius=af.radius[flow], vx=af.vx[flow], vy=af.vy[flow],
-            omegaz=af.omegaz[flow], inst_owner=flow_index[inst.owner], inst_x=inst.x)
+            mass=af.mass[flow],
+            radius=af.radius[flow],
+            vx=af.vx[flow],
+            vy=af.vy[flow],
+            omegaz=af.omegaz[flow],
+            inst_owner=flow_index[inst.owner],
+            inst_x=inst.x,
+        )
 
 
 #: Per-sample arrays of :class:`FrameSamples`, in the argument order of
@@ -166,30 +196,47 @@ def window_samples(buf: list[FrameSamples]) -> dict[str, np.ndarray]:
     return out
 
 
-def _window_rows(buf: list[FrameSamples], w: int, grid: cells.CellGrid, k_n: float,
-                 beta: float) -> dict:
+def _window_rows(
+    buf: list[FrameSamples], w: int, grid: cells.CellGrid, k_n: float, beta: float
+) -> dict:
     """Cell rows of one window from its buffered frames."""
     cat = window_samples(buf)
     args = [cat[name] for name in (*SAMPLE_ARRAYS, "inst_sample", "inst_x")]
-    stats = energies.cell_window_stats(*args, n_frames=len(buf), n_cells=grid.n_cells, k_n=k_n,
-                                       beta=beta)
-    whole = energies.system_window_stats(cat["frame"], *args, n_frames=len(buf),
-                                         n_cells=grid.n_cells, k_n=k_n)
+    stats = energies.cell_window_stats(
+        *args, n_frames=len(buf), n_cells=grid.n_cells, k_n=k_n, beta=beta
+    )
+    whole = energies.system_window_stats(
+        cat["frame"], *args, n_frames=len(buf), n_cells=grid.n_cells, k_n=k_n
+    )
     H = float(np.mean([f.H for f in buf]))
     strip, x_bin = grid.strip_and_bin(np.arange(grid.n_cells))
     y_lo, y_hi = grid.y_bounds(H)
     mid = 0.5 * (buf[0].time + buf[-1].time)
     # strain at the window centre, interpolated between the frames around it
     strain_mid = float(np.interp(mid, [f.time for f in buf], [f.strain for f in buf]))
-    return {"window": np.full(grid.n_cells, w), "t_start": buf[0].time, "t_end": buf[-1].time,
-            "strain": strain_mid, "nu": float(np.mean([f.nu for f in buf])), "H": H,
-            "cell": strip, "x_bin": x_bin, "y_lo": y_lo[strip], "y_hi": y_hi[strip], **stats,
-            **whole}
+    return {
+        "window": np.full(grid.n_cells, w),
+        "t_start": buf[0].time,
+        "t_end": buf[-1].time,
+        "strain": strain_mid,
+        "nu": float(np.mean([f.nu for f in buf])),
+        "H": H,
+        "cell": strip,
+        "x_bin": x_bin,
+        "y_lo": y_lo[strip],
+        "y_hi": y_hi[strip],
+        **stats,
+        **whole,
+    }
 
 
-def iter_windows(run_dir: str | Path, settings: AnalysisSettings | dict | None = None,
-                 backend: str = "numpy", meta: dict | None = None, include_transient: bool = False
-                 ) -> Iterator[tuple[int, list[FrameSamples]]]:
+def iter_windows(
+    run_dir: str | Path,
+    settings: AnalysisSettings | dict | None = None,
+    backend: str = "numpy",
+    meta: dict | None = None,
+    include_transient: bool = False,
+) -> Iterator[tuple[int, list[FrameSamples]]]:
     """Stream the windows of a run: ``(window index, its frames' samples)``.
 
     Windows are counted from the first frame of the run (index 0); only one
@@ -212,8 +259,9 @@ def iter_windows(run_dir: str | Path, settings: AnalysisSettings | dict | None =
             buf = []
 
 
-def analyze_run(run_dir: str | Path, settings: AnalysisSettings | dict | None = None,
-                backend: str = "numpy") -> tuple[pd.DataFrame, pd.DataFrame]:
+def analyze_run(
+    run_dir: str | Path, settings: AnalysisSettings | dict | None = None, backend: str = "numpy"
+) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Cell-window table and system row of one finished run.
 
     Parameters
@@ -248,8 +296,10 @@ def analyze_run(run_dir: str | Path, settings: AnalysisSettings | dict | None = 
     grid = cell_grid(meta, cfg)
     k_n = float(meta["k_n"])
     n_transient = n_transient_windows(meta, cfg)
-    rows = [pd.DataFrame(_window_rows(buf, w, grid, k_n, cfg.beta))
-            for w, buf in iter_windows(run_dir, cfg, backend, meta, include_transient=True)]
+    rows = [
+        pd.DataFrame(_window_rows(buf, w, grid, k_n, cfg.beta))
+        for w, buf in iter_windows(run_dir, cfg, backend, meta, include_transient=True)
+    ]
     cells_df = pd.concat(rows, ignore_index=True)
     cells_df.insert(6, "v_wall", float(meta["v_wall"]))
     cells_df.insert(7, "transient", cells_df["window"] < n_transient)
@@ -263,7 +313,13 @@ def _weighted_by_window(cells_df: pd.DataFrame, quantities) -> pd.DataFrame:
     for q in quantities:
         v = cells_df[q].to_numpy()
         ok = np.isfinite(v) & (n > 0)
-        wq = pd.DataFrame({"window": cells_df["window"], "wv": np.where(ok, n * v, 0.0), "w": np.where(ok, n, 0.0)})
+        wq = pd.DataFrame(
+            {
+                "window": cells_df["window"],
+                "wv": np.where(ok, n * v, 0.0),
+                "w": np.where(ok, n, 0.0),
+            }
+        )
         g = wq.groupby("window").sum()
         out[q] = g["wv"] / g["w"].where(g["w"] > 0)
     return pd.DataFrame(out)
@@ -278,8 +334,9 @@ def system_timeseries(cells_df: pd.DataFrame) -> pd.DataFrame:
         One row per window: ``window, t_start, t_end, strain, nu, H``,
         ``n_particles`` (total), and :data:`SYSTEM_QUANTITIES`.
     """
-    window_cols = [c for c in (*WINDOW_COLUMNS[1:], "transient", *WINDOW_QUANTITIES)
-                   if c in cells_df]
+    window_cols = [
+        c for c in (*WINDOW_COLUMNS[1:], "transient", *WINDOW_QUANTITIES) if c in cells_df
+    ]
     first = cells_df.groupby("window")[window_cols].first()
     total = cells_df.groupby("window")["n_particles"].sum()
     weighted = [q for q in CELL_QUANTITIES if q in cells_df]
@@ -300,8 +357,9 @@ def block_average(values) -> tuple[float, float]:
     return float(np.mean(v)), err
 
 
-def system_summary(cells_df: pd.DataFrame, meta: dict,
-                   settings: AnalysisSettings | dict | None = None) -> pd.DataFrame:
+def system_summary(
+    cells_df: pd.DataFrame, meta: dict, settings: AnalysisSettings | dict | None = None
+) -> pd.DataFrame:
     """The run's system row: window means of the system values with block errors.
 
     Only the analysed windows (not ``transient``) enter the means.  The
@@ -330,16 +388,26 @@ def system_summary(cells_df: pd.DataFrame, meta: dict,
     n_cells = int(cells_df.groupby("window").size().iloc[0])
     t0, t1 = ts["t_start"].iloc[0], ts["t_end"].iloc[-1]
     H_mean = float(ts["H"].mean())
-    row = {"protocol": meta["protocol"], "nu": float(meta["nu"]), "nu_measured": float(ts["nu"].mean()),
-           "v_wall": float(meta["v_wall"]), "v_star": float(meta.get("v_star", np.nan)),
-           "seed": int(meta["seed"]), "strain": float(meta["strain"]),
-           "strain_analysed": float(meta["v_wall"]) * (t1 - t0) / H_mean,
-           "start": meta.get("start", "rest"), "strain_before": float(meta.get("strain_before", 0.0)),
-           "n_windows": len(ts), "window_frames": cfg.window_frames, "n_cells": n_cells,
-           "du2": cfg.du2}
+    row = {
+        "protocol": meta["protocol"],
+        "nu": float(meta["nu"]),
+        "nu_measured": float(ts["nu"].mean()),
+        "v_wall": float(meta["v_wall"]),
+        "v_star": float(meta.get("v_star", np.nan)),
+        "seed": int(meta["seed"]),
+        "strain": float(meta["strain"]),
+        "strain_analysed": float(meta["v_wall"]) * (t1 - t0) / H_mean,
+        "start": meta.get("start", "rest"),
+        "strain_before": float(meta.get("strain_before", 0.0)),
+        "n_windows": len(ts),
+        "window_frames": cfg.window_frames,
+        "n_cells": n_cells,
+        "du2": cfg.du2,
+    }
     row.update(stationarity.stationarity(ts, sigma=cfg.steady_sigma))
-    row["strain_to_steady"] = max(stationarity.equilibration_strain(full["strain"], full[q])
-                                  for q in ("U", "T_g"))
+    row["strain_to_steady"] = max(
+        stationarity.equilibration_strain(full["strain"], full[q]) for q in ("U", "T_g")
+    )
     for q in SYSTEM_QUANTITIES:
         if q in ts:  # hand-built cell tables (tests, notebooks) may lack the window columns
             row[q], row[q + "_err"] = block_average(ts[q])

@@ -176,10 +176,20 @@ def fit_power_law(T_g, U, U_min: float = 0.0) -> PowerLawFit:
     T_g, U = np.asarray(T_g, dtype=float), np.asarray(U, dtype=float)
     use = (U >= U_min) & (U > 0) & (T_g > 0) & np.isfinite(U) & np.isfinite(T_g)
     if use.sum() < 2:
-        raise ValueError(f"power-law fit: {int(use.sum())} point(s) with U >= fit_min_U={U_min}; need 2")
+        raise ValueError(
+            f"power-law fit: {int(use.sum())} point(s) with U >= fit_min_U={U_min}; need 2"
+        )
     f = linear_fit(np.log(T_g[use]), np.log(U[use]))
-    return PowerLawFit(a=f.slope, a_err=f.slope_err, C=math.exp(f.intercept), ln_C_err=f.intercept_err,
-                       cov=f.cov, U_min=float(U[use].min()), U_max=float(U[use].max()), n=f.n)
+    return PowerLawFit(
+        a=f.slope,
+        a_err=f.slope_err,
+        C=math.exp(f.intercept),
+        ln_C_err=f.intercept_err,
+        cov=f.cov,
+        U_min=float(U[use].min()),
+        U_max=float(U[use].max()),
+        n=f.n,
+    )
 
 
 @dataclass
@@ -206,8 +216,9 @@ class LogSpeedFit:
     @property
     def c_v_err(self) -> float:
         """Error of ``B/D`` from the two slope errors in quadrature."""
-        return abs(self.c_v) * math.hypot(self.U_fit.slope_err / self.U_fit.slope,
-                                          self.T_g_fit.slope_err / self.T_g_fit.slope)
+        return abs(self.c_v) * math.hypot(
+            self.U_fit.slope_err / self.U_fit.slope, self.T_g_fit.slope_err / self.T_g_fit.slope
+        )
 
 
 def slow_speeds(v, slow_fraction: float) -> np.ndarray:
@@ -278,13 +289,19 @@ def _combine_runs(rows: pd.DataFrame) -> pd.DataFrame:
 
     def agg(g):
         steady = g["steady"].astype(bool) if "steady" in g else pd.Series(True, index=g.index)
-        out = {"nu": g["nu"].mean(), "v_wall": g["v_wall"].iloc[0], "n_runs": len(g),
-               "n_steady": int(steady.sum()), "steady": bool(steady.all())}
+        out = {
+            "nu": g["nu"].mean(),
+            "v_wall": g["v_wall"].iloc[0],
+            "n_runs": len(g),
+            "n_steady": int(steady.sum()),
+            "steady": bool(steady.all()),
+        }
         for q in quantities:
             stat = math.sqrt((g[q + "_err"].fillna(0.0) ** 2).sum()) / len(g)
             out[q] = g[q].mean()
             out[q + "_err"] = float(_larger(stat, _seed_sem(g[q])))
         return pd.Series(out)
+
     sw = pd.DataFrame([agg(g) for _, g in rows.groupby("v_wall", sort=True)])
     if "U_cv" not in sw:  # tables without a separate c_v energy: the paper's U serves both
         sw["U_cv"], sw["U_cv_err"] = sw["U"], sw["U_err"]
@@ -295,8 +312,9 @@ _NAN = float("nan")
 _LNV_KEYS = ("A", "B", "B_err", "C_prime", "D", "D_err", "c_v_lnv", "c_v_lnv_err", "v_slow_max")
 
 
-def _fit_sweep(sw: pd.DataFrame, use: np.ndarray, tm_form: str, fit_min_U: float,
-               slow_fraction: float) -> tuple[dict, dict]:
+def _fit_sweep(
+    sw: pd.DataFrame, use: np.ndarray, tm_form: str, fit_min_U: float, slow_fraction: float
+) -> tuple[dict, dict]:
     """Fits over the rows ``use`` of a combined sweep; (new columns, summary).
 
     ``a`` is the exponent of the paper's ``U`` (Fig. 3); ``c_v = dU_cv/dT_g`` from
@@ -304,10 +322,32 @@ def _fit_sweep(sw: pd.DataFrame, use: np.ndarray, tm_form: str, fit_min_U: float
     fluctuation is ``dU2``, so that ``T_m`` pairs them consistently.
     """
     n = len(sw)
-    cols = {c: np.full(n, _NAN) for c in ("c_v", "c_v_err", "T_m", "T_m_err", "c_v_lnv",
-                                           "c_v_lnv_err", "T_m_lnv", "T_m_lnv_err")}
-    summary = {"a": _NAN, "a_err": _NAN, "C": _NAN, "ln_C_err": _NAN, "U_fit_min": _NAN,
-               "U_fit_max": _NAN, "n_power": 0} | dict.fromkeys(_LNV_KEYS, _NAN) | {"n_lnv": 0}
+    cols = {
+        c: np.full(n, _NAN)
+        for c in (
+            "c_v",
+            "c_v_err",
+            "T_m",
+            "T_m_err",
+            "c_v_lnv",
+            "c_v_lnv_err",
+            "T_m_lnv",
+            "T_m_lnv_err",
+        )
+    }
+    summary = (
+        {
+            "a": _NAN,
+            "a_err": _NAN,
+            "C": _NAN,
+            "ln_C_err": _NAN,
+            "U_fit_min": _NAN,
+            "U_fit_max": _NAN,
+            "n_power": 0,
+        }
+        | dict.fromkeys(_LNV_KEYS, _NAN)
+        | {"n_lnv": 0}
+    )
     cols["in_power_fit"] = use & (sw["U"] >= fit_min_U).to_numpy() & (sw["U"] > 0).to_numpy()
     cols["in_lnv_fit"] = np.zeros(n, dtype=bool)
     fit = sw[use]
@@ -318,10 +358,20 @@ def _fit_sweep(sw: pd.DataFrame, use: np.ndarray, tm_form: str, fit_min_U: float
         return cols, summary  # fewer than two usable points: no fit, said by n_power = 0
     T_g, T_g_err = sw["T_g"].to_numpy(), sw["T_g_err"].to_numpy()
     cols["c_v"], cols["c_v_err"] = pl_cv.c_v(T_g, T_g_err)
-    cols["T_m"], cols["T_m_err"] = model_temperature(sw["dU2"], cols["c_v"], sw["dU2_err"],
-                                                     cols["c_v_err"], tm_form)
-    summary.update({"a": pl.a, "a_err": pl.a_err, "C": pl.C, "ln_C_err": pl.ln_C_err,
-                    "U_fit_min": pl.U_min, "U_fit_max": pl.U_max, "n_power": pl.n})
+    cols["T_m"], cols["T_m_err"] = model_temperature(
+        sw["dU2"], cols["c_v"], sw["dU2_err"], cols["c_v_err"], tm_form
+    )
+    summary.update(
+        {
+            "a": pl.a,
+            "a_err": pl.a_err,
+            "C": pl.C,
+            "ln_C_err": pl.ln_C_err,
+            "U_fit_min": pl.U_min,
+            "U_fit_max": pl.U_max,
+            "n_power": pl.n,
+        }
+    )
     if len(np.unique(fit["v_wall"])) >= 2:
         lf = fit_log_speed(fit["v_wall"], fit["U"], fit["T_g"], slow_fraction)
         lf_cv = fit_log_speed(fit["v_wall"], fit["U_cv"], fit["T_g"], slow_fraction)
@@ -329,11 +379,22 @@ def _fit_sweep(sw: pd.DataFrame, use: np.ndarray, tm_form: str, fit_min_U: float
         cols["in_lnv_fit"] = slow
         cols["c_v_lnv"][slow], cols["c_v_lnv_err"][slow] = lf_cv.c_v, lf_cv.c_v_err
         cols["T_m_lnv"][slow], cols["T_m_lnv_err"][slow] = model_temperature(
-            sw.loc[slow, "dU2"], lf_cv.c_v, sw.loc[slow, "dU2_err"], lf_cv.c_v_err, tm_form)
-        summary.update({"A": lf.U_fit.intercept, "B": lf.U_fit.slope, "B_err": lf.U_fit.slope_err,
-                        "C_prime": lf.T_g_fit.intercept, "D": lf.T_g_fit.slope,
-                        "D_err": lf.T_g_fit.slope_err, "c_v_lnv": lf_cv.c_v,
-                        "c_v_lnv_err": lf_cv.c_v_err, "v_slow_max": lf.v_max, "n_lnv": lf.U_fit.n})
+            sw.loc[slow, "dU2"], lf_cv.c_v, sw.loc[slow, "dU2_err"], lf_cv.c_v_err, tm_form
+        )
+        summary.update(
+            {
+                "A": lf.U_fit.intercept,
+                "B": lf.U_fit.slope,
+                "B_err": lf.U_fit.slope_err,
+                "C_prime": lf.T_g_fit.intercept,
+                "D": lf.T_g_fit.slope,
+                "D_err": lf.T_g_fit.slope_err,
+                "c_v_lnv": lf_cv.c_v,
+                "c_v_lnv_err": lf_cv.c_v_err,
+                "v_slow_max": lf.v_max,
+                "n_lnv": lf.U_fit.n,
+            }
+        )
     return cols, summary
 
 
@@ -341,8 +402,13 @@ def _fit_sweep(sw: pd.DataFrame, use: np.ndarray, tm_form: str, fit_min_U: float
 _SEED_SPREAD = ("a", "B", "D", "c_v_lnv")
 
 
-def sweep_table(system_rows: pd.DataFrame, tm_form: str = "sqrt_ratio", fit_min_U: float = 0.0,
-                slow_fraction: float = 0.5, steady_only: bool = False) -> tuple[pd.DataFrame, dict]:
+def sweep_table(
+    system_rows: pd.DataFrame,
+    tm_form: str = "sqrt_ratio",
+    fit_min_U: float = 0.0,
+    slow_fraction: float = 0.5,
+    steady_only: bool = False,
+) -> tuple[pd.DataFrame, dict]:
     """c_v and T_m for every speed of a sweep at one nu.
 
     Parameters
@@ -387,8 +453,13 @@ def sweep_table(system_rows: pd.DataFrame, tm_form: str = "sqrt_ratio", fit_min_
     for name, values in cols.items():
         sw[name] = values
     seeds = sorted(system_rows["seed"].unique()) if "seed" in system_rows else []
-    summary = {"nu": float(sw["nu"].mean()), "n_speeds": len(sw), "n_seeds": max(1, len(seeds)),
-               "tm_form": tm_form, "steady_only": bool(steady_only)} | summary
+    summary = {
+        "nu": float(sw["nu"].mean()),
+        "n_speeds": len(sw),
+        "n_seeds": max(1, len(seeds)),
+        "tm_form": tm_form,
+        "steady_only": bool(steady_only),
+    } | summary
     if len(seeds) > 1:
         per_seed, tm_seed = [], []
         for seed in seeds:
@@ -407,12 +478,18 @@ def sweep_table(system_rows: pd.DataFrame, tm_form: str = "sqrt_ratio", fit_min_
     return sw.reset_index(drop=True), summary
 
 
-def sweep_from_settings(system_rows: pd.DataFrame,
-                        settings: AnalysisSettings | dict | None = None) -> tuple[pd.DataFrame, dict]:
+def sweep_from_settings(
+    system_rows: pd.DataFrame, settings: AnalysisSettings | dict | None = None
+) -> tuple[pd.DataFrame, dict]:
     """:func:`sweep_table` with ``tm_form``, ``fit_min_U``, ``slow_fraction`` from the analysis settings."""
     cfg = resolve(settings)
-    return sweep_table(system_rows, tm_form=cfg.tm_form, fit_min_U=cfg.fit_min_U,
-                       slow_fraction=cfg.slow_fraction, steady_only=cfg.steady_only)
+    return sweep_table(
+        system_rows,
+        tm_form=cfg.tm_form,
+        fit_min_U=cfg.fit_min_U,
+        slow_fraction=cfg.slow_fraction,
+        steady_only=cfg.steady_only,
+    )
 
 
 def fit_summary_frame(summaries) -> pd.DataFrame:

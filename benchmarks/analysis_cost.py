@@ -50,11 +50,18 @@ def measure(run: Path, lammps_s: float, backend: str) -> dict:
     t0 = time.perf_counter()
     tables.analyze_run(run, cfg, backend=backend)
     analyze_s = time.perf_counter() - t0
-    return {"frames": n_frames, "backend": backend, "contacts": n_contacts,
-            "atoms_read_s": round(atoms_s, 3), "analyze_s": round(analyze_s, 3),
-            "frames_per_s": round(n_frames / analyze_s), "contacts_per_s": round(n_contacts / analyze_s),
-            "tracemalloc_peak_MB": round(peak / 2**20, 2), "lammps_s": round(lammps_s, 2),
-            "analysis_over_lammps": round(analyze_s / lammps_s, 4)}
+    return {
+        "frames": n_frames,
+        "backend": backend,
+        "contacts": n_contacts,
+        "atoms_read_s": round(atoms_s, 3),
+        "analyze_s": round(analyze_s, 3),
+        "frames_per_s": round(n_frames / analyze_s),
+        "contacts_per_s": round(n_contacts / analyze_s),
+        "tracemalloc_peak_MB": round(peak / 2**20, 2),
+        "lammps_s": round(lammps_s, 2),
+        "analysis_over_lammps": round(analyze_s / lammps_s, 4),
+    }
 
 
 def main() -> None:

@@ -25,7 +25,6 @@ import json
 import os
 import platform
 import re
-import resource
 import shutil
 import subprocess
 import sys
@@ -80,8 +79,14 @@ def bench_cfg(n_flow: int, wall_length: float, frames: int) -> dict:
     return cfg
 
 
-def shear_vs_bare(work: Path, n_flow: int, wall_length: float, n_steps_time: float,
-                  ranks: int = 1, lmp_args: tuple[str, ...] = ()) -> dict:
+def shear_vs_bare(
+    work: Path,
+    n_flow: int,
+    wall_length: float,
+    n_steps_time: float,
+    ranks: int = 1,
+    lmp_args: tuple[str, ...] = (),
+) -> dict:
     """Workflow shear stage against the bare input on the same packing (nu = 0.86).
 
     ``lmp_args`` are extra LAMMPS command-line flags for both (e.g. the OpenMP suffix).
@@ -105,21 +110,46 @@ def shear_vs_bare(work: Path, n_flow: int, wall_length: float, n_steps_time: flo
     contact = params.ContactModel.from_config(cfg["contact"])
     bare_dir = work / f"bare_{tag}"
     bare_dir.mkdir(exist_ok=True)
-    (bare_dir / "in.bare.lmp").write_text(BARE_INPUT.format(
-        restart=(pack / rundir.PACKING_RESTART).resolve(), k_n=contact.k_n, gamma_n=contact.gamma_n,
-        mu=contact.mu, skin=cfg["contact"]["skin"], dt=contact.dt, v_wall=1.0,
-        n_steps=meta["n_steps"]))
-    cmd = [resolve_executable("lmp"), *lmp_args, "-in", "in.bare.lmp", "-log", "log.lammps", "-screen", "none"]
+    (bare_dir / "in.bare.lmp").write_text(
+        BARE_INPUT.format(
+            restart=(pack / rundir.PACKING_RESTART).resolve(),
+            k_n=contact.k_n,
+            gamma_n=contact.gamma_n,
+            mu=contact.mu,
+            skin=cfg["contact"]["skin"],
+            dt=contact.dt,
+            v_wall=1.0,
+            n_steps=meta["n_steps"],
+        )
+    )
+    cmd = [
+        resolve_executable("lmp"),
+        *lmp_args,
+        "-in",
+        "in.bare.lmp",
+        "-log",
+        "log.lammps",
+        "-screen",
+        "none",
+    ]
     if ranks > 1:
         cmd = [resolve_executable("mpirun"), "-np", str(ranks)] + cmd
     subprocess.run(cmd, cwd=bare_dir, check=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
     bare_rate, _ = loop_throughput(bare_dir / "log.lammps")
     bare_seconds = meta["n_steps"] * (meta["n_flow"] + 2 * meta["n_wall"]) / bare_rate
-    return {"n_flow": n_flow, "ranks": ranks, "openmp": " ".join(lmp_args) or "-", "n_steps": meta["n_steps"],
-            "frames": meta["n_frames"], "workflow_atom_steps_per_s": workflow_rate,
-            "bare_atom_steps_per_s": bare_rate, "ratio": workflow_rate / bare_rate,
-            "stage_ratio": bare_seconds / wall_shear,
-            "shear_wall_s": wall_shear, "run_dir": run_dir}
+    return {
+        "n_flow": n_flow,
+        "ranks": ranks,
+        "openmp": " ".join(lmp_args) or "-",
+        "n_steps": meta["n_steps"],
+        "frames": meta["n_frames"],
+        "workflow_atom_steps_per_s": workflow_rate,
+        "bare_atom_steps_per_s": bare_rate,
+        "ratio": workflow_rate / bare_rate,
+        "stage_ratio": bare_seconds / wall_shear,
+        "shear_wall_s": wall_shear,
+        "run_dir": run_dir,
+    }
 
 
 def analysis_cost(run_dir: Path, cfg: dict, sim_seconds: float) -> dict:
@@ -135,13 +165,21 @@ def analysis_cost(run_dir: Path, cfg: dict, sim_seconds: float) -> dict:
         "print(json.dumps({'seconds': dt, 'contacts': n_contacts,"
         " 'peak_rss_mb': resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))\n"
     )
-    out = subprocess.run([sys.executable, "-c", code, str(run_dir), json.dumps(cfg)],
-                         capture_output=True, text=True, check=True, cwd=REPO)
+    out = subprocess.run(
+        [sys.executable, "-c", code, str(run_dir), json.dumps(cfg)],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=REPO,
+    )
     res = json.loads(out.stdout.strip().splitlines()[-1])
     meta = rundir.read_meta(run_dir)
-    res.update(frames=meta["n_frames"], contacts_per_s=res["contacts"] / res["seconds"],
-               frames_per_s=meta["n_frames"] / res["seconds"],
-               analysis_over_simulation=res["seconds"] / sim_seconds)
+    res.update(
+        frames=meta["n_frames"],
+        contacts_per_s=res["contacts"] / res["seconds"],
+        frames_per_s=meta["n_frames"] / res["seconds"],
+        analysis_over_simulation=res["seconds"] / sim_seconds,
+    )
     return res
 
 
@@ -157,8 +195,9 @@ def dump_heavy_run(work: Path, n_flow: int, wall_length: float, frames: int) -> 
     run_dir = work / f"dump_heavy_{n_flow}"
     shutil.rmtree(run_dir, ignore_errors=True)
     t0 = time.perf_counter()
-    runs.shear(cfg, pack, run_dir, 1.0, strain=1e9, max_time=frames * every * contact.dt,
-               protocol="bench")
+    runs.shear(
+        cfg, pack, run_dir, 1.0, strain=1e9, max_time=frames * every * contact.dt, protocol="bench"
+    )
     return run_dir, time.perf_counter() - t0
 
 
@@ -169,17 +208,34 @@ def snakemake_cores(work: Path) -> dict:
         "study: bench\nsystem: {n_flow: 200, wall_length: 16.0}\n"
         "steady: {nu: [0.80, 0.86], strain: 0.5, max_time: 5.0}\n"
         "sweeps:\n  - {nu: 0.86, v_wall: [0.1, 1.0, 10.0], strain: 0.5, max_time: 5.0}\n"
-        "ramp: {time: 5.0}\noutput: {frames: 30}\n")
+        "ramp: {time: 5.0}\noutput: {frames: 30}\n"
+    )
     times = {}
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
     for cores in (1, 2):
         wd = work / f"smk_{cores}"
         shutil.rmtree(wd, ignore_errors=True)
         t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "snakemake", "--cores", str(cores), "--quiet",
-                        "--snakefile", str(REPO / "Snakefile"), "--directory", str(wd),
-                        "--configfile", str(cfg_path)], check=True, cwd=REPO, env=env,
-                       stdout=subprocess.DEVNULL)
+        subprocess.run(
+            [
+                sys.executable,
+                "-m",
+                "snakemake",
+                "--cores",
+                str(cores),
+                "--quiet",
+                "--snakefile",
+                str(REPO / "Snakefile"),
+                "--directory",
+                str(wd),
+                "--configfile",
+                str(cfg_path),
+            ],
+            check=True,
+            cwd=REPO,
+            env=env,
+            stdout=subprocess.DEVNULL,
+        )
         times[cores] = time.perf_counter() - t0
     return {"cores1_s": times[1], "cores2_s": times[2], "speedup": times[1] / times[2]}
 
@@ -188,10 +244,26 @@ def study_time(configfile: str, work: Path) -> float:
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
     wd = work / Path(configfile).stem
     t0 = time.perf_counter()
-    subprocess.run([sys.executable, "-m", "snakemake", "--cores", "2", "--quiet",
-                    "--snakefile", str(REPO / "Snakefile"), "--directory", str(wd),
-                    "--configfile", str(REPO / configfile)], check=True, cwd=REPO, env=env,
-                   stdout=subprocess.DEVNULL)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "snakemake",
+            "--cores",
+            "2",
+            "--quiet",
+            "--snakefile",
+            str(REPO / "Snakefile"),
+            "--directory",
+            str(wd),
+            "--configfile",
+            str(REPO / configfile),
+        ],
+        check=True,
+        cwd=REPO,
+        env=env,
+        stdout=subprocess.DEVNULL,
+    )
     return time.perf_counter() - t0
 
 
@@ -209,15 +281,33 @@ def machine() -> str:
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--studies", nargs="*", default=[], metavar="CONFIG",
-                    help="also time these studies end to end (e.g. config/config.yaml config/paper.yaml)")
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument(
+        "--studies",
+        nargs="*",
+        default=[],
+        metavar="CONFIG",
+        help="also time these studies end to end (e.g. config/config.yaml config/paper.yaml)",
+    )
     ap.add_argument("--n-flow", type=int, default=2000, help="disks of the dense benchmark system")
-    ap.add_argument("--time", type=float, default=10.0, help="simulated time of each shear benchmark [tau]")
-    ap.add_argument("--scaling", type=int, nargs="+", default=[500, 2000, 8000],
-                    help="disk numbers of the cost-growth measurement")
-    ap.add_argument("--heavy-frames", type=int, default=2500,
-                    help="frames of the dump-heavy run for the analysis throughput")
+    ap.add_argument(
+        "--time", type=float, default=10.0, help="simulated time of each shear benchmark [tau]"
+    )
+    ap.add_argument(
+        "--scaling",
+        type=int,
+        nargs="+",
+        default=[500, 2000, 8000],
+        help="disk numbers of the cost-growth measurement",
+    )
+    ap.add_argument(
+        "--heavy-frames",
+        type=int,
+        default=2500,
+        help="frames of the dump-heavy run for the analysis throughput",
+    )
     ap.add_argument("--out", default=str(REPO / "docs" / "performance.md"))
     args = ap.parse_args()
     work = Path(tempfile.mkdtemp(prefix="gt-bench-"))
@@ -227,7 +317,9 @@ def main() -> None:
     print("serial", serial, flush=True)
     mpi2 = shear_vs_bare(work, args.n_flow, wall, args.time, ranks=2)
     print("mpi2", mpi2, flush=True)
-    omp2 = shear_vs_bare(work, args.n_flow, wall, args.time, lmp_args=("-sf", "omp", "-pk", "omp", "2"))
+    omp2 = shear_vs_bare(
+        work, args.n_flow, wall, args.time, lmp_args=("-sf", "omp", "-pk", "omp", "2")
+    )
     print("omp2", omp2, flush=True)
     scaling = []
     for n in args.scaling:
@@ -235,7 +327,9 @@ def main() -> None:
         scaling.append((n, r["workflow_atom_steps_per_s"], r["bare_atom_steps_per_s"]))
         print("scaling", n, r["workflow_atom_steps_per_s"], r["bare_atom_steps_per_s"], flush=True)
     # the ratio: a production-like run (100 frames); the throughput: >= 1e7 contact records
-    cost = analysis_cost(serial["run_dir"], bench_cfg(args.n_flow, wall, 100), serial["shear_wall_s"])
+    cost = analysis_cost(
+        serial["run_dir"], bench_cfg(args.n_flow, wall, 100), serial["shear_wall_s"]
+    )
     print("analysis", cost, flush=True)
     heavy_dir, heavy_s = dump_heavy_run(work, args.n_flow, wall, args.heavy_frames)
     heavy = analysis_cost(heavy_dir, bench_cfg(args.n_flow, wall, args.heavy_frames), heavy_s)
@@ -269,9 +363,11 @@ def write_report(out: Path, serial, mpi2, omp2, scaling, cost, heavy, cores, stu
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in (serial, mpi2, omp2):
-        lines.append(f"| {r['n_flow']} disks | {r['ranks']} | {r['openmp']} | {r['n_steps']} | {r['frames']} | "
-                     f"{r['workflow_atom_steps_per_s']:.3g} | {r['bare_atom_steps_per_s']:.3g} | {r['ratio']:.3f} | "
-                     f"{r['stage_ratio']:.3f} |")
+        lines.append(
+            f"| {r['n_flow']} disks | {r['ranks']} | {r['openmp']} | {r['n_steps']} | {r['frames']} | "
+            f"{r['workflow_atom_steps_per_s']:.3g} | {r['bare_atom_steps_per_s']:.3g} | {r['ratio']:.3f} | "
+            f"{r['stage_ratio']:.3f} |"
+        )
     lines += [
         "",
         f"On 2 cores, against serial (workflow input): 2 MPI ranks speed up "
@@ -291,10 +387,14 @@ def write_report(out: Path, serial, mpi2, omp2, scaling, cost, heavy, cores, stu
         "",
         "| run | frames | contact records | analysis [s] | contacts/s | frames/s | peak RSS [MB] | analysis / simulation |",
         "|---|---|---|---|---|---|---|---|",
-        *[f"| {label} | {c['frames']} | {c['contacts']:.3g} | {c['seconds']:.2f} | {c['contacts_per_s']:.3g} | "
-          f"{c['frames_per_s']:.3g} | {c['peak_rss_mb']:.0f} | {c['analysis_over_simulation']:.3f} |"
-          for label, c in (("shear run as the workflow samples it", cost),
-                           ("dump-heavy run (a frame per contact time)", heavy))],
+        *[
+            f"| {label} | {c['frames']} | {c['contacts']:.3g} | {c['seconds']:.2f} | {c['contacts_per_s']:.3g} | "
+            f"{c['frames_per_s']:.3g} | {c['peak_rss_mb']:.0f} | {c['analysis_over_simulation']:.3f} |"
+            for label, c in (
+                ("shear run as the workflow samples it", cost),
+                ("dump-heavy run (a frame per contact time)", heavy),
+            )
+        ],
         "",
         "The first row is the ratio that matters (the workflow's sampling); the second measures",
         "throughput on >= 1e7 contact records, where the simulation itself is dominated by output.",

@@ -117,8 +117,9 @@ def kept_segments(run_dir: str | Path) -> list[dict]:
     run_dir = Path(run_dir)
     segments = read_segments(run_dir)
     while len(segments) > 1 and any(
-            last_complete_step(run_dir / segment_name(kind, segments[-1]["index"])) is None
-            for kind in ("atoms", "contacts")):
+        last_complete_step(run_dir / segment_name(kind, segments[-1]["index"])) is None
+        for kind in ("atoms", "contacts")
+    ):
         segments.pop()
     return segments
 
@@ -145,9 +146,12 @@ def merge(run_dir: str | Path, kind: str, out_name: str) -> None:
     run_dir = Path(run_dir)
     segments = read_segments(run_dir)
     paths = [run_dir / segment_name(kind, s["index"]) for s in segments]
-    with atomic_write(run_dir / out_name, "wb") as raw, \
-            gzip.GzipFile(filename="", fileobj=raw, mode="wb", compresslevel=MERGE_GZIP_LEVEL,
-                          mtime=0) as dst:
+    with (
+        atomic_write(run_dir / out_name, "wb") as raw,
+        gzip.GzipFile(
+            filename="", fileobj=raw, mode="wb", compresslevel=MERGE_GZIP_LEVEL, mtime=0
+        ) as dst,
+    ):
         if len(paths) == 1:
             with open(paths[0], "rb") as src:
                 shutil.copyfileobj(src, dst, 1 << 20)
@@ -162,8 +166,9 @@ def merge(run_dir: str | Path, kind: str, out_name: str) -> None:
         path.unlink(missing_ok=True)
 
 
-def choose_resume(run_dir: str | Path, sample_every: int,
-                  run_key: dict | None = None) -> tuple[int, Path] | None:
+def choose_resume(
+    run_dir: str | Path, sample_every: int, run_key: dict | None = None
+) -> tuple[int, Path] | None:
     """The checkpoint to resume a killed run from, or None to start afresh.
 
     The newest complete checkpoint at step S qualifies if the current segment
@@ -172,7 +177,9 @@ def choose_resume(run_dir: str | Path, sample_every: int,
     after the segment's start.  With ``run_key`` given, nothing qualifies
     unless the run directory was started under the same key.
     """
-    if run_key is not None and read_run_key(run_dir) != json.loads(json.dumps(run_key, sort_keys=True)):
+    if run_key is not None and read_run_key(run_dir) != json.loads(
+        json.dumps(run_key, sort_keys=True)
+    ):
         return None
     segments = kept_segments(run_dir)
     checkpoints = [(s, p) for s, p in list_checkpoints(run_dir) if is_complete_restart(p)]
@@ -180,8 +187,10 @@ def choose_resume(run_dir: str | Path, sample_every: int,
         return None
     current = segments[-1]
     run_dir = Path(run_dir)
-    last = [last_complete_step(run_dir / segment_name(kind, current["index"]))
-            for kind in ("atoms", "contacts")]
+    last = [
+        last_complete_step(run_dir / segment_name(kind, current["index"]))
+        for kind in ("atoms", "contacts")
+    ]
     if any(step is None for step in last):
         return None
     reach = min(last) + sample_every

@@ -59,8 +59,11 @@ def _key_path(error: jsonschema.ValidationError) -> str:
 
 def _hint(error: jsonschema.ValidationError) -> str:
     """Extra advice for the commonest YAML slip: 2.0e5 is a string in YAML 1.1."""
-    if error.validator == "type" and isinstance(error.instance, str) \
-            and _YAML11_FLOAT_SLIP.match(error.instance):
+    if (
+        error.validator == "type"
+        and isinstance(error.instance, str)
+        and _YAML11_FLOAT_SLIP.match(error.instance)
+    ):
         return " (YAML reads '2.0e5' as text: write 2.0e+5 or 200000)"
     return ""
 
@@ -142,12 +145,15 @@ def _check_relations(cfg: dict, check_templates: bool) -> None:
     runs = [("steady", cfg["steady"])] + [(f"sweeps.{i}", sw) for i, sw in enumerate(cfg["sweeps"])]
     for key, section in runs:
         if section["min_time"] > section["max_time"]:
-            raise ConfigError(f"{key}.min_time: must be <= {key}.max_time={section['max_time']}, "
-                              f"got {section['min_time']}")
+            raise ConfigError(
+                f"{key}.min_time: must be <= {key}.max_time={section['max_time']}, "
+                f"got {section['min_time']}"
+            )
     ramp = cfg["ramp"]
     if ramp["enabled"] and ramp["nu_end"] <= ramp["nu_start"]:
-        raise ConfigError(f"ramp.nu_end: must be > ramp.nu_start={ramp['nu_start']}, "
-                          f"got {ramp['nu_end']}")
+        raise ConfigError(
+            f"ramp.nu_end: must be > ramp.nu_start={ramp['nu_start']}, got {ramp['nu_end']}"
+        )
     # every packing must be reachable from the lattice, and its gap must hold a cell
     for key, nu in _all_nu(cfg):
         try:
@@ -155,18 +161,25 @@ def _check_relations(cfg: dict, check_templates: bool) -> None:
         except ValueError as exc:
             raise ConfigError(f"{key}: {exc}") from None
         if cfg["analysis"]["cell_width"] > pk.H_nominal:
-            raise ConfigError(f"analysis.cell_width: must be <= the gap H={pk.H_nominal:.3g} d_m "
-                              f"at nu={nu}, got {cfg['analysis']['cell_width']}")
+            raise ConfigError(
+                f"analysis.cell_width: must be <= the gap H={pk.H_nominal:.3g} d_m "
+                f"at nu={nu}, got {cfg['analysis']['cell_width']}"
+            )
     if cfg["analysis"]["window_frames"] > cfg["output"]["frames"]:
-        raise ConfigError(f"analysis.window_frames: must be <= output.frames="
-                          f"{cfg['output']['frames']}, got {cfg['analysis']['window_frames']}")
+        raise ConfigError(
+            f"analysis.window_frames: must be <= output.frames="
+            f"{cfg['output']['frames']}, got {cfg['analysis']['window_frames']}"
+        )
     if cfg["output"]["checkpoints"] > cfg["output"]["frames"]:
-        raise ConfigError(f"output.checkpoints: must be <= output.frames="
-                          f"{cfg['output']['frames']}, got {cfg['output']['checkpoints']}")
+        raise ConfigError(
+            f"output.checkpoints: must be <= output.frames="
+            f"{cfg['output']['frames']}, got {cfg['output']['checkpoints']}"
+        )
     lm = cfg["lammps"]
     if lm["ranks"] > 1 and "{ranks}" not in lm["launcher"]:
-        raise ConfigError("lammps.launcher: must contain {ranks} when lammps.ranks > 1, "
-                          f"got {lm['launcher']!r}")
+        raise ConfigError(
+            f"lammps.launcher: must contain {{ranks}} when lammps.ranks > 1, got {lm['launcher']!r}"
+        )
     if check_templates:
         tdir = template_dir(cfg)
         for name in TEMPLATE_NAMES:

@@ -35,15 +35,34 @@ def run_costs(cfg: dict) -> pd.DataFrame:
     rows = []
     for run in study.plan(cfg).shear_runs:
         H = params.packing(cfg["system"], run.nu).H_nominal
-        length = params.run_length(contact, run.v_wall, H, run.strain, run.max_time,
-                                   out["frames"], out["min_sample_tc"], run.min_time)
+        length = params.run_length(
+            contact,
+            run.v_wall,
+            H,
+            run.strain,
+            run.max_time,
+            out["frames"],
+            out["min_sample_tc"],
+            run.min_time,
+        )
         chain = run
         while chain.previous is not None:
             chain = chain.previous
-        rows.append({"path": run.path, "nu": run.nu, "v_wall": run.v_wall, "seed": run.seed,
-                     "start": run.start, "chain": chain.path, "H": H, "strain": length.strain,
-                     "time": length.n_steps * contact.dt, "steps": length.n_steps,
-                     "atom_steps": length.n_steps * cfg["system"]["n_flow"]})
+        rows.append(
+            {
+                "path": run.path,
+                "nu": run.nu,
+                "v_wall": run.v_wall,
+                "seed": run.seed,
+                "start": run.start,
+                "chain": chain.path,
+                "H": H,
+                "strain": length.strain,
+                "time": length.n_steps * contact.dt,
+                "steps": length.n_steps,
+                "atom_steps": length.n_steps * cfg["system"]["n_flow"],
+            }
+        )
     return pd.DataFrame(rows)
 
 
@@ -53,28 +72,36 @@ def summary(costs: pd.DataFrame, rate: float = DEFAULT_RATE, cores: int = 2) -> 
         return {"runs": 0, "core_seconds": 0.0, "longest_chain_s": 0.0, "wall_estimate_s": 0.0}
     per_chain = costs.groupby("chain")["atom_steps"].sum() / rate
     total = float(costs["atom_steps"].sum() / rate)
-    return {"runs": len(costs), "core_seconds": total, "longest_chain": per_chain.idxmax(),
-            "longest_chain_s": float(per_chain.max()),
-            "wall_estimate_s": max(total / cores, float(per_chain.max()))}
+    return {
+        "runs": len(costs),
+        "core_seconds": total,
+        "longest_chain": per_chain.idxmax(),
+        "longest_chain_s": float(per_chain.max()),
+        "wall_estimate_s": max(total / cores, float(per_chain.max())),
+    }
 
 
 def main(argv=None) -> None:
     """Print the cost table of a config file."""
-    ap = argparse.ArgumentParser(description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     ap.add_argument("config", help="study config (YAML)")
-    ap.add_argument("--rate", type=float, default=DEFAULT_RATE,
-                    help="LAMMPS throughput per core [atom-steps/s]")
+    ap.add_argument(
+        "--rate", type=float, default=DEFAULT_RATE, help="LAMMPS throughput per core [atom-steps/s]"
+    )
     ap.add_argument("--cores", type=int, default=2)
     args = ap.parse_args(argv)
     costs = run_costs(load_config(args.config))
     with pd.option_context("display.width", 200, "display.max_rows", 500):
         print(costs.drop(columns="chain").to_string(index=False, float_format="%.4g"))
     s = summary(costs, args.rate, args.cores)
-    print(f"\n{s['runs']} shear runs, {s['core_seconds'] / 60:.1f} core-minutes at "
-          f"{args.rate:.3g} atom-steps/s; longest chain {s.get('longest_chain', '-')}: "
-          f"{s['longest_chain_s'] / 60:.1f} min; at least {s['wall_estimate_s'] / 60:.1f} min "
-          f"on {args.cores} cores (shear runs only)")
+    print(
+        f"\n{s['runs']} shear runs, {s['core_seconds'] / 60:.1f} core-minutes at "
+        f"{args.rate:.3g} atom-steps/s; longest chain {s.get('longest_chain', '-')}: "
+        f"{s['longest_chain_s'] / 60:.1f} min; at least {s['wall_estimate_s'] / 60:.1f} min "
+        f"on {args.cores} cores (shear runs only)"
+    )
 
 
 if __name__ == "__main__":

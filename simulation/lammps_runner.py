@@ -78,7 +78,9 @@ def resolve_executable(name: str) -> str:
     beside = Path(sys.executable).parent / name
     if beside.exists():
         return str(beside)
-    raise FileNotFoundError(f"lammps.executable/launcher: {name!r} is neither on PATH nor in {beside.parent}")
+    raise FileNotFoundError(
+        f"lammps.executable/launcher: {name!r} is neither on PATH nor in {beside.parent}"
+    )
 
 
 def launcher_prefix(launcher: str, ranks: int) -> str:
@@ -98,8 +100,14 @@ def _resolve_first(command: str) -> list[str]:
     return [resolve_executable(parts[0]), *parts[1:]] if parts else []
 
 
-def build_command(template: str | Path, variables: dict, executable: str = "lmp",
-                  launcher: str = "", ranks: int = 1, log_file: str = "log.lammps") -> list[str]:
+def build_command(
+    template: str | Path,
+    variables: dict,
+    executable: str = "lmp",
+    launcher: str = "",
+    ranks: int = 1,
+    log_file: str = "log.lammps",
+) -> list[str]:
     """The argument list of a LAMMPS run.
 
     Parameters
@@ -132,9 +140,15 @@ def build_command(template: str | Path, variables: dict, executable: str = "lmp"
     return cmd
 
 
-def run_lammps(template: str | Path, variables: dict, run_dir: str | Path,
-               executable: str = "lmp", launcher: str = "", ranks: int = 1,
-               log_file: str = "log.lammps") -> str:
+def run_lammps(
+    template: str | Path,
+    variables: dict,
+    run_dir: str | Path,
+    executable: str = "lmp",
+    launcher: str = "",
+    ranks: int = 1,
+    log_file: str = "log.lammps",
+) -> str:
     """Run LAMMPS in ``run_dir`` and return its version string.
 
     Runs a copy of the template (:func:`stage_inputs`).  Screen output goes to
@@ -170,12 +184,16 @@ def run_lammps(template: str | Path, variables: dict, run_dir: str | Path,
     text = stdout_path.read_text(errors="replace")
     log_path = run_dir / log_file
     log_text = log_path.read_text(errors="replace") if log_path.exists() else ""
-    errors = [ln.strip() for ln in (text + "\n" + log_text).splitlines()
-              if ln.lstrip().startswith("ERROR")]
+    errors = [
+        ln.strip()
+        for ln in (text + "\n" + log_text).splitlines()
+        if ln.lstrip().startswith("ERROR")
+    ]
     if proc.returncode != 0 or errors:
         first = errors[0] if errors else f"exit code {proc.returncode}, no ERROR line"
-        raise LammpsError(f"LAMMPS failed in {run_dir} running {Path(template).name}: {first} "
-                          f"(log: {log_path})")
+        raise LammpsError(
+            f"LAMMPS failed in {run_dir} running {Path(template).name}: {first} (log: {log_path})"
+        )
     match = _VERSION_RE.search(log_text) or _VERSION_RE.search(text)
     return match.group(1) if match else "unknown"
 
@@ -188,5 +206,7 @@ def read_summary(path: str | Path) -> dict:
             continue
         key, value = line.split(None, 1)
         num = float(value)
-        values[key] = int(num) if num.is_integer() and "." not in value and "e" not in value else num
+        values[key] = (
+            int(num) if num.is_integer() and "." not in value and "e" not in value else num
+        )
     return values

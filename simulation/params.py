@@ -81,8 +81,9 @@ def restitution_analytic(k_n: float, gamma_n: float, m_eff: float) -> float:
     return math.exp(-0.5 * gamma_n * contact_time(k_n, gamma_n, m_eff))
 
 
-def restitution_velocity_verlet(k_n: float, gamma_n: float, m_eff: float, dt: float,
-                                phase: float = 0.5) -> float:
+def restitution_velocity_verlet(
+    k_n: float, gamma_n: float, m_eff: float, dt: float, phase: float = 0.5
+) -> float:
     """Restitution of one head-on collision integrated as LAMMPS does it.
 
     LAMMPS's ``fix nve/sphere`` is velocity Verlet: half kick, drift, force
@@ -230,7 +231,9 @@ def mean_disk_area(size_dist: str, poly: float, ratio: float) -> float:
         d_s, d_l = bidisperse_diameters(ratio)
         mean_d2 = 0.5 * (d_s**2 + d_l**2)
     else:
-        raise ValueError(f"system.size_distribution must be uniform or bidisperse, got {size_dist!r}")
+        raise ValueError(
+            f"system.size_distribution must be uniform or bidisperse, got {size_dist!r}"
+        )
     return math.pi * mean_d2 / 4.0
 
 
@@ -303,13 +306,16 @@ def packing(system: dict, nu: float) -> Packing:
     if n_col < 1:
         raise ValueError(f"system.wall_length={L_x} is shorter than one lattice spacing {a:.3g}")
     n_row = -(-n_flow // n_col)
-    area = n_flow * mean_disk_area(system["size_distribution"], system["polydispersity"],
-                                   system["bidisperse_ratio"])
+    area = n_flow * mean_disk_area(
+        system["size_distribution"], system["polydispersity"], system["bidisperse_ratio"]
+    )
     H_nominal = area / (nu * L_x)
     nu_lattice = area / (L_x * n_row * a)
     if nu_lattice >= nu:
-        raise ValueError(f"nu={nu} is below the initial lattice volume fraction {nu_lattice:.3f}; "
-                         "lower system.lattice_spacing")
+        raise ValueError(
+            f"nu={nu} is below the initial lattice volume fraction {nu_lattice:.3f}; "
+            "lower system.lattice_spacing"
+        )
     return Packing(n_flow, L_x, n_wall, a, n_col, n_row, H_nominal)
 
 
@@ -341,9 +347,16 @@ class RunLength:
     capped: bool
 
 
-def run_length(contact: ContactModel, v_wall: float, H: float, strain: float,
-               max_time: float, frames: int, min_sample_tc: float,
-               min_time: float = 0.0) -> RunLength:
+def run_length(
+    contact: ContactModel,
+    v_wall: float,
+    H: float,
+    strain: float,
+    max_time: float,
+    frames: int,
+    min_sample_tc: float,
+    min_time: float = 0.0,
+) -> RunLength:
     """Steps and sampling for a run of ``strain`` at speed ``v_wall``, within [min_time, max_time].
 
     Frames are never closer than ``min_sample_tc`` contact times (samples closer
@@ -383,12 +396,14 @@ def run_length(contact: ContactModel, v_wall: float, H: float, strain: float,
     every = max(min_every, math.ceil(n_total / frames))
     n_frames = max(1, round(n_total / every))
     n_steps = n_frames * every
-    return RunLength(n_steps, every, n_frames, v_wall * n_steps * contact.dt / H,
-                     t_strain > max_time)
+    return RunLength(
+        n_steps, every, n_frames, v_wall * n_steps * contact.dt / H, t_strain > max_time
+    )
 
 
-def ramp_wall_speed(A_flow: float, L_x: float, H_start: float, nu_end: float,
-                    duration: float) -> float:
+def ramp_wall_speed(
+    A_flow: float, L_x: float, H_start: float, nu_end: float, duration: float
+) -> float:
     """Top-wall speed along y [d_m/tau] that takes the gap from ``H_start`` to nu_end's.
 
     Parameters

@@ -17,20 +17,28 @@ from .config import analysis_settings, load_config
 
 def main(argv=None) -> None:
     """Parse the command line and print the report as Markdown."""
-    ap = argparse.ArgumentParser(description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     ap.add_argument("results", type=Path, help="results/<study> directory")
-    ap.add_argument("--compare", type=Path, nargs="*", default=(),
-                    help="other results/<study> directories")
-    ap.add_argument("--reanalyze", type=Path, metavar="CONFIG",
-                    help="also re-analyse the steady runs with other cell widths and windows "
-                         "(CONFIG: the study's config file, for its analysis settings)")
+    ap.add_argument(
+        "--compare", type=Path, nargs="*", default=(), help="other results/<study> directories"
+    )
+    ap.add_argument(
+        "--reanalyze",
+        type=Path,
+        metavar="CONFIG",
+        help="also re-analyse the steady runs with other cell widths and windows "
+        "(CONFIG: the study's config file, for its analysis settings)",
+    )
     args = ap.parse_args(argv)
     print(reproduction.report(args.results, args.compare))
     if args.reanalyze:
         settings = analysis_settings(load_config(args.reanalyze))
         print("## Sensitivity to the cell width and the window length (steady runs)\n")
-        print(reproduction.markdown_table(reproduction.analysis_sensitivity(args.results, settings)))
+        print(
+            reproduction.markdown_table(reproduction.analysis_sensitivity(args.results, settings))
+        )
 
 
 if __name__ == "__main__":

@@ -9,7 +9,10 @@ def setup_logging(snakemake) -> logging.Logger:
     logger = logging.getLogger(snakemake.rule)
     logger.setLevel(logging.INFO)
     fmt = logging.Formatter("%(asctime)s %(levelname)s %(message)s")
-    for handler in (logging.FileHandler(snakemake.log[0], mode="w"), logging.StreamHandler(sys.stderr)):
+    for handler in (
+        logging.FileHandler(snakemake.log[0], mode="w"),
+        logging.StreamHandler(sys.stderr),
+    ):
         handler.setFormatter(fmt)
         logger.addHandler(handler)
     return logger

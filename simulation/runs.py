@@ -44,26 +44,44 @@ def _sha256(path: str | Path) -> str:
 
 
 def _contact_meta(contact: params.ContactModel) -> dict:
-    return {"k_n": contact.k_n, "gamma_n": contact.gamma_n, "gamma_t": contact.gamma_t,
-            "mu": contact.mu, "e_n": contact.e_n, "dt": contact.dt, "t_c": contact.t_c,
-            "v_star_unit": contact.v_star_unit}
+    return {
+        "k_n": contact.k_n,
+        "gamma_n": contact.gamma_n,
+        "gamma_t": contact.gamma_t,
+        "mu": contact.mu,
+        "e_n": contact.e_n,
+        "dt": contact.dt,
+        "t_c": contact.t_c,
+        "v_star_unit": contact.v_star_unit,
+    }
 
 
 def _contact_vars(contact: params.ContactModel, skin: float) -> dict:
-    return {"k_n": contact.k_n, "gamma_n": contact.gamma_n, "mu": contact.mu,
-            "dt": contact.dt, "skin": float(skin)}
+    return {
+        "k_n": contact.k_n,
+        "gamma_n": contact.gamma_n,
+        "mu": contact.mu,
+        "dt": contact.dt,
+        "skin": float(skin),
+    }
 
 
 def _lammps_kwargs(cfg: dict, parallel: bool) -> dict:
     lm = cfg["lammps"]
-    return {"executable": lm["executable"], "launcher": lm["launcher"],
-            "ranks": lm["ranks"] if parallel else 1, "log_file": LOG}
+    return {
+        "executable": lm["executable"],
+        "launcher": lm["launcher"],
+        "ranks": lm["ranks"] if parallel else 1,
+        "log_file": LOG,
+    }
 
 
 # --------------------------------------------------------------------------
 # prepare
 # --------------------------------------------------------------------------
-def prepare_variables(cfg: dict, nu: float, seed: int) -> tuple[dict, params.ContactModel, params.Packing]:
+def prepare_variables(
+    cfg: dict, nu: float, seed: int
+) -> tuple[dict, params.ContactModel, params.Packing]:
     """LAMMPS variables of ``in.prepare.lmp`` for one packing."""
     system = cfg["system"]
     contact = params.ContactModel.from_config(cfg["contact"])
@@ -71,16 +89,27 @@ def prepare_variables(cfg: dict, nu: float, seed: int) -> tuple[dict, params.Con
     d_small, d_large = params.bidisperse_diameters(system["bidisperse_ratio"])
     relax_steps = int(round(cfg["prepare"]["relax_time"] / contact.dt))
     variables = {
-        "n_flow": pk.n_flow, "L_x": pk.L_x, "n_wall": pk.n_wall,
-        "size_dist": system["size_distribution"], "poly": float(system["polydispersity"]),
-        "d_small": d_small, "d_large": d_large, "density": params.DISK_DENSITY,
-        "lattice_a": pk.lattice_a, "n_col": pk.n_col, "n_row": pk.n_row,
-        "seed": int(seed), "T_init": float(system["initial_temperature"]),
+        "n_flow": pk.n_flow,
+        "L_x": pk.L_x,
+        "n_wall": pk.n_wall,
+        "size_dist": system["size_distribution"],
+        "poly": float(system["polydispersity"]),
+        "d_small": d_small,
+        "d_large": d_large,
+        "density": params.DISK_DENSITY,
+        "lattice_a": pk.lattice_a,
+        "n_col": pk.n_col,
+        "n_row": pk.n_row,
+        "seed": int(seed),
+        "T_init": float(system["initial_temperature"]),
         **_contact_vars(contact, cfg["contact"]["skin"]),
-        "nu": float(nu), "v_compress": float(cfg["prepare"]["compression_speed"]),
-        "relax_steps": relax_steps, "drag": float(cfg["prepare"]["quench_drag"]),
+        "nu": float(nu),
+        "v_compress": float(cfg["prepare"]["compression_speed"]),
+        "relax_steps": relax_steps,
+        "drag": float(cfg["prepare"]["quench_drag"]),
         "thermo_every": max(1, relax_steps // 10),
-        "restart_file": rundir.PACKING_RESTART, "snapshot_file": rundir.PACKING_SNAPSHOT,
+        "restart_file": rundir.PACKING_RESTART,
+        "snapshot_file": rundir.PACKING_SNAPSHOT,
         "summary_file": SUMMARY,
     }
     return variables, contact, pk
@@ -102,23 +131,41 @@ def prepare(cfg: dict, nu: float, seed: int, run_dir: str | Path) -> dict:
     """
     variables, contact, pk = prepare_variables(cfg, nu, seed)
     (Path(run_dir) / rundir.META).unlink(missing_ok=True)  # incomplete until it ends
-    version = run_lammps(template_dir(cfg) / "in.prepare.lmp", variables, run_dir,
-                         **_lammps_kwargs(cfg, parallel=False))
+    version = run_lammps(
+        template_dir(cfg) / "in.prepare.lmp",
+        variables,
+        run_dir,
+        **_lammps_kwargs(cfg, parallel=False),
+    )
     summary = read_summary(Path(run_dir) / SUMMARY)
     if summary["n_flow_final"] != pk.n_flow:
-        raise RuntimeError(f"{run_dir}: {summary['n_flow_final']} flow disks after prepare, "
-                           f"expected {pk.n_flow}")
+        raise RuntimeError(
+            f"{run_dir}: {summary['n_flow_final']} flow disks after prepare, expected {pk.n_flow}"
+        )
     meta = {
-        "protocol": "prepare", **_contact_meta(contact),
-        "n_flow": pk.n_flow, "n_wall": pk.n_wall, "d_wall": summary["d_wall"], "L_x": pk.L_x,
-        "H": summary["H"], "nu": summary["nu"], "nu_target": float(nu),
-        "A_flow": summary["A_flow"], "y_bottom": summary["y_bottom"], "y_top": summary["y_top"],
+        "protocol": "prepare",
+        **_contact_meta(contact),
+        "n_flow": pk.n_flow,
+        "n_wall": pk.n_wall,
+        "d_wall": summary["d_wall"],
+        "L_x": pk.L_x,
+        "H": summary["H"],
+        "nu": summary["nu"],
+        "nu_target": float(nu),
+        "A_flow": summary["A_flow"],
+        "y_bottom": summary["y_bottom"],
+        "y_top": summary["y_top"],
         "size_distribution": cfg["system"]["size_distribution"],
         "polydispersity": cfg["system"]["polydispersity"],
-        "seed": int(seed), "lammps_version": version,
-        "n_compress_steps": summary["n_compress_steps"], "relax_steps": variables["relax_steps"],
-        "files": {"restart": rundir.PACKING_RESTART, "snapshot": rundir.PACKING_SNAPSHOT,
-                  "log": LOG},
+        "seed": int(seed),
+        "lammps_version": version,
+        "n_compress_steps": summary["n_compress_steps"],
+        "relax_steps": variables["relax_steps"],
+        "files": {
+            "restart": rundir.PACKING_RESTART,
+            "snapshot": rundir.PACKING_SNAPSHOT,
+            "log": LOG,
+        },
         "lammps_variables": variables,
     }
     rundir.write_json(Path(run_dir) / rundir.META, meta)
@@ -162,35 +209,56 @@ def start_restart(start_meta: dict, start_dir: str | Path) -> Path:
     files = start_meta["files"]
     name = files["restart"] if start_meta["protocol"] == "prepare" else files.get("final_restart")
     if not name:
-        raise ValueError(f"{start_dir}: a {start_meta['protocol']} run with no final restart "
-                         "cannot start another run")
+        raise ValueError(
+            f"{start_dir}: a {start_meta['protocol']} run with no final restart "
+            "cannot start another run"
+        )
     return (Path(start_dir) / name).resolve()
 
 
-def shear_variables(cfg: dict, spec: ShearSpec, start_meta: dict,
-                    start_file: Path) -> tuple[dict, params.RunLength, params.ContactModel]:
+def shear_variables(
+    cfg: dict, spec: ShearSpec, start_meta: dict, start_file: Path
+) -> tuple[dict, params.RunLength, params.ContactModel]:
     """LAMMPS variables of a shear or ramp run, its length and the contact model.
 
     The dump names and ``resume_file`` are left to :func:`start_or_resume`.
     """
     contact = params.ContactModel.from_config(cfg["contact"])
     out = cfg["output"]
-    length = params.run_length(contact, spec.v_wall, start_meta["H"], spec.strain, spec.max_time,
-                               out["frames"], out["min_sample_tc"], spec.min_time)
+    length = params.run_length(
+        contact,
+        spec.v_wall,
+        start_meta["H"],
+        spec.strain,
+        spec.max_time,
+        out["frames"],
+        out["min_sample_tc"],
+        spec.min_time,
+    )
     checkpoint_every = 0
     if out["checkpoints"] > 0:
         checkpoint_every = length.sample_every * max(1, length.n_frames // out["checkpoints"])
     vy_wall = 0.0
     if spec.nu_end:
-        vy_wall = params.ramp_wall_speed(start_meta["A_flow"], start_meta["L_x"], start_meta["H"],
-                                         spec.nu_end, length.n_steps * contact.dt)
+        vy_wall = params.ramp_wall_speed(
+            start_meta["A_flow"],
+            start_meta["L_x"],
+            start_meta["H"],
+            spec.nu_end,
+            length.n_steps * contact.dt,
+        )
     variables = {
         "restart_file": str(start_file),
         **_contact_vars(contact, cfg["contact"]["skin"]),
-        "v_wall": float(spec.v_wall), "vy_wall": vy_wall, "n_steps": length.n_steps,
-        "sample_every": length.sample_every, "thermo_every": length.sample_every,
-        "checkpoint_every": checkpoint_every, "checkpoint_file": checkpoints.checkpoint_pattern(),
-        "final_restart": FINAL_RESTART, "summary_file": SUMMARY,
+        "v_wall": float(spec.v_wall),
+        "vy_wall": vy_wall,
+        "n_steps": length.n_steps,
+        "sample_every": length.sample_every,
+        "thermo_every": length.sample_every,
+        "checkpoint_every": checkpoint_every,
+        "checkpoint_file": checkpoints.checkpoint_pattern(),
+        "final_restart": FINAL_RESTART,
+        "summary_file": SUMMARY,
     }
     if "template_dir" in template_variables(template_dir(cfg) / spec.template):
         # declared by in.ramp.lmp for its include; run_lammps points it at the staged copies
@@ -205,8 +273,11 @@ def run_key(template_path: Path, variables: dict, start_file: Path) -> dict:
     start state changed after a crash) is never continued.
     """
     sources = [template_path, *included_templates(template_path)]
-    return {"variables": variables, "start_sha256": _sha256(start_file),
-            "templates_sha256": [_sha256(p) for p in sources]}
+    return {
+        "variables": variables,
+        "start_sha256": _sha256(start_file),
+        "templates_sha256": [_sha256(p) for p in sources],
+    }
 
 
 def start_or_resume(run_dir: Path, sample_every: int, key: dict) -> tuple[list[dict], dict]:
@@ -232,9 +303,11 @@ def start_or_resume(run_dir: Path, sample_every: int, key: dict) -> tuple[list[d
     # log.lammps is the latest attempt's; a killed attempt's log is kept beside it
     if index > 0 and (run_dir / LOG).exists():
         (run_dir / LOG).replace(run_dir / f"log.part{index - 1}.lammps")
-    return segments, {"resume_file": resume[1].name if resume else "none",
-                      "atoms_dump": checkpoints.segment_name("atoms", index),
-                      "contacts_dump": checkpoints.segment_name("contacts", index)}
+    return segments, {
+        "resume_file": resume[1].name if resume else "none",
+        "atoms_dump": checkpoints.segment_name("atoms", index),
+        "contacts_dump": checkpoints.segment_name("contacts", index),
+    }
 
 
 def execute(cfg: dict, template_path: Path, variables: dict, run_dir: Path) -> tuple[str, dict]:
@@ -248,36 +321,69 @@ def execute(cfg: dict, template_path: Path, variables: dict, run_dir: Path) -> t
 
 
 #: Fields a shear run copies from its start state (packing or previous run).
-_INHERITED = ("n_flow", "n_wall", "d_wall", "L_x", "A_flow", "seed", "size_distribution",
-              "polydispersity", "H", "nu")
+_INHERITED = (
+    "n_flow",
+    "n_wall",
+    "d_wall",
+    "L_x",
+    "A_flow",
+    "seed",
+    "size_distribution",
+    "polydispersity",
+    "H",
+    "nu",
+)
 
 
-def shear_meta(cfg: dict, spec: ShearSpec, start_meta: dict, start_dir: Path,
-               contact: params.ContactModel, length: params.RunLength, variables: dict,
-               segments: list[dict], version: str, summary: dict) -> dict:
+def shear_meta(
+    cfg: dict,
+    spec: ShearSpec,
+    start_meta: dict,
+    start_dir: Path,
+    contact: params.ContactModel,
+    length: params.RunLength,
+    variables: dict,
+    segments: list[dict],
+    version: str,
+    summary: dict,
+) -> dict:
     """The ``meta.json`` of a finished shear or ramp run."""
     from_rest = start_meta["protocol"] == "prepare"
     return {
-        "protocol": spec.protocol, **_contact_meta(contact),
+        "protocol": spec.protocol,
+        **_contact_meta(contact),
         **{k: start_meta[k] for k in _INHERITED},
-        "nu_end": summary["nu_final"], "H_end": summary["H_final"], "vy_wall": variables["vy_wall"],
-        "v_wall": float(spec.v_wall), "v_star": float(spec.v_wall) / contact.v_star_unit,
-        "n_steps": length.n_steps, "sample_every": length.sample_every,
-        "n_frames": length.n_frames + 1, "strain": length.strain,
-        "time": length.n_steps * contact.dt, "capped_by_time": length.capped,
-        "strain_requested": float(spec.strain), "max_time": float(spec.max_time),
+        "nu_end": summary["nu_final"],
+        "H_end": summary["H_final"],
+        "vy_wall": variables["vy_wall"],
+        "v_wall": float(spec.v_wall),
+        "v_star": float(spec.v_wall) / contact.v_star_unit,
+        "n_steps": length.n_steps,
+        "sample_every": length.sample_every,
+        "n_frames": length.n_frames + 1,
+        "strain": length.strain,
+        "time": length.n_steps * contact.dt,
+        "capped_by_time": length.capped,
+        "strain_requested": float(spec.strain),
+        "max_time": float(spec.max_time),
         "min_time": float(spec.min_time),
         # the ladder: where this run started and how much shear the packing had seen before
         "start": "rest" if from_rest else "ladder",
         "predecessor": None if from_rest else str(start_dir),
-        "strain_before": 0.0 if from_rest else float(start_meta.get("strain_before", 0.0))
-        + float(start_meta["strain"]),
+        "strain_before": 0.0
+        if from_rest
+        else float(start_meta.get("strain_before", 0.0)) + float(start_meta["strain"]),
         "packing": str(start_dir) if from_rest else start_meta["packing"],
         "checkpoint_every": variables["checkpoint_every"],
         "resumed_at_steps": [s["start"] for s in segments[1:]],
-        "ranks": cfg["lammps"]["ranks"], "lammps_version": version,
-        "files": {"atoms": ATOMS_DUMP, "contacts": CONTACTS_DUMP, "log": LOG,
-                  "final_restart": FINAL_RESTART},
+        "ranks": cfg["lammps"]["ranks"],
+        "lammps_version": version,
+        "files": {
+            "atoms": ATOMS_DUMP,
+            "contacts": CONTACTS_DUMP,
+            "log": LOG,
+            "final_restart": FINAL_RESTART,
+        },
         "lammps_variables": variables,
     }
 
@@ -286,23 +392,35 @@ def run_shear_spec(cfg: dict, spec: ShearSpec, start_dir: str | Path, run_dir: s
     """Run ``spec`` from the start state in ``start_dir``; returns the run's meta dict."""
     run_dir, start_dir = Path(run_dir), Path(start_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
-    (run_dir / rundir.META).unlink(missing_ok=True)  # a rerun's directory is incomplete until it ends
+    (run_dir / rundir.META).unlink(
+        missing_ok=True
+    )  # a rerun's directory is incomplete until it ends
     start_meta = read_meta(start_dir)
     start_file = start_restart(start_meta, start_dir)
     variables, length, contact = shear_variables(cfg, spec, start_meta, start_file)
     template_path = template_dir(cfg) / spec.template
-    segments, dump_vars = start_or_resume(run_dir, length.sample_every,
-                                          run_key(template_path, variables, start_file))
+    segments, dump_vars = start_or_resume(
+        run_dir, length.sample_every, run_key(template_path, variables, start_file)
+    )
     variables.update(dump_vars)
     version, summary = execute(cfg, template_path, variables, run_dir)
-    meta = shear_meta(cfg, spec, start_meta, start_dir, contact, length, variables, segments,
-                      version, summary)
+    meta = shear_meta(
+        cfg, spec, start_meta, start_dir, contact, length, variables, segments, version, summary
+    )
     rundir.write_json(run_dir / rundir.META, meta)
     return meta
 
 
-def shear(cfg: dict, start_dir: str | Path, run_dir: str | Path, v_wall: float,
-          strain: float, max_time: float, protocol: str = "shear", min_time: float = 0.0) -> dict:
+def shear(
+    cfg: dict,
+    start_dir: str | Path,
+    run_dir: str | Path,
+    v_wall: float,
+    strain: float,
+    max_time: float,
+    protocol: str = "shear",
+    min_time: float = 0.0,
+) -> dict:
     """Shear at constant top-wall speed from a packing or a previous run; returns its meta dict.
 
     Parameters
@@ -331,6 +449,12 @@ def ramp(cfg: dict, packing_dir: str | Path, run_dir: str | Path) -> dict:
     """Shear while compressing from the packing's nu to ``ramp.nu_end``; returns meta."""
     r = cfg["ramp"]
     strain = r["v_wall"] * r["time"] / read_meta(packing_dir)["H"]
-    spec = ShearSpec("ramp", float(r["v_wall"]), strain, float(r["time"]), nu_end=float(r["nu_end"]),
-                     template="in.ramp.lmp")
+    spec = ShearSpec(
+        "ramp",
+        float(r["v_wall"]),
+        strain,
+        float(r["time"]),
+        nu_end=float(r["nu_end"]),
+        template="in.ramp.lmp",
+    )
     return run_shear_spec(cfg, spec, packing_dir, run_dir)

@@ -20,8 +20,16 @@ FIGURE_INPUTS = {
 }
 FIGURES = tuple(FIGURE_INPUTS)
 #: Aggregate tables (basename under results/<study>/tables/).
-TABLES = ("steady_runs", "steady_timeseries", "sweep_runs", "sweep", "sweep_fits",
-          "ramp_profiles", "energy_distributions", "energy_moments")
+TABLES = (
+    "steady_runs",
+    "steady_timeseries",
+    "sweep_runs",
+    "sweep",
+    "sweep_fits",
+    "ramp_profiles",
+    "energy_distributions",
+    "energy_moments",
+)
 
 
 def fmt(value: float) -> str:
@@ -72,7 +80,9 @@ class RampRun:
 
     @property
     def path(self) -> str:
-        return f"ramp/nu~{fmt(self.nu_start)}-{fmt(self.nu_end)}/v~{fmt(self.v_wall)}/seed~{self.seed}"
+        return (
+            f"ramp/nu~{fmt(self.nu_start)}-{fmt(self.nu_end)}/v~{fmt(self.v_wall)}/seed~{self.seed}"
+        )
 
 
 @dataclass(frozen=True)
@@ -89,7 +99,9 @@ class Plan:
 
     def packings(self) -> list[tuple[float, int]]:
         """(nu, seed) of every packing any run starts from, in order, no repeats."""
-        wanted = [(r.nu, r.seed) for r in self.shear_runs] + [(r.nu_start, r.seed) for r in self.ramps]
+        wanted = [(r.nu, r.seed) for r in self.shear_runs] + [
+            (r.nu_start, r.seed) for r in self.ramps
+        ]
         return list(dict.fromkeys(wanted))
 
     def find_shear(self, protocol: str, nu: str, v_wall: str, seed: str) -> ShearRun:
@@ -102,7 +114,11 @@ class Plan:
         """
         for run in self.shear_runs:
             if (run.protocol, fmt(run.nu), fmt(run.v_wall), run.seed) == (
-                    protocol, nu, v_wall, int(seed)):
+                protocol,
+                nu,
+                v_wall,
+                int(seed),
+            ):
                 return run
         raise KeyError(f"no {protocol} run at nu={nu}, v={v_wall}, seed={seed} in the config")
 
@@ -111,14 +127,20 @@ def plan(cfg: dict) -> Plan:
     """The runs a validated config asks for."""
     seeds = cfg["seeds"]
     st = cfg["steady"]
-    steady = tuple(ShearRun("steady", nu, st["v_wall"], s, st["strain"], st["max_time"],
-                            st["min_time"])
-                   for nu in st["nu"] for s in seeds)
-    sweeps = tuple(run for sw in cfg["sweeps"] for s in sw.get("seeds", seeds)
-                   for run in sweep_runs(sw, s))
+    steady = tuple(
+        ShearRun("steady", nu, st["v_wall"], s, st["strain"], st["max_time"], st["min_time"])
+        for nu in st["nu"]
+        for s in seeds
+    )
+    sweeps = tuple(
+        run for sw in cfg["sweeps"] for s in sw.get("seeds", seeds) for run in sweep_runs(sw, s)
+    )
     r = cfg["ramp"]
-    ramps = tuple(RampRun(r["nu_start"], r["nu_end"], r["v_wall"], s) for s in seeds) \
-        if r["enabled"] else ()
+    ramps = (
+        tuple(RampRun(r["nu_start"], r["nu_end"], r["v_wall"], s) for s in seeds)
+        if r["enabled"]
+        else ()
+    )
     return Plan(steady, sweeps, ramps)
 
 
@@ -132,8 +154,18 @@ def sweep_runs(sweep: dict, seed: int) -> list[ShearRun]:
     runs: list[ShearRun] = []
     for v in sorted(sweep["v_wall"], reverse=True):
         previous = runs[-1] if sweep["start"] == "ladder" and runs else None
-        runs.append(ShearRun("sweep", sweep["nu"], v, seed, sweep["strain"], sweep["max_time"],
-                             sweep["min_time"], previous))
+        runs.append(
+            ShearRun(
+                "sweep",
+                sweep["nu"],
+                v,
+                seed,
+                sweep["strain"],
+                sweep["max_time"],
+                sweep["min_time"],
+                previous,
+            )
+        )
     return runs
 
 

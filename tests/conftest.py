@@ -40,8 +40,15 @@ def prepared_packing(tiny_config, tmp_path_factory) -> Path:
 def sheared_run(tiny_config, prepared_packing, tmp_path_factory) -> Path:
     """A real shear run from in.shear.lmp on :func:`prepared_packing` at v = 1."""
     run_dir = tmp_path_factory.mktemp("shear") / "v1"
-    runs.shear(tiny_config, prepared_packing, run_dir, v_wall=1.0, strain=0.5, max_time=2.0,
-               protocol="steady")
+    runs.shear(
+        tiny_config,
+        prepared_packing,
+        run_dir,
+        v_wall=1.0,
+        strain=0.5,
+        max_time=2.0,
+        protocol="steady",
+    )
     return run_dir
 
 
@@ -57,11 +64,26 @@ def ramp_run(tiny_config, tmp_path_factory) -> Path:
 def run_snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
     """Run this project's Snakefile in ``workdir`` (results go there), with the venv's tools on PATH."""
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
-    proc = subprocess.run([sys.executable, "-m", "snakemake", "--snakefile", str(REPO_ROOT / "Snakefile"),
-                           "--directory", str(workdir), *args],
-                          cwd=REPO_ROOT, capture_output=True, text=True, env=env)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "snakemake",
+            "--snakefile",
+            str(REPO_ROOT / "Snakefile"),
+            "--directory",
+            str(workdir),
+            *args,
+        ],
+        cwd=REPO_ROOT,
+        capture_output=True,
+        text=True,
+        env=env,
+    )
     if check and proc.returncode != 0:
-        raise AssertionError(f"snakemake {' '.join(args)} failed:\n{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}")
+        raise AssertionError(
+            f"snakemake {' '.join(args)} failed:\n{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}"
+        )
     return proc
 
 

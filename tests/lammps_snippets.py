@@ -80,8 +80,12 @@ class Snippet:
         """The LAMMPS input text."""
         xlo, xhi, ylo, yhi = self.box
         lines = [
-            "dimension 2", "units lj", "atom_style sphere", "atom_modify map array",
-            "boundary p p p", "comm_modify vel yes",
+            "dimension 2",
+            "units lj",
+            "atom_style sphere",
+            "atom_modify map array",
+            "boundary p p p",
+            "comm_modify vel yes",
             f"region box block {_f(xlo)} {_f(xhi)} {_f(ylo)} {_f(yhi)} -0.5 0.5 units box",
             "create_box 1 box",
         ]
@@ -105,8 +109,11 @@ class Snippet:
         ]
         if frozen:
             lines += [f"group wall id {' '.join(frozen)}", "fix freeze wall freeze"]
-        lines += [f"group mobile id {' '.join(moving)}",
-                  "fix integrate mobile nve/sphere disc", "fix twod all enforce2d"]
+        lines += [
+            f"group mobile id {' '.join(moving)}",
+            "fix integrate mobile nve/sphere disc",
+            "fix twod all enforce2d",
+        ]
         if self.every:
             lines += [
                 "compute cprop all property/local patom1 patom2 cutoff radius",
@@ -155,14 +162,17 @@ def _text_frames(path: str | Path):
         step = int(lines[k + 1])
         n = int(lines[k + 3])
         cols = lines[k + 8].split()[2:]
-        data = np.loadtxt(lines[k + 9:k + 9 + n], ndmin=2) if n else np.zeros((0, len(cols)))
+        data = np.loadtxt(lines[k + 9 : k + 9 + n], ndmin=2) if n else np.zeros((0, len(cols)))
         yield step, cols, data
         k += 9 + n
 
 
 def read_atom_frames(path: str | Path) -> list[tuple[int, dict[str, np.ndarray]]]:
     """All frames of a plain-text ``dump custom``: ``[(step, {column: array}), ...]``."""
-    return [(step, {c: data[:, m] for m, c in enumerate(cols)}) for step, cols, data in _text_frames(path)]
+    return [
+        (step, {c: data[:, m] for m, c in enumerate(cols)})
+        for step, cols, data in _text_frames(path)
+    ]
 
 
 def read_local_frames(path: str | Path, columns=CONTACT_COLUMNS) -> list[tuple[int, np.ndarray]]:
@@ -174,8 +184,14 @@ def read_local_frames(path: str | Path, columns=CONTACT_COLUMNS) -> list[tuple[i
     return frames
 
 
-def head_on_pairs(diameters: tuple[float, float], n_pairs: int, v_rel: float, dt: float,
-                  spacing: float = 3.0, first_gap_steps: int = 2) -> tuple[list[Disk], np.ndarray]:
+def head_on_pairs(
+    diameters: tuple[float, float],
+    n_pairs: int,
+    v_rel: float,
+    dt: float,
+    spacing: float = 3.0,
+    first_gap_steps: int = 2,
+) -> tuple[list[Disk], np.ndarray]:
     """``n_pairs`` independent head-on pairs, spaced ``spacing`` apart in y.
 
     Pair ``i`` starts with a gap ``(first_gap_steps + f_i) v_rel dt`` with

@@ -48,12 +48,12 @@ BAD = [
     ("steady.nu", [0.0], "steady.nu.0", "minimum of 0"),
     ("sweeps.0.nu", 0.92, "sweeps.0.nu", "0.92"),
     ("ramp.nu_start", 1.2, "ramp.nu_start", "0.92"),
-    ("steady.nu", [0.3], "steady.nu.0", "lattice_spacing"),    # below the lattice's own nu
+    ("steady.nu", [0.3], "steady.nu.0", "lattice_spacing"),  # below the lattice's own nu
     ("contact.e_n", 0.0, "contact.e_n", "minimum"),
     ("contact.e_n", 1.5, "contact.e_n", "maximum of 1"),
     ("contact.mu", -0.1, "contact.mu", "minimum of 0"),
     ("contact.k_n", 0.0, "contact.k_n", "minimum"),
-    ("contact.k_n", "2.0e5", "contact.k_n", "2.0e+5"),     # YAML 1.1 reads 2.0e5 as text
+    ("contact.k_n", "2.0e5", "contact.k_n", "2.0e+5"),  # YAML 1.1 reads 2.0e5 as text
     ("contact.dt_per_tc", 0.2, "contact.dt_per_tc", "maximum of 0.1"),
     ("contact.damping_correction", "exact", "contact.damping_correction", "discrete"),
     ("system.n_flow", 0, "system.n_flow", "minimum of 1"),
@@ -75,7 +75,7 @@ BAD = [
     ("output.checkpoints", 20, "output.checkpoints", "output.frames=12"),
     ("output.frames", 1, "output.frames", "minimum of 2"),
     ("lammps.templates", "/nonexistent/templates", "lammps.templates", "does not exist"),
-    ("ramp.nu_end", 0.70, "ramp.nu_end", "nu_start=0.7"),   # equal to nu_start
+    ("ramp.nu_end", 0.70, "ramp.nu_end", "nu_start=0.7"),  # equal to nu_start
     ("ramp.nu_end", 0.60, "ramp.nu_end", "nu_start=0.7"),
     ("lammps.ranks", 4, "lammps.launcher", "{ranks}"),
     ("lammps.ranks", 0, "lammps.ranks", "minimum of 1"),
@@ -86,9 +86,11 @@ BAD = [
 ]
 
 
-@pytest.mark.parametrize("path, value, key, text", BAD,
-                         ids=[f"{p}={v!r}" if v is not DELETE else f"{p}-missing"
-                              for p, v, _, _ in BAD])
+@pytest.mark.parametrize(
+    "path, value, key, text",
+    BAD,
+    ids=[f"{p}={v!r}" if v is not DELETE else f"{p}-missing" for p, v, _, _ in BAD],
+)
 def test_bad_config_refused_naming_the_key(raw_tiny, path, value, key, text):
     bad = _set(raw_tiny, path, value)
     with pytest.raises(ConfigError) as info:
@@ -112,9 +114,15 @@ def test_non_mapping_refused():
 
 def test_good_configs_pass_and_fill_defaults(raw_tiny):
     cfg = config.validate(raw_tiny)
-    assert cfg["contact"] == {"k_n": 2.0e5, "e_n": 0.5, "mu": 0.5, "dt_per_tc": 0.02,
-                              "damping_correction": "discrete", "skin": 0.2}
-    assert raw_tiny.get("contact") is None                   # the input is not modified
+    assert cfg["contact"] == {
+        "k_n": 2.0e5,
+        "e_n": 0.5,
+        "mu": 0.5,
+        "dt_per_tc": 0.02,
+        "damping_correction": "discrete",
+        "skin": 0.2,
+    }
+    assert raw_tiny.get("contact") is None  # the input is not modified
     for name in ("config.yaml", "paper.yaml"):
         path = REPO_ROOT / "config" / name
         if path.exists():
@@ -144,13 +152,18 @@ def test_refused_config_never_reaches_lammps(raw_tiny, tmp_path, monkeypatch):
 # ---------------------------------------------------------------------------
 def test_lammps_error_quotes_the_error_line(tmp_path):
     template = tmp_path / "in.typo.lmp"
-    template.write_text("variable n index 3\nunits lj\natom_style sphere\n"
-                        "dimension 2\npair_styel gran/hooke 2e5 NULL 100 NULL 0.5 1\n")
+    template.write_text(
+        "variable n index 3\nunits lj\natom_style sphere\n"
+        "dimension 2\npair_styel gran/hooke 2e5 NULL 100 NULL 0.5 1\n"
+    )
     run_dir = tmp_path / "run"
     with pytest.raises(LammpsError) as info:
         run_lammps(template, {"n": 4}, run_dir)
-    log_errors = [ln.strip() for ln in (run_dir / "log.lammps").read_text().splitlines()
-                  if ln.startswith("ERROR")]
+    log_errors = [
+        ln.strip()
+        for ln in (run_dir / "log.lammps").read_text().splitlines()
+        if ln.startswith("ERROR")
+    ]
     assert log_errors and "pair_styel" in log_errors[0]
     assert log_errors[0] in str(info.value)
     assert str(run_dir / "log.lammps") in str(info.value)

@@ -13,10 +13,18 @@ import math
 
 import numpy as np
 import pytest
+from lammps_snippets import (
+    Disk,
+    Snippet,
+    applied_forces,
+    head_on_pairs,
+    pair_box,
+    read_atom_frames,
+    read_final,
+    read_local_frames,
+)
 
 from simulation import config, params
-from lammps_snippets import (Disk, Snippet, applied_forces, head_on_pairs, pair_box,
-                             read_atom_frames, read_final, read_local_frames)
 
 N_PAIRS = 32
 
@@ -27,8 +35,13 @@ def contact_model(**overrides) -> params.ContactModel:
     return params.ContactModel.from_config(cfg["contact"])
 
 
-def collide_pairs(tmp_path, model: params.ContactModel, diameters=(1.0, 1.0),
-                  n_pairs: int = N_PAIRS, every: int = 1):
+def collide_pairs(
+    tmp_path,
+    model: params.ContactModel,
+    diameters=(1.0, 1.0),
+    n_pairs: int = N_PAIRS,
+    every: int = 1,
+):
     """Run ``n_pairs`` head-on collisions at contact phases (i + 1/2)/n_pairs.
 
     Returns
@@ -48,8 +61,16 @@ def collide_pairs(tmp_path, model: params.ContactModel, diameters=(1.0, 1.0),
     m_eff = m1 * m2 / (m1 + m2)
     t_c = params.contact_time(model.k_n, model.gamma_n, m_eff)
     n_steps = int(5 + 2 * t_c / model.dt)
-    run = Snippet(disks, model.k_n, model.gamma_n, model.mu, model.dt, n_steps,
-                  box=pair_box(n_pairs), every=every).run(tmp_path)
+    run = Snippet(
+        disks,
+        model.k_n,
+        model.gamma_n,
+        model.mu,
+        model.dt,
+        n_steps,
+        box=pair_box(n_pairs),
+        every=every,
+    ).run(tmp_path)
     final = read_final(run)
     # no other motion than along x, and each pair has separated
     assert np.all(np.abs(final["vy"]) < 1e-12) and np.all(np.abs(final["omegaz"]) < 1e-12)
@@ -88,8 +109,10 @@ def test_equal_pair_phase_averaged_restitution_is_e_n(tmp_path):
     # ... and the band is real: the phase dependence exceeds 1% peak to peak
     assert e.max() - e.min() > 0.01 * model.e_n
     # LAMMPS is exactly the velocity-Verlet recursion of simulation.params, phase by phase
-    predicted = [params.restitution_velocity_verlet(model.k_n, model.gamma_n, m_eff, model.dt, p)
-                 for p in phases]
+    predicted = [
+        params.restitution_velocity_verlet(model.k_n, model.gamma_n, m_eff, model.dt, p)
+        for p in phases
+    ]
     np.testing.assert_allclose(e, predicted, rtol=0, atol=1e-9)
 
 
@@ -122,12 +145,13 @@ def test_uncorrected_damping_is_biased(tmp_path):
     e_disc, _, _, _ = collide_pairs(tmp_path / "discrete", contact_model())
     bias_none = e_none.mean() - 0.5
     bias_disc = e_disc.mean() - 0.5
-    assert bias_none < -0.002                   # measured -0.0024
+    assert bias_none < -0.002  # measured -0.0024
     assert abs(bias_none) > 10 * abs(bias_disc)  # measured 0.0024 vs 0.00006
     first_order = 0.5 ** (1 + none.gamma_n * none.dt / 4)
     assert e_none.mean() == pytest.approx(first_order, rel=5e-4)
     assert e_none.mean() == pytest.approx(
-        params.restitution_phase_mean(none.k_n, none.gamma_n, m_eff, none.dt), abs=1e-9)
+        params.restitution_phase_mean(none.k_n, none.gamma_n, m_eff, none.dt), abs=1e-9
+    )
 
 
 @pytest.mark.parametrize("dt_per_tc", [0.04, 0.01])
@@ -157,7 +181,7 @@ def test_unequal_pair_matches_spring_dashpot(tmp_path):
     e_vv = params.restitution_phase_mean(model.k_n, model.gamma_n, m_eff, model.dt)
     assert e.mean() == pytest.approx(e_cont, rel=0.01)
     assert e.mean() == pytest.approx(e_vv, abs=1e-9)
-    assert e.mean() > 0.5 + 0.004               # lighter pair, larger e (measured 0.5054)
+    assert e.mean() > 0.5 + 0.004  # lighter pair, larger e (measured 0.5054)
 
     e_eq, _, _, _ = collide_pairs(tmp_path / "equal", model)
     ratio_cont = e_cont / params.restitution_analytic(model.k_n, model.gamma_n, params.M_EFF_MEAN)
@@ -179,13 +203,26 @@ def slide_on_frozen_disk(tmp_path, model, v_t, limit_damping=False):
     Returns the atom frames, the contact frames and the final state; atom 1
     is the frozen disk at the origin, atom 2 the moving one.
     """
-    disks = [Disk(0.0, 0.0, 1.0, frozen=True),
-             Disk(1.0 + 2.5 * model.dt, 0.0, 1.0, vx=-1.0, vy=v_t)]
-    run = Snippet(disks, model.k_n, model.gamma_n, model.mu, model.dt, 120,
-                  box=(-10.0, 10.0, -10.0, 10.0), every=1,
-                  limit_damping=limit_damping).run(tmp_path)
-    return (read_atom_frames(run / "atoms.dump"), read_local_frames(run / "contacts.dump"),
-            read_final(run))
+    disks = [
+        Disk(0.0, 0.0, 1.0, frozen=True),
+        Disk(1.0 + 2.5 * model.dt, 0.0, 1.0, vx=-1.0, vy=v_t),
+    ]
+    run = Snippet(
+        disks,
+        model.k_n,
+        model.gamma_n,
+        model.mu,
+        model.dt,
+        120,
+        box=(-10.0, 10.0, -10.0, 10.0),
+        every=1,
+        limit_damping=limit_damping,
+    ).run(tmp_path)
+    return (
+        read_atom_frames(run / "atoms.dump"),
+        read_local_frames(run / "contacts.dump"),
+        read_final(run),
+    )
 
 
 def contact_geometry(atoms):
@@ -209,7 +246,7 @@ def test_dumped_tangential_force_is_min_of_cap_and_viscous(tmp_path, v_t):
     model = contact_model()
     frames, contacts, _ = slide_on_frozen_disk(tmp_path, model, v_t)
     atoms = dict(frames)
-    m_eff = atoms[0]["mass"][1]                 # frozen partner: m_eff = mass of the mover
+    m_eff = atoms[0]["mass"][1]  # frozen partner: m_eff = mass of the mover
     n_slide = n_visc = n_tensile = 0
     for step, rows in contacts:
         if rows.shape[0] == 0:
@@ -234,7 +271,7 @@ def test_dumped_tangential_force_is_min_of_cap_and_viscous(tmp_path, v_t):
             n_visc += 1
     if v_t == 5.0:
         assert n_visc == 0 and n_slide > 40
-        assert n_tensile > 5                    # capped with |F_n| where F_n < 0
+        assert n_tensile > 5  # capped with |F_n| where F_n < 0
     else:
         assert n_visc > 40 and n_slide >= 2
 
@@ -271,11 +308,11 @@ def test_applied_tangential_force_capped_by_abs_normal_force(tmp_path):
         assert np.all(F_t[np.abs(F_n) > 1e-9] < 0)  # opposes the sliding direction v_t > 0
         results[limit] = (np.abs(F_t).sum() * model.dt, F_n.sum() * model.dt, F_n.min())
     J_t, J_n, fmin = results[False]
-    assert fmin < 0                             # tensile normal force, no clamp
+    assert fmin < 0  # tensile normal force, no clamp
     print(f"J_t / (mu J_n) = {J_t / (model.mu * J_n):.4f}")
-    assert J_t > 1.05 * model.mu * J_n          # cap uses |F_n|, not max(F_n, 0)
+    assert J_t > 1.05 * model.mu * J_n  # cap uses |F_n|, not max(F_n, 0)
     J_t, J_n, fmin = results[True]
-    assert fmin > -1e-9                         # clamped (round-off of the recovery)
+    assert fmin > -1e-9  # clamped (round-off of the recovery)
     assert J_t == pytest.approx(model.mu * J_n, rel=1e-9)
 
 
@@ -298,7 +335,7 @@ def test_applied_viscous_branch_below_cap(tmp_path):
         F_n, F_t = f[k] @ n, f[k] @ t
         v_half = np.array([a["vx"][1], a["vy"][1]]) - 0.5 * model.dt * f[k] / m
         w_half = a["omegaz"][1] + 0.5 * model.dt * r * F_t / inertia  # torque = -r F_t
-        v_rel_t = v_half @ t - r * w_half       # contact point at -r n moves at -r w t
+        v_rel_t = v_half @ t - r * w_half  # contact point at -r n moves at -r w t
         viscous = m * model.gamma_t * abs(v_rel_t)
         cap = model.mu * abs(F_n)
         assert abs(F_t) == pytest.approx(min(viscous, cap), rel=1e-7, abs=1e-7)
@@ -322,18 +359,28 @@ def test_nve_sphere_disc_uses_disk_inertia(tmp_path):
     (measured 0.50036).  A sphere would give 0.4.
     """
     model = contact_model()
-    disks = [Disk(0.0, 0.0, 1.0, frozen=True),
-             Disk(1.0 + 2.5 * model.dt, 0.0, 1.0, vx=-1.0, omega=20.0)]
-    run = Snippet(disks, model.k_n, model.gamma_n, model.mu, model.dt, 120,
-                  box=(-10.0, 10.0, -10.0, 10.0), every=1).run(tmp_path)
+    disks = [
+        Disk(0.0, 0.0, 1.0, frozen=True),
+        Disk(1.0 + 2.5 * model.dt, 0.0, 1.0, vx=-1.0, omega=20.0),
+    ]
+    run = Snippet(
+        disks,
+        model.k_n,
+        model.gamma_n,
+        model.mu,
+        model.dt,
+        120,
+        box=(-10.0, 10.0, -10.0, 10.0),
+        every=1,
+    ).run(tmp_path)
     frames = read_atom_frames(run / "atoms.dump")
     f = applied_forces(frames, 1, model.dt)
     J_t = sum(f[k] @ contact_geometry(a)[1] for k, (_, a) in enumerate(frames)) * model.dt
     final = read_final(run)
     m, r = final["mass"][1], final["radius"][1]
-    assert m == pytest.approx(1.0, rel=1e-12)   # density/disc 4/pi: m(d=1) = 1
+    assert m == pytest.approx(1.0, rel=1e-12)  # density/disc 4/pi: m(d=1) = 1
     d_omega = final["omegaz"][1] - 20.0
-    assert d_omega < -1.0                       # friction really acted
+    assert d_omega < -1.0  # friction really acted
     assert -J_t / (m * r * d_omega) == pytest.approx(0.5, rel=1e-8)
     dv_t = final["vy"][1]
     assert -dv_t / (r * d_omega) == pytest.approx(0.5, rel=3e-3)
@@ -341,13 +388,19 @@ def test_nve_sphere_disc_uses_disk_inertia(tmp_path):
 
 def test_erotate_sphere_reports_sphere_value(tmp_path):
     """compute erotate/sphere = (1/5) m r^2 w^2 per disk; a disk has (1/4) m r^2 w^2."""
-    disks = [Disk(-3.0, 0.0, 1.0, omega=3.0), Disk(0.0, 0.0, 0.9, omega=-7.0),
-             Disk(3.0, 0.0, 1.1, omega=0.5)]
-    extra = ["compute erot all erotate/sphere",
-             "compute spin all property/atom omegaz",
-             "variable e_disk atom 0.25*mass*radius*radius*c_spin*c_spin",
-             "compute edisk all reduce sum v_e_disk",
-             "thermo_style custom step c_erot c_edisk", "thermo_modify norm no"]
+    disks = [
+        Disk(-3.0, 0.0, 1.0, omega=3.0),
+        Disk(0.0, 0.0, 0.9, omega=-7.0),
+        Disk(3.0, 0.0, 1.1, omega=0.5),
+    ]
+    extra = [
+        "compute erot all erotate/sphere",
+        "compute spin all property/atom omegaz",
+        "variable e_disk atom 0.25*mass*radius*radius*c_spin*c_spin",
+        "compute edisk all reduce sum v_e_disk",
+        "thermo_style custom step c_erot c_edisk",
+        "thermo_modify norm no",
+    ]
     snip = Snippet(disks, 2.0e5, 0.0, 0.0, 1e-4, 0, box=(-6.0, 6.0, -3.0, 3.0), extra=extra)
     run = snip.run(tmp_path)
     log = (run / "log.lammps").read_text().splitlines()
@@ -356,4 +409,4 @@ def test_erotate_sphere_reports_sphere_value(tmp_path):
     masses = [d.mass for d in disks]
     disk_value = sum(0.25 * m * (d.d / 2) ** 2 * d.omega**2 for m, d in zip(masses, disks))
     assert edisk == pytest.approx(disk_value, rel=1e-5)
-    assert erot == pytest.approx(0.8 * disk_value, rel=1e-5)    # 2/5 instead of 1/2
+    assert erot == pytest.approx(0.8 * disk_value, rel=1e-5)  # 2/5 instead of 1/2

@@ -5,16 +5,25 @@ from __future__ import annotations
 import numpy as np
 
 from analysis import contacts, readers, rundir
-from simulation import runs
 from analysis.readers import AtomFrame, ContactFrame
 
 
 def frame(x, y, r, types):
     n = len(x)
     z = np.zeros(n)
-    return AtomFrame(timestep=0, box=np.array([[0, 4.0], [-1, 4], [-0.5, 0.5]]), id=np.arange(1, n + 1),
-                     type=np.asarray(types), radius=np.asarray(r, float), mass=np.ones(n),
-                     x=np.asarray(x, float), y=np.asarray(y, float), vx=z, vy=z, omegaz=z)
+    return AtomFrame(
+        timestep=0,
+        box=np.array([[0, 4.0], [-1, 4], [-0.5, 0.5]]),
+        id=np.arange(1, n + 1),
+        type=np.asarray(types),
+        radius=np.asarray(r, float),
+        mass=np.ones(n),
+        x=np.asarray(x, float),
+        y=np.asarray(y, float),
+        vx=z,
+        vy=z,
+        omegaz=z,
+    )
 
 
 def cframe(pairs, dist):
@@ -24,7 +33,9 @@ def cframe(pairs, dist):
 
 
 # atoms: 1 bottom wall, 2 and 3 flow, 4 top wall; flow disk 3 sits across the periodic boundary
-ATOMS = frame(x=[0.5, 0.6, 3.7, 0.6], y=[0.0, 0.95, 1.0, 1.9], r=[0.5, 0.5, 0.45, 0.5], types=[2, 1, 1, 3])
+ATOMS = frame(
+    x=[0.5, 0.6, 3.7, 0.6], y=[0.0, 0.95, 1.0, 1.9], r=[0.5, 0.5, 0.45, 0.5], types=[2, 1, 1, 3]
+)
 
 
 def test_compression_is_radii_minus_distance():
@@ -37,7 +48,11 @@ def test_flow_flow_counts_for_both_disks_flow_wall_for_the_flow_disk():
     inst = contacts.contact_instances(ATOMS, cf)
     # rows: atom 2 -> row 1, atom 3 -> row 2
     assert sorted(zip(inst.owner.tolist(), np.round(inst.x, 12).tolist())) == [
-        (1, 0.03), (1, 0.1), (1, 0.1), (2, 0.1)]
+        (1, 0.03),
+        (1, 0.1),
+        (1, 0.1),
+        (2, 0.1),
+    ]
     np.testing.assert_array_equal(contacts.contact_counts(ATOMS, cf), [1, 3, 1, 1])
     n, sx, sx2 = contacts.per_particle_sums(inst, ATOMS.n_atoms)
     np.testing.assert_array_equal(n, [0, 3, 1, 0])
@@ -62,7 +77,9 @@ def test_check_flags_a_wrong_compression():
     dist = r[id1 - 1] + r[id2 - 1] - x
     good = contacts.check_compressions(ATOMS, cframe(np.column_stack([id2, id1]), dist), 4.0)
     assert good.ok() and good.n_dump == 3
-    bad = contacts.check_compressions(ATOMS, cframe(np.column_stack([id1, id2])[:2], dist[:2] + [0, 1e-6]), 4.0)
+    bad = contacts.check_compressions(
+        ATOMS, cframe(np.column_stack([id1, id2])[:2], dist[:2] + [0, 1e-6]), 4.0
+    )
     assert not bad.ok()
     assert bad.n_only_positions == 1 and bad.max_abs_diff > 5e-7
 

@@ -32,8 +32,14 @@ def _text_files() -> list[Path]:
     """README.md, docs/*.md, config/*.md, analysis/**/*.py, simulation/*.py,
     lammps_inputs/*, workflow/** -- the text files among them."""
     candidates = [REPO_ROOT / "README.md"]
-    for pattern in ("docs/*.md", "config/*.md", "analysis/**/*.py", "simulation/*.py",
-                    "lammps_inputs/*", "workflow/**/*"):
+    for pattern in (
+        "docs/*.md",
+        "config/*.md",
+        "analysis/**/*.py",
+        "simulation/*.py",
+        "lammps_inputs/*",
+        "workflow/**/*",
+    ):
         candidates += sorted(REPO_ROOT.glob(pattern))
     files = []
     for path in candidates:
@@ -56,9 +62,15 @@ def _markdown_docs() -> list[Path]:
 
 def test_the_scan_covers_the_docs_and_code():
     names = {p.relative_to(REPO_ROOT).as_posix() for p in _text_files()}
-    for expected in ("README.md", "docs/analysis.md", "docs/reproduction.md",
-                     "analysis/settings.py", "simulation/runs.py", "lammps_inputs/in.shear.lmp",
-                     "workflow/schemas/config.schema.yaml"):
+    for expected in (
+        "README.md",
+        "docs/analysis.md",
+        "docs/reproduction.md",
+        "analysis/settings.py",
+        "simulation/runs.py",
+        "lammps_inputs/in.shear.lmp",
+        "workflow/schemas/config.schema.yaml",
+    ):
         assert expected in names
 
 
@@ -108,9 +120,20 @@ def test_relative_markdown_links_resolve():
 
 def test_link_parser(tmp_path):
     doc = tmp_path / "doc.md"
-    doc.write_text("[a](docs/x.md) ![b](fig.png) [c](https://e.org) [d](#anchor) `[e](no.md)`\n"
-                   "```\n[f](in_fence.md)\n```\n[g](y.md#sec \"title\")\n")
-    assert _link_targets(doc) == [(1, "docs/x.md"), (1, "https://e.org"), (1, "#anchor"),
-                                  (1, "fig.png"), (5, "y.md#sec")]
+    doc.write_text(
+        "[a](docs/x.md) ![b](fig.png) [c](https://e.org) [d](#anchor) `[e](no.md)`\n"
+        '```\n[f](in_fence.md)\n```\n[g](y.md#sec "title")\n'
+    )
+    assert _link_targets(doc) == [
+        (1, "docs/x.md"),
+        (1, "https://e.org"),
+        (1, "#anchor"),
+        (1, "fig.png"),
+        (5, "y.md#sec"),
+    ]
     assert [_is_relative(t) for t in ("docs/x.md", "https://e.org", "#anchor", "/abs")] == [
-        True, False, False, False]
+        True,
+        False,
+        False,
+        False,
+    ]

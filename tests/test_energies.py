@@ -9,8 +9,20 @@ from analysis import cells, energies
 
 
 def stats(cell, m, r, vx, vy, w, inst_sample, inst_x, n_frames, n_cells, k_n=2.0, beta=0.5):
-    return energies.cell_window_stats(cell, m, r, vx, vy, w, inst_sample, inst_x, n_frames=n_frames,
-                                      n_cells=n_cells, k_n=k_n, beta=beta)
+    return energies.cell_window_stats(
+        cell,
+        m,
+        r,
+        vx,
+        vy,
+        w,
+        inst_sample,
+        inst_x,
+        n_frames=n_frames,
+        n_cells=n_cells,
+        k_n=k_n,
+        beta=beta,
+    )
 
 
 def test_elastic_terms_hand_computed():
@@ -19,15 +31,16 @@ def test_elastic_terms_hand_computed():
     zeros = np.zeros(n)
     x = np.array([0.1, 0.1, 0.2, 0.3, 0.2, 0.1])
     owner = np.array([0, 0, 1, 3, 4, 4])
-    s = stats(np.zeros(n, int), np.ones(n), np.full(n, 0.5), zeros, zeros, zeros, owner, x, 2, 1,
-              k_n=2.0)
+    s = stats(
+        np.zeros(n, int), np.ones(n), np.full(n, 0.5), zeros, zeros, zeros, owner, x, 2, 1, k_n=2.0
+    )
     # N = 6 samples, 6 instances: n_c = 1, <x> = 1/6, sum x^2 = 0.2
     assert s["n_particles"][0] == 3
     assert s["n_c"][0] == 1.0
     assert s["x_mean"][0] == pytest.approx(1 / 6)
-    assert s["E_e"][0] == pytest.approx(0.2 / 6)            # (k_n/2) sum x^2 / N
-    assert s["E_e_mean"][0] == pytest.approx(1 / 36)        # (k_n/2) n_c <x>^2
-    assert s["T_e"][0] == pytest.approx(0.2 / 36)           # (k_n/2) n_c Var(x)
+    assert s["E_e"][0] == pytest.approx(0.2 / 6)  # (k_n/2) sum x^2 / N
+    assert s["E_e_mean"][0] == pytest.approx(1 / 36)  # (k_n/2) n_c <x>^2
+    assert s["T_e"][0] == pytest.approx(0.2 / 36)  # (k_n/2) n_c Var(x)
     assert s["T_e"][0] == pytest.approx(np.var(x))
     assert s["T_e"][0] == pytest.approx(s["E_e"][0] - s["E_e_mean"][0], rel=1e-13)
     # dU2: e_el per sample = (k_n/2) * sum of its x^2 = [0.02, 0.04, 0, 0.09, 0.05, 0]
@@ -46,14 +59,15 @@ def test_elastic_terms_random_closed_form():
     owner = rng.integers(0, n_s, 1500)
     x = rng.uniform(0, 0.01, owner.size)
     k_n = 2e5
-    s = stats(cell, np.ones(n_s), np.full(n_s, 0.5), *np.zeros((3, n_s)), owner, x, 5, n_cells,
-              k_n=k_n)
+    s = stats(
+        cell, np.ones(n_s), np.full(n_s, 0.5), *np.zeros((3, n_s)), owner, x, 5, n_cells, k_n=k_n
+    )
     for c in range(n_cells):
         xs = x[cell[owner] == c]
         N = np.sum(cell == c)
         n_c = xs.size / N
         assert s["n_c"][c] == pytest.approx(n_c)
-        assert s["E_e"][c] == pytest.approx(0.5 * k_n * np.sum(xs ** 2) / N)
+        assert s["E_e"][c] == pytest.approx(0.5 * k_n * np.sum(xs**2) / N)
         assert s["E_e_mean"][c] == pytest.approx(0.5 * k_n * n_c * xs.mean() ** 2)
         assert s["T_e"][c] == pytest.approx(0.5 * k_n * n_c * np.var(xs))
         assert s["T_e"][c] == pytest.approx(s["E_e"][c] - s["E_e_mean"][c], rel=1e-10)
@@ -70,11 +84,12 @@ def test_shear_flow_plus_maxwellian_gives_noise_temperature():
     vx = gamma_dot * y + rng.normal(0, sigma, n)
     vy = rng.normal(0, sigma, n)
     empty = np.array([], int)
-    s = stats(cell, np.full(n, m), np.full(n, 0.5), vx, vy, np.zeros(n), empty, np.array([]), 1,
-              n_cells)
+    s = stats(
+        cell, np.full(n, m), np.full(n, 0.5), vx, vy, np.zeros(n), empty, np.array([]), 1, n_cells
+    )
     # within a strip of width w the mean flow still varies: + m gamma_dot^2 w^2 / 24
     w = H / n_cells
-    expected = T + m * gamma_dot ** 2 * w ** 2 / 24
+    expected = T + m * gamma_dot**2 * w**2 / 24
     np.testing.assert_allclose(s["T_k"], expected, rtol=0.02)
     # E_kin keeps the mean flow: Koenig's decomposition E_kin = T_k + m <u>^2/2 + m <v>^2/2, exactly
     for c in range(n_cells):
@@ -94,7 +109,7 @@ def test_rotation_weight_beta_half_is_disk_rotational_energy():
     n, T = 200_000, 2.0
     m = rng.uniform(0.8, 1.2, n)
     r = np.sqrt(m) / 2  # m ~ d^2
-    inertia = m * r ** 2 / 2
+    inertia = m * r**2 / 2
     vx, vy = rng.normal(0, np.sqrt(T / m)), rng.normal(0, np.sqrt(T / m))
     w = rng.normal(0, np.sqrt(T / inertia))
     empty = np.array([], int)
@@ -112,11 +127,21 @@ def test_ideal_gas_variance_is_T_squared():
     n, T = 400_000, 3.0
     vx, vy = rng.normal(0, np.sqrt(T), (2, n))
     empty = np.array([], int)
-    s = stats(np.zeros(n, int), np.ones(n), np.full(n, 0.5), vx, vy, np.zeros(n), empty,
-              np.array([]), 1, 1)
+    s = stats(
+        np.zeros(n, int),
+        np.ones(n),
+        np.full(n, 0.5),
+        vx,
+        vy,
+        np.zeros(n),
+        empty,
+        np.array([]),
+        1,
+        1,
+    )
     assert s["T_k"][0] == pytest.approx(T, rel=0.01)
     assert s["U"][0] == pytest.approx(T, rel=0.01)
-    assert s["dU2_lab"][0] == pytest.approx(T ** 2, rel=0.02)
+    assert s["dU2_lab"][0] == pytest.approx(T**2, rel=0.02)
 
 
 def test_ideal_gas_in_uniform_flow_comoving_vs_lab():
@@ -142,9 +167,9 @@ def test_ideal_gas_in_uniform_flow_comoving_vs_lab():
     s = stats(*args, V[0] + w[0], V[1] + w[1], np.zeros(n), empty, np.array([]), 1, 1)
     s0 = stats(*args, w[0], w[1], np.zeros(n), empty, np.array([]), 1, 1)
     # comoving: U = T, dU2 = T^2, so T_m = sqrt(dU2 / c_v) with c_v = 1 equals T_k
-    se_u, se_du2 = T / np.sqrt(n), np.sqrt(8 / n) * T ** 2
+    se_u, se_du2 = T / np.sqrt(n), np.sqrt(8 / n) * T**2
     assert abs(s["U_comoving"][0] - T) < 4 * se_u
-    assert abs(s["dU2_comoving"][0] - T ** 2) < 4 * se_du2
+    assert abs(s["dU2_comoving"][0] - T**2) < 4 * se_du2
     t_m = np.sqrt(s["dU2_comoving"][0])
     assert abs(t_m - s["T_k"][0]) < 4 * (np.sqrt(2 / n) * T + T / np.sqrt(n))
     assert s["E_kin_comoving"][0] == pytest.approx(s["T_k"][0], rel=1e-12)
@@ -152,8 +177,8 @@ def test_ideal_gas_in_uniform_flow_comoving_vs_lab():
     assert s["dU2_comoving"][0] == pytest.approx(s0["dU2_comoving"][0], rel=1e-9)
     assert s["U_comoving"][0] == pytest.approx(s0["U_comoving"][0], rel=1e-9)
     # lab: the cross term m V.w adds m V^2 T = 12.5 to T^2 = 0.25
-    lab = T ** 2 + m * V2 * T
-    se_lab = np.sqrt((2 * m ** 2 * V2 ** 2 * T ** 2 + 16 * m * V2 * T ** 3 + 8 * T ** 4) / n)
+    lab = T**2 + m * V2 * T
+    se_lab = np.sqrt((2 * m**2 * V2**2 * T**2 + 16 * m * V2 * T**3 + 8 * T**4) / n)
     assert abs(s["dU2_lab"][0] - lab) < 4 * se_lab
     assert abs(s["U_lab"][0] - (0.5 * m * V2 + T)) < 4 * np.sqrt(lab / n)
     assert s["dU2_lab"][0] == s["dU2_lab"][0]
@@ -175,18 +200,39 @@ def _independent_frames(rng, n_frames, temps, flows, per_cell, k_n):
     T, flow = np.asarray(temps)[cell], np.asarray(flows)[cell]
     vx = flow[:, 0] + rng.normal(0, np.sqrt(T / m))
     vy = flow[:, 1] + rng.normal(0, np.sqrt(T / m))
-    omega = rng.normal(0, np.sqrt(T / (m * r ** 2 / 2)))
+    omega = rng.normal(0, np.sqrt(T / (m * r**2 / 2)))
     n_inst = rng.poisson(1.0, frame.size)
     inst_sample = np.repeat(np.arange(frame.size), n_inst)
     inst_x = rng.uniform(0, 0.01, inst_sample.size)
-    return dict(frame=frame, cell=cell, mass=m, radius=r, vx=vx, vy=vy, omegaz=omega,
-                inst_sample=inst_sample, inst_x=inst_x, n_frames=n_frames, n_cells=n_cells, k_n=k_n)
+    return dict(
+        frame=frame,
+        cell=cell,
+        mass=m,
+        radius=r,
+        vx=vx,
+        vy=vy,
+        omegaz=omega,
+        inst_sample=inst_sample,
+        inst_x=inst_x,
+        n_frames=n_frames,
+        n_cells=n_cells,
+        k_n=k_n,
+    )
 
 
 def _cells_of(d):
     kw = {k: d[k] for k in ("n_frames", "n_cells", "k_n")}
-    return energies.cell_window_stats(d["cell"], d["mass"], d["radius"], d["vx"], d["vy"],
-                                      d["omegaz"], d["inst_sample"], d["inst_x"], **kw)
+    return energies.cell_window_stats(
+        d["cell"],
+        d["mass"],
+        d["radius"],
+        d["vx"],
+        d["vy"],
+        d["omegaz"],
+        d["inst_sample"],
+        d["inst_x"],
+        **kw,
+    )
 
 
 def _system_of(d):
@@ -197,8 +243,9 @@ def test_independent_frames_system_variance_equals_per_particle_variance():
     """Frames drawn independently: Var_t E(t) / N = mean over particles of Var(e'), 2000 x 500."""
     rng = np.random.default_rng(17)
     n_frames, per_cell = 2000, 250
-    d = _independent_frames(rng, n_frames, temps=[0.5, 2.0], flows=[[3.0, 0.0], [-2.0, 2.0]],
-                            per_cell=per_cell, k_n=2e4)
+    d = _independent_frames(
+        rng, n_frames, temps=[0.5, 2.0], flows=[[3.0, 0.0], [-2.0, 2.0]], per_cell=per_cell, k_n=2e4
+    )
     s, sy = _cells_of(d), _system_of(d)
     assert set(sy) == set(energies.SYSTEM_STAT_KEYS)
     assert all(isinstance(v, float) for v in sy.values())
@@ -212,10 +259,9 @@ def test_independent_frames_system_variance_equals_per_particle_variance():
     u_mean = float(np.sum(n_p * s["U_comoving"]) / np.sum(n_p))
     assert sy["U_system"] == pytest.approx(u_mean, rel=1e-12)
     # the test discriminates: pooling the cells, or the lab frame, would be far outside tolerance
-    e_c = (energies.comoving_kinetic_energy(d["cell"], d["mass"], d["radius"], d["vx"], d["vy"],
-                                            d["omegaz"], n_cells=2)
-           + energies.sample_elastic_energy(d["inst_sample"], d["inst_x"], d["cell"].size,
-                                            d["k_n"]))
+    e_c = energies.comoving_kinetic_energy(
+        d["cell"], d["mass"], d["radius"], d["vx"], d["vy"], d["omegaz"], n_cells=2
+    ) + energies.sample_elastic_energy(d["inst_sample"], d["inst_x"], d["cell"].size, d["k_n"])
     assert abs(np.var(e_c) - expected) > 8 * se
     assert abs(float(np.sum(n_p * s["dU2_lab"]) / np.sum(n_p)) - expected) > 8 * se
     # correlated particles: every disk twice in each frame doubles Var_t E(t) / N, exactly,
@@ -271,17 +317,37 @@ def test_comoving_means_are_mass_and_inertia_weighted():
     # cell 1: m = 1, r = 1/2, 1 (m d^2 = 1, 4), omega = 0, 3 -> mean 12/5, omega' = -2.4, 0.6,
     #         e' = (m r^2/2) omega'^2/2 = 0.125 * 5.76/2, 0.5 * 0.36/2 = 0.36, 0.09
     m, r = np.array([1.0, 3.0, 1.0, 1.0]), np.array([0.5, 0.5, 0.5, 1.0])
-    s = stats(np.array([0, 0, 1, 1]), m, r, np.array([0.0, 4.0, 0.0, 0.0]), np.zeros(4),
-              np.array([0.0, 0.0, 0.0, 3.0]), np.array([], int), np.array([]), 1, 2)
+    s = stats(
+        np.array([0, 0, 1, 1]),
+        m,
+        r,
+        np.array([0.0, 4.0, 0.0, 0.0]),
+        np.zeros(4),
+        np.array([0.0, 0.0, 0.0, 3.0]),
+        np.array([], int),
+        np.array([]),
+        1,
+        2,
+    )
     np.testing.assert_allclose(s["E_kin_comoving"], [3.0, 0.225])
     np.testing.assert_allclose(s["T_k"], [3.0, 0.225])
-    np.testing.assert_allclose(s["dU2_comoving"], [1.5 ** 2, 0.135 ** 2])
+    np.testing.assert_allclose(s["dU2_comoving"], [1.5**2, 0.135**2])
     np.testing.assert_allclose(s["U_comoving"], [3.0, 0.225])
 
 
 def test_empty_cell_is_nan_and_cells_are_independent():
-    s = stats(np.array([0, 0, 2]), np.ones(3), np.full(3, 0.5), np.array([1.0, 3.0, 5.0]),
-              np.zeros(3), np.zeros(3), np.array([], int), np.array([]), 1, 3)
+    s = stats(
+        np.array([0, 0, 2]),
+        np.ones(3),
+        np.full(3, 0.5),
+        np.array([1.0, 3.0, 5.0]),
+        np.zeros(3),
+        np.zeros(3),
+        np.array([], int),
+        np.array([]),
+        1,
+        3,
+    )
     assert s["T_k"][0] == pytest.approx(0.5 * ((1 - 2) ** 2 + (3 - 2) ** 2) / 2)
     assert s["T_k"][2] == 0.0 and s["E_kin"][2] == 12.5
     assert all(np.isnan(s[k][1]) for k in energies.STAT_COLUMNS if k != "n_particles")

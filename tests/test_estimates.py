@@ -11,9 +11,9 @@ def test_photoelastic_range_from_the_paper():
     v = np.logspace(np.log10(6e-4), np.log10(2e-2), 20)
     R = elastic_kinetic_ratio(P, E_y, rho, v, C=1.0)
     assert np.all((R >= 0.3) & (R <= 4e2))
-    assert R[-1] == pytest.approx(0.336, rel=0.01)   # v = 2e-2 m/s
-    assert R[0] == pytest.approx(373.3, rel=0.01)    # v = 6e-4 m/s
-    assert np.all(np.diff(R) < 0)                    # faster -> kinetic dominates
+    assert R[-1] == pytest.approx(0.336, rel=0.01)  # v = 2e-2 m/s
+    assert R[0] == pytest.approx(373.3, rel=0.01)  # v = 6e-4 m/s
+    assert np.all(np.diff(R) < 0)  # faster -> kinetic dominates
 
 
 def test_scalings():

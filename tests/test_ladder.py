@@ -20,8 +20,9 @@ from simulation.config import validate
 def ladder(tiny_config, sheared_run, tmp_path_factory):
     """A rung at v = 0.3 continuing from the v = 1 run of conftest.py."""
     run_dir = tmp_path_factory.mktemp("ladder") / "v0.3"
-    runs.shear(tiny_config, sheared_run, run_dir, v_wall=0.3, strain=0.1, max_time=1.0,
-               protocol="sweep")
+    runs.shear(
+        tiny_config, sheared_run, run_dir, v_wall=0.3, strain=0.1, max_time=1.0, protocol="sweep"
+    )
     return sheared_run, run_dir
 
 
@@ -65,14 +66,21 @@ def test_rung_moves_the_wall_at_its_own_speed(ladder):
 
 
 def test_plan_chains_a_ladder_fastest_first(tiny_config):
-    cfg = validate({**tiny_config, "seeds": [1, 2],
-                    "sweeps": [{**tiny_config["sweeps"][0], "start": "ladder"}]})
+    cfg = validate(
+        {
+            **tiny_config,
+            "seeds": [1, 2],
+            "sweeps": [{**tiny_config["sweeps"][0], "start": "ladder"}],
+        }
+    )
     sweep = study.plan(cfg).sweeps
     for seed in (1, 2):
         chain = [r for r in sweep if r.seed == seed]
         speeds = [r.v_wall for r in chain]
         assert speeds == sorted(speeds, reverse=True)
-        assert chain[0].previous is None and chain[0].start_path == study.packing_path(chain[0].nu, seed)
+        assert chain[0].previous is None and chain[0].start_path == study.packing_path(
+            chain[0].nu, seed
+        )
         for faster, slower in zip(chain, chain[1:]):
             assert slower.previous == faster and slower.start_path == faster.path
     rest = study.plan(validate({**cfg, "sweeps": [{**cfg["sweeps"][0], "start": "rest"}]}))

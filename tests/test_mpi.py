@@ -15,19 +15,16 @@ from __future__ import annotations
 
 import copy
 import json
-import shutil
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
+from conftest import TINY_CONFIG, run_snakemake
 
 from analysis import readers, tables
 from simulation import runs
 from simulation.lammps_runner import resolve_executable
-
-from conftest import TINY_CONFIG, run_snakemake
 
 LAUNCHER = "mpirun -np {ranks}"
 
@@ -42,7 +39,8 @@ def _mpirun() -> str | None:
 pytestmark = pytest.mark.skipif(
     _mpirun() is None,
     reason=f"no mpirun on PATH or beside {sys.executable}: install the project "
-           "(lammps[mpi] brings the PyPI mpich with mpirun) or an MPI library to run the MPI tests")
+    "(lammps[mpi] brings the PyPI mpich with mpirun) or an MPI library to run the MPI tests",
+)
 
 
 def _mpi_config(cfg: dict, ranks: int) -> dict:
@@ -58,8 +56,15 @@ def test_shear_rule_runs_on_two_ranks(tmp_path):
     overlay = tmp_path / "mpi.yaml"
     overlay.write_text(yaml.safe_dump({"lammps": {"ranks": 2, "launcher": LAUNCHER}}))
     run = "results/tiny/steady/nu~0.8/v~1/seed~1"
-    run_snakemake(tmp_path, f"{run}/system.csv", "--cores", "2",
-                  "--configfile", str(TINY_CONFIG), str(overlay))
+    run_snakemake(
+        tmp_path,
+        f"{run}/system.csv",
+        "--cores",
+        "2",
+        "--configfile",
+        str(TINY_CONFIG),
+        str(overlay),
+    )
     log = (tmp_path / run / "log.lammps").read_text()
     assert "with 2 MPI tasks" in log, log[-2000:]
     assert "on 2 procs" in log
@@ -75,7 +80,7 @@ def test_shear_rule_runs_on_two_ranks(tmp_path):
 # a statistical comparison at this size.
 NU = 0.74
 V_WALL = 1.0
-MAX_TIME = 100.0   # tau; 9.8e5 steps, 3 s serial, 8-17 s on 2 ranks of a busy 2-core machine
+MAX_TIME = 100.0  # tau; 9.8e5 steps, 3 s serial, 8-17 s on 2 ranks of a busy 2-core machine
 FRAMES = 400
 WINDOW_FRAMES = 10  # 40 windows, 30 analysed after the 25 % transient
 #: Allowed |mean_mpi - mean_serial| in units of the combined block-average error
@@ -98,8 +103,15 @@ def serial_and_mpi(tiny_config, tmp_path_factory):
     out = {}
     for ranks in (1, 2):
         c = _mpi_config(cfg, ranks)
-        runs.shear(c, base / "packing", base / f"ranks{ranks}", v_wall=V_WALL, strain=50.0,
-                   max_time=MAX_TIME, protocol="steady")
+        runs.shear(
+            c,
+            base / "packing",
+            base / f"ranks{ranks}",
+            v_wall=V_WALL,
+            strain=50.0,
+            max_time=MAX_TIME,
+            protocol="steady",
+        )
         _, system = tables.analyze_run(base / f"ranks{ranks}", c["analysis"])
         out[ranks] = (base / f"ranks{ranks}", system.iloc[0])
     return out
@@ -121,8 +133,9 @@ def test_two_ranks_start_on_the_serial_trajectory(serial_and_mpi):
         assert fa.timestep == fb.timestep
         np.testing.assert_array_equal(fa.id, fb.id)
         for col in ("x", "y", "vx", "vy"):
-            np.testing.assert_allclose(getattr(fb, col), getattr(fa, col), rtol=0, atol=1e-9,
-                                       err_msg=f"frame {i} ({col})")
+            np.testing.assert_allclose(
+                getattr(fb, col), getattr(fa, col), rtol=0, atol=1e-9, err_msg=f"frame {i} ({col})"
+            )
 
 
 @pytest.mark.slow
@@ -136,4 +149,5 @@ def test_two_ranks_give_the_serial_statistics(serial_and_mpi, quantity):
     assert abs(diff) <= TOLERANCE_SIGMA * err, (
         f"{quantity}: serial {serial[quantity]:.5g} +- {serial[quantity + '_err']:.2g}, "
         f"2 ranks {mpi[quantity]:.5g} +- {mpi[quantity + '_err']:.2g}: "
-        f"|diff| = {abs(diff) / err:.2f} sigma > {TOLERANCE_SIGMA}")
+        f"|diff| = {abs(diff) / err:.2f} sigma > {TOLERANCE_SIGMA}"
+    )

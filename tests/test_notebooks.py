@@ -2,14 +2,10 @@
 
 from __future__ import annotations
 
-import os
-from pathlib import Path
-
 import nbformat
 import pytest
-from nbclient import NotebookClient
-
 from conftest import REPO_ROOT
+from nbclient import NotebookClient
 
 NOTEBOOKS = sorted((REPO_ROOT / "analysis" / "notebooks").glob("*.ipynb"))
 
@@ -19,10 +15,16 @@ def test_notebook_executes(path, tiny_study, monkeypatch):
     results = next((tiny_study / "results").iterdir())
     monkeypatch.setenv("GT_RESULTS", str(results))
     nb = nbformat.read(path, as_version=4)
-    NotebookClient(nb, timeout=300, kernel_name="python3",
-                   resources={"metadata": {"path": str(path.parent)}}).execute()
-    errors = [o for c in nb.cells if c.cell_type == "code" for o in c.get("outputs", [])
-              if o.get("output_type") == "error"]
+    NotebookClient(
+        nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(path.parent)}}
+    ).execute()
+    errors = [
+        o
+        for c in nb.cells
+        if c.cell_type == "code"
+        for o in c.get("outputs", [])
+        if o.get("output_type") == "error"
+    ]
     assert not errors
     # the comparison table of the T_m forms was produced
     assert any("sqrt_ratio" in str(o) for c in nb.cells for o in c.get("outputs", []))

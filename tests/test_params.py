@@ -70,8 +70,9 @@ def test_overdamped_contact_refused():
 def test_velocity_verlet_restitution_converges_to_continuous():
     g = params.gamma_n_analytic(0.5, K_N)
     t_c = params.contact_time(K_N, g)
-    errors = [abs(params.restitution_phase_mean(K_N, g, 0.5, t_c * f) - 0.5)
-              for f in (0.04, 0.02, 0.01)]
+    errors = [
+        abs(params.restitution_phase_mean(K_N, g, 0.5, t_c * f) - 0.5) for f in (0.04, 0.02, 0.01)
+    ]
     # first order in dt: halving dt halves the bias (0.0041, 0.0024, 0.0012)
     assert errors[0] > errors[1] > errors[2]
     assert errors[1] / errors[2] == pytest.approx(2.0, rel=0.1)
@@ -88,7 +89,7 @@ def test_contact_model_defaults_and_dt_fraction():
     assert model.t_c == pytest.approx(t_c, rel=1e-15)
     assert model.dt == pytest.approx(0.02 * t_c, rel=1e-15)
     assert model.gamma_t == 0.5 * model.gamma_n
-    assert model.v_star_unit == pytest.approx(math.sqrt(K_N), rel=1e-15)   # d_m sqrt(k_n/m_d)
+    assert model.v_star_unit == pytest.approx(math.sqrt(K_N), rel=1e-15)  # d_m sqrt(k_n/m_d)
     other = default_contact(dt_per_tc=0.01)
     assert other.dt == pytest.approx(0.01 * t_c, rel=1e-15)
 
@@ -124,13 +125,14 @@ def test_mean_disk_area_and_bidisperse_sizes():
     d_s, d_l = params.bidisperse_diameters(1.4)
     assert (d_s + d_l) / 2 == pytest.approx(1.0) and d_l / d_s == pytest.approx(1.4)
     assert params.mean_disk_area("bidisperse", 0.1, 1.4) == pytest.approx(
-        math.pi / 8 * (d_s**2 + d_l**2))
+        math.pi / 8 * (d_s**2 + d_l**2)
+    )
     with pytest.raises(ValueError, match="size_distribution"):
         params.mean_disk_area("gaussian", 0.1, 1.4)
 
 
 def test_packing_geometry():
-    system = config.validate({"study": "p"})["system"]           # 300 disks, L_x = 20
+    system = config.validate({"study": "p"})["system"]  # 300 disks, L_x = 20
     pk = params.packing(system, 0.8)
     assert (pk.n_flow, pk.L_x, pk.n_wall, pk.d_wall) == (300, 20.0, 20, 1.0)
     assert pk.lattice_a == pytest.approx(1.2 * 1.1)
@@ -155,11 +157,11 @@ def test_packing_refuses_no_disks():
 # run length and sampling
 # ---------------------------------------------------------------------------
 RUNS = [  # v_wall, H, strain, max_time, frames, min_sample_tc
-    (1.0, 10.0, 2.0, 100.0, 100, 5.0),      # strain-limited
-    (1.0, 10.0, 2.0, 5.0, 100, 5.0),        # time-capped
-    (1e-4, 10.0, 2.0, 50.0, 100, 5.0),      # slow: capped far below the strain
-    (1.0, 10.0, 0.01, 100.0, 100, 5.0),     # short: fewer frames than asked
-    (1.0, 10.0, 0.02, 100.0, 100, 0.0),     # short, no minimum interval (was 2x frames)
+    (1.0, 10.0, 2.0, 100.0, 100, 5.0),  # strain-limited
+    (1.0, 10.0, 2.0, 5.0, 100, 5.0),  # time-capped
+    (1e-4, 10.0, 2.0, 50.0, 100, 5.0),  # slow: capped far below the strain
+    (1.0, 10.0, 0.01, 100.0, 100, 5.0),  # short: fewer frames than asked
+    (1.0, 10.0, 0.02, 100.0, 100, 0.0),  # short, no minimum interval (was 2x frames)
     (10.0, 7.0, 3.0, 100.0, 7, 1.0),
 ]
 
@@ -184,18 +186,19 @@ def test_run_length(v_wall, H, strain, max_time, frames, min_sample_tc):
         assert rl.strain < strain
     n_total = t_target / model.dt
     if n_total > 2 * frames**2 and n_total / frames > min_sample_tc * model.t_c / model.dt:
-        assert rl.n_frames == frames          # long runs give exactly the frames asked
+        assert rl.n_frames == frames  # long runs give exactly the frames asked
 
 
 def test_run_length_short_run_respects_min_sample():
     model = default_contact()
     rl = params.run_length(model, 1.0, 10.0, 0.01, 100.0, 100, 5.0)  # 0.1 tau = 19.7 t_c
-    assert rl.sample_every == math.ceil(5.0 * model.t_c / model.dt)   # 250 steps
-    assert rl.n_frames == round(0.1 / model.dt / rl.sample_every)      # 4 frames, not 100
+    assert rl.sample_every == math.ceil(5.0 * model.t_c / model.dt)  # 250 steps
+    assert rl.n_frames == round(0.1 / model.dt / rl.sample_every)  # 4 frames, not 100
 
 
-@pytest.mark.parametrize("v_wall, frames, match", [(0.0, 10, "speed"), (-1.0, 10, "speed"),
-                                                   (1.0, 0, "frames")])
+@pytest.mark.parametrize(
+    "v_wall, frames, match", [(0.0, 10, "speed"), (-1.0, 10, "speed"), (1.0, 0, "frames")]
+)
 def test_run_length_refuses(v_wall, frames, match):
     with pytest.raises(ValueError, match=match):
         params.run_length(default_contact(), v_wall, 10.0, 1.0, 10.0, frames, 1.0)

@@ -23,18 +23,22 @@ def synthetic_frames(n_frames=4):
     rng = np.random.default_rng(0)
     frames = []
     for k in range(n_frames):
-        atoms = np.array([
-            # id type radius mass x y z vx vy vz omegaz
-            [1, 2, 0.5, 1.0, 0.5, 0.0, 0, 0, 0, 0, 0],
-            [2, 2, 0.5, 1.0, 1.5, 0.0, 0, 0, 0, 0, 0],
-            [3, 3, 0.5, 1.0, 0.5 + 0.1 * k, 3.0, 0, 1.0, 0, 0, 0],
-            [4, 3, 0.5, 1.0, 1.5 + 0.1 * k, 3.0, 0, 1.0, 0, 0, 0],
-            [5, 1, 0.55, 1.21, 0.45, 0.98, 0, *rng.normal(size=2), 0, rng.normal()],
-            [6, 1, 0.45, 0.81, 1.4, 1.0, 0, *rng.normal(size=2), 0, rng.normal()],
-            [7, 1, 0.5, 1.0, 0.5, 2.0, 0, *rng.normal(size=2), 0, rng.normal()],
-            [8, 1, 0.5, 1.0, 1.5, 2.03, 0, *rng.normal(size=2), 0, rng.normal()],
-        ])
-        contacts = np.array([[5, 1, 0.97, 1.0, 0.1], [5, 6, 0.999, 0.2, 0.0], [7, 8, 0.99, 0.3, 0.01]])
+        atoms = np.array(
+            [
+                # id type radius mass x y z vx vy vz omegaz
+                [1, 2, 0.5, 1.0, 0.5, 0.0, 0, 0, 0, 0, 0],
+                [2, 2, 0.5, 1.0, 1.5, 0.0, 0, 0, 0, 0, 0],
+                [3, 3, 0.5, 1.0, 0.5 + 0.1 * k, 3.0, 0, 1.0, 0, 0, 0],
+                [4, 3, 0.5, 1.0, 1.5 + 0.1 * k, 3.0, 0, 1.0, 0, 0, 0],
+                [5, 1, 0.55, 1.21, 0.45, 0.98, 0, *rng.normal(size=2), 0, rng.normal()],
+                [6, 1, 0.45, 0.81, 1.4, 1.0, 0, *rng.normal(size=2), 0, rng.normal()],
+                [7, 1, 0.5, 1.0, 0.5, 2.0, 0, *rng.normal(size=2), 0, rng.normal()],
+                [8, 1, 0.5, 1.0, 1.5, 2.03, 0, *rng.normal(size=2), 0, rng.normal()],
+            ]
+        )
+        contacts = np.array(
+            [[5, 1, 0.97, 1.0, 0.1], [5, 6, 0.999, 0.2, 0.0], [7, 8, 0.99, 0.3, 0.01]]
+        )
         frames.append((k * EVERY, atoms, contacts))
     return frames
 
@@ -43,10 +47,20 @@ def _frame_text(step, kind, header, rows, order):
     count = "ATOMS" if kind == "ATOMS" else "ENTRIES"
     names = header.split()
     cols = [names[i] for i in order]
-    lines = [f"ITEM: TIMESTEP\n{step}\n", f"ITEM: NUMBER OF {count}\n{len(rows)}\n",
-             "ITEM: BOX BOUNDS pp ff pp\n0 2\n-1 4\n-0.5 0.5\n", f"ITEM: {kind} {' '.join(cols)}\n"]
-    lines += [" ".join(repr(float(v)) if names[i] not in ("id", "type", "id1", "id2") else str(int(v))
-                       for i, v in zip(order, row[order])) + " \n" for row in rows]
+    lines = [
+        f"ITEM: TIMESTEP\n{step}\n",
+        f"ITEM: NUMBER OF {count}\n{len(rows)}\n",
+        "ITEM: BOX BOUNDS pp ff pp\n0 2\n-1 4\n-0.5 0.5\n",
+        f"ITEM: {kind} {' '.join(cols)}\n",
+    ]
+    lines += [
+        " ".join(
+            repr(float(v)) if names[i] not in ("id", "type", "id1", "id2") else str(int(v))
+            for i, v in zip(order, row[order])
+        )
+        + " \n"
+        for row in rows
+    ]
     return "".join(lines)
 
 
@@ -56,14 +70,34 @@ def write_run(run_dir: Path, frames, atom_order=None, contact_order=None, gz=Tru
     atom_order = np.arange(11) if atom_order is None else np.asarray(atom_order)
     contact_order = np.arange(5) if contact_order is None else np.asarray(contact_order)
     opener = gzip.open if gz else open
-    names = {"atoms": "atoms.dump.gz" if gz else "atoms.dump", "contacts": "contacts.dump.gz" if gz else "contacts.dump"}
-    with opener(run_dir / names["atoms"], "wt") as fa, opener(run_dir / names["contacts"], "wt") as fc:
+    names = {
+        "atoms": "atoms.dump.gz" if gz else "atoms.dump",
+        "contacts": "contacts.dump.gz" if gz else "contacts.dump",
+    }
+    with (
+        opener(run_dir / names["atoms"], "wt") as fa,
+        opener(run_dir / names["contacts"], "wt") as fc,
+    ):
         for step, atoms, contacts in frames:
             fa.write(_frame_text(step, "ATOMS", ATOM_HEADER, atoms, atom_order))
             fc.write(_frame_text(step, "ENTRIES", CONTACT_HEADER, contacts, contact_order))
-    meta = {"protocol": "steady", "k_n": 100.0, "d_wall": 1.0, "L_x": 2.0, "H": 2.0, "H_end": 2.0,
-            "nu": 0.5, "v_wall": 1.0, "vy_wall": 0.0, "dt": 0.01, "sample_every": EVERY,
-            "n_frames": len(frames), "strain": 0.15, "seed": 1, "files": names}
+    meta = {
+        "protocol": "steady",
+        "k_n": 100.0,
+        "d_wall": 1.0,
+        "L_x": 2.0,
+        "H": 2.0,
+        "H_end": 2.0,
+        "nu": 0.5,
+        "v_wall": 1.0,
+        "vy_wall": 0.0,
+        "dt": 0.01,
+        "sample_every": EVERY,
+        "n_frames": len(frames),
+        "strain": 0.15,
+        "seed": 1,
+        "files": names,
+    }
     (run_dir / "meta.json").write_text(json.dumps(meta))
     return run_dir
 
@@ -91,8 +125,13 @@ def test_values_round_trip(synthetic_run):
 def test_reordered_columns_and_plain_text_give_identical_frames(tmp_path, backend):
     frames = synthetic_frames()
     ref = list(readers.iter_run_frames(write_run(tmp_path / "a", frames), backend))
-    perm = write_run(tmp_path / "b", frames, atom_order=[5, 0, 9, 1, 4, 10, 3, 2, 8, 6, 7],
-                     contact_order=[4, 2, 0, 3, 1], gz=False)
+    perm = write_run(
+        tmp_path / "b",
+        frames,
+        atom_order=[5, 0, 9, 1, 4, 10, 3, 2, 8, 6, 7],
+        contact_order=[4, 2, 0, 3, 1],
+        gz=False,
+    )
     for (a1, c1), (a2, c2) in zip(ref, readers.iter_run_frames(perm, backend)):
         for c in readers.ATOM_COLUMNS:
             np.testing.assert_array_equal(getattr(a1, c), getattr(a2, c))
@@ -101,8 +140,10 @@ def test_reordered_columns_and_plain_text_give_identical_frames(tmp_path, backen
 
 
 def test_mdanalysis_backend_matches_numpy_in_float64(synthetic_run):
-    for (a1, _), (a2, _) in zip(readers.iter_run_frames(synthetic_run, "numpy"),
-                                readers.iter_run_frames(synthetic_run, "mdanalysis")):
+    for (a1, _), (a2, _) in zip(
+        readers.iter_run_frames(synthetic_run, "numpy"),
+        readers.iter_run_frames(synthetic_run, "mdanalysis"),
+    ):
         for c in readers.ATOM_COLUMNS:
             assert getattr(a2, c).dtype == getattr(a1, c).dtype
             np.testing.assert_array_equal(getattr(a1, c), getattr(a2, c))
@@ -121,7 +162,9 @@ def test_missing_column_is_an_error(tmp_path):
     text = gzip.open(path, "rt").read().replace(" omegaz", " omegax")
     with gzip.open(path, "wt") as fh:
         fh.write(text)
-    with pytest.raises(readers.DumpError, match=r"atoms\.dump\.gz: timestep 0: column\(s\) \['omegaz'\] missing"):
+    with pytest.raises(
+        readers.DumpError, match=r"atoms\.dump\.gz: timestep 0: column\(s\) \['omegaz'\] missing"
+    ):
         list(readers.iter_atom_frames(path))
     with pytest.raises(readers.DumpError, match="omegaz"):
         list(readers.iter_atom_frames(path, "mdanalysis"))
@@ -142,7 +185,9 @@ def test_frame_cut_short_in_plain_text(tmp_path):
     path = run / "contacts.dump"
     lines = path.read_text().splitlines(keepends=True)
     path.write_text("".join(lines[:-1]))  # last frame loses its last row
-    with pytest.raises(readers.DumpError, match=r"contacts\.dump: timestep 30: file ends after 2 of 3 rows"):
+    with pytest.raises(
+        readers.DumpError, match=r"contacts\.dump: timestep 30: file ends after 2 of 3 rows"
+    ):
         list(readers.iter_contact_frames(path))
 
 
@@ -181,14 +226,18 @@ def test_mismatched_timesteps_between_dumps(tmp_path):
     run = write_run(tmp_path / "r", frames)
     other = write_run(tmp_path / "o", [(s + (5 if s == 20 else 0), a, c) for s, a, c in frames])
     shutil.copy(other / "contacts.dump.gz", run / "contacts.dump.gz")
-    with pytest.raises(readers.DumpError, match=r"contacts\.dump\.gz: frame 2 is timestep 25 but .*timestep 20"):
+    with pytest.raises(
+        readers.DumpError, match=r"contacts\.dump\.gz: frame 2 is timestep 25 but .*timestep 20"
+    ):
         list(readers.iter_run_frames(run))
 
 
 def test_one_dump_shorter_than_the_other(tmp_path):
     frames = synthetic_frames()
     run = write_run(tmp_path / "r", frames)
-    shutil.copy(write_run(tmp_path / "o", frames[:3]) / "contacts.dump.gz", run / "contacts.dump.gz")
+    shutil.copy(
+        write_run(tmp_path / "o", frames[:3]) / "contacts.dump.gz", run / "contacts.dump.gz"
+    )
     with pytest.raises(readers.DumpError, match=r"contacts\.dump\.gz: ends before timestep 30"):
         list(readers.iter_run_frames(run))
 
@@ -197,7 +246,9 @@ def test_contact_id_not_an_atom(tmp_path):
     frames = synthetic_frames()
     frames[1][2][1, 1] = 99
     run = write_run(tmp_path / "r", frames)
-    with pytest.raises(readers.DumpError, match=r"contacts\.dump\.gz: timestep 10: contact id\(s\) \[99\]"):
+    with pytest.raises(
+        readers.DumpError, match=r"contacts\.dump\.gz: timestep 10: contact id\(s\) \[99\]"
+    ):
         list(readers.iter_run_frames(run))
 
 
@@ -225,11 +276,20 @@ def _permute_dump(src: Path, dst: Path, kind: str, order) -> None:
                 fout.write(line)
 
 
-def test_real_dump_with_columns_reordered_gives_identical_tables(sheared_run, tiny_config, tmp_path):
+def test_real_dump_with_columns_reordered_gives_identical_tables(
+    sheared_run, tiny_config, tmp_path
+):
     run = tmp_path / "permuted"
     shutil.copytree(sheared_run, run)
-    _permute_dump(sheared_run / "atoms.dump.gz", run / "atoms.dump.gz", "ATOMS", [10, 4, 5, 0, 1, 2, 3, 6, 7, 8, 9])
-    _permute_dump(sheared_run / "contacts.dump.gz", run / "contacts.dump.gz", "ENTRIES", [2, 1, 4, 0, 3])
+    _permute_dump(
+        sheared_run / "atoms.dump.gz",
+        run / "atoms.dump.gz",
+        "ATOMS",
+        [10, 4, 5, 0, 1, 2, 3, 6, 7, 8, 9],
+    )
+    _permute_dump(
+        sheared_run / "contacts.dump.gz", run / "contacts.dump.gz", "ENTRIES", [2, 1, 4, 0, 3]
+    )
     ref_cells, ref_sys = tables.analyze_run(sheared_run, tiny_config["analysis"])
     cells, sys_ = tables.analyze_run(run, tiny_config["analysis"])
     assert cells.equals(ref_cells)

@@ -21,12 +21,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from conftest import REPO_ROOT, TINY_CONFIG, run_snakemake
 
 from analysis import contacts, energies, readers, rundir, tables
 from simulation import checkpoints, config, params, runs
 from simulation.lammps_runner import LammpsError, run_lammps
-
-from conftest import REPO_ROOT, TINY_CONFIG, run_snakemake
 
 #: A shear run long enough to be killed between checkpoints: 78648 steps (~0.5 s),
 #: 24 frames (sample_every 3277), a checkpoint every 6 frames (19662 steps).
@@ -60,10 +59,14 @@ def _start_shear(cfg: dict, packing: Path, run_dir: Path) -> subprocess.Popen:
     """simulation.runs.shear in its own process group (so LAMMPS dies with it)."""
     cfg_path = run_dir.parent / f"{run_dir.name}.cfg.json"
     cfg_path.write_text(json.dumps(cfg))
-    code = ("import json, sys; from simulation import runs; "
-            "runs.shear(json.load(open(sys.argv[1])), sys.argv[2], sys.argv[3], **json.loads(sys.argv[4]))")
-    return subprocess.Popen([sys.executable, "-c", code, str(cfg_path), str(packing), str(run_dir),
-                             json.dumps(LONG)], start_new_session=True)
+    code = (
+        "import json, sys; from simulation import runs; "
+        "runs.shear(json.load(open(sys.argv[1])), sys.argv[2], sys.argv[3], **json.loads(sys.argv[4]))"
+    )
+    return subprocess.Popen(
+        [sys.executable, "-c", code, str(cfg_path), str(packing), str(run_dir), json.dumps(LONG)],
+        start_new_session=True,
+    )
 
 
 def _kill_group_when(proc: subprocess.Popen, ready, timeout: float = 60.0) -> None:
@@ -151,11 +154,16 @@ RUN = "results/rel/steady/nu~0.82/v~1/seed~1"
 
 
 def _study_config(path: Path, templates: Path | None = None, **overrides) -> Path:
-    raw = {"study": "rel", "seeds": [1], "system": {"n_flow": 60, "wall_length": 10.0},
-           "output": {"frames": 24, "min_sample_tc": 2.0, "checkpoints": 4},
-           "steady": {"nu": [0.82], "v_wall": 1.0, "strain": 100.0, "max_time": 8.0},
-           "sweeps": [], "ramp": {"enabled": False},
-           "analysis": {"cell_width": 1.5, "window_frames": 3}}
+    raw = {
+        "study": "rel",
+        "seeds": [1],
+        "system": {"n_flow": 60, "wall_length": 10.0},
+        "output": {"frames": 24, "min_sample_tc": 2.0, "checkpoints": 4},
+        "steady": {"nu": [0.82], "v_wall": 1.0, "strain": 100.0, "max_time": 8.0},
+        "sweeps": [],
+        "ramp": {"enabled": False},
+        "analysis": {"cell_width": 1.5, "window_frames": 3},
+    }
     if templates is not None:
         raw["lammps"] = {"templates": str(templates)}
     for key, value in overrides.items():
@@ -200,12 +208,13 @@ def test_lammps_errors_fail_the_rule_with_lammps_error_line(tmp_path):
     assert [p.name for p in work.glob(f"{RUN}/atoms.part*.dump")]  # the partial data is kept aside
 
 
-
 # --------------------------------------------------------------------------
 # 2. checkpoints: kill and resume
 # --------------------------------------------------------------------------
 @pytest.mark.parametrize("after", [1, 2])
-def test_killed_run_resumes_from_newest_checkpoint(after, long_cfg, prepared_packing, reference, tmp_path):
+def test_killed_run_resumes_from_newest_checkpoint(
+    after, long_cfg, prepared_packing, reference, tmp_path
+):
     run_dir = tmp_path / "run"
     proc = _start_shear(long_cfg, prepared_packing, run_dir)
     _kill_group_when(proc, lambda: _n_checkpoints(run_dir) >= after)
@@ -216,17 +225,23 @@ def test_killed_run_resumes_from_newest_checkpoint(after, long_cfg, prepared_pac
 
     meta = runs.shear(long_cfg, prepared_packing, run_dir, **LONG)
     assert meta["resumed_at_steps"] == [newest] == [after * meta["checkpoint_every"]]
-    assert sorted(p.name for p in run_dir.iterdir() if "part" in p.name and "log" not in p.name) == []
+    assert (
+        sorted(p.name for p in run_dir.iterdir() if "part" in p.name and "log" not in p.name) == []
+    )
     assert not checkpoints.list_checkpoints(run_dir)
     result = _compare_with_reference(reference, run_dir, long_cfg, newest)
     print(f"kill after checkpoint {after} (step {newest}):", result)
 
 
-def test_resume_survives_a_second_kill_and_a_failed_attempt(long_cfg, prepared_packing, reference, tmp_path):
+def test_resume_survives_a_second_kill_and_a_failed_attempt(
+    long_cfg, prepared_packing, reference, tmp_path
+):
     """Before the fix, a resumed attempt killed before its own first checkpoint made the next
     call start the whole run afresh."""
     run_dir = tmp_path / "run"
-    _kill_group_when(_start_shear(long_cfg, prepared_packing, run_dir), lambda: _n_checkpoints(run_dir) >= 1)
+    _kill_group_when(
+        _start_shear(long_cfg, prepared_packing, run_dir), lambda: _n_checkpoints(run_dir) >= 1
+    )
     step = checkpoints.list_checkpoints(run_dir)[-1][0]
     every = rundir.read_meta(reference)["sample_every"]
     # an attempt that dies at start-up (no frame written)
@@ -236,8 +251,10 @@ def test_resume_survives_a_second_kill_and_a_failed_attempt(long_cfg, prepared_p
         runs.shear(broken, prepared_packing, run_dir, **LONG)
     # an attempt killed after two frames of its own, before its first checkpoint
     part1 = run_dir / checkpoints.segment_name("atoms", 1)
-    _kill_group_when(_start_shear(long_cfg, prepared_packing, run_dir),
-                     lambda: part1.exists() and (checkpoints.last_complete_step(part1) or 0) >= step + every)
+    _kill_group_when(
+        _start_shear(long_cfg, prepared_packing, run_dir),
+        lambda: part1.exists() and (checkpoints.last_complete_step(part1) or 0) >= step + every,
+    )
     assert _n_checkpoints(run_dir) == 1
     meta = runs.shear(long_cfg, prepared_packing, run_dir, **LONG)
     assert meta["resumed_at_steps"] == [step, step]
@@ -247,7 +264,9 @@ def test_resume_survives_a_second_kill_and_a_failed_attempt(long_cfg, prepared_p
 def test_truncated_checkpoint_is_skipped(long_cfg, prepared_packing, tmp_path):
     """A checkpoint cut short (killed while LAMMPS wrote it) is not resumed from."""
     run_dir = tmp_path / "run"
-    _kill_group_when(_start_shear(long_cfg, prepared_packing, run_dir), lambda: _n_checkpoints(run_dir) >= 2)
+    _kill_group_when(
+        _start_shear(long_cfg, prepared_packing, run_dir), lambda: _n_checkpoints(run_dir) >= 2
+    )
     (first, _), (_, newest) = checkpoints.list_checkpoints(run_dir)[:2]
     data = newest.read_bytes()
     newest.write_bytes(data[: len(data) // 2])
@@ -257,11 +276,15 @@ def test_truncated_checkpoint_is_skipped(long_cfg, prepared_packing, tmp_path):
 
 
 @pytest.mark.parametrize("change", ["mu", "template"])
-def test_changed_config_or_template_after_a_kill_starts_afresh(change, long_cfg, prepared_packing, tmp_path):
+def test_changed_config_or_template_after_a_kill_starts_afresh(
+    change, long_cfg, prepared_packing, tmp_path
+):
     """A run whose config (here mu) or template changed after a crash never continues the old
     trajectory (before the fix it did, under the new meta.json)."""
     run_dir = tmp_path / "run"
-    _kill_group_when(_start_shear(long_cfg, prepared_packing, run_dir), lambda: _n_checkpoints(run_dir) >= 1)
+    _kill_group_when(
+        _start_shear(long_cfg, prepared_packing, run_dir), lambda: _n_checkpoints(run_dir) >= 1
+    )
     changed = copy.deepcopy(long_cfg)
     if change == "mu":
         changed["contact"]["mu"] = 0.3
@@ -282,18 +305,33 @@ def test_snakemake_killed_during_shear_resumes_after_unlock(tmp_path):
     cfgfile = _study_config(tmp_path / "cfg.yaml")
     run_dir = work / RUN
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
-    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO_ROOT / "Snakefile"),
-           "--directory", str(work), "--configfile", str(cfgfile), "--cores", "1", f"{RUN}/meta.json"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "snakemake",
+        "--snakefile",
+        str(REPO_ROOT / "Snakefile"),
+        "--directory",
+        str(work),
+        "--configfile",
+        str(cfgfile),
+        "--cores",
+        "1",
+        f"{RUN}/meta.json",
+    ]
     log = open(tmp_path / "killed.out", "w")
-    proc = subprocess.Popen(cmd, cwd=REPO_ROOT, env=env, stdout=log, stderr=subprocess.STDOUT,
-                            start_new_session=True)
+    proc = subprocess.Popen(
+        cmd, cwd=REPO_ROOT, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True
+    )
     _kill_group_when(proc, lambda: _n_checkpoints(run_dir) >= 1)
     log.close()
     _assert_not_complete(run_dir)
     step = checkpoints.list_checkpoints(run_dir)[-1][0]
 
     # Snakemake's lock outlives a SIGKILL: the next call refuses until --unlock
-    proc = run_snakemake(work, "--configfile", str(cfgfile), "--cores", "1", f"{RUN}/meta.json", check=False)
+    proc = run_snakemake(
+        work, "--configfile", str(cfgfile), "--cores", "1", f"{RUN}/meta.json", check=False
+    )
     assert proc.returncode != 0
     assert "Directory cannot be locked" in proc.stdout + proc.stderr
     run_snakemake(work, "--unlock", "--configfile", str(cfgfile))
@@ -311,7 +349,9 @@ def _gunzip(path: Path) -> bytes:
 
 
 def test_same_seed_same_dumps_and_tables_other_seed_differs(tiny_config, sheared_run, tmp_path):
-    shear_args = dict(v_wall=1.0, strain=0.5, max_time=2.0, protocol="steady")  # as the sheared_run fixture
+    shear_args = dict(
+        v_wall=1.0, strain=0.5, max_time=2.0, protocol="steady"
+    )  # as the sheared_run fixture
     out = {}
     for seed in (1, 2):
         runs.prepare(tiny_config, 0.82, seed, tmp_path / f"p{seed}")
@@ -330,7 +370,9 @@ def test_same_seed_same_dumps_and_tables_other_seed_differs(tiny_config, sheared
     assert (out[1] / "system.csv").read_bytes() == (tmp_path / "ref_system.csv").read_bytes()
     assert (out[2] / "system.csv").read_bytes() != (tmp_path / "ref_system.csv").read_bytes()
     first = [next(readers.iter_atom_frames(out[s] / rundir.ATOMS_DUMP)) for s in (1, 2)]
-    assert not np.array_equal(first[0].radius, first[1].radius)  # another packing, not only other velocities
+    assert not np.array_equal(
+        first[0].radius, first[1].radius
+    )  # another packing, not only other velocities
 
 
 # --------------------------------------------------------------------------
@@ -375,27 +417,40 @@ def test_energy_is_conserved_without_damping_and_friction(tiny_config, prepared_
     assert contact.gamma_n == 0.0 and contact.gamma_t == 0.0
     n_steps = int(round(10.0 / contact.dt))
     script = tmp_path / "in.energy.lmp"
-    script.write_text(ENERGY_SCRIPT.format(
-        restart=(prepared_packing / rundir.PACKING_RESTART).resolve(), k_n=contact.k_n, gamma_n=contact.gamma_n,
-        mu=contact.mu, dt=contact.dt, every=n_steps // 50, n_steps=n_steps))
+    script.write_text(
+        ENERGY_SCRIPT.format(
+            restart=(prepared_packing / rundir.PACKING_RESTART).resolve(),
+            k_n=contact.k_n,
+            gamma_n=contact.gamma_n,
+            mu=contact.mu,
+            dt=contact.dt,
+            every=n_steps // 50,
+            n_steps=n_steps,
+        )
+    )
     run_lammps(script, {}, tmp_path)
     energy, elastic = [], []
-    for af, cf in zip(readers.iter_atom_frames(tmp_path / "atoms.dump"),
-                      readers.iter_contact_frames(tmp_path / "contacts.dump")):
+    for af, cf in zip(
+        readers.iter_atom_frames(tmp_path / "atoms.dump"),
+        readers.iter_contact_frames(tmp_path / "contacts.dump"),
+    ):
         assert af.timestep == cf.timestep
         moving = af.type == readers.TYPE_FLOW
-        e_kin = energies.kinetic_energy(af.mass[moving], af.radius[moving], af.vx[moving],
-                                        af.vy[moving], af.omegaz[moving]).sum()
+        e_kin = energies.kinetic_energy(
+            af.mass[moving], af.radius[moving], af.vx[moving], af.vy[moving], af.omegaz[moving]
+        ).sum()
         x = contacts.compressions(af, cf)
         np.testing.assert_allclose(cf.fn, contact.k_n * x, rtol=1e-9, atol=1e-12)  # undamped spring
-        e_el = float(0.5 * contact.k_n * np.sum(x ** 2))
+        e_el = float(0.5 * contact.k_n * np.sum(x**2))
         energy.append(e_kin + e_el)
         elastic.append(e_el)
     energy = np.array(energy)
     assert len(energy) == 51
     assert max(elastic) > 0.1 * energy[0]  # a real test: a sizeable share of the energy is elastic
     deviation = float(np.abs(energy - energy[0]).max() / energy[0])
-    print(f"dt = t_c/50, 10 tau: max |dE|/E0 = {deviation:.2e}, end drift {(energy[-1] - energy[0]) / energy[0]:.2e}")
+    print(
+        f"dt = t_c/50, 10 tau: max |dE|/E0 = {deviation:.2e}, end drift {(energy[-1] - energy[0]) / energy[0]:.2e}"
+    )
     assert deviation < 3e-3
 
 
@@ -420,8 +475,9 @@ def test_damaged_real_dumps_are_refused_naming_file_and_frame(tiny_config, shear
         tables.analyze_run(dropped, tiny_config["analysis"])
 
 
-def test_editing_a_template_during_a_run_does_not_touch_the_run(long_cfg, prepared_packing, reference,
-                                                                tmp_path):
+def test_editing_a_template_during_a_run_does_not_touch_the_run(
+    long_cfg, prepared_packing, reference, tmp_path
+):
     """LAMMPS reads its input while it runs; the runner runs a staged copy, so an edit of the
     template in the middle of a run (a user changing the study) leaves the run intact."""
     templates = tmp_path / "templates"

@@ -32,13 +32,27 @@ pytestmark = pytest.mark.slow
 
 # What the copy needs to run the workflow (tracked or not yet tracked; "profiles" only if
 # present); results, .git and .venv are left behind.
-COPIED = ["analysis", "simulation", "workflow", "lammps_inputs", "config", "tests/configs",
-          "Snakefile", "profiles"]
+COPIED = [
+    "analysis",
+    "simulation",
+    "workflow",
+    "lammps_inputs",
+    "config",
+    "tests/configs",
+    "Snakefile",
+    "profiles",
+]
 MARKER = "# test_rerun.py: edit"
 
 LAMMPS_RULES = {"prepare", "shear", "ramp"}
-POST_RULES = {"analyze", "aggregate_steady", "aggregate_sweeps", "aggregate_ramp",
-              "energy_distributions", "figure"}
+POST_RULES = {
+    "analyze",
+    "aggregate_steady",
+    "aggregate_sweeps",
+    "aggregate_ramp",
+    "energy_distributions",
+    "figure",
+}
 PARAMS_CHANGED = "Params have changed since last execution"
 INPUT_UPDATED = "Input files updated by another job"
 NOTHING = "Nothing to be done"
@@ -53,10 +67,25 @@ class Study:
     def snakemake(self, *args: str) -> str:
         """Run the copy's Snakefile in the copy; return stdout + stderr."""
         proc = subprocess.run(
-            [sys.executable, "-m", "snakemake", "--snakefile", str(self.root / "Snakefile"),
-             "--directory", str(self.root), "--cores", "2",
-             "--configfile", str(self.root / TINY_CONFIG.relative_to(REPO_ROOT)), *args],
-            cwd=self.root, env=self.env, capture_output=True, text=True)
+            [
+                sys.executable,
+                "-m",
+                "snakemake",
+                "--snakefile",
+                str(self.root / "Snakefile"),
+                "--directory",
+                str(self.root),
+                "--cores",
+                "2",
+                "--configfile",
+                str(self.root / TINY_CONFIG.relative_to(REPO_ROOT)),
+                *args,
+            ],
+            cwd=self.root,
+            env=self.env,
+            capture_output=True,
+            text=True,
+        )
         out = proc.stdout + proc.stderr
         assert proc.returncode == 0, f"snakemake {' '.join(args)} failed:\n{out[-6000:]}"
         return out
@@ -72,7 +101,7 @@ def job_stats(out: str) -> dict[str, int]:
     assert starts, f"no 'Job stats:' table in:\n{out[-4000:]}"
     counts: dict[str, int] = {}
     total = None
-    for line in lines[starts[0] + 1:]:
+    for line in lines[starts[0] + 1 :]:
         parts = line.split()
         if not parts or set(line.strip()) <= {"-", " "} or parts == ["job", "count"]:
             if counts or total is not None:
@@ -98,7 +127,7 @@ def job_reasons(out: str) -> list[tuple[str, str]]:
         if m:
             jobs.append([m.group(1), ""])
         elif jobs and line.strip().startswith("reason:") and not jobs[-1][1]:
-            jobs[-1][1] = line.strip()[len("reason:"):].strip()
+            jobs[-1][1] = line.strip()[len("reason:") :].strip()
     return [(rule, reason) for rule, reason in jobs]
 
 
@@ -131,13 +160,19 @@ def study(tmp_path_factory) -> Study:
         if not src.exists():
             assert name == "profiles", f"{src} is missing"
         elif src.is_dir():
-            shutil.copytree(src, dst, ignore=shutil.ignore_patterns("__pycache__", "*.pyc",
-                                                                    ".ipynb_checkpoints"))
+            shutil.copytree(
+                src,
+                dst,
+                ignore=shutil.ignore_patterns("__pycache__", "*.pyc", ".ipynb_checkpoints"),
+            )
         else:
             dst.parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(src, dst)
-    env = dict(os.environ, PYTHONPATH=str(root),
-               PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
+    env = dict(
+        os.environ,
+        PYTHONPATH=str(root),
+        PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}",
+    )
     s = Study(root, env, {})
     s.full = job_stats(s.snakemake())
     yield s
@@ -163,15 +198,23 @@ def edited(study: Study, relpath: str, line: str = MARKER + "\n"):
 
 
 def test_copy_imports_resolve_to_the_copy(study):
-    code = ("import analysis, simulation.config, simulation.provenance as p; "
-            "print(analysis.__file__); print(simulation.config.__file__); "
-            "print(p.__file__); print(simulation.config.template_dir({'lammps': "
-            "{'templates': 'lammps_inputs'}}))")
+    code = (
+        "import analysis, simulation.config, simulation.provenance as p; "
+        "print(analysis.__file__); print(simulation.config.__file__); "
+        "print(p.__file__); print(simulation.config.template_dir({'lammps': "
+        "{'templates': 'lammps_inputs'}}))"
+    )
     # in the copy (where Snakemake and its jobs run) and elsewhere: PYTHONPATH, not the
     # working directory, is what beats the editable install
     for cwd in (study.root, study.root.parent):
-        proc = subprocess.run([sys.executable, "-c", code], cwd=cwd, env=study.env,
-                              capture_output=True, text=True, check=True)
+        proc = subprocess.run(
+            [sys.executable, "-c", code],
+            cwd=cwd,
+            env=study.env,
+            capture_output=True,
+            text=True,
+            check=True,
+        )
         paths = [Path(p) for p in proc.stdout.split()]
         assert len(paths) == 4, proc.stdout
         for p in paths:
@@ -231,8 +274,9 @@ def test_analysis_edit_reruns_postprocessing_only(study):
                 assert PARAMS_CHANGED in reason, (rule, reason)
 
 
-@pytest.mark.parametrize("rules", [["aggregate_steady", "aggregate_sweeps", "aggregate_ramp"],
-                                   ["figure"]])
+@pytest.mark.parametrize(
+    "rules", [["aggregate_steady", "aggregate_sweeps", "aggregate_ramp"], ["figure"]]
+)
 def test_analysis_edit_reruns_each_postprocessing_rule_by_its_own_params(study, rules):
     # In the full dry run the aggregates and figures are planned because their inputs are
     # (re)made; allowing only these rules shows that their own ``code`` digest reruns them.
@@ -247,8 +291,10 @@ def test_analysis_edit_reruns_each_postprocessing_rule_by_its_own_params(study, 
 
 
 def test_touching_files_plans_nothing(study):
-    paths = [study.root / "lammps_inputs" / name
-             for name in ("in.prepare.lmp", "in.shear.lmp", "in.ramp.lmp")]
+    paths = [
+        study.root / "lammps_inputs" / name
+        for name in ("in.prepare.lmp", "in.shear.lmp", "in.ramp.lmp")
+    ]
     paths += sorted((study.root / "analysis").glob("*.py"))
     for path in paths:
         st = path.stat()

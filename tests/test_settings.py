@@ -57,22 +57,34 @@ def test_unknown_key_is_refused_by_name():
         settings.resolve({"cell_widht": 3.0})
 
 
-@pytest.mark.parametrize("key, value", [
-    ("cell_width", 0.0), ("x_bins", 0), ("window_frames", 0), ("transient_fraction", 1.0),
-    ("du2", "nonsense"), ("tm_form", "nonsense"), ("slow_fraction", 0.0), ("steady_sigma", -1.0),
-])
+@pytest.mark.parametrize(
+    "key, value",
+    [
+        ("cell_width", 0.0),
+        ("x_bins", 0),
+        ("window_frames", 0),
+        ("transient_fraction", 1.0),
+        ("du2", "nonsense"),
+        ("tm_form", "nonsense"),
+        ("slow_fraction", 0.0),
+        ("steady_sigma", -1.0),
+    ],
+)
 def test_out_of_range_value_is_refused_by_name(key, value):
     with pytest.raises(ValueError, match=rf"analysis\.{key}\b"):
         settings.resolve({key: value})
 
 
 def test_analysis_imports_no_run_control():
-    code = ("import sys, analysis.readers, analysis.energies, analysis.thermo, analysis.tables, "
-            "analysis.aggregate, analysis.figures, analysis.reproduction; "
-            "print(sorted(m for m in sys.modules "
-            "if m.split('.')[0] in ('simulation','jsonschema','yaml','snakemake')))")
-    proc = subprocess.run([sys.executable, "-c", code], cwd=REPO_ROOT, capture_output=True,
-                          text=True, check=True)
+    code = (
+        "import sys, analysis.readers, analysis.energies, analysis.thermo, analysis.tables, "
+        "analysis.aggregate, analysis.figures, analysis.reproduction; "
+        "print(sorted(m for m in sys.modules "
+        "if m.split('.')[0] in ('simulation','jsonschema','yaml','snakemake')))"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", code], cwd=REPO_ROOT, capture_output=True, text=True, check=True
+    )
     assert proc.stdout.strip() == "[]", proc.stdout + proc.stderr
 
 
@@ -90,15 +102,20 @@ def _imported_modules(path: Path) -> list[tuple[int, str]]:
 def test_no_analysis_file_imports_run_control():
     files = sorted(ANALYSIS_DIR.glob("*.py"))
     assert ANALYSIS_DIR / "settings.py" in files
-    offending = [f"{path.name}:{line} imports {module}"
-                 for path in files for line, module in _imported_modules(path)
-                 if module in FORBIDDEN_IMPORTS]
+    offending = [
+        f"{path.name}:{line} imports {module}"
+        for path in files
+        for line, module in _imported_modules(path)
+        if module in FORBIDDEN_IMPORTS
+    ]
     assert offending == []
 
 
 def test_import_scan_sees_nested_imports(tmp_path):
     """The static check also finds imports inside functions (and ignores relative ones)."""
     probe = tmp_path / "probe.py"
-    probe.write_text("from . import rundir\n"
-                     "def f():\n    import subprocess\n    from simulation.config import x\n")
+    probe.write_text(
+        "from . import rundir\n"
+        "def f():\n    import subprocess\n    from simulation.config import x\n"
+    )
     assert _imported_modules(probe) == [(3, "subprocess"), (4, "simulation")]

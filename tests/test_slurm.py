@@ -25,18 +25,19 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
+from conftest import REPO_ROOT, TINY_CONFIG
 
 from simulation import study
 from simulation.config import load_config
 
-from conftest import REPO_ROOT, TINY_CONFIG
-
 PROFILE = REPO_ROOT / "workflow" / "profiles" / "slurm"
 #: A hung status loop shows up as a timeout rather than a stuck CI job.
 TIMEOUT_S = 600
-HOW_TO_ENABLE = ("start a one-node cluster on localhost with `sudo .ci/slurm/start.sh` "
-                 "(Debian/Ubuntu, needs root and apt) and install the plugin with "
-                 "`pip install -e '.[slurm]'`")
+HOW_TO_ENABLE = (
+    "start a one-node cluster on localhost with `sudo .ci/slurm/start.sh` "
+    "(Debian/Ubuntu, needs root and apt) and install the plugin with "
+    "`pip install -e '.[slurm]'`"
+)
 
 
 def _cluster_problem() -> str | None:
@@ -47,7 +48,9 @@ def _cluster_problem() -> str | None:
         if shutil.which(tool) is None:
             return f"no `{tool}` on PATH (no SLURM client)"
     try:
-        proc = subprocess.run(["sinfo", "-h", "-o", "%t"], capture_output=True, text=True, timeout=10)
+        proc = subprocess.run(
+            ["sinfo", "-h", "-o", "%t"], capture_output=True, text=True, timeout=10
+        )
     except subprocess.TimeoutExpired:
         return "`sinfo` did not answer within 10 s (no slurmctld running?)"
     if proc.returncode != 0:
@@ -60,8 +63,10 @@ def _cluster_problem() -> str | None:
 
 _PROBLEM = _cluster_problem()
 pytestmark = [
-    pytest.mark.skipif(_PROBLEM is not None,
-                       reason=f"no SLURM cluster: {_PROBLEM}; to run these tests, {HOW_TO_ENABLE}"),
+    pytest.mark.skipif(
+        _PROBLEM is not None,
+        reason=f"no SLURM cluster: {_PROBLEM}; to run these tests, {HOW_TO_ENABLE}",
+    ),
     pytest.mark.slow,
 ]
 
@@ -76,8 +81,13 @@ def _accounting_enabled() -> bool:
 
 def _slurm_args() -> list[str]:
     """Executor options for this test cluster (a real cluster needs only the profile)."""
-    args = ["--profile", str(PROFILE), "--slurm-init-seconds-before-status-checks", "10",
-            "--slurm-no-account"]
+    args = [
+        "--profile",
+        str(PROFILE),
+        "--slurm-init-seconds-before-status-checks",
+        "10",
+        "--slurm-no-account",
+    ]
     if not _accounting_enabled():
         # no slurmdbd: sacct cannot see the jobs; squeue does for MinJobAge (300 s) after they end
         args += ["--slurm-status-command", "squeue"]
@@ -87,20 +97,34 @@ def _slurm_args() -> list[str]:
 def run_on_slurm(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
     """This project's Snakefile through the SLURM executor in ``workdir``, the venv's tools on PATH."""
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
-    cmd = [sys.executable, "-m", "snakemake", "--snakefile", str(REPO_ROOT / "Snakefile"),
-           "--directory", str(workdir), *_slurm_args(), *args]
+    cmd = [
+        sys.executable,
+        "-m",
+        "snakemake",
+        "--snakefile",
+        str(REPO_ROOT / "Snakefile"),
+        "--directory",
+        str(workdir),
+        *_slurm_args(),
+        *args,
+    ]
     t0 = time.monotonic()
     try:
-        proc = subprocess.run(cmd, cwd=REPO_ROOT, capture_output=True, text=True, env=env,
-                              timeout=TIMEOUT_S)
+        proc = subprocess.run(
+            cmd, cwd=REPO_ROOT, capture_output=True, text=True, env=env, timeout=TIMEOUT_S
+        )
     except subprocess.TimeoutExpired as exc:
         subprocess.run(["scancel", "--name", "snakemake"], capture_output=True)
-        raise AssertionError(f"snakemake on SLURM did not finish in {TIMEOUT_S} s (hung?):\n"
-                             f"{(exc.stdout or b'')[-4000:]!r}") from None
+        raise AssertionError(
+            f"snakemake on SLURM did not finish in {TIMEOUT_S} s (hung?):\n"
+            f"{(exc.stdout or b'')[-4000:]!r}"
+        ) from None
     proc.elapsed = time.monotonic() - t0
     if check and proc.returncode != 0:
-        raise AssertionError(f"snakemake on SLURM failed ({' '.join(args)}):\n"
-                             f"{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}")
+        raise AssertionError(
+            f"snakemake on SLURM failed ({' '.join(args)}):\n"
+            f"{proc.stdout[-4000:]}\n{proc.stderr[-4000:]}"
+        )
     return proc
 
 
@@ -126,7 +150,7 @@ def test_tiny_study_on_slurm_gives_the_local_tables(slurm_study, tiny_study):
     workdir, _ = slurm_study
     on_slurm, local = _tables(workdir), _tables(tiny_study)
     assert set(on_slurm) == set(local)
-    assert len(on_slurm) > len(study.TABLES)   # run tables too
+    assert len(on_slurm) > len(study.TABLES)  # run tables too
     for name, path in on_slurm.items():
         a, b = pd.read_csv(path), pd.read_csv(local[name])
         pd.testing.assert_frame_equal(a, b, check_exact=True, obj=name)
@@ -145,8 +169,15 @@ def test_two_rank_shear_job_runs_under_srun(tmp_path):
     overlay = tmp_path / "mpi.yaml"
     overlay.write_text(yaml.safe_dump({"lammps": {"ranks": 2, "launcher": "srun -n {ranks}"}}))
     run = "results/tiny/steady/nu~0.8/v~1/seed~1"
-    proc = run_on_slurm(tmp_path, f"{run}/meta.json", "--retries", "0",
-                        "--configfile", str(TINY_CONFIG), str(overlay))
+    proc = run_on_slurm(
+        tmp_path,
+        f"{run}/meta.json",
+        "--retries",
+        "0",
+        "--configfile",
+        str(TINY_CONFIG),
+        str(overlay),
+    )
     log = (tmp_path / run / "log.lammps").read_text()
     assert "with 2 MPI tasks" in log, log[-2000:]
     assert json.loads((tmp_path / run / "meta.json").read_text())["ranks"] == 2
@@ -156,7 +187,7 @@ def test_two_rank_shear_job_runs_under_srun(tmp_path):
     ids = re.findall(r"submitted with SLURM jobid (\d+) \(log: \S*rule_shear", out)
     assert len(ids) == 1, out[-3000:]
     job = subprocess.run(["scontrol", "show", "job", ids[0]], capture_output=True, text=True).stdout
-    if job:   # finished jobs stay visible for MinJobAge seconds
+    if job:  # finished jobs stay visible for MinJobAge seconds
         assert "NumTasks=2" in job and "CPUs/Task=1" in job, job
 
 
@@ -173,8 +204,16 @@ def test_failing_job_is_reported_failed(tmp_path):
     overlay = tmp_path / "broken.yaml"
     overlay.write_text(yaml.safe_dump({"lammps": {"templates": str(templates)}}))
     run = "results/tiny/steady/nu~0.8/v~1/seed~1"
-    proc = run_on_slurm(tmp_path, f"{run}/meta.json", "--retries", "0",
-                        "--configfile", str(TINY_CONFIG), str(overlay), check=False)
+    proc = run_on_slurm(
+        tmp_path,
+        f"{run}/meta.json",
+        "--retries",
+        "0",
+        "--configfile",
+        str(TINY_CONFIG),
+        str(overlay),
+        check=False,
+    )
     out = proc.stdout + proc.stderr
     assert proc.returncode != 0, out[-3000:]
     assert "Error in rule shear" in out, out[-3000:]

@@ -31,7 +31,7 @@ def read_dump_gz(path: str | Path) -> list[dict]:
         step, n = int(lines[k + 1]), int(lines[k + 3])
         box = np.array([[float(v) for v in lines[k + 5 + i].split()[:2]] for i in range(3)])
         cols = lines[k + 8].split()[2:]
-        data = np.array([ln.split() for ln in lines[k + 9:k + 9 + n]], dtype=float)
+        data = np.array([ln.split() for ln in lines[k + 9 : k + 9 + n]], dtype=float)
         frame = {"step": step, "box": box}
         frame.update({c: data[:, i] for i, c in enumerate(cols)})
         frames.append(frame)
@@ -87,8 +87,9 @@ def test_prepare_reaches_target_nu(tiny_config, prepared_packing):
     np.testing.assert_allclose(snap["mass"], 4.0 * snap["radius"] ** 2, rtol=1e-12)
     np.testing.assert_allclose(2 * snap["radius"][t != FLOW], L_x / n_wall, rtol=1e-12)
     # the walls are rows of touching disks, the top one exactly above the bottom one
-    np.testing.assert_allclose(np.sort(snap["x"][t == BOTTOM]), np.sort(snap["x"][t == TOP]),
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        np.sort(snap["x"][t == BOTTOM]), np.sort(snap["x"][t == TOP]), atol=1e-12
+    )
     assert np.ptp(snap["y"][t == BOTTOM]) == 0.0 and np.ptp(snap["y"][t == TOP]) == 0.0
 
 
@@ -135,16 +136,18 @@ def test_shear_frames_and_sampling(shear_frames):
     assert steps == list(range(0, meta["n_steps"] + 1, meta["sample_every"]))
     assert len(frames) == meta["n_frames"]
     for f in frames:
-        assert len(f["id"]) == meta["n_flow"] + 2 * meta["n_wall"]   # nothing lost
+        assert len(f["id"]) == meta["n_flow"] + 2 * meta["n_wall"]  # nothing lost
         assert np.all(f["z"] == 0.0) and np.all(f["vz"] == 0.0)
 
 
 def test_shear_bottom_wall_never_moves(shear_frames, prepared_packing):
     meta, frames = shear_frames
-    snap = read_dump_gz(prepared_packing / rundir.read_meta(prepared_packing)["files"]["snapshot"])[0]
+    snap = read_dump_gz(prepared_packing / rundir.read_meta(prepared_packing)["files"]["snapshot"])[
+        0
+    ]
     bottom = snap["type"] == BOTTOM
     for f in frames:
-        assert np.array_equal(f["id"], snap["id"])                  # sorted by id
+        assert np.array_equal(f["id"], snap["id"])  # sorted by id
         b = f["type"] == BOTTOM
         assert np.array_equal(f["x"][b], snap["x"][bottom])
         assert np.array_equal(f["y"][b], snap["y"][bottom])
@@ -156,7 +159,7 @@ def test_shear_top_wall_moves_at_v(shear_frames):
     meta, frames = shear_frames
     v, L_x = meta["v_wall"], meta["L_x"]
     step_dx = v * meta["dt"] * meta["sample_every"]
-    assert step_dx > 0.01                       # a real displacement, not round-off
+    assert step_dx > 0.01  # a real displacement, not round-off
     for prev, cur in zip(frames, frames[1:]):
         top = cur["type"] == TOP
         dx = np.mod(cur["x"][top] - prev["x"][top] - step_dx + 0.5 * L_x, L_x) - 0.5 * L_x
@@ -198,15 +201,30 @@ def test_ramp_reaches_nu_end(tiny_config, ramp_run):
 # ---------------------------------------------------------------------------
 # meta.json and the variables handed to LAMMPS
 # ---------------------------------------------------------------------------
-COMMON_KEYS = {"k_n", "gamma_n", "gamma_t", "mu", "e_n", "dt", "n_flow", "L_x", "H", "nu",
-               "seed", "lammps_version", "files"}
+COMMON_KEYS = {
+    "k_n",
+    "gamma_n",
+    "gamma_t",
+    "mu",
+    "e_n",
+    "dt",
+    "n_flow",
+    "L_x",
+    "H",
+    "nu",
+    "seed",
+    "lammps_version",
+    "files",
+}
 
 
 def test_meta_json_records_the_run(tiny_config, prepared_packing, sheared_run, ramp_run):
     model = params.ContactModel.from_config(tiny_config["contact"])
-    for run_dir, extra in ((prepared_packing, {"nu_target"}),
-                           (sheared_run, {"v_wall", "sample_every", "n_steps", "strain"}),
-                           (ramp_run, {"v_wall", "sample_every", "nu_end", "vy_wall"})):
+    for run_dir, extra in (
+        (prepared_packing, {"nu_target"}),
+        (sheared_run, {"v_wall", "sample_every", "n_steps", "strain"}),
+        (ramp_run, {"v_wall", "sample_every", "nu_end", "vy_wall"}),
+    ):
         meta = rundir.read_meta(run_dir)
         missing = (COMMON_KEYS | extra) - set(meta)
         assert not missing, f"{run_dir}: meta.json lacks {missing}"
@@ -230,10 +248,12 @@ def test_prepare_passes_exactly_the_template_variables(tiny_config):
     assert set(variables) == set(declared)
 
 
-@pytest.mark.parametrize("fixture, template", [("sheared_run", "in.shear.lmp"),
-                                                ("ramp_run", "in.ramp.lmp")])
-def test_shear_and_ramp_pass_exactly_the_template_variables(request, tiny_config, fixture,
-                                                            template):
+@pytest.mark.parametrize(
+    "fixture, template", [("sheared_run", "in.shear.lmp"), ("ramp_run", "in.ramp.lmp")]
+)
+def test_shear_and_ramp_pass_exactly_the_template_variables(
+    request, tiny_config, fixture, template
+):
     meta = rundir.read_meta(request.getfixturevalue(fixture))
     declared = template_variables(config.template_dir(tiny_config) / template)
     assert set(meta["lammps_variables"]) == set(declared)
@@ -243,6 +263,7 @@ def test_lammps_used_the_passed_contact_law(tiny_config, sheared_run):
     """The log echoes the pair_style and timestep with the passed values (17 digits)."""
     meta = rundir.read_meta(sheared_run)
     log = (sheared_run / meta["files"]["log"]).read_text()
-    assert (f"pair_style     gran/hooke {meta['k_n']!r} NULL {meta['gamma_n']!r} NULL "
-            f"{meta['mu']!r} 1") in log
+    assert (
+        f"pair_style     gran/hooke {meta['k_n']!r} NULL {meta['gamma_n']!r} NULL {meta['mu']!r} 1"
+    ) in log
     assert f"timestep       {meta['dt']!r}" in log

@@ -64,8 +64,9 @@ def test_g_matches_pymbar_loop(n):
 
 
 def test_g_white_noise_close_to_one():
-    gs = [statistical_inefficiency(np.random.default_rng(s).standard_normal(10_000))
-          for s in range(5)]
+    gs = [
+        statistical_inefficiency(np.random.default_rng(s).standard_normal(10_000)) for s in range(5)
+    ]
     assert all(g >= 1.0 for g in gs)
     assert np.mean(gs) == pytest.approx(1.0, abs=0.05)
 
@@ -182,8 +183,13 @@ def test_drift_nan_and_inf_ignored():
 
 
 def test_drift_too_few_points_gives_nans():
-    for x, y in [([], []), ([1.0], [2.0]), ([1.0, 2.0], [2.0, 3.0]),
-                 ([1.0, 2.0, 3.0], [np.nan, 1.0, 2.0]), ([1.0, 1.0, 1.0], [1.0, 2.0, 3.0])]:
+    for x, y in [
+        ([], []),
+        ([1.0], [2.0]),
+        ([1.0, 2.0], [2.0, 3.0]),
+        ([1.0, 2.0, 3.0], [np.nan, 1.0, 2.0]),
+        ([1.0, 1.0, 1.0], [1.0, 2.0, 3.0]),
+    ]:
         r = drift_test(x, y)
         assert all(math.isnan(v) for v in (r.slope, r.slope_err, r.t, r.drift, r.drift_err))
     assert drift_test([1.0, 2.0], [2.0, 3.0]).n == 2
@@ -260,7 +266,8 @@ def test_stationarity_keys_and_values():
     df = stationary_frame(1, quantities=DEFAULT_QUANTITIES)
     out = stationarity(df)
     expected = {"steady", "n_windows_tested"} | {
-        f"drift_{q}{s}" for q in DEFAULT_QUANTITIES for s in ("", "_err", "_t")}
+        f"drift_{q}{s}" for q in DEFAULT_QUANTITIES for s in ("", "_err", "_t")
+    }
     assert set(out) == expected
     assert isinstance(out["steady"], bool)
     assert out["n_windows_tested"] == 40
@@ -271,8 +278,13 @@ def test_stationarity_keys_and_values():
 
 
 def test_stationarity_too_few_windows():
-    data = {"strain": [0.1, 0.2], "U": [1.0, 2.0], "T_g": [1.0, 1.0],
-            "E_e": [3.0, 1.0], "T_k": [0.5, 0.6]}
+    data = {
+        "strain": [0.1, 0.2],
+        "U": [1.0, 2.0],
+        "T_g": [1.0, 1.0],
+        "E_e": [3.0, 1.0],
+        "T_k": [0.5, 0.6],
+    }
     out = stationarity(data)
     assert out["steady"] is False
     assert out["n_windows_tested"] == 2

@@ -7,11 +7,35 @@ import pandas as pd
 import pytest
 
 from analysis import contacts, distributions, readers, rundir, tables
-from simulation import runs
 
-CELL_COLUMNS = ["window", "t_start", "t_end", "strain", "nu", "cell", "x_bin", "y_lo", "y_hi", "n_particles",
-                "n_c", "x_mean", "T_k", "E_e", "E_e_mean", "T_e", "T_g", "E_kin", "U", "E_kin_comoving",
-                "U_lab", "dU2_lab", "U_comoving", "dU2_comoving", "U_system", "dU2_system"]
+CELL_COLUMNS = [
+    "window",
+    "t_start",
+    "t_end",
+    "strain",
+    "nu",
+    "cell",
+    "x_bin",
+    "y_lo",
+    "y_hi",
+    "n_particles",
+    "n_c",
+    "x_mean",
+    "T_k",
+    "E_e",
+    "E_e_mean",
+    "T_e",
+    "T_g",
+    "E_kin",
+    "U",
+    "E_kin_comoving",
+    "U_lab",
+    "dU2_lab",
+    "U_comoving",
+    "dU2_comoving",
+    "U_system",
+    "dU2_system",
+]
 SYSTEM_ID = ["protocol", "nu", "v_wall", "seed", "strain", "n_windows"]
 
 
@@ -39,7 +63,9 @@ def test_real_run_tables_are_sane(analysed, sheared_run, tiny_config):
     np.testing.assert_allclose(cells_df.groupby("window")["n_particles"].sum(), meta["n_flow"])
     n_y = max(1, round(meta["H"] / tiny_config["analysis"]["cell_width"]))
     assert cells_df["cell"].nunique() == n_y
-    np.testing.assert_allclose(cells_df.groupby("window")["y_hi"].max(), cells_df.groupby("window")["H"].first())
+    np.testing.assert_allclose(
+        cells_df.groupby("window")["y_hi"].max(), cells_df.groupby("window")["H"].first()
+    )
     assert (cells_df["t_end"] > cells_df["t_start"]).all()
     row = system_df.iloc[0]
     assert set(SYSTEM_ID) <= set(system_df.columns)
@@ -68,11 +94,15 @@ def test_system_timeseries_matches_system_row(analysed):
     assert (row["dU2"], row["U_cv"]) == (row["dU2_comoving"], row["U_comoving"])
     # particle weighting by hand for window 0
     w0 = cells_df[cells_df["window"] == 0]
-    assert all_windows["T_e"].iloc[0] == pytest.approx(np.average(w0["T_e"], weights=w0["n_particles"]))
+    assert all_windows["T_e"].iloc[0] == pytest.approx(
+        np.average(w0["T_e"], weights=w0["n_particles"])
+    )
 
 
 def test_mdanalysis_backend_gives_identical_tables(analysed, sheared_run, tiny_config):
-    cells_df, system_df = tables.analyze_run(sheared_run, tiny_config["analysis"], backend="mdanalysis")
+    cells_df, system_df = tables.analyze_run(
+        sheared_run, tiny_config["analysis"], backend="mdanalysis"
+    )
     pd.testing.assert_frame_equal(cells_df, analysed[0])
     pd.testing.assert_frame_equal(system_df, analysed[1])
 
@@ -85,7 +115,12 @@ def test_distribution_means_equal_table_values(analysed, sheared_run, tiny_confi
     assert mom.loc["e_kin", "mean"] == pytest.approx(sys_row["T_k"], rel=1e-9)
     assert mom.loc["e_el", "mean"] == pytest.approx(sys_row["E_e"], rel=1e-9)
     n = mom.loc["e_kin", "n"]
-    assert n == sys_row["n_windows"] * tiny_config["analysis"]["window_frames"] * rundir.read_meta(sheared_run)["n_flow"]
+    assert (
+        n
+        == sys_row["n_windows"]
+        * tiny_config["analysis"]["window_frames"]
+        * rundir.read_meta(sheared_run)["n_flow"]
+    )
     kin = hist[hist["quantity"] == "e_kin"]
     assert kin["count"].sum() + mom.loc["e_kin", "underflow"] + mom.loc["e_kin", "overflow"] == n
     assert np.isfinite(mom["excess_kurtosis"]).all()
@@ -101,6 +136,7 @@ def test_write_read_round_trip_is_exact_and_atomic(analysed, tmp_path):
     class Boom(pd.DataFrame):
         def to_csv(self, *a, **k):
             raise RuntimeError("disk full")
+
     with pytest.raises(RuntimeError):
         tables.write_table(Boom(system_df), tmp_path / "out" / "system.csv")
     assert [p.name for p in path.parent.iterdir()] == ["cells.csv"]

@@ -92,10 +92,18 @@ def test_lammps_sees_the_parsed_defaults(tmp_path, name):
     lines += [f'print "DEFAULT {var}=${{{var}}}"' for var in defaults]
     (tmp_path / "in.defaults").write_text("\n".join(lines) + "\n")
     # plain lmp without any -var (run_lammps would pass template_dir)
-    proc = subprocess.run([resolve_executable("lmp"), "-in", "in.defaults", "-log", "none",
-                           "-nocite"], cwd=tmp_path, capture_output=True, text=True, check=True)
-    printed = dict(line.split(" ", 1)[1].split("=", 1)
-                   for line in proc.stdout.splitlines() if line.startswith("DEFAULT "))
+    proc = subprocess.run(
+        [resolve_executable("lmp"), "-in", "in.defaults", "-log", "none", "-nocite"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    printed = dict(
+        line.split(" ", 1)[1].split("=", 1)
+        for line in proc.stdout.splitlines()
+        if line.startswith("DEFAULT ")
+    )
     assert printed == defaults
 
 
@@ -114,13 +122,15 @@ def test_prepare_defaults_are_the_workflows_values():
             value = _number(text)
             assert value is not None, f"{var}: default {text!r} is not a number"
             assert value == pytest.approx(float(expected), rel=1e-12, abs=0.0), (
-                f"in.prepare.lmp default {var} = {text}, workflow passes {expected!r}")
+                f"in.prepare.lmp default {var} = {text}, workflow passes {expected!r}"
+            )
             if isinstance(expected, int):
                 assert re.fullmatch(r"[+-]?\d+", text), f"{var}: integer default written as {text}"
             compared += 1
         else:
             assert text == str(expected), (
-                f"in.prepare.lmp default {var} = {text}, workflow passes {expected!r}")
+                f"in.prepare.lmp default {var} = {text}, workflow passes {expected!r}"
+            )
     assert compared >= 20
 
 
@@ -130,13 +140,19 @@ def test_prepare_defaults_are_the_workflows_values():
 @pytest.mark.parametrize("name", TEMPLATES)
 def test_contact_defaults_are_the_schemas(name):
     model, skin = _schema_contact()
-    expected = {"k_n": model.k_n, "gamma_n": model.gamma_n, "mu": model.mu, "dt": model.dt,
-                "skin": skin}
+    expected = {
+        "k_n": model.k_n,
+        "gamma_n": model.gamma_n,
+        "mu": model.mu,
+        "dt": model.dt,
+        "skin": skin,
+    }
     defaults = index_defaults(TEMPLATE_DIR / name)
     for var in CONTACT_VARIABLES:
         value = _number(defaults[var])
         assert value == pytest.approx(expected[var], rel=1e-12, abs=0.0), (
-            f"{name}: default {var} = {defaults[var]}, schema's contact model {expected[var]!r}")
+            f"{name}: default {var} = {defaults[var]}, schema's contact model {expected[var]!r}"
+        )
 
 
 def test_ramp_takes_its_contact_model_from_the_included_shear_template():
@@ -183,14 +199,16 @@ def test_template_defaults_give_the_stated_restitution(tmp_path, name):
     m_eff = disks[0].mass * disks[1].mass / (disks[0].mass + disks[1].mass)
     t_c = params.contact_time(k_n, gamma_n, m_eff)
     n_steps = int(5 + 2 * t_c / dt)
-    final = read_final(Snippet(disks, k_n, gamma_n, mu, dt, n_steps,
-                               box=(-5.0, 5.0, -5.0, 5.0)).run(tmp_path))
+    final = read_final(
+        Snippet(disks, k_n, gamma_n, mu, dt, n_steps, box=(-5.0, 5.0, -5.0, 5.0)).run(tmp_path)
+    )
     # head-on: no motion off the x axis, and the disks have come apart
     assert np.all(np.abs(final["vy"]) < 1e-12) and np.all(np.abs(final["omegaz"]) < 1e-12)
     assert final["x"][1] - final["x"][0] > 1.0
     e = (final["vx"][1] - final["vx"][0]) / v_rel
     assert e == pytest.approx(0.5, rel=0.02)
     assert e == pytest.approx(
-        params.restitution_velocity_verlet(k_n, gamma_n, m_eff, dt, phases[0]), abs=1e-9)
+        params.restitution_velocity_verlet(k_n, gamma_n, m_eff, dt, phases[0]), abs=1e-9
+    )
     # the centre of mass stays at rest
     assert abs(final["vx"][0] + final["vx"][1]) < 1e-12

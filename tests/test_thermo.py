@@ -16,13 +16,37 @@ def ideal_gas_run(T, rng, n_windows=4, n_cells=2, n_per_cell=20_000, n_frames=5)
         n = n_cells * n_per_cell
         cell = np.repeat(np.arange(n_cells), n_per_cell)
         vx, vy = rng.normal(0, np.sqrt(T), (2, n))
-        s = energies.cell_window_stats(cell, np.ones(n), np.full(n, 0.5), vx, vy, np.zeros(n),
-                                       np.array([], int), np.array([]), n_frames=n_frames,
-                                       n_cells=n_cells, k_n=1.0)
-        rows.append(pd.DataFrame({"window": w, "t_start": w, "t_end": w + 1, "strain": w, "nu": 0.1,
-                                  "H": 10.0, "cell": np.arange(n_cells), **s}))
+        s = energies.cell_window_stats(
+            cell,
+            np.ones(n),
+            np.full(n, 0.5),
+            vx,
+            vy,
+            np.zeros(n),
+            np.array([], int),
+            np.array([]),
+            n_frames=n_frames,
+            n_cells=n_cells,
+            k_n=1.0,
+        )
+        rows.append(
+            pd.DataFrame(
+                {
+                    "window": w,
+                    "t_start": w,
+                    "t_end": w + 1,
+                    "strain": w,
+                    "nu": 0.1,
+                    "H": 10.0,
+                    "cell": np.arange(n_cells),
+                    **s,
+                }
+            )
+        )
     meta = {"protocol": "sweep", "nu": 0.1, "v_wall": T, "seed": 1, "strain": 1.0}
-    return tables.system_summary(pd.concat(rows, ignore_index=True), meta, {"window_frames": n_frames})
+    return tables.system_summary(
+        pd.concat(rows, ignore_index=True), meta, {"window_frames": n_frames}
+    )
 
 
 def test_ideal_gas_model_temperature_equals_kinetic_temperature():
@@ -41,7 +65,10 @@ def test_ideal_gas_model_temperature_equals_kinetic_temperature():
     np.testing.assert_allclose(sweep["c_v"], 1.0, rtol=0.03)
     np.testing.assert_allclose(sweep["T_m"], sweep["T_k"], rtol=0.04)
     # the error bars are honest: T_m within 3 sigma of T_k
-    assert np.all(np.abs(sweep["T_m"] - sweep["T_k"]) < 3 * np.hypot(sweep["T_m_err"], sweep["T_k_err"]) + 1e-12)
+    assert np.all(
+        np.abs(sweep["T_m"] - sweep["T_k"])
+        < 3 * np.hypot(sweep["T_m_err"], sweep["T_k_err"]) + 1e-12
+    )
     # with c_v = 1 the printed form agrees too
     printed, _ = thermo.sweep_table(rows, tm_form="printed")
     np.testing.assert_allclose(printed["T_m"], sweep["T_k"], rtol=0.05)
@@ -49,8 +76,17 @@ def test_ideal_gas_model_temperature_equals_kinetic_temperature():
 
 def _rows(v, U, T_g, rel_err=0.01, dU2=None):
     n = len(v)
-    d = {"nu": 0.86, "v_wall": v, "U": U, "T_g": T_g, "T_k": 0.1 * T_g, "T_e": 0.9 * T_g, "E_kin": 0.2 * U,
-         "E_e_mean": 0.8 * U, "dU2": np.ones(n) if dU2 is None else dU2}
+    d = {
+        "nu": 0.86,
+        "v_wall": v,
+        "U": U,
+        "T_g": T_g,
+        "T_k": 0.1 * T_g,
+        "T_e": 0.9 * T_g,
+        "E_kin": 0.2 * U,
+        "E_e_mean": 0.8 * U,
+        "dU2": np.ones(n) if dU2 is None else dU2,
+    }
     for q in thermo.SWEEP_QUANTITIES:
         if q in d:  # no U_cv: the paper's U serves for c_v too
             d[q + "_err"] = rel_err * np.abs(d[q])
@@ -59,7 +95,7 @@ def _rows(v, U, T_g, rel_err=0.01, dU2=None):
 
 def test_power_law_exact_data():
     T = np.logspace(-3, 2, 8)
-    U = 3.0 * T ** 2.0
+    U = 3.0 * T**2.0
     fit = thermo.fit_power_law(T, U)
     assert fit.a == pytest.approx(2.0, abs=1e-12) and fit.C == pytest.approx(3.0, rel=1e-12)
     assert fit.a_err == pytest.approx(0.0, abs=1e-10)
@@ -78,7 +114,7 @@ def test_power_law_error_matches_scatter():
     T = np.logspace(-2, 2, 10)
     a_hat, a_err = [], []
     for _ in range(2000):
-        U = 2.0 * T ** 1.5 * np.exp(rng.normal(0, 0.1, T.size))
+        U = 2.0 * T**1.5 * np.exp(rng.normal(0, 0.1, T.size))
         f = thermo.fit_power_law(T, U)
         a_hat.append(f.a)
         a_err.append(f.a_err)
@@ -94,11 +130,13 @@ def test_log_speed_fit_and_model_temperature_forms():
     lf = thermo.fit_log_speed(v, U, T_g, slow_fraction=0.5)
     assert lf.c_v == pytest.approx(4.0) and lf.v_max == pytest.approx(v[2])
     assert lf.U_fit.slope == pytest.approx(0.4) and lf.T_g_fit.intercept == pytest.approx(2.0)
-    sweep, fit = thermo.sweep_table(_rows(v, U, T_g, dU2=dU2), tm_form="sqrt_ratio", slow_fraction=0.5)
+    sweep, fit = thermo.sweep_table(
+        _rows(v, U, T_g, dU2=dU2), tm_form="sqrt_ratio", slow_fraction=0.5
+    )
     slow = sweep["in_lnv_fit"].to_numpy()
     assert slow.tolist() == [True, True, True, False, False, False]
     np.testing.assert_allclose(sweep.loc[slow, "c_v_lnv"], 4.0)
-    np.testing.assert_allclose(sweep.loc[slow, "T_m_lnv"], np.sqrt(0.16 / 4.0))   # sqrt(dU2/c_v)
+    np.testing.assert_allclose(sweep.loc[slow, "T_m_lnv"], np.sqrt(0.16 / 4.0))  # sqrt(dU2/c_v)
     assert sweep.loc[~slow, "T_m_lnv"].isna().all()
     printed, _ = thermo.sweep_table(_rows(v, U, T_g, dU2=dU2), tm_form="printed", slow_fraction=0.5)
     np.testing.assert_allclose(printed.loc[slow, "T_m_lnv"], np.sqrt(0.16) / 4.0)  # sqrt(dU2)/c_v
@@ -137,7 +175,7 @@ def _seeded_sweep(a_by_seed, steady=None):
     T_g = np.array([0.01, 0.1, 1.0, 10.0])
     frames = []
     for seed, a in enumerate(a_by_seed, start=1):
-        rows = _rows(v, T_g ** a, T_g, rel_err=1e-6)
+        rows = _rows(v, T_g**a, T_g, rel_err=1e-6)
         rows["seed"] = seed
         rows["steady"] = True if steady is None else steady[seed - 1]
         frames.append(rows)

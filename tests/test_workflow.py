@@ -2,15 +2,13 @@
 
 from __future__ import annotations
 
-
 import pandas as pd
 import pytest
+from conftest import REPO_ROOT, TINY_CONFIG
+from conftest import run_snakemake as _snakemake
 
 from simulation import study
 from simulation.config import load_config
-
-from conftest import REPO_ROOT, TINY_CONFIG, run_snakemake as _snakemake
-
 
 
 @pytest.mark.parametrize("configfile", ["config/config.yaml", "config/paper.yaml"])
@@ -43,7 +41,14 @@ def test_tiny_study_makes_every_output(tiny_study):
     plan = study.plan(cfg)
     for run in plan.shear_runs + plan.ramps:
         run_dir = results / run.path
-        for f in ("meta.json", "atoms.dump.gz", "contacts.dump.gz", "log.lammps", "cells.csv", "system.csv"):
+        for f in (
+            "meta.json",
+            "atoms.dump.gz",
+            "contacts.dump.gz",
+            "log.lammps",
+            "cells.csv",
+            "system.csv",
+        ):
             assert (run_dir / f).exists(), run_dir / f
 
 
@@ -80,7 +85,12 @@ def test_reproduction_report_from_the_tables(tiny_study):
 
     results = tiny_study / "results" / load_config(TINY_CONFIG)["study"]
     text = reproduction.report(results, compare=[results])
-    for heading in ("Steady runs", "Power-law and ln v fits", "Which T_m form", "Main numbers side by side"):
+    for heading in (
+        "Steady runs",
+        "Power-law and ln v fits",
+        "Which T_m form",
+        "Main numbers side by side",
+    ):
         assert heading in text
     ratios = reproduction.steady_ratios(results)
     assert (ratios["T_e/T_k"] > 0).all()

@@ -3,9 +3,11 @@
 from analysis import aggregate, tables
 from simulation.rulelog import setup_logging
 
-log = setup_logging(snakemake)  # noqa: F821 (injected by Snakemake)
-ramp = snakemake.config["ramp"]  # noqa: F821
-cells = aggregate.concat_tables(snakemake.input.cells)  # noqa: F821
+log = setup_logging(snakemake)
+ramp = snakemake.config["ramp"]
+cells = aggregate.concat_tables(snakemake.input.cells)
 profiles = aggregate.ramp_profiles(cells, ramp["nu_bins"], ramp["nu_halfwidth"])
-tables.write_table(profiles, snakemake.output.profiles)  # noqa: F821
-log.info("ramp profiles at nu = %s", sorted(profiles["nu_bin"].unique()) if len(profiles) else "none")
+tables.write_table(profiles, snakemake.output.profiles)
+log.info(
+    "ramp profiles at nu = %s", sorted(profiles["nu_bin"].unique()) if len(profiles) else "none"
+)

@@ -3,8 +3,8 @@
 from analysis import aggregate, tables
 from simulation.rulelog import setup_logging
 
-log = setup_logging(snakemake)  # noqa: F821 (injected by Snakemake)
-tables.write_table(aggregate.concat_tables(snakemake.input.system), snakemake.output.runs)  # noqa: F821
-series = aggregate.steady_timeseries(snakemake.input.cells)  # noqa: F821
-tables.write_table(series, snakemake.output.timeseries)  # noqa: F821
-log.info("%d steady runs, %d windows", len(snakemake.input.system), len(series))  # noqa: F821
+log = setup_logging(snakemake)
+tables.write_table(aggregate.concat_tables(snakemake.input.system), snakemake.output.runs)
+series = aggregate.steady_timeseries(snakemake.input.cells)
+tables.write_table(series, snakemake.output.timeseries)
+log.info("%d steady runs, %d windows", len(snakemake.input.system), len(series))

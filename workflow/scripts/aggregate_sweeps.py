@@ -3,11 +3,16 @@
 from analysis import aggregate, tables
 from simulation.rulelog import setup_logging
 
-log = setup_logging(snakemake)  # noqa: F821 (injected by Snakemake)
-rows, sweep, fits = aggregate.sweeps(snakemake.input.system, snakemake.config["analysis"])  # noqa: F821
-tables.write_table(rows, snakemake.output.runs)  # noqa: F821
-tables.write_table(sweep, snakemake.output.sweep)  # noqa: F821
-tables.write_table(fits, snakemake.output.fits)  # noqa: F821
+log = setup_logging(snakemake)
+rows, sweep, fits = aggregate.sweeps(snakemake.input.system, snakemake.config["analysis"])
+tables.write_table(rows, snakemake.output.runs)
+tables.write_table(sweep, snakemake.output.sweep)
+tables.write_table(fits, snakemake.output.fits)
 for _, fit in fits.iterrows():
-    log.info("nu=%.3f: U ~ T_g^a, a = %.3f +/- %.3f over %d speeds", fit["nu"], fit["a"], fit["a_err"],
-             fit["n_power"])
+    log.info(
+        "nu=%.3f: U ~ T_g^a, a = %.3f +/- %.3f over %d speeds",
+        fit["nu"],
+        fit["a"],
+        fit["a_err"],
+        fit["n_power"],
+    )

@@ -3,9 +3,9 @@
 from analysis import figures, tables
 from simulation.rulelog import setup_logging
 
-log = setup_logging(snakemake)  # noqa: F821 (injected by Snakemake)
-name = snakemake.wildcards.name  # noqa: F821
-frames = [tables.read_table(p) for p in snakemake.input.tables]  # noqa: F821
+log = setup_logging(snakemake)
+name = snakemake.wildcards.name
+frames = [tables.read_table(p) for p in snakemake.input.tables]
 fig = getattr(figures, name)(*frames)
-figures.save(fig, snakemake.output.png, snakemake.output.pdf)  # noqa: F821
+figures.save(fig, snakemake.output.png, snakemake.output.pdf)
 log.info("drew %s", name)

@@ -2,16 +2,22 @@
 
 from pathlib import Path
 
-from simulation.rulelog import setup_logging
 from simulation import runs
+from simulation.rulelog import setup_logging
 
-log = setup_logging(snakemake)  # noqa: F821 (injected by Snakemake)
-run_dir = Path(snakemake.output.meta).parent  # noqa: F821
-packing_dir = Path(snakemake.input.packing).parent  # noqa: F821
+log = setup_logging(snakemake)
+run_dir = Path(snakemake.output.meta).parent
+packing_dir = Path(snakemake.input.packing).parent
 try:
-    meta = runs.ramp(snakemake.config, packing_dir, run_dir)  # noqa: F821
+    meta = runs.ramp(snakemake.config, packing_dir, run_dir)
 except Exception as exc:
     log.error("%s", exc)
     raise
-log.info("ramp nu %.4f -> %.4f at v=%g: %d steps, strain %.4g", meta["nu"], meta["nu_end"],
-         meta["v_wall"], meta["n_steps"], meta["strain"])
+log.info(
+    "ramp nu %.4f -> %.4f at v=%g: %d steps, strain %.4g",
+    meta["nu"],
+    meta["nu_end"],
+    meta["v_wall"],
+    meta["n_steps"],
+    meta["strain"],
+)
