@@ -133,7 +133,10 @@ class StreamingHistogram:
         self.counts += np.histogram(v, self.edges)[0]
 
     def table(self, name: str) -> pd.DataFrame:
-        """Bins as a table: ``quantity, bin_lo, bin_hi, count, pdf`` (pdf normalised over all samples)."""
+        """Bins as a table: ``quantity, bin_lo, bin_hi, count, pdf``.
+
+        The pdf is normalised over all samples.
+        """
         width = np.diff(self.edges)
         n = max(self.moments.n, 1)
         return pd.DataFrame(
@@ -148,7 +151,10 @@ class StreamingHistogram:
 
 
 def window_energies(buf: list, n_cells: int, k_n: float) -> dict[str, np.ndarray]:
-    """Per-sample ``e_kin``, ``e_el``, ``u'``, ``v'`` of one window's :class:`tables.FrameSamples`."""
+    """Per-sample ``e_kin``, ``e_el``, ``u'``, ``v'`` of one window.
+
+    ``buf`` holds that window's :class:`tables.FrameSamples`.
+    """
     cat = tables.window_samples(buf)
     m, r = cat["mass"], cat["radius"]
     du, dv, dw = energies.comoving_velocities(

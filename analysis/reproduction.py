@@ -70,26 +70,17 @@ def steady_ratios(results: Path) -> pd.DataFrame:
 
 
 def fits(results: Path) -> pd.DataFrame:
-    """Power-law exponent a of U ~ T_g^a with its error and U range; ln v slopes per nu."""
+    """Exponent a of U ~ T_g^a (seed-inclusive error) and the ln v slopes with their
+    significance (slope / error), per nu."""
     ft = _table(results, "sweep_fits")
     if ft.empty:
         return ft
-    return ft[
-        [
-            "nu",
-            "a",
-            "a_err",
-            "U_fit_min",
-            "U_fit_max",
-            "n_power",
-            "B",
-            "B_err",
-            "D",
-            "D_err",
-            "v_slow_max",
-            "n_lnv",
-        ]
-    ].assign(nu=ft["nu"].round(4))
+    cols = ["nu", "n_seeds", "n_power", "a", "a_err", "a_seed_err", "U_fit_min", "U_fit_max",
+            "n_lnv", "v_slow_max", "B", "B_err", "D", "D_err"]
+    out = ft[[c for c in cols if c in ft]].assign(nu=ft["nu"].round(4))
+    out["B/B_err"] = ft["B"] / ft["B_err"]
+    out["D/D_err"] = ft["D"] / ft["D_err"]
+    return out
 
 
 def lnv_quality(results: Path, slow_fraction: float = 0.5) -> pd.DataFrame:
@@ -169,6 +160,80 @@ def strains(results: Path) -> pd.DataFrame:
     return runs[["protocol", "nu", "v_wall", "strain", "strain_analysed"]].assign(
         nu=runs["nu"].round(4)
     )
+
+
+def stationarity_table(results: Path) -> pd.DataFrame:
+    """Per sweep run: start, steady verdict, drifts of U and T_g (relative, with t) and the
+    strain it needed to become stationary."""
+    runs = _table(results, "sweep_runs")
+    if runs.empty or "steady" not in runs:
+        return pd.DataFrame()
+    cols = ["nu", "v_wall", "seed", "start", "strain", "strain_analysed", "steady", "drift_U",
+            "drift_U_t", "drift_T_g", "drift_T_g_t", "strain_to_steady"]
+    out = runs[[c for c in cols if c in runs]].assign(nu=runs["nu"].round(4))
+    return out.sort_values(["nu", "v_wall", "seed"], ascending=[True, False, True])
+
+
+def steady_state_strain(results: Path) -> pd.DataFrame:
+    """Strain to steady state from rest (the ladders' first rungs) and after a step down in v:
+    median and range over the runs, per nu and start."""
+    st = stationarity_table(results)
+    if st.empty:
+        return st
+    rows = []
+    for (nu, start), grp in st.groupby(["nu", "start"]):
+        s = grp["strain_to_steady"].dropna()
+        rows.append({"nu": nu, "start": start, "runs": len(grp),
+                     "steady runs": int(grp["steady"].sum()),
+                     "median strain to steady": float(s.median()) if len(s) else np.nan,
+                     "max strain to steady": float(s.max()) if len(s) else np.nan})
+    return pd.DataFrame(rows)
+
+
+#: dU2 definitions compared in :func:`du2_comparison` (columns dU2_<def>, U_<def> of the rows).
+DU2_DEFINITIONS = ("lab", "comoving", "system")
+
+
+def du2_comparison(results: Path, steady_only: bool = True) -> pd.DataFrame:
+    """T_m against T_k and T_g for every dU2 definition and both T_m forms, per nu.
+
+    Each definition is paired with its own U for c_v; the ratios are the medians over
+    the sweep's speeds (steady ones when ``steady_only``), with their range.
+    """
+    runs = _table(results, "sweep_runs")
+    rows = []
+    if runs.empty or "dU2_comoving" not in runs:
+        return pd.DataFrame()
+    for nu, grp in runs.groupby(runs["nu"].round(4)):
+        for du2 in DU2_DEFINITIONS:
+            pick = grp.assign(dU2=grp[f"dU2_{du2}"], dU2_err=grp[f"dU2_{du2}_err"],
+                              U_cv=grp[f"U_{du2}"], U_cv_err=grp[f"U_{du2}_err"])
+            for form in thermo.TM_FORMS:
+                sw, _ = thermo.sweep_table(pick, tm_form=form, steady_only=steady_only)
+                sw = sw[sw["steady"]] if steady_only else sw
+                vs_k, vs_g = sw["T_m"] / sw["T_k"], sw["T_m"] / sw["T_g"]
+                rows.append({"nu": nu, "dU2": du2, "T_m form": form, "speeds": len(sw),
+                             "median T_m/T_k": float(vs_k.median()),
+                             "T_m/T_k range": f"{vs_k.min():.3g}-{vs_k.max():.3g}",
+                             "median T_m/T_g": float(vs_g.median()),
+                             "T_m/T_g range": f"{vs_g.min():.3g}-{vs_g.max():.3g}"})
+    return pd.DataFrame(rows)
+
+
+def overlap(results: Path, other: Path, quantities=("T_k", "T_g", "U", "E_e")) -> pd.DataFrame:
+    """Size effect: seed-mean sweep values of two studies at the speeds and nu they share,
+    as ratios ``results / other``."""
+    a, b = _table(results, "sweep"), _table(other, "sweep")
+    if a.empty or b.empty:
+        return pd.DataFrame()
+    key = [a["nu"].round(4), a["v_wall"]]
+    merged = a.assign(nu=key[0]).merge(b.assign(nu=b["nu"].round(4)), on=["nu", "v_wall"],
+                                       suffixes=("", "_other"))
+    out = merged[["nu", "v_wall"]].copy()
+    for q in quantities:
+        if q in merged and f"{q}_other" in merged:
+            out[f"{q} ratio"] = merged[q] / merged[f"{q}_other"]
+    return out
 
 
 def main_numbers(results: Path) -> dict:
@@ -251,7 +316,7 @@ def markdown_table(df: pd.DataFrame) -> str:
 
 
 def report(results: Path, compare=()) -> str:
-    """Every reproduction number of ``results`` (and a comparison with other studies) as Markdown."""
+    """Every reproduction number of ``results`` as Markdown, with other studies beside it."""
     parts = [
         f"# Reproduction numbers of {results}\n",
         f"Crossover nu_c (E_e = T_k during the ramp): {crossover_nu(results):.4f}\n",
@@ -269,6 +334,12 @@ def report(results: Path, compare=()) -> str:
         markdown_table(tm_form_agreement(results)),
         "## Strain covered\n",
         markdown_table(strains(results)),
+        "## Stationarity of the sweep runs\n",
+        markdown_table(stationarity_table(results)),
+        "## Strain to steady state\n",
+        markdown_table(steady_state_strain(results)),
+        "## dU2 definition x T_m form (steady speeds)\n",
+        markdown_table(du2_comparison(results)),
     ]
     if compare:
         table = (
@@ -278,4 +349,7 @@ def report(results: Path, compare=()) -> str:
             "## Main numbers side by side\n",
             markdown_table(table.reset_index().rename(columns={"index": "quantity"})),
         ]
+        for other in compare:
+            parts += [f"## Shared sweep points: {Path(results).name} / {Path(other).name}\n",
+                      markdown_table(overlap(results, Path(other)))]
     return "\n".join(parts)

@@ -481,7 +481,10 @@ def sweep_table(
 def sweep_from_settings(
     system_rows: pd.DataFrame, settings: AnalysisSettings | dict | None = None
 ) -> tuple[pd.DataFrame, dict]:
-    """:func:`sweep_table` with ``tm_form``, ``fit_min_U``, ``slow_fraction`` from the analysis settings."""
+    """:func:`sweep_table` configured from the analysis settings.
+
+    ``tm_form``, ``fit_min_U`` and ``slow_fraction`` are taken from ``settings``.
+    """
     cfg = resolve(settings)
     return sweep_table(
         system_rows,

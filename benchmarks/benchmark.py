@@ -161,7 +161,8 @@ def analysis_cost(run_dir: Path, cfg: dict, sim_seconds: float) -> dict:
         "t0 = time.perf_counter()\n"
         "cells, system = tables.analyze_run(sys.argv[1], cfg['analysis'])\n"
         "dt = time.perf_counter() - t0\n"
-        "n_contacts = sum(f.n_contacts for f in readers.iter_contact_frames(sys.argv[1] + '/contacts.dump.gz'))\n"
+        "n_contacts = sum(f.n_contacts for f in"
+        " readers.iter_contact_frames(sys.argv[1] + '/contacts.dump.gz'))\n"
         "print(json.dumps({'seconds': dt, 'contacts': n_contacts,"
         " 'peak_rss_mb': resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))\n"
     )
@@ -184,7 +185,10 @@ def analysis_cost(run_dir: Path, cfg: dict, sim_seconds: float) -> dict:
 
 
 def dump_heavy_run(work: Path, n_flow: int, wall_length: float, frames: int) -> tuple[Path, float]:
-    """A run with many frames (one per contact time) for the analysis throughput; (dir, LAMMPS s)."""
+    """A run with many frames (one per contact time) for the analysis throughput.
+
+    Returns (run dir, LAMMPS seconds).
+    """
     cfg = bench_cfg(n_flow, wall_length, frames=frames)
     cfg["output"]["min_sample_tc"] = 1.0
     contact = params.ContactModel.from_config(cfg["contact"])
@@ -277,7 +281,10 @@ def machine() -> str:
     except OSError:
         pass
     mem_gb = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**30
-    return f"{cpu}, {os.cpu_count()} cores, {mem_gb:.0f} GiB, {platform.system()} {platform.release()}, Python {platform.python_version()}"
+    return (
+        f"{cpu}, {os.cpu_count()} cores, {mem_gb:.0f} GiB, "
+        f"{platform.system()} {platform.release()}, Python {platform.python_version()}"
+    )
 
 
 def main() -> None:
@@ -351,28 +358,33 @@ def write_report(out: Path, serial, mpi2, omp2, scaling, cost, heavy, cores, stu
         "",
         f"Machine: {machine()}.",
         f"Measured {time.strftime('%Y-%m-%d')} with `python benchmarks/benchmark.py"
-        f"{' --studies ' + ' '.join(studies) if studies else ''}` (LAMMPS from the PyPI `lammps[mpi]` wheel).",
+        f"{' --studies ' + ' '.join(studies) if studies else ''}` "
+        "(LAMMPS from the PyPI `lammps[mpi]` wheel).",
         "",
         "## Shear stage against bare LAMMPS (nu = 0.86)",
         "",
-        "`ratio`: LAMMPS loop throughput of the workflow's input over the bare input's. `stage ratio`:",
-        "bare loop time over the whole shear stage's wall time (Python, LAMMPS start-up, and the gzip",
+        "`ratio`: LAMMPS loop throughput of the workflow's input over the bare input's. "
+        "`stage ratio`:",
+        "bare loop time over the whole shear stage's wall time (Python, LAMMPS start-up, "
+        "and the gzip",
         "of the dumps after the run included).",
         "",
-        "| system | MPI ranks | OpenMP | steps | frames | workflow [atom-steps/s] | bare input [atom-steps/s] | ratio | stage ratio |",
+        "| system | MPI ranks | OpenMP | steps | frames | workflow [atom-steps/s] "
+        "| bare input [atom-steps/s] | ratio | stage ratio |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in (serial, mpi2, omp2):
         lines.append(
-            f"| {r['n_flow']} disks | {r['ranks']} | {r['openmp']} | {r['n_steps']} | {r['frames']} | "
-            f"{r['workflow_atom_steps_per_s']:.3g} | {r['bare_atom_steps_per_s']:.3g} | {r['ratio']:.3f} | "
-            f"{r['stage_ratio']:.3f} |"
+            f"| {r['n_flow']} disks | {r['ranks']} | {r['openmp']} | {r['n_steps']} | "
+            f"{r['frames']} | {r['workflow_atom_steps_per_s']:.3g} | "
+            f"{r['bare_atom_steps_per_s']:.3g} | {r['ratio']:.3f} | {r['stage_ratio']:.3f} |"
         )
     lines += [
         "",
         f"On 2 cores, against serial (workflow input): 2 MPI ranks speed up "
         f"{mpi2['workflow_atom_steps_per_s'] / serial['workflow_atom_steps_per_s']:.2f}x, "
-        f"2 OpenMP threads {omp2['workflow_atom_steps_per_s'] / serial['workflow_atom_steps_per_s']:.2f}x.",
+        "2 OpenMP threads "
+        f"{omp2['workflow_atom_steps_per_s'] / serial['workflow_atom_steps_per_s']:.2f}x.",
         "",
         "## Cost growth with N (serial)",
         "",
@@ -385,11 +397,13 @@ def write_report(out: Path, serial, mpi2, omp2, scaling, cost, heavy, cores, stu
         "",
         "## Analysis",
         "",
-        "| run | frames | contact records | analysis [s] | contacts/s | frames/s | peak RSS [MB] | analysis / simulation |",
+        "| run | frames | contact records | analysis [s] | contacts/s | frames/s "
+        "| peak RSS [MB] | analysis / simulation |",
         "|---|---|---|---|---|---|---|---|",
         *[
-            f"| {label} | {c['frames']} | {c['contacts']:.3g} | {c['seconds']:.2f} | {c['contacts_per_s']:.3g} | "
-            f"{c['frames_per_s']:.3g} | {c['peak_rss_mb']:.0f} | {c['analysis_over_simulation']:.3f} |"
+            f"| {label} | {c['frames']} | {c['contacts']:.3g} | {c['seconds']:.2f} | "
+            f"{c['contacts_per_s']:.3g} | {c['frames_per_s']:.3g} | {c['peak_rss_mb']:.0f} | "
+            f"{c['analysis_over_simulation']:.3f} |"
             for label, c in (
                 ("shear run as the workflow samples it", cost),
                 ("dump-heavy run (a frame per contact time)", heavy),

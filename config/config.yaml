@@ -1,6 +1,7 @@
 # Quick default study: 200 disks, every protocol and figure, a few minutes on 2 cores.
-# Sweep runs start from a packing at rest and need strain ~0.3 or more to reach a steady
-# state, so the slowest speed (0.01) sets the cost: its run is capped at max_time.
+# The sweeps are continuation ladders: v = 10 starts from the packing at rest, each slower
+# speed continues from the final state of the next faster one. The slowest speed (0.01) sets
+# the cost (a run takes strain * H / (v * dt) steps): its run is capped at max_time.
 # Keys, units, ranges and defaults: workflow/schemas/config.schema.yaml
 # (lengths in mean diameters d_m, masses in mean-disk masses m_d, times in tau;
 #  with k_n = 2e+5 the binary contact time is t_c = 0.0051 tau).
@@ -25,10 +26,12 @@ steady:
 sweeps:
   - nu: 0.80
     v_wall: [0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0]
+    start: ladder
     strain: 0.5
     max_time: 400.0
   - nu: 0.86
     v_wall: [0.01, 0.03, 0.1, 0.3, 1.0, 3.0, 10.0]
+    start: ladder
     strain: 0.5
     max_time: 400.0
 ramp:

@@ -131,7 +131,8 @@ def build_command(
         raise ValueError(f"{template}: variables {unknown} are not declared in the template")
     cmd = []
     if ranks > 1:
-        # the launcher's program is found like the executable (mpirun beside an unactivated venv's python)
+        # the launcher's program is found like the executable
+        # (mpirun beside an unactivated venv's python)
         cmd += _resolve_first(launcher_prefix(launcher, ranks))
     cmd += _resolve_first(executable)
     cmd += ["-in", str(Path(template).resolve()), "-log", log_file, "-nocite"]
@@ -169,8 +170,8 @@ def run_lammps(
     cmd = build_command(staged, variables, executable, launcher, ranks, log_file)
     # Drop a PMI connection inherited from an enclosing launcher (e.g. the `srun -n1` step the SLURM
     # plugin runs each job in): its file descriptor is not passed on, so a serial lmp would fail in
-    # MPI_Init ("PMIU_write error; fd=..."); without it lmp starts as an MPI singleton, and a launcher
-    # given in lammps.launcher sets up its own.
+    # MPI_Init ("PMIU_write error; fd=..."); without it lmp starts as an MPI singleton, and a
+    # launcher given in lammps.launcher sets up its own.
     env = {k: v for k, v in os.environ.items() if not k.startswith(("PMI_", "PMIX_"))}
     # one OpenMP thread per MPI rank unless the user asked for more; for an MPI run the rule's
     # threads (which Snakemake exports as OMP_NUM_THREADS) are the ranks' cores, not extra threads

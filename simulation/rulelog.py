@@ -5,7 +5,10 @@ import sys
 
 
 def setup_logging(snakemake) -> logging.Logger:
-    """Logger writing to ``snakemake.log[0]`` and to stderr (so failures show in Snakemake's output)."""
+    """Logger writing to ``snakemake.log[0]`` and to stderr.
+
+    Writing to stderr too makes failures show in Snakemake's output.
+    """
     logger = logging.getLogger(snakemake.rule)
     logger.setLevel(logging.INFO)
     fmt = logging.Formatter("%(asctime)s %(levelname)s %(message)s")

@@ -62,7 +62,10 @@ def ramp_run(tiny_config, tmp_path_factory) -> Path:
 
 
 def run_snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
-    """Run this project's Snakefile in ``workdir`` (results go there), with the venv's tools on PATH."""
+    """Run this project's Snakefile in ``workdir`` (results go there).
+
+    The venv's tools are put on PATH.
+    """
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
     proc = subprocess.run(
         [

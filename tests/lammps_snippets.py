@@ -101,7 +101,8 @@ class Snippet:
         moving = [str(i) for i, disk in enumerate(self.disks, start=1) if not disk.frozen]
         limit = " limit_damping" if self.limit_damping else ""
         lines += [
-            f"pair_style gran/hooke {_f(self.k_n)} NULL {_f(self.gamma_n)} NULL {_f(self.mu)} 1{limit}",
+            f"pair_style gran/hooke {_f(self.k_n)} NULL {_f(self.gamma_n)} NULL "
+            f"{_f(self.mu)} 1{limit}",
             "pair_coeff * *",
             "neighbor 0.3 bin",
             "neigh_modify delay 0 every 1 check yes",

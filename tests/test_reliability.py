@@ -61,7 +61,8 @@ def _start_shear(cfg: dict, packing: Path, run_dir: Path) -> subprocess.Popen:
     cfg_path.write_text(json.dumps(cfg))
     code = (
         "import json, sys; from simulation import runs; "
-        "runs.shear(json.load(open(sys.argv[1])), sys.argv[2], sys.argv[3], **json.loads(sys.argv[4]))"
+        "runs.shear(json.load(open(sys.argv[1])), sys.argv[2], sys.argv[3], "
+        "**json.loads(sys.argv[4]))"
     )
     return subprocess.Popen(
         [sys.executable, "-c", code, str(cfg_path), str(packing), str(run_dir), json.dumps(LONG)],
@@ -398,8 +399,10 @@ compute        cprop all property/local patom1 patom2 cutoff radius
 compute        cpair all pair/local dist force p4 cutoff radius
 dump           atoms all custom {every} atoms.dump id type radius mass x y z vx vy vz omegaz
 dump_modify    atoms sort id format float %.17g
-dump           contacts all local {every} contacts.dump c_cprop[1] c_cprop[2] c_cpair[1] c_cpair[2] c_cpair[3]
-dump_modify    contacts format float %.17g colname 1 id1 colname 2 id2 colname 3 dist colname 4 fn colname 5 ft
+dump           contacts all local {every} contacts.dump c_cprop[1] c_cprop[2] &
+               c_cpair[1] c_cpair[2] c_cpair[3]
+dump_modify    contacts format float %.17g colname 1 id1 colname 2 id2 colname 3 dist &
+               colname 4 fn colname 5 ft
 thermo_modify  lost error
 thermo         {every}
 run            {n_steps}
@@ -407,10 +410,12 @@ run            {n_steps}
 
 
 def test_energy_is_conserved_without_damping_and_friction(tiny_config, prepared_packing, tmp_path):
-    """e_n = 1 (gamma_n = 0), mu = 0, walls at rest: E_kin (disk inertia) + sum (k_n/2) x^2 is constant.
+    """e_n = 1 (gamma_n = 0), mu = 0, walls at rest: total energy is constant.
 
+    The total energy is E_kin (disk inertia) + sum (k_n/2) x^2.
     The prepared packing (60 disks, nu = 0.82, closed by two frozen walls and periodic in x)
-    gets Gaussian velocities at T = 1 and runs 10 tau (~100000 steps at dt = t_c/50).  Measured max |E(t) - E(0)| / E(0): 8.0e-4 (end drift -5.3e-4);
+    gets Gaussian velocities at T = 1 and runs 10 tau (~100000 steps at dt = t_c/50).
+    Measured max |E(t) - E(0)| / E(0): 8.0e-4 (end drift -5.3e-4);
     at t_c/25: 7.3e-3; at t_c/100: 6.2e-4.  Tolerance 3e-3 (4x the measured value at t_c/50).
     """
     contact = params.ContactModel.from_config({**tiny_config["contact"], "e_n": 1.0, "mu": 0.0})
@@ -449,7 +454,8 @@ def test_energy_is_conserved_without_damping_and_friction(tiny_config, prepared_
     assert max(elastic) > 0.1 * energy[0]  # a real test: a sizeable share of the energy is elastic
     deviation = float(np.abs(energy - energy[0]).max() / energy[0])
     print(
-        f"dt = t_c/50, 10 tau: max |dE|/E0 = {deviation:.2e}, end drift {(energy[-1] - energy[0]) / energy[0]:.2e}"
+        f"dt = t_c/50, 10 tau: max |dE|/E0 = {deviation:.2e}, "
+        f"end drift {(energy[-1] - energy[0]) / energy[0]:.2e}"
     )
     assert deviation < 3e-3
 

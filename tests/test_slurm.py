@@ -1,4 +1,6 @@
-"""The workflow on a real SLURM cluster through snakemake-executor-plugin-slurm and the slurm profile.
+"""The workflow on a real SLURM cluster.
+
+It runs through snakemake-executor-plugin-slurm and the slurm profile.
 
 Needs a running cluster on this machine (``sinfo`` answers with a usable node) and the plugin
 (``pip install -e ".[slurm]"``). ``sudo .ci/slurm/start.sh`` starts a one-node cluster on localhost
@@ -95,7 +97,10 @@ def _slurm_args() -> list[str]:
 
 
 def run_on_slurm(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
-    """This project's Snakefile through the SLURM executor in ``workdir``, the venv's tools on PATH."""
+    """This project's Snakefile through the SLURM executor in ``workdir``.
+
+    The venv's tools are put on PATH.
+    """
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
     cmd = [
         sys.executable,
@@ -138,7 +143,10 @@ def _tables(workdir: Path) -> dict[str, Path]:
 
 @pytest.fixture(scope="module")
 def slurm_study(tmp_path_factory) -> tuple[Path, subprocess.CompletedProcess]:
-    """The tiny study's tables made by SLURM jobs (figures are left out: they add time, no check)."""
+    """The tiny study's tables made by SLURM jobs.
+
+    Figures are left out: they add time, no check.
+    """
     workdir = tmp_path_factory.mktemp("slurm_study")
     results = f"results/{load_config(TINY_CONFIG)['study']}"
     targets = [f"{results}/tables/{name}.csv" for name in study.TABLES]
@@ -165,7 +173,10 @@ def test_every_job_went_through_sbatch(slurm_study):
 
 
 def test_two_rank_shear_job_runs_under_srun(tmp_path):
-    """lammps.ranks: 2 with launcher `srun -n {ranks}`: one sbatch job with 2 tasks, LAMMPS on 2 ranks."""
+    """lammps.ranks: 2 with launcher `srun -n {ranks}`.
+
+    One sbatch job with 2 tasks, LAMMPS on 2 ranks.
+    """
     overlay = tmp_path / "mpi.yaml"
     overlay.write_text(yaml.safe_dump({"lammps": {"ranks": 2, "launcher": "srun -n {ranks}"}}))
     run = "results/tiny/steady/nu~0.8/v~1/seed~1"
@@ -192,11 +203,15 @@ def test_two_rank_shear_job_runs_under_srun(tmp_path):
 
 
 def test_failing_job_is_reported_failed(tmp_path):
-    """A template LAMMPS rejects: the SLURM job fails, Snakemake says which rule and why, exits != 0."""
+    """A template LAMMPS rejects: the SLURM job fails.
+
+    Snakemake says which rule and why, and exits != 0.
+    """
     templates = tmp_path / "templates"
     shutil.copytree(REPO_ROOT / "lammps_inputs", templates)
     shear = templates / "in.shear.lmp"
-    # an unknown fix style straight after the variable block: LAMMPS stops with an ERROR line at once
+    # an unknown fix style straight after the variable block:
+    # LAMMPS stops with an ERROR line at once
     lines = shear.read_text().splitlines()
     last_var = max(i for i, ln in enumerate(lines) if ln.lstrip().startswith("variable"))
     lines.insert(last_var + 1, "fix broken all no_such_fix_style")

@@ -16,6 +16,7 @@ steady:
 sweeps:
   - nu: 0.86
     v_wall: [0.1, 1.0, 10.0]
+    start: ladder
     strain: 0.3
     max_time: 2.0
 ramp:

@@ -1,4 +1,7 @@
-"""Rule energy_distributions: per-particle kinetic and elastic energy histograms of the steady runs."""
+"""Rule energy_distributions: per-particle energy histograms.
+
+Histograms of the kinetic and elastic energy of each particle in the steady runs.
+"""
 
 from pathlib import Path
 
