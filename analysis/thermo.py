@@ -443,7 +443,8 @@ def sweep_table(
         are made seed by seed: ``a_seed_err`` etc. are the standard errors of the
         mean of the per-seed results, and ``a_err``, ``B_err``, ``D_err``,
         ``c_v_lnv_err`` and the ``T_m_err`` column are the larger of the fit
-        error and that seed-to-seed error.
+        error and that seed-to-seed error; so are the ``c_v_err`` and ``T_m_err``
+        columns (``c_v_seed_err``, ``T_m_seed_err``: the spread of the per-seed values).
     """
     if system_rows["nu"].round(6).nunique() != 1:
         raise ValueError(f"sweep_table expects one nu, got {sorted(system_rows['nu'].unique())}")
@@ -461,20 +462,22 @@ def sweep_table(
         "steady_only": bool(steady_only),
     } | summary
     if len(seeds) > 1:
-        per_seed, tm_seed = [], []
+        per_seed, by_speed = [], {"T_m": [], "c_v": []}
         for seed in seeds:
             one = _combine_runs(system_rows[system_rows["seed"] == seed])
             one_use = one["steady"].to_numpy(dtype=bool) if steady_only else np.ones(len(one), bool)
             c, smry = _fit_sweep(one, one_use, tm_form, fit_min_U, slow_fraction)
             per_seed.append(smry)
-            tm_seed.append(pd.Series(c["T_m"], index=one["v_wall"].to_numpy()))
+            for name, values in by_speed.items():
+                values.append(pd.Series(c[name], index=one["v_wall"].to_numpy()))
         for key in _SEED_SPREAD:
             summary[f"{key}_seed_err"] = _seed_sem([s[key] for s in per_seed])
             err = "c_v_lnv_err" if key == "c_v_lnv" else f"{key}_err"
             summary[err] = float(_larger(summary[err], summary[f"{key}_seed_err"]))
-        tm = pd.concat(tm_seed, axis=1).reindex(sw["v_wall"].to_numpy())
-        sw["T_m_seed_err"] = [_seed_sem(row) for row in tm.to_numpy()]
-        sw["T_m_err"] = _larger(sw["T_m_err"], sw["T_m_seed_err"])
+        for name, values in by_speed.items():  # per speed: the spread of the per-seed values
+            table = pd.concat(values, axis=1).reindex(sw["v_wall"].to_numpy())
+            sw[f"{name}_seed_err"] = [_seed_sem(row) for row in table.to_numpy()]
+            sw[f"{name}_err"] = _larger(sw[f"{name}_err"], sw[f"{name}_seed_err"])
     return sw.reset_index(drop=True), summary
 
 

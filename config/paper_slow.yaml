@@ -2,7 +2,8 @@
 # long (gap H = 11.5 d_m at nu = 0.86 against 37 d_m in config/paper.yaml), continuation ladders
 # from v = 1 down to v = 0.001 at nu = 0.86 (v* = 2e-6) and down to v = 0.01 at nu = 0.80, three
 # seeds. A run costs steps = strain * H / (v * dt), so the v = 0.001 rung (strain 0.4) is
-# 4.5e7 steps; each ladder is one chain of runs, the seeds run side by side.
+# 4.5e7 steps; each ladder is one chain of runs, the seeds run side by side. At nu = 0.80 each
+# rung runs strain 1.5 (below jamming the relaxation after a step down takes longer).
 # The speeds v = 0.1, 0.3 and 1 overlap with config/paper.yaml and measure the size effect.
 study: paper_slow
 seeds: [1, 2, 3]
@@ -24,7 +25,9 @@ sweeps:
   - nu: 0.80
     v_wall: [0.01, 0.03, 0.1, 0.3, 1.0]
     start: ladder
-    strain: 0.4
+    # below jamming a step down in speed relaxes over more strain than in the jammed state:
+    # with strain 0.4 per rung U and T_g still drifted by 30-60 % (docs/reproduction.md)
+    strain: 1.5
     max_time: 5000.0
     min_time: 5.0
   - nu: 0.86

@@ -68,6 +68,10 @@ BAD = [
     ("sweeps.0.v_wall", [0.0, 1.0], "sweeps.0.v_wall.0", "minimum of 0"),
     ("sweeps.0.v_wall", [1.0], "sweeps.0.v_wall", "too short"),
     ("ramp.v_wall", 0.0, "ramp.v_wall", "minimum of 0"),
+    ("steady.v_wall", 1e6, "steady.v_wall", "of the skin"),  # 100 d_m per step
+    ("sweeps.0.v_wall", [1.0, 500.0], "sweeps.0.v_wall.1", "of the skin"),
+    ("ramp.v_wall", 300.0, "ramp.v_wall", "of the skin"),
+    ("prepare.compression_speed", 1e3, "prepare.compression_speed", "of the skin"),
     ("steady.strain", -2.0, "steady.strain", "minimum of 0"),
     ("prepare.compression_speed", 0.0, "prepare.compression_speed", "minimum of 0"),
     ("analysis.cell_width", 100.0, "analysis.cell_width", "gap H"),

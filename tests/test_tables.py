@@ -150,3 +150,19 @@ def test_ramp_keeps_all_frames_and_cells_from_smallest_gap():
     assert (grid.n_y, grid.n_x) == (6, 2)
     steady = dict(meta, protocol="steady")
     assert tables.analysed_windows(steady, cfg)[0].start == 3
+
+
+def test_written_tables_honour_the_umask(tmp_path):
+    """Results are readable by the group on a shared cluster: no private temporary-file modes."""
+    import os
+    import stat
+
+    old = os.umask(0o022)
+    try:
+        tables.write_table(pd.DataFrame({"a": [1]}), tmp_path / "t.csv")
+        rundir.write_json(tmp_path / "m.json", {"a": 1})
+    finally:
+        os.umask(old)
+    for name in ("t.csv", "m.json"):
+        assert stat.S_IMODE((tmp_path / name).stat().st_mode) == 0o644
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.json", "t.csv"]  # no leftovers
