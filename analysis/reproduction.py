@@ -75,8 +75,22 @@ def fits(results: Path) -> pd.DataFrame:
     ft = _table(results, "sweep_fits")
     if ft.empty:
         return ft
-    cols = ["nu", "n_seeds", "n_power", "a", "a_err", "a_seed_err", "U_fit_min", "U_fit_max",
-            "n_lnv", "v_slow_max", "B", "B_err", "D", "D_err"]
+    cols = [
+        "nu",
+        "n_seeds",
+        "n_power",
+        "a",
+        "a_err",
+        "a_seed_err",
+        "U_fit_min",
+        "U_fit_max",
+        "n_lnv",
+        "v_slow_max",
+        "B",
+        "B_err",
+        "D",
+        "D_err",
+    ]
     out = ft[[c for c in cols if c in ft]].assign(nu=ft["nu"].round(4))
     out["B/B_err"] = ft["B"] / ft["B_err"]
     out["D/D_err"] = ft["D"] / ft["D_err"]
@@ -168,8 +182,20 @@ def stationarity_table(results: Path) -> pd.DataFrame:
     runs = _table(results, "sweep_runs")
     if runs.empty or "steady" not in runs:
         return pd.DataFrame()
-    cols = ["nu", "v_wall", "seed", "start", "strain", "strain_analysed", "steady", "drift_U",
-            "drift_U_t", "drift_T_g", "drift_T_g_t", "strain_to_steady"]
+    cols = [
+        "nu",
+        "v_wall",
+        "seed",
+        "start",
+        "strain",
+        "strain_analysed",
+        "steady",
+        "drift_U",
+        "drift_U_t",
+        "drift_T_g",
+        "drift_T_g_t",
+        "strain_to_steady",
+    ]
     out = runs[[c for c in cols if c in runs]].assign(nu=runs["nu"].round(4))
     return out.sort_values(["nu", "v_wall", "seed"], ascending=[True, False, True])
 
@@ -183,10 +209,16 @@ def steady_state_strain(results: Path) -> pd.DataFrame:
     rows = []
     for (nu, start), grp in st.groupby(["nu", "start"]):
         s = grp["strain_to_steady"].dropna()
-        rows.append({"nu": nu, "start": start, "runs": len(grp),
-                     "steady runs": int(grp["steady"].sum()),
-                     "median strain to steady": float(s.median()) if len(s) else np.nan,
-                     "max strain to steady": float(s.max()) if len(s) else np.nan})
+        rows.append(
+            {
+                "nu": nu,
+                "start": start,
+                "runs": len(grp),
+                "steady runs": int(grp["steady"].sum()),
+                "median strain to steady": float(s.median()) if len(s) else np.nan,
+                "max strain to steady": float(s.max()) if len(s) else np.nan,
+            }
+        )
     return pd.DataFrame(rows)
 
 
@@ -206,17 +238,28 @@ def du2_comparison(results: Path, steady_only: bool = True) -> pd.DataFrame:
         return pd.DataFrame()
     for nu, grp in runs.groupby(runs["nu"].round(4)):
         for du2 in DU2_DEFINITIONS:
-            pick = grp.assign(dU2=grp[f"dU2_{du2}"], dU2_err=grp[f"dU2_{du2}_err"],
-                              U_cv=grp[f"U_{du2}"], U_cv_err=grp[f"U_{du2}_err"])
+            pick = grp.assign(
+                dU2=grp[f"dU2_{du2}"],
+                dU2_err=grp[f"dU2_{du2}_err"],
+                U_cv=grp[f"U_{du2}"],
+                U_cv_err=grp[f"U_{du2}_err"],
+            )
             for form in thermo.TM_FORMS:
                 sw, _ = thermo.sweep_table(pick, tm_form=form, steady_only=steady_only)
                 sw = sw[sw["steady"]] if steady_only else sw
                 vs_k, vs_g = sw["T_m"] / sw["T_k"], sw["T_m"] / sw["T_g"]
-                rows.append({"nu": nu, "dU2": du2, "T_m form": form, "speeds": len(sw),
-                             "median T_m/T_k": float(vs_k.median()),
-                             "T_m/T_k range": f"{vs_k.min():.3g}-{vs_k.max():.3g}",
-                             "median T_m/T_g": float(vs_g.median()),
-                             "T_m/T_g range": f"{vs_g.min():.3g}-{vs_g.max():.3g}"})
+                rows.append(
+                    {
+                        "nu": nu,
+                        "dU2": du2,
+                        "T_m form": form,
+                        "speeds": len(sw),
+                        "median T_m/T_k": float(vs_k.median()),
+                        "T_m/T_k range": f"{vs_k.min():.3g}-{vs_k.max():.3g}",
+                        "median T_m/T_g": float(vs_g.median()),
+                        "T_m/T_g range": f"{vs_g.min():.3g}-{vs_g.max():.3g}",
+                    }
+                )
     return pd.DataFrame(rows)
 
 
@@ -227,8 +270,9 @@ def overlap(results: Path, other: Path, quantities=("T_k", "T_g", "U", "E_e")) -
     if a.empty or b.empty:
         return pd.DataFrame()
     key = [a["nu"].round(4), a["v_wall"]]
-    merged = a.assign(nu=key[0]).merge(b.assign(nu=b["nu"].round(4)), on=["nu", "v_wall"],
-                                       suffixes=("", "_other"))
+    merged = a.assign(nu=key[0]).merge(
+        b.assign(nu=b["nu"].round(4)), on=["nu", "v_wall"], suffixes=("", "_other")
+    )
     out = merged[["nu", "v_wall"]].copy()
     for q in quantities:
         if q in merged and f"{q}_other" in merged:
@@ -350,6 +394,8 @@ def report(results: Path, compare=()) -> str:
             markdown_table(table.reset_index().rename(columns={"index": "quantity"})),
         ]
         for other in compare:
-            parts += [f"## Shared sweep points: {Path(results).name} / {Path(other).name}\n",
-                      markdown_table(overlap(results, Path(other)))]
+            parts += [
+                f"## Shared sweep points: {Path(results).name} / {Path(other).name}\n",
+                markdown_table(overlap(results, Path(other))),
+            ]
     return "\n".join(parts)

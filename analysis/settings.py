@@ -46,7 +46,9 @@ class AnalysisSettings:
     steady_only : bool
         Fit only the sweep points that pass the stationarity test.
     steady_sigma : float
-        Drift (in standard errors) above which a run is not steady.
+        Drift (in standard errors) above which a run is not steady ...
+    steady_tolerance : float
+        ... unless the drift, relative over the analysed span, is at most this.
     """
 
     cell_width: float = 2.0
@@ -60,6 +62,7 @@ class AnalysisSettings:
     slow_fraction: float = 0.5
     steady_only: bool = True
     steady_sigma: float = 3.0
+    steady_tolerance: float = 0.1
 
     def __post_init__(self):
         if self.cell_width <= 0:
@@ -82,6 +85,10 @@ class AnalysisSettings:
             )
         if self.steady_sigma <= 0:
             raise ValueError(f"analysis.steady_sigma: must be > 0, got {self.steady_sigma}")
+        if self.steady_tolerance < 0:
+            raise ValueError(
+                f"analysis.steady_tolerance: must be >= 0, got {self.steady_tolerance}"
+            )
 
     def replace(self, **changes) -> "AnalysisSettings":
         """A copy with some settings changed (e.g. another cell width for a re-analysis)."""

@@ -323,15 +323,22 @@ def _column(series, name: str) -> np.ndarray:
 
 
 def stationarity(
-    series, quantities=DEFAULT_QUANTITIES, position: str = "strain", sigma: float = 3.0
+    series,
+    quantities=DEFAULT_QUANTITIES,
+    position: str = "strain",
+    sigma: float = 3.0,
+    tolerance: float = 0.0,
 ) -> dict:
     """Drift test of several quantities against strain, and a steady-state verdict.
 
     Each quantity gets :func:`drift_test` against ``series[position]``.  The part of
-    the run given is called steady when no quantity drifts significantly:
-    ``|t| < sigma`` for every quantity whose ``t`` is defined (not NaN; an
-    infinite ``t`` counts as a drift), with at least one quantity tested on at
-    least 3 windows.
+    the run given is called steady when no quantity drifts *relevantly*: for every
+    quantity whose ``t`` is defined (not NaN), either the drift is not significant,
+    ``|t| < sigma``, or it is significant but small, ``|drift| <= tolerance``
+    (relative change over the analysed span); at least one quantity must be tested
+    on at least 3 windows.  The second branch matters for long, precise runs, where
+    a drift of a few per cent is significant but changes no conclusion drawn from a
+    sweep over decades; ``tolerance = 0`` gives the pure significance test.
 
     Parameters
     ----------
@@ -344,6 +351,8 @@ def stationarity(
         Regressor column, by default the window-centre strain (dimensionless).
     sigma : float, optional
         Threshold on ``|t|`` (number of standard errors), > 0.
+    tolerance : float, optional
+        Relative drift over the span accepted even when significant, >= 0.
 
     Returns
     -------
@@ -362,13 +371,19 @@ def stationarity(
     """
     if not sigma > 0:
         raise ValueError(f"sigma must be > 0, got {sigma}")
+    if not tolerance >= 0:
+        raise ValueError(f"tolerance must be >= 0, got {tolerance}")
     x = _column(series, position)
     results = {q: drift_test(x, _column(series, q)) for q in quantities}
 
-    defined_t = [r.t for r in results.values() if not math.isnan(r.t)]
+    tested = [r for r in results.values() if not math.isnan(r.t)]
     n_tested = max((r.n for r in results.values()), default=0)
     # "False otherwise": nothing testable (too few windows) is not evidence of a steady state
-    steady = n_tested >= MIN_POINTS and bool(defined_t) and all(abs(t) < sigma for t in defined_t)
+    steady = (
+        n_tested >= MIN_POINTS
+        and bool(tested)
+        and all(abs(r.t) < sigma or abs(r.drift) <= tolerance for r in tested)
+    )
 
     out: dict = {"steady": bool(steady), "n_windows_tested": int(n_tested)}
     for q, r in results.items():

@@ -404,7 +404,9 @@ def system_summary(
         "n_cells": n_cells,
         "du2": cfg.du2,
     }
-    row.update(stationarity.stationarity(ts, sigma=cfg.steady_sigma))
+    row.update(
+        stationarity.stationarity(ts, sigma=cfg.steady_sigma, tolerance=cfg.steady_tolerance)
+    )
     row["strain_to_steady"] = max(
         stationarity.equilibration_strain(full["strain"], full[q]) for q in ("U", "T_g")
     )

@@ -144,10 +144,15 @@ MAX_WALL_STEP_PER_SKIN = 0.1
 
 def _wall_speeds(cfg: dict) -> list[tuple[str, float]]:
     """Every wall speed of the study [d_m/tau], with the key it comes from."""
-    speeds = [("prepare.compression_speed", cfg["prepare"]["compression_speed"]),
-              ("steady.v_wall", cfg["steady"]["v_wall"])]
-    speeds += [(f"sweeps.{i}.v_wall.{k}", v) for i, sw in enumerate(cfg["sweeps"])
-               for k, v in enumerate(sw["v_wall"])]
+    speeds = [
+        ("prepare.compression_speed", cfg["prepare"]["compression_speed"]),
+        ("steady.v_wall", cfg["steady"]["v_wall"]),
+    ]
+    speeds += [
+        (f"sweeps.{i}.v_wall.{k}", v)
+        for i, sw in enumerate(cfg["sweeps"])
+        for k, v in enumerate(sw["v_wall"])
+    ]
     if cfg["ramp"]["enabled"]:
         speeds.append(("ramp.v_wall", cfg["ramp"]["v_wall"]))
     return speeds
@@ -163,9 +168,11 @@ def _check_relations(cfg: dict, check_templates: bool) -> None:
     v_max = MAX_WALL_STEP_PER_SKIN * skin / contact.dt
     for key, v in _wall_speeds(cfg):
         if v > v_max:
-            raise ConfigError(f"{key}: must be <= {v_max:.4g} d_m/tau (a wall disk may move at "
-                              f"most {MAX_WALL_STEP_PER_SKIN} of the skin {skin} d_m per step "
-                              f"dt = {contact.dt:.4g} tau), got {v}")
+            raise ConfigError(
+                f"{key}: must be <= {v_max:.4g} d_m/tau (a wall disk may move at "
+                f"most {MAX_WALL_STEP_PER_SKIN} of the skin {skin} d_m per step "
+                f"dt = {contact.dt:.4g} tau), got {v}"
+            )
     runs = [("steady", cfg["steady"])] + [(f"sweeps.{i}", sw) for i, sw in enumerate(cfg["sweeps"])]
     for key, section in runs:
         if section["min_time"] > section["max_time"]:

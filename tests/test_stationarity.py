@@ -262,6 +262,30 @@ def test_linear_drift_flagged():
         assert abs(out[f"drift_{q}"]) < 0.02
 
 
+def test_small_significant_drift_is_steady_within_the_tolerance():
+    """A precise run drifting by 5 %: significant (t >> 3), steady only with a 10 % margin;
+    the 30 % drift of the previous test stays unsteady under the same margin."""
+    n = 20
+    strain = np.linspace(0.5, 4.5, n)
+    rng = np.random.default_rng(5)
+    data = {
+        "strain": strain,
+        "U": 5.0 * (1.0 + 0.05 * (strain - 2.5) / 4.0) + 0.001 * rng.standard_normal(n),
+        "T_g": 0.2 + 0.002 * rng.standard_normal(n),
+        "E_e": 3.0 + 0.03 * rng.standard_normal(n),
+        "T_k": 0.1 + 0.001 * rng.standard_normal(n),
+    }
+    strict = stationarity(data)
+    assert strict["drift_U_t"] > 10 and strict["steady"] is False
+    assert strict["drift_U"] == pytest.approx(0.05, abs=0.002)
+    assert stationarity(data, tolerance=0.1)["steady"] is True
+    assert stationarity(data, tolerance=0.04)["steady"] is False
+    data["U"] = 5.0 * (1.0 + 0.3 * (strain - 2.5) / 4.0)
+    assert stationarity(data, tolerance=0.1)["steady"] is False
+    with pytest.raises(ValueError, match="tolerance"):
+        stationarity(data, tolerance=-0.1)
+
+
 def test_stationarity_keys_and_values():
     df = stationary_frame(1, quantities=DEFAULT_QUANTITIES)
     out = stationarity(df)

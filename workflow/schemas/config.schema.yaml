@@ -324,8 +324,16 @@ properties:
         exclusiveMinimum: 0
         default: 3.0
         description: >
-          Stationarity test: a run is steady when the drift of U, T_g, E_e and T_k
-          across its analysed windows is below steady_sigma standard errors.
+          Stationarity test: a run is steady when the drift of each of U, T_g, E_e
+          and T_k across its analysed windows is below steady_sigma standard errors
+          or, if significant, at most steady_tolerance (relative).
+      steady_tolerance:
+        type: number
+        minimum: 0
+        default: 0.1
+        description: >
+          Relative drift over the analysed span accepted as steady even when it is
+          significant (long precise runs); 0 gives the pure significance test.
       tm_form:
         enum: [sqrt_ratio, printed]
         default: sqrt_ratio
