@@ -43,3 +43,6 @@ ramp:
 analysis:
   cell_width: 2.0
   window_frames: 10
+  # the quick study's runs are too short for most of them to pass the stationarity test:
+  # fit every point (unsteady ones are drawn open); the paper configs fit steady points only
+  steady_only: false

@@ -41,3 +41,5 @@ ramp:
 analysis:
   cell_width: 2.0
   window_frames: 10
+  # the ln v fits use the slowest 70 % of the steady speeds: the five speeds v <= 0.1 at nu = 0.86
+  slow_fraction: 0.7

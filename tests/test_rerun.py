@@ -7,6 +7,8 @@ checks which jobs it plans, and why:
 - ``in.shear.lmp``  -> shear and ramp (the ramp includes it) and everything downstream;
 - ``in.prepare.lmp`` -> every job;
 - ``analysis/*.py``  -> the analysis, aggregates, energy distributions and figures, no LAMMPS;
+- a config value: an analysis setting -> the post-processing only; the contact model ->
+  every job; one sweep's strain -> that sweep's runs and what depends on them;
 - touching a file, or undoing an edit, -> nothing.
 
 ``PYTHONPATH`` points at the copy (and Snakemake runs with the copy as its working
@@ -26,6 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
+import yaml
 from conftest import REPO_ROOT, TINY_CONFIG
 
 pytestmark = pytest.mark.slow
@@ -279,7 +282,7 @@ def test_analysis_edit_reruns_postprocessing_only(study):
 )
 def test_analysis_edit_reruns_each_postprocessing_rule_by_its_own_params(study, rules):
     # In the full dry run the aggregates and figures are planned because their inputs are
-    # (re)made; allowing only these rules shows that their own ``code`` digest reruns them.
+    # (re)made; allowing only these rules shows that their own ``inputs`` digest reruns them.
     with edited(study, "analysis/energies.py"):
         out = study.dry_run("--allowed-rules", *rules)
         counts = planned(out)
@@ -301,3 +304,38 @@ def test_touching_files_plans_nothing(study):
         os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns + 3_600 * 10**9))
     out = study.dry_run()
     assert NOTHING in out, f"touching files plans jobs:\n{job_stats(out)}"
+
+
+@contextmanager
+def overlay(study: Study, text: str):
+    """A second config file layered over the tiny config (Snakemake merges them key by key)."""
+    path = study.root / "overlay.yaml"
+    path.write_text(text)
+    try:
+        yield ("--configfile", str(study.root / TINY_CONFIG.relative_to(REPO_ROOT)), str(path))
+    finally:
+        path.unlink()
+    assert NOTHING in study.dry_run(), "removing the overlay still plans jobs"
+
+
+def test_analysis_setting_edit_reruns_postprocessing_only(study):
+    with overlay(study, "analysis:\n  cell_width: 1.0\n") as args:
+        out = study.dry_run(*args)
+        expected = {rule: n for rule, n in study.full.items() if rule not in LAMMPS_RULES}
+        assert planned(out) == expected
+
+
+def test_contact_model_edit_reruns_everything(study):
+    with overlay(study, "contact:\n  mu: 0.4\n") as args:
+        assert planned(study.dry_run(*args)) == study.full
+
+
+def test_sweep_edit_reruns_that_sweep_only(study):
+    cfg = yaml.safe_load(TINY_CONFIG.read_text())
+    sweep = dict(cfg["sweeps"][0], strain=0.4)
+    with overlay(study, yaml.safe_dump({"sweeps": [sweep]})) as args:
+        counts = planned(study.dry_run(*args))
+        assert counts["shear"] == len(sweep["v_wall"]), counts
+        assert counts["analyze"] == len(sweep["v_wall"]), counts
+        assert {"prepare", "ramp", "aggregate_steady", "aggregate_ramp"}.isdisjoint(counts)
+        assert counts["aggregate_sweeps"] == 1

@@ -13,7 +13,7 @@ rule analyze:
     wildcard_constraints:
         run=r"(steady|sweep|ramp)/[^/]+/[^/]+/seed~[0-9]+",
     params:
-        code=ANALYSIS_CODE,
+        inputs=ANALYSIS_INPUTS,
     log:
         f"{RESULTS}/logs/analyze/{{run}}.log",
     threads: 1
@@ -38,7 +38,7 @@ rule aggregate_steady:
         runs=f"{RESULTS}/tables/steady_runs.csv",
         timeseries=f"{RESULTS}/tables/steady_timeseries.csv",
     params:
-        code=ANALYSIS_CODE,
+        inputs=ANALYSIS_INPUTS,
     log:
         f"{RESULTS}/logs/aggregate/steady.log",
     script:
@@ -53,7 +53,7 @@ rule aggregate_sweeps:
         sweep=f"{RESULTS}/tables/sweep.csv",
         fits=f"{RESULTS}/tables/sweep_fits.csv",
     params:
-        code=ANALYSIS_CODE,
+        inputs=ANALYSIS_INPUTS,
     log:
         f"{RESULTS}/logs/aggregate/sweeps.log",
     script:
@@ -66,7 +66,7 @@ rule aggregate_ramp:
     output:
         profiles=f"{RESULTS}/tables/ramp_profiles.csv",
     params:
-        code=ANALYSIS_CODE,
+        inputs=ANALYSIS_INPUTS,
     log:
         f"{RESULTS}/logs/aggregate/ramp.log",
     script:
@@ -82,7 +82,7 @@ rule energy_distributions:
         table=f"{RESULTS}/tables/energy_distributions.csv",
         moments=f"{RESULTS}/tables/energy_moments.csv",
     params:
-        code=ANALYSIS_CODE,
+        inputs=ANALYSIS_INPUTS,
     log:
         f"{RESULTS}/logs/aggregate/energy_distributions.log",
     script:

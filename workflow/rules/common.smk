@@ -8,13 +8,10 @@ SEEDS = config["seeds"]
 PLAN = study.plan(config)
 
 # An edit reruns what it affects (the `params` rerun trigger compares these digests with the
-# ones recorded with each job's outputs): a template edit reruns its LAMMPS stage and everything
-# after it; an edit of the analysis package reruns the analysis, aggregates and figures.
-ANALYSIS_CODE = provenance.analysis_code_digest()
-
-
-def template_digest(name):
-    return provenance.template_digest(config, name)
+# ones recorded with each job's outputs): a template or a config value a LAMMPS stage is run
+# with reruns that stage and everything after it; an edit of the analysis package or of the
+# analysis settings reruns the analysis, aggregates and figures, never LAMMPS.
+ANALYSIS_INPUTS = provenance.analysis_inputs(config)
 
 
 wildcard_constraints:

@@ -15,7 +15,7 @@ rule figure:
     wildcard_constraints:
         name="|".join(study.FIGURES),
     params:
-        code=ANALYSIS_CODE,
+        inputs=ANALYSIS_INPUTS,
     log:
         f"{RESULTS}/logs/figures/{{name}}.log",
     script:

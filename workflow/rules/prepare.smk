@@ -6,7 +6,7 @@ rule prepare:
         meta=f"{RESULTS}/prepare/nu~{{nu}}/seed~{{seed}}/meta.json",
         restart=f"{RESULTS}/prepare/nu~{{nu}}/seed~{{seed}}/prepared.restart",
     params:
-        template=template_digest("in.prepare.lmp"),
+        inputs=lambda w: provenance.prepare_inputs(config, float(w.nu), int(w.seed)),
     log:
         f"{RESULTS}/logs/prepare/nu~{{nu}}_seed~{{seed}}.log",
     threads: 1

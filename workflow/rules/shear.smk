@@ -41,7 +41,9 @@ rule shear:
         final=f"{RESULTS}/{{protocol}}/nu~{{nu}}/v~{{v}}/seed~{{seed}}/final.restart",
     params:
         run=lambda w: PLAN.find_shear(w.protocol, w.nu, w.v, w.seed),
-        template=template_digest("in.shear.lmp"),
+        inputs=lambda w: provenance.shear_inputs(
+            config, PLAN.find_shear(w.protocol, w.nu, w.v, w.seed)
+        ),
     log:
         f"{RESULTS}/logs/{{protocol}}/nu~{{nu}}_v~{{v}}_seed~{{seed}}.log",
     threads: lammps_threads()
@@ -61,7 +63,7 @@ rule ramp:
         atoms=f"{RESULTS}/ramp/nu~{{nu_start}}-{{nu_end}}/v~{{v}}/seed~{{seed}}/atoms.dump.gz",
         contacts=f"{RESULTS}/ramp/nu~{{nu_start}}-{{nu_end}}/v~{{v}}/seed~{{seed}}/contacts.dump.gz",
     params:
-        template=template_digest("in.ramp.lmp"),
+        inputs=provenance.ramp_inputs(config),
     log:
         f"{RESULTS}/logs/ramp/nu~{{nu_start}}-{{nu_end}}_v~{{v}}_seed~{{seed}}.log",
     threads: lammps_threads()
