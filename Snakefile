@@ -6,7 +6,11 @@ min_version("9.0")
 
 from simulation.config import validate
 
-configfile: f"{workflow.basedir}/config/config.yaml"
+# The quick study is the default. A study given with --configfile is used *alone*: Snakemake
+# would otherwise lay it over the default file, and every key the study leaves out would
+# silently come from the quick study instead of the schema's defaults.
+if not workflow.overwrite_configfiles:
+    workflow.configfile(f"{workflow.basedir}/config/config.yaml")
 
 # Fill defaults from workflow/schemas/config.schema.yaml and refuse bad values (naming the key)
 # before any rule runs.

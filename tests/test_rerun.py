@@ -56,6 +56,8 @@ POST_RULES = {
     "energy_distributions",
     "figure",
 }
+#: Writes results/<study>/config.json: reruns on a config change only.
+CONFIG_RULES = {"study_config"}
 PARAMS_CHANGED = "Params have changed since last execution"
 INPUT_UPDATED = "Input files updated by another job"
 NOTHING = "Nothing to be done"
@@ -225,7 +227,7 @@ def test_copy_imports_resolve_to_the_copy(study):
 
 
 def test_complete_run_has_every_stage(study):
-    assert set(study.full) == LAMMPS_RULES | POST_RULES | {"all"}, study.full
+    assert set(study.full) == LAMMPS_RULES | POST_RULES | CONFIG_RULES | {"all"}, study.full
     assert study.full["all"] == 1
     assert NOTHING in study.dry_run()
 
@@ -233,7 +235,7 @@ def test_complete_run_has_every_stage(study):
 def test_shear_template_edit_reruns_shear_ramp_and_downstream(study):
     with edited(study, "lammps_inputs/in.shear.lmp"):
         out = study.dry_run()
-        expected = {rule: n for rule, n in study.full.items() if rule != "prepare"}
+        expected = {r: n for r, n in study.full.items() if r not in {"prepare", *CONFIG_RULES}}
         assert planned(out) == expected
         # both LAMMPS stages carry the digest themselves (the ramp template includes
         # in.shear.lmp); downstream jobs follow from their updated inputs
@@ -249,7 +251,7 @@ def test_shear_template_edit_reruns_shear_ramp_and_downstream(study):
 def test_prepare_template_edit_reruns_everything(study):
     with edited(study, "lammps_inputs/in.prepare.lmp"):
         out = study.dry_run()
-        assert planned(out) == study.full
+        assert planned(out) == {r: n for r, n in study.full.items() if r not in CONFIG_RULES}
         for reason in reasons_of(out, "prepare"):
             assert PARAMS_CHANGED in reason
 
@@ -270,7 +272,8 @@ def test_ramp_template_edit_reruns_only_the_ramp_chain(study):
 def test_analysis_edit_reruns_postprocessing_only(study):
     with edited(study, "analysis/energies.py"):
         out = study.dry_run()
-        expected = {rule: n for rule, n in study.full.items() if rule not in LAMMPS_RULES}
+        skipped = LAMMPS_RULES | CONFIG_RULES
+        expected = {rule: n for rule, n in study.full.items() if rule not in skipped}
         assert planned(out) == expected
         for rule in ("analyze", "energy_distributions"):
             for reason in reasons_of(out, rule):

@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import json
+
 import pandas as pd
 import pytest
+import yaml
 from conftest import REPO_ROOT, TINY_CONFIG
 from conftest import run_snakemake as _snakemake
 
@@ -97,3 +100,21 @@ def test_reproduction_report_from_the_tables(tiny_study):
     # T_m/T_g of both forms at both sweep ends
     tr = reproduction.temperature_ratios(results)
     assert len(tr) == 2 and (tr["T_m/T_g (sqrt_ratio)"] > 0).all()
+
+
+def test_configfile_is_used_alone_not_laid_over_the_quick_study(tmp_path):
+    """A key a study config leaves out takes the schema's default, not the quick study's value
+    (config/config.yaml sets analysis.steady_only: false; the schema default is true)."""
+    cfg = yaml.safe_load(TINY_CONFIG.read_text())
+    del cfg["analysis"]["steady_only"]
+    path = tmp_path / "study.yaml"
+    path.write_text(yaml.safe_dump(cfg))
+    _snakemake(tmp_path, "results/tiny/config.json", "--cores", "1", "--configfile", str(path))
+    used = json.loads((tmp_path / "results" / "tiny" / "config.json").read_text())
+    assert used["analysis"]["steady_only"] is True
+    assert used["system"]["n_flow"] == cfg["system"]["n_flow"]
+    # without --configfile the quick study is the default, and --config overrides single keys
+    _snakemake(tmp_path, "results/mine/config.json", "--cores", "1", "--config", "study=mine")
+    quick = yaml.safe_load((REPO_ROOT / "config" / "config.yaml").read_text())
+    used = json.loads((tmp_path / "results" / "mine" / "config.json").read_text())
+    assert used["analysis"]["steady_only"] is quick["analysis"]["steady_only"] is False

@@ -1,5 +1,7 @@
 # Helpers shared by the rules: run lists, result paths, parameter look-ups, provenance digests.
 # Paths name their parameters: results/<study>/<protocol>/nu~<nu>/v~<v>/seed~<seed>/
+import json
+
 from simulation import provenance, study
 
 STUDY = config["study"]
@@ -27,6 +29,8 @@ def lammps_threads():
 
 
 def all_outputs():
-    return [f"{RESULTS}/figures/{name}.{ext}" for name in study.FIGURES for ext in ("png", "pdf")] + [
-        f"{RESULTS}/tables/{name}.csv" for name in study.TABLES
-    ]
+    return (
+        [f"{RESULTS}/figures/{name}.{ext}" for name in study.FIGURES for ext in ("png", "pdf")]
+        + [f"{RESULTS}/tables/{name}.csv" for name in study.TABLES]
+        + [f"{RESULTS}/config.json"]
+    )

@@ -34,3 +34,15 @@ rule docs_figures:
 
         for src, dst in zip(input, output):
             shutil.copyfile(src, dst)
+
+
+rule study_config:
+    """The validated config the study ran with (every default filled in), for the record."""
+    output:
+        f"{RESULTS}/config.json",
+    params:
+        config=json.dumps(config, sort_keys=True),
+    run:
+        from analysis.rundir import write_json
+
+        write_json(output[0], json.loads(params.config))
