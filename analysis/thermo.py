@@ -398,6 +398,20 @@ def _fit_sweep(
     return cols, summary
 
 
+def _steady_runs_where_any(rows: pd.DataFrame) -> pd.DataFrame:
+    """The steady runs of every speed that has one; all runs of a speed that has none.
+
+    So a speed enters the fits with the mean of its steady runs only (``steady``
+    True, ``n_runs`` counting them), and a speed without any steady run stays in
+    the table, flagged, with the mean of all its runs.
+    """
+    if "steady" not in rows:
+        return rows
+    steady = rows["steady"].astype(bool)
+    any_steady = steady.groupby(rows["v_wall"]).transform("any")
+    return rows[steady | ~any_steady]
+
+
 #: Fit results whose error also gets the seed-to-seed scatter of per-seed fits.
 _SEED_SPREAD = ("a", "B", "D", "c_v_lnv")
 
@@ -425,8 +439,9 @@ def sweep_table(
     slow_fraction : float
         Fraction of the slowest fitted speeds in the ln v fits.
     steady_only : bool
-        Fit only the speeds whose runs all passed the stationarity test; the
-        others stay in the table (``steady`` False, ``in_power_fit`` False).
+        Fit only runs that passed the stationarity test: a speed with at least
+        one steady run enters with the mean of its steady runs; a speed with none
+        stays in the table (``steady`` False, ``in_power_fit`` False).
 
     Returns
     -------
@@ -448,6 +463,8 @@ def sweep_table(
     """
     if system_rows["nu"].round(6).nunique() != 1:
         raise ValueError(f"sweep_table expects one nu, got {sorted(system_rows['nu'].unique())}")
+    if steady_only:
+        system_rows = _steady_runs_where_any(system_rows)
     sw = _combine_runs(system_rows)
     use = sw["steady"].to_numpy(dtype=bool) if steady_only else np.ones(len(sw), dtype=bool)
     cols, summary = _fit_sweep(sw, use, tm_form, fit_min_U, slow_fraction)

@@ -31,7 +31,9 @@ sweeps:
     v_wall: [0.1, 0.3, 1.0, 3.0, 10.0, 40.0]
     seeds: [1, 2, 3]
     start: ladder
-    strain: 0.5
+    # below jamming a step down in speed relaxes over more strain: with 0.5 per rung U still
+    # drifted by 30-85 % over the analysed part (docs/reproduction.md)
+    strain: 1.5
     max_time: 1000.0
     min_time: 5.0
   - nu: 0.86

@@ -206,3 +206,21 @@ def test_steady_only_fits_exclude_unsteady_speeds():
     assert sweep["in_power_fit"].tolist() == [True, True, True, False]
     _, all_points = thermo.sweep_table(rows, steady_only=False)
     assert all_points["a"] > 2.1 and all_points["n_power"] == 4
+
+
+def test_steady_only_averages_the_steady_runs_of_a_speed():
+    """Three seeds; at v = 100 seed 3 is unsteady and far off: the speed enters the fit with the
+    mean of seeds 1 and 2; a speed with no steady run stays in the table, unfitted."""
+    rows = _seeded_sweep([2.0, 2.0, 2.0])
+    off = (rows["v_wall"] == 100.0) & (rows["seed"] == 3)
+    rows.loc[off, "U"] *= 10
+    rows.loc[off, "steady"] = False
+    sweep, fit = thermo.sweep_table(rows, steady_only=True)
+    fast = sweep[sweep["v_wall"] == 100.0].iloc[0]
+    assert fast["steady"] and fast["n_runs"] == 2 and fast["U"] == pytest.approx(100.0)
+    assert fit["a"] == pytest.approx(2.0, abs=1e-9) and fit["n_power"] == 4
+    rows.loc[rows["v_wall"] == 0.1, "steady"] = False
+    sweep, fit = thermo.sweep_table(rows, steady_only=True)
+    slow = sweep[sweep["v_wall"] == 0.1].iloc[0]
+    assert not slow["steady"] and slow["n_runs"] == 3 and not slow["in_power_fit"]
+    assert fit["n_power"] == 3
