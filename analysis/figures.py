@@ -70,12 +70,22 @@ def _empty(ax, what: str) -> None:
     ax.text(0.5, 0.5, f"no {what} in this study", ha="center", va="center", transform=ax.transAxes)
 
 
+#: Decimals a volume fraction is compared with: the packings of different seeds hit the same
+#: nu only to round-off, and averages over seeds differ in the last digits.
+NU_DECIMALS = 4
+
+
+def _nu_label(df: pd.DataFrame) -> pd.Series:
+    """The nominal volume fraction of each row (``nu`` rounded to :data:`NU_DECIMALS`)."""
+    return df["nu"].round(NU_DECIMALS)
+
+
 def _panels_per_nu(df: pd.DataFrame, what: str, width: float, height: float, sharey: bool = False):
     """One panel per volume fraction in ``df['nu']``: (figure, axes, sorted nu values).
 
     With no data, one panel saying so and an empty list of nu.
     """
-    nus = sorted(df["nu"].unique()) if not df.empty else []
+    nus = sorted(_nu_label(df).unique()) if not df.empty else []
     fig, axes = plt.subplots(
         1,
         max(1, len(nus)),
@@ -136,7 +146,7 @@ def fig2_timeseries(series: pd.DataFrame):
     if not nus:
         return fig
     for ax, nu in zip(axes, nus):
-        grp = series[series["nu"] == nu].sort_values("crossings")
+        grp = series[_nu_label(series) == nu].sort_values("crossings")
         v2 = grp["v_wall"].to_numpy() ** 2
         ax.semilogy(grp["crossings"], grp["T_k"] / v2, "-", label=r"$T_k$")
         ax.semilogy(grp["crossings"], grp["T_e"] / v2, "--", label=r"$T_e$")
@@ -176,7 +186,7 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
     if not nus:
         return fig
     for ax, nu in zip(axes, nus):
-        grp = sweep[sweep["nu"] == nu].sort_values("v_wall")
+        grp = sweep[_nu_label(sweep) == nu].sort_values("v_wall")
         _errorbar_by_steadiness(
             ax,
             grp["U"].to_numpy(),
@@ -188,7 +198,7 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
             "data",
             ms=4,
         )
-        fit = fits[fits["nu"] == nu]
+        fit = fits[_nu_label(fits) == nu]
         if not fit.empty and np.isfinite(fit.iloc[0]["a"]):
             f = fit.iloc[0]
             t_g = np.geomspace(grp["T_g"].min(), grp["T_g"].max(), 50)
@@ -206,8 +216,8 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
         ax.legend(fontsize=7, loc="upper left")
     # inset: U and T_g against ln v for slow shearing at the densest nu
     nu = nus[-1]
-    grp = sweep[sweep["nu"] == nu].sort_values("v_wall")
-    fit = fits[fits["nu"] == nu]
+    grp = sweep[_nu_label(sweep) == nu].sort_values("v_wall")
+    fit = fits[_nu_label(fits) == nu]
     if not fit.empty and np.isfinite(fit.iloc[0]["v_slow_max"]):
         f = fit.iloc[0]
         grp = grp[grp["v_wall"] <= f["v_slow_max"]]
@@ -237,7 +247,7 @@ def fig4_temperatures(sweep: pd.DataFrame):
     if not nus:
         return fig
     for ax, nu in zip(axes, nus):
-        grp = sweep[sweep["nu"] == nu].sort_values("v_wall")
+        grp = sweep[_nu_label(sweep) == nu].sort_values("v_wall")
         steady = _steady_mask(grp)
         for col, marker, label in (
             ("T_g", "o", r"$T_g$"),

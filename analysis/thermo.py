@@ -466,6 +466,7 @@ def sweep_table(
     if steady_only:
         system_rows = _steady_runs_where_any(system_rows)
     sw = _combine_runs(system_rows)
+    sw["nu"] = float(system_rows["nu"].mean())  # one label per sweep, whatever runs each speed kept
     use = sw["steady"].to_numpy(dtype=bool) if steady_only else np.ones(len(sw), dtype=bool)
     cols, summary = _fit_sweep(sw, use, tm_form, fit_min_U, slow_fraction)
     for name, values in cols.items():

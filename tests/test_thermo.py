@@ -224,3 +224,14 @@ def test_steady_only_averages_the_steady_runs_of_a_speed():
     slow = sweep[sweep["v_wall"] == 0.1].iloc[0]
     assert not slow["steady"] and slow["n_runs"] == 3 and not slow["in_power_fit"]
     assert fit["n_power"] == 3
+
+
+def test_figures_draw_one_panel_per_nominal_nu():
+    """Seed averages differ in the last digits of nu; the figures still draw one panel per nu."""
+    from analysis import figures
+
+    v = np.array([0.1, 1.0, 10.0])
+    sweep, _ = thermo.sweep_table(_rows(v, np.array([1.0, 3.0, 9.0]), np.array([1.0, 2.0, 4.0])))
+    sweep["nu"] = 0.86 + np.array([0.0, 1e-13, -1e-13])
+    fig = figures.fig4_temperatures(sweep)
+    assert [ax.get_title() for ax in fig.axes if ax.get_title()] == ["ν = 0.86"]
