@@ -10,6 +10,7 @@ sensitivity section of ``docs/reproduction.md``).
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -280,6 +281,65 @@ def overlap(results: Path, other: Path, quantities=("T_k", "T_g", "U", "E_e")) -
     return out
 
 
+def chi2_survival(chi2: float, dof: int) -> float:
+    """P(X >= chi2) for a chi-squared variable with ``dof`` (integer >= 1) degrees of freedom."""
+    x = 0.5 * chi2
+    if dof % 2 == 0:
+        return math.exp(-x) * sum(x**i / math.factorial(i) for i in range(dof // 2))
+    tail = sum(x ** (i + 0.5) / math.gamma(i + 1.5) for i in range((dof - 1) // 2))
+    return math.erfc(math.sqrt(x)) + math.exp(-x) * tail
+
+
+def _weighted_line(x, y, err) -> tuple[float, float, float]:
+    """Slope, its error and chi^2 of a weighted least-squares line (weights 1/err^2)."""
+    w = 1.0 / np.square(err)
+    X = np.column_stack([np.ones_like(x), x])
+    cov = np.linalg.inv(X.T @ (w[:, None] * X))
+    coef = cov @ (X.T @ (w * y))
+    return float(coef[1]), float(math.sqrt(cov[1, 1])), float(np.sum(w * (y - X @ coef) ** 2))
+
+
+def lnv_law_test(results: Path, nu: float = 0.86, n_slow: int = 5) -> pd.DataFrame:
+    """Is one line in ln v consistent with the slowest steady speeds of a sweep?
+
+    For U and T_g over the ``n_slow`` slowest steady speeds: the weighted line's slope,
+    its chi^2 and p-value (one ln v law fits if p is not small), and the slopes of the
+    slower and the faster three of them (sharing the middle speed when ``n_slow = 5``).
+    """
+    sw = _table(results, "sweep")
+    if sw.empty:
+        return pd.DataFrame()
+    grp = sw[(sw["nu"].round(4) == round(nu, 4)) & sw.get("steady", True)].sort_values("v_wall")
+    grp = grp.iloc[:n_slow]
+    rows = []
+    for q in ("U", "T_g"):
+        x, y, e = np.log(grp["v_wall"].to_numpy()), grp[q].to_numpy(), grp[f"{q}_err"].to_numpy()
+        if len(x) < 3:
+            continue
+        slope, slope_err, chi2 = _weighted_line(x, y, e)
+        dof = len(x) - 2
+        slow = _weighted_line(x[:3], y[:3], e[:3])
+        fast = _weighted_line(x[-3:], y[-3:], e[-3:])
+        rows.append(
+            {
+                "quantity": q,
+                "speeds": len(x),
+                "v_max": float(grp["v_wall"].max()),
+                "slope": slope,
+                "slope_err": slope_err,
+                "chi2": chi2,
+                "dof": dof,
+                "p": chi2_survival(chi2, dof),
+                "slow slope": slow[0],
+                "slow slope_err": slow[1],
+                "fast slope": fast[0],
+                "fast slope_err": fast[1],
+                "difference/sigma": (fast[0] - slow[0]) / math.hypot(slow[1], fast[1]),
+            }
+        )
+    return pd.DataFrame(rows)
+
+
 def main_numbers(results: Path) -> dict:
     """The headline numbers of a study, for side-by-side comparisons."""
     out = {"study": Path(results).name}
@@ -382,6 +442,8 @@ def report(results: Path, compare=()) -> str:
         markdown_table(stationarity_table(results)),
         "## Strain to steady state\n",
         markdown_table(steady_state_strain(results)),
+        "## One ln v line over the slowest steady speeds? (nu = 0.86)\n",
+        markdown_table(lnv_law_test(results)),
         "## dU2 definition x T_m form (steady speeds)\n",
         markdown_table(du2_comparison(results)),
     ]

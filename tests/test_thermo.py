@@ -235,3 +235,12 @@ def test_figures_draw_one_panel_per_nominal_nu():
     sweep["nu"] = 0.86 + np.array([0.0, 1e-13, -1e-13])
     fig = figures.fig4_temperatures(sweep)
     assert [ax.get_title() for ax in fig.axes if ax.get_title()] == ["ν = 0.86"]
+
+
+def test_chi2_survival_hand_values():
+    from analysis.reproduction import chi2_survival
+
+    assert chi2_survival(2.0, 2) == pytest.approx(np.exp(-1.0))  # dof 2: exp(-x/2)
+    assert chi2_survival(3.841458820694124, 1) == pytest.approx(0.05, rel=1e-9)
+    assert chi2_survival(7.814727903251178, 3) == pytest.approx(0.05, rel=1e-9)
+    assert chi2_survival(0.0, 4) == pytest.approx(1.0)
