@@ -456,10 +456,10 @@ def sweep_table(
         C_prime, D, D_err, c_v_lnv, c_v_lnv_err, v_slow_max, n_lnv`` (NaN when
         fewer than two speeds can be fitted).  With several seeds, the same fits
         are made seed by seed: ``a_seed_err`` etc. are the standard errors of the
-        mean of the per-seed results, and ``a_err``, ``B_err``, ``D_err``,
-        ``c_v_lnv_err`` and the ``T_m_err`` column are the larger of the fit
-        error and that seed-to-seed error; so are the ``c_v_err`` and ``T_m_err``
-        columns (``c_v_seed_err``, ``T_m_seed_err``: the spread of the per-seed values).
+        mean of the per-seed results, and ``a_err``, ``B_err``, ``D_err`` and
+        ``c_v_lnv_err`` are the larger of the fit error and that seed-to-seed
+        error; so are the ``c_v_err`` and ``T_m_err`` columns (with
+        ``c_v_seed_err``, ``T_m_seed_err``: the spread of the per-seed values).
     """
     if system_rows["nu"].round(6).nunique() != 1:
         raise ValueError(f"sweep_table expects one nu, got {sorted(system_rows['nu'].unique())}")
