@@ -407,8 +407,9 @@ def system_summary(
     row.update(
         stationarity.stationarity(ts, sigma=cfg.steady_sigma, tolerance=cfg.steady_tolerance)
     )
-    row["strain_to_steady"] = max(
-        stationarity.equilibration_strain(full["strain"], full[q]) for q in ("U", "T_g")
+    # the later of the two; np.fmax so that one undefined estimate does not hide the other
+    row["strain_to_steady"] = float(
+        np.fmax(*(stationarity.equilibration_strain(full["strain"], full[q]) for q in ("U", "T_g")))
     )
     for q in SYSTEM_QUANTITIES:
         if q in ts:  # hand-built cell tables (tests, notebooks) may lack the window columns

@@ -52,6 +52,7 @@ import numpy as np
 import pandas as pd
 
 from .settings import TM_FORMS, AnalysisSettings, resolve
+from .tables import block_average
 
 #: Columns carried from the system rows into the sweep table (with ``_err``).
 SWEEP_QUANTITIES = ("T_k", "T_e", "T_g", "U", "U_cv", "E_kin", "E_e_mean", "dU2")
@@ -265,10 +266,9 @@ def model_temperature(dU2, c_v, dU2_err=0.0, c_v_err=0.0, form: str = "sqrt_rati
 
 
 def _seed_sem(values) -> float:
-    """Standard error of the mean over seeds (NaN for fewer than two finite values)."""
-    v = np.asarray(values, dtype=float)
-    v = v[np.isfinite(v)]
-    return float(np.std(v, ddof=1) / np.sqrt(v.size)) if v.size > 1 else float("nan")
+    """Standard error of the mean over seeds (NaN for fewer than two finite values): the
+    same estimator as the block average over windows."""
+    return float(block_average(values)[1])
 
 
 def _larger(a, b):

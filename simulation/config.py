@@ -110,11 +110,6 @@ def section_defaults(section: str) -> dict:
     return filled
 
 
-def with_defaults(section: str, values: dict | None) -> dict:
-    """``values`` of a config section completed with the schema's defaults."""
-    return {**section_defaults(section), **(values or {})}
-
-
 def analysis_settings(cfg: dict) -> AnalysisSettings:
     """The :class:`analysis.settings.AnalysisSettings` of a validated config."""
     return resolve(cfg["analysis"])

@@ -9,19 +9,32 @@ the Markdown docs points to a file of the project.
 from __future__ import annotations
 
 import re
+import tempfile
 from pathlib import Path
 
 import pytest
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 
+
+def _machine_paths() -> dict[str, str]:
+    """Patterns of this machine's own absolute paths: the checkout's parent directory, the
+    home directory and the test runs' temporary tree, taken from the machine itself so that
+    the check holds wherever the project is cloned."""
+    prefixes = {
+        f"{REPO_ROOT.parent}/": "absolute path of this machine",
+        f"{Path.home()}/": "absolute path of this machine",
+        str(Path(tempfile.gettempdir()) / "pytest"): "absolute path of a test run",
+    }
+    # the file system's root would match every path
+    return {re.escape(p): why for p, why in prefixes.items() if p != "/"}
+
+
 #: Patterns a self-contained doc must not contain, with why.
 FORBIDDEN = {
     r"\bDESIGN\b": "reference to an external design document",
     r"\.\./shared": "reference to a sibling checkout",
-    r"/work/": "absolute path of this machine",
-    r"/root/": "absolute path of this machine",
-    r"/tmp/pytest": "absolute path of a test run",
+    **_machine_paths(),
 }
 
 _LINK_RE = re.compile(r"(?<!!)\[[^\]]*\]\(([^)\s]+)(?:\s+\"[^\"]*\")?\)")
