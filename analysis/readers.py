@@ -6,7 +6,9 @@ Two files per run (named in its ``meta.json``, see :mod:`analysis.rundir`):
     ``dump custom``: ``id type radius mass x y z vx vy vz omegaz`` per atom,
     sorted by id, 17 significant digits.
 ``contacts.dump.gz``
-    ``dump local``: ``id1 id2 dist fn ft``, one row per touching pair.
+    ``dump local``: ``id1 id2 dist fn ft fnx fny ftx fty``, one row per
+    touching pair; ``(fnx + ftx, fny + fty)`` is the full contact force on
+    ``id1`` due to ``id2``.
 
 Both are read one frame at a time, so memory does not depend on the run
 length, and columns are found by *name* (a dump with its columns in another
@@ -49,7 +51,9 @@ from . import rundir
 #: Columns the analysis needs from the per-atom dump (z, vz are ignored in 2D).
 ATOM_COLUMNS = ("id", "type", "radius", "mass", "x", "y", "vx", "vy", "omegaz")
 #: Columns the analysis needs from the per-contact dump.
-CONTACT_COLUMNS = ("id1", "id2", "dist", "fn", "ft")
+CONTACT_COLUMNS = ("id1", "id2", "dist", "fn", "ft", "fnx", "fny", "ftx", "fty")
+#: Float columns of a contact frame (every column but the ids).
+CONTACT_FLOAT_COLUMNS = CONTACT_COLUMNS[2:]
 #: Atom types written by the templates.
 TYPE_FLOW, TYPE_BOTTOM, TYPE_TOP = 1, 2, 3
 #: Lines of a dump frame before its rows: TIMESTEP x2, NUMBER x2, BOX BOUNDS x4, header.
@@ -118,7 +122,11 @@ class ContactFrame:
     dist : ndarray of float64
         Centre distance [d_m].
     fn, ft : ndarray of float64
-        Normal and tangential force magnitudes [m_d d_m / tau^2].
+        Signed normal force (> 0 repulsive; damping can make it negative) and
+        the magnitude of the tangential force [m_d d_m / tau^2].
+    fnx, fny, ftx, fty : ndarray of float64
+        Normal and tangential force vectors on ``id1`` due to ``id2``
+        [m_d d_m / tau^2]; the force on ``id2`` is their opposite.
     """
 
     timestep: int
@@ -127,6 +135,20 @@ class ContactFrame:
     dist: np.ndarray
     fn: np.ndarray
     ft: np.ndarray
+    fnx: np.ndarray
+    fny: np.ndarray
+    ftx: np.ndarray
+    fty: np.ndarray
+
+    @property
+    def force_x(self) -> np.ndarray:
+        """x component of the full contact force on ``id1`` [m_d d_m / tau^2]."""
+        return self.fnx + self.ftx
+
+    @property
+    def force_y(self) -> np.ndarray:
+        """y component of the full contact force on ``id1`` [m_d d_m / tau^2]."""
+        return self.fny + self.fty
 
     @property
     def n_contacts(self) -> int:
@@ -430,7 +452,7 @@ def iter_contact_frames(path: str | Path) -> Iterator[ContactFrame]:
             timestep=step,
             id1=table[:, cols["id1"]].astype(np.int64),
             id2=table[:, cols["id2"]].astype(np.int64),
-            **{c: np.ascontiguousarray(table[:, cols[c]]) for c in ("dist", "fn", "ft")},
+            **{c: np.ascontiguousarray(table[:, cols[c]]) for c in CONTACT_FLOAT_COLUMNS},
         )
 
 

@@ -29,7 +29,8 @@ def frame(x, y, r, types):
 def cframe(pairs, dist):
     pairs = np.asarray(pairs)
     d = np.asarray(dist, float)
-    return ContactFrame(0, pairs[:, 0], pairs[:, 1], d, np.zeros(len(d)), np.zeros(len(d)))
+    zeros = [np.zeros(len(d)) for _ in range(6)]
+    return ContactFrame(0, pairs[:, 0], pairs[:, 1], d, *zeros)
 
 
 # atoms: 1 bottom wall, 2 and 3 flow, 4 top wall; flow disk 3 sits across the periodic boundary

@@ -14,7 +14,7 @@ import pytest
 from analysis import readers, tables
 
 ATOM_HEADER = "id type radius mass x y z vx vy vz omegaz"
-CONTACT_HEADER = "id1 id2 dist fn ft"
+CONTACT_HEADER = " ".join(readers.CONTACT_COLUMNS)
 EVERY = 10
 
 
@@ -37,7 +37,11 @@ def synthetic_frames(n_frames=4):
             ]
         )
         contacts = np.array(
-            [[5, 1, 0.97, 1.0, 0.1], [5, 6, 0.999, 0.2, 0.0], [7, 8, 0.99, 0.3, 0.01]]
+            [
+                [5, 1, 0.97, 1.0, 0.1, 0.0, 1.0, 0.1, 0.0],
+                [5, 6, 0.999, 0.2, 0.0, -0.2, 0.0, 0.0, 0.0],
+                [7, 8, 0.99, 0.3, 0.01, 0.3, 0.0, 0.0, -0.01],
+            ]
         )
         frames.append((k * EVERY, atoms, contacts))
     return frames
@@ -68,7 +72,7 @@ def write_run(run_dir: Path, frames, atom_order=None, contact_order=None, gz=Tru
     """Write a synthetic run directory (meta.json + both dumps)."""
     run_dir.mkdir(parents=True, exist_ok=True)
     atom_order = np.arange(11) if atom_order is None else np.asarray(atom_order)
-    contact_order = np.arange(5) if contact_order is None else np.asarray(contact_order)
+    contact_order = np.arange(9) if contact_order is None else np.asarray(contact_order)
     opener = gzip.open if gz else open
     names = {
         "atoms": "atoms.dump.gz" if gz else "atoms.dump",
@@ -129,7 +133,7 @@ def test_reordered_columns_and_plain_text_give_identical_frames(tmp_path, backen
         tmp_path / "b",
         frames,
         atom_order=[5, 0, 9, 1, 4, 10, 3, 2, 8, 6, 7],
-        contact_order=[4, 2, 0, 3, 1],
+        contact_order=[4, 8, 2, 0, 6, 3, 5, 1, 7],
         gz=False,
     )
     for (a1, c1), (a2, c2) in zip(ref, readers.iter_run_frames(perm, backend)):
@@ -288,7 +292,10 @@ def test_real_dump_with_columns_reordered_gives_identical_tables(
         [10, 4, 5, 0, 1, 2, 3, 6, 7, 8, 9],
     )
     _permute_dump(
-        sheared_run / "contacts.dump.gz", run / "contacts.dump.gz", "ENTRIES", [2, 1, 4, 0, 3]
+        sheared_run / "contacts.dump.gz",
+        run / "contacts.dump.gz",
+        "ENTRIES",
+        [2, 1, 8, 4, 0, 6, 3, 7, 5],
     )
     ref_cells, ref_sys = tables.analyze_run(sheared_run, tiny_config["analysis"])
     cells, sys_ = tables.analyze_run(run, tiny_config["analysis"])
