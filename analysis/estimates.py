@@ -35,3 +35,41 @@ def elastic_kinetic_ratio(P, E_y, rho, v, C: float = 1.0):
     P, E_y, rho, v = (np.asarray(a, dtype=float) for a in (P, E_y, rho, v))
     out = C * (P / E_y) ** (2.0 / 3.0) * (P / (rho * v * v))
     return out if out.ndim else float(out)
+
+
+def elastic_kinetic_ratio_linear(P, k_n, m, v, d: float = 1.0, C: float = 1.0):
+    """The linear-spring (gran/hooke) analogue of :func:`elastic_kinetic_ratio` in 2D.
+
+    A disk of diameter ``d`` under the 2D pressure ``P`` (force per length)
+    carries contact forces ``F ~ P d``; a linear spring stores
+    ``F^2 / (2 k_n)`` per contact, a disk of mass ``m`` at the typical speed
+    ``v`` carries ``m v^2 / 2``, so
+
+    ``R_E = C (P d)^2 / (k_n m v^2) = C (P / k_n) (P d^2 / (m v^2))``.
+
+    Hertz's ``(P/E_y)^(2/3)`` becomes ``P / k_n`` (the typical strain
+    ``x/d``; ``k_n`` is the 2D modulus of a linear contact) because the
+    spring force is linear in the overlap.
+
+    Parameters
+    ----------
+    P : float or array_like
+        Pressure [m_d / tau^2 in 2D: force per length].
+    k_n : float
+        Normal spring constant [m_d / tau^2].
+    m : float
+        Disk mass [m_d].
+    v : float or array_like
+        Typical speed [d_m / tau] (the wall speed in the tables).
+    d : float
+        Disk diameter [d_m].
+    C : float
+        O(1) constant.
+
+    Returns
+    -------
+    float or ndarray
+    """
+    P, v = np.asarray(P, dtype=float), np.asarray(v, dtype=float)
+    out = C * (P * d) ** 2 / (k_n * m * v * v)
+    return out if out.ndim else float(out)

@@ -21,7 +21,8 @@ from typing import Iterator
 import numpy as np
 import pandas as pd
 
-from . import cells, contacts, energies, readers, rundir, stationarity
+from . import budget, cells, contacts, energies, estimates, mechanics, readers, rundir, stationarity
+from . import stress as stress_
 from .settings import AnalysisSettings, resolve
 
 #: Quantities averaged to system values (particle-weighted over cells) with block errors.
@@ -44,6 +45,10 @@ CELL_QUANTITIES = (
 )
 #: Whole-system values of a window (one per window, the same in each of its cells' rows).
 WINDOW_QUANTITIES = energies.SYSTEM_STAT_KEYS
+#: Per-area cell quantities: the system value of a window is their mean over cells.
+AREA_QUANTITIES = ("sigma_xx", "sigma_yy", "sigma_xy", "sigma_yx", "Gamma")
+#: System values derived per window from the system stress (and, for ``R_E``, the wall speed).
+DERIVED_QUANTITIES = ("P", "mu_eff", "I", "R_E")
 SYSTEM_QUANTITIES = CELL_QUANTITIES + WINDOW_QUANTITIES + ("U_cv", "dU2")
 #: Window-identifying columns of the cells table.
 WINDOW_COLUMNS = ("window", "t_start", "t_end", "strain", "nu", "H")
@@ -73,6 +78,18 @@ class FrameSamples:
         Flow-disk index (into the arrays above) of each collision instance.
     inst_x : ndarray
         Compression of each instance [d_m].
+    cell_area : float
+        Area of every cell in this frame [d_m^2].
+    virial_cells : ndarray, shape (n_cells, 4)
+        Contact virial of the branch pieces inside each cell,
+        :data:`analysis.stress.COMPONENTS` [m_d d_m^2/tau^2].
+    virial_system : ndarray, shape (4,)
+        The whole system's contact virial (full branches).
+    dissipation_cells : ndarray, shape (n_cells,)
+        Dissipation rate attributed to each cell [m_d d_m^2/tau^3].
+    frame_values : dict
+        Wall loads (:data:`analysis.stress.WALL_LOAD_KEYS`) and energy budget
+        (:data:`analysis.budget.BUDGET_KEYS`) of the frame.
     """
 
     frame: int
@@ -88,6 +105,11 @@ class FrameSamples:
     omegaz: np.ndarray
     inst_owner: np.ndarray
     inst_x: np.ndarray
+    cell_area: float
+    virial_cells: np.ndarray
+    virial_system: np.ndarray
+    dissipation_cells: np.ndarray
+    frame_values: dict
 
 
 def cell_grid(meta: dict, settings: AnalysisSettings | dict | None = None) -> cells.CellGrid:
@@ -149,6 +171,7 @@ def iter_samples(
     grid = cell_grid(meta, settings)
     d_wall, L_x = float(meta["d_wall"]), float(meta["L_x"])
     v_wall, dt = float(meta["v_wall"]), float(meta["dt"])
+    k_n = float(meta["k_n"])
     strain, prev = 0.0, None
     for k, (af, cf) in enumerate(readers.iter_run_frames(run_dir, backend, meta)):
         bottom, top = cells.wall_edges(af, d_wall)
@@ -162,13 +185,16 @@ def iter_samples(
         flow = af.type == readers.TYPE_FLOW
         flow_index = np.cumsum(flow) - 1  # atom row -> flow-disk index
         inst = contacts.contact_instances(af, cf)
+        s = (af.y - bottom) / H
+        atom_cell = grid.assign(s, af.x)
+        mech = mechanics.contact_mechanics(af, cf, k_n)
         yield FrameSamples(
             frame=k,
             time=t,
             H=H,
             nu=cells.flow_area(af) / (L_x * H),
             strain=strain,
-            cell=grid.assign((af.y[flow] - bottom) / H, af.x[flow]),
+            cell=atom_cell[flow],
             mass=af.mass[flow],
             radius=af.radius[flow],
             vx=af.vx[flow],
@@ -176,6 +202,11 @@ def iter_samples(
             omegaz=af.omegaz[flow],
             inst_owner=flow_index[inst.owner],
             inst_x=inst.x,
+            cell_area=L_x * H / grid.n_cells,
+            virial_cells=stress_.cell_contact_virial(mech, s, af.x, grid),
+            virial_system=stress_.contact_virial(mech),
+            dissipation_cells=budget.cell_dissipation(mech, atom_cell, grid.n_cells),
+            frame_values=stress_.wall_loads(af, mech) | budget.frame_budget(af, mech, k_n),
         )
 
 
@@ -196,8 +227,94 @@ def window_samples(buf: list[FrameSamples]) -> dict[str, np.ndarray]:
     return out
 
 
+#: Per-cell mechanics columns of the cells table (:func:`window_mechanics`).
+MECHANICS_COLUMNS = (
+    "vx_mean",
+    "sigma_xx",
+    "sigma_yy",
+    "sigma_xy",
+    "sigma_yx",
+    "P",
+    "mu_eff",
+    "gamma_dot",
+    "I",
+    "Gamma",
+)
+#: Window-level mechanics of the whole system (the same in each of the window's rows):
+#: wall loads, the energy budget's frame means, the system's contact virial (frame mean),
+#: the energy at the window's first and last frame, the wall shear rate and grain density.
+WINDOW_MECHANICS = (
+    *stress_.WALL_LOAD_KEYS,
+    *(k for k in budget.BUDGET_KEYS if k != "E_total"),
+    "E_total_first",
+    "E_total_last",
+    *(f"W_{c}" for c in stress_.COMPONENTS),
+    "gamma_dot_wall",
+    "rho_grain",
+)
+
+
+def window_mechanics(
+    buf: list[FrameSamples], cat: dict[str, np.ndarray], grid: cells.CellGrid, v_wall: float
+) -> dict:
+    """Stress, shear rate, inertial number and dissipation per cell, and the window's
+    system mechanics (:data:`MECHANICS_COLUMNS`, :data:`WINDOW_MECHANICS`).
+
+    The stress is the time average over the window's frames of each frame's
+    cell stress (kinetic part about the cell-window mean flow, contact part
+    from the branch pieces in the cell; :mod:`analysis.stress`).  ``Gamma`` is
+    the dissipation rate per area [m_d/tau^3], ``gamma_dot`` the derivative of
+    the cell-window mean ``vx`` across the strips [1/tau] (NaN with one strip).
+    """
+    n_t, n_cells = len(buf), grid.n_cells
+    area = np.array([f.cell_area for f in buf])
+    cell, mass = cat["cell"], cat["mass"]
+    u, v, _ = energies.comoving_velocities(
+        cell, mass, cat["radius"], cat["vx"], cat["vy"], cat["omegaz"], n_cells=n_cells
+    )
+    inv_area = 1.0 / area[cat["frame"]]
+    kinetic = stress_.kinetic_stress_sums(cell, mass * inv_area, u, v, n_cells) / n_t
+    contact = sum(f.virial_cells / f.cell_area for f in buf) / n_t
+    sigma = {f"sigma_{c}": kinetic[:, k] + contact[:, k] for k, c in enumerate(stress_.COMPONENTS)}
+    m_cell = np.bincount(cell, weights=mass, minlength=n_cells)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        vx_mean = np.bincount(cell, weights=mass * cat["vx"], minlength=n_cells) / m_cell
+        rho = m_cell / np.bincount(cell, weights=np.pi * cat["radius"] ** 2, minlength=n_cells)
+    H = float(np.mean([f.H for f in buf]))
+    profile = vx_mean.reshape(grid.n_y, grid.n_x)
+    gamma_dot = (
+        np.gradient(profile, H / grid.n_y, axis=0).ravel()
+        if grid.n_y > 1
+        else np.full(n_cells, np.nan)
+    )
+    P = stress_.pressure(sigma["sigma_xx"], sigma["sigma_yy"])
+    per_cell = {
+        "vx_mean": vx_mean,
+        **sigma,
+        "P": P,
+        "mu_eff": stress_.effective_friction(sigma["sigma_xy"], sigma["sigma_yy"]),
+        "gamma_dot": gamma_dot,
+        "I": stress_.inertial_number(gamma_dot, P, rho),
+        "Gamma": sum(f.dissipation_cells / f.cell_area for f in buf) / n_t,
+    }
+    frame_keys = [k for k in buf[0].frame_values if k != "E_total"]
+    whole = {k: float(np.mean([f.frame_values[k] for f in buf])) for k in frame_keys}
+    virial = np.mean([f.virial_system for f in buf], axis=0)
+    whole |= {f"W_{c}": float(virial[k]) for k, c in enumerate(stress_.COMPONENTS)}
+    whole["E_total_first"] = buf[0].frame_values["E_total"]
+    whole["E_total_last"] = buf[-1].frame_values["E_total"]
+    whole["gamma_dot_wall"] = v_wall / H
+    whole["rho_grain"] = float(mass.sum() / np.sum(np.pi * cat["radius"] ** 2))
+    return per_cell | whole
+
+
 def _window_rows(
-    buf: list[FrameSamples], w: int, grid: cells.CellGrid, k_n: float, beta: float
+    buf: list[FrameSamples],
+    w: int,
+    grid: cells.CellGrid,
+    k_n: float,
+    beta: float,
+    v_wall: float,
 ) -> dict:
     """Cell rows of one window from its buffered frames."""
     cat = window_samples(buf)
@@ -226,6 +343,7 @@ def _window_rows(
         "y_lo": y_lo[strip],
         "y_hi": y_hi[strip],
         **stats,
+        **window_mechanics(buf, cat, grid, v_wall),
         **whole,
     }
 
@@ -297,7 +415,7 @@ def analyze_run(
     k_n = float(meta["k_n"])
     n_transient = n_transient_windows(meta, cfg)
     rows = [
-        pd.DataFrame(_window_rows(buf, w, grid, k_n, cfg.beta))
+        pd.DataFrame(_window_rows(buf, w, grid, k_n, cfg.beta, float(meta["v_wall"])))
         for w, buf in iter_windows(run_dir, cfg, backend, meta, include_transient=True)
     ]
     cells_df = pd.concat(rows, ignore_index=True)
@@ -335,12 +453,21 @@ def system_timeseries(cells_df: pd.DataFrame) -> pd.DataFrame:
         ``n_particles`` (total), and :data:`SYSTEM_QUANTITIES`.
     """
     window_cols = [
-        c for c in (*WINDOW_COLUMNS[1:], "transient", *WINDOW_QUANTITIES) if c in cells_df
+        c
+        for c in (*WINDOW_COLUMNS[1:], "transient", *WINDOW_QUANTITIES, *WINDOW_MECHANICS)
+        if c in cells_df
     ]
     first = cells_df.groupby("window")[window_cols].first()
     total = cells_df.groupby("window")["n_particles"].sum()
     weighted = [q for q in CELL_QUANTITIES if q in cells_df]
-    ts = pd.concat([first, total, _weighted_by_window(cells_df, weighted)], axis=1)
+    # stress and dissipation density are per area: the system value is the plain mean over
+    # the (equal-area) cells
+    by_area = cells_df.groupby("window")[[q for q in AREA_QUANTITIES if q in cells_df]].mean()
+    ts = pd.concat([first, total, _weighted_by_window(cells_df, weighted), by_area], axis=1)
+    if "sigma_yy" in ts:
+        ts["P"] = stress_.pressure(ts["sigma_xx"], ts["sigma_yy"])
+        ts["mu_eff"] = stress_.effective_friction(ts["sigma_xy"], ts["sigma_yy"])
+        ts["I"] = stress_.inertial_number(ts["gamma_dot_wall"], ts["P"], ts["rho_grain"])
     return ts.reset_index()
 
 
@@ -411,10 +538,47 @@ def system_summary(
     row["strain_to_steady"] = float(
         np.fmax(*(stationarity.equilibration_strain(full["strain"], full[q]) for q in ("U", "T_g")))
     )
-    for q in SYSTEM_QUANTITIES:
+    if "P" in ts:
+        ts = ts.assign(
+            R_E=estimates.elastic_kinetic_ratio_linear(
+                ts["P"],
+                float(meta["k_n"]),
+                ts["rho_grain"] * MEAN_DISK_AREA,
+                float(meta["v_wall"]),
+            )
+        )
+    mech = [*WINDOW_MECHANICS, *AREA_QUANTITIES, *DERIVED_QUANTITIES]
+    for q in (*SYSTEM_QUANTITIES, *mech):
         if q in ts:  # hand-built cell tables (tests, notebooks) may lack the window columns
             row[q], row[q + "_err"] = block_average(ts[q])
+    if "P_in" in ts:
+        row.update(energy_closure(ts))
     return pd.DataFrame([row])
+
+
+#: Area of the mean disk (diameter d_m = 1) [d_m^2]: with the grain density it gives the
+#: mean disk's mass, the ``m`` of R_E.
+MEAN_DISK_AREA = np.pi / 4.0
+
+
+def energy_closure(ts: pd.DataFrame) -> dict[str, float]:
+    """The energy budget over the windows of ``ts`` (consecutive, analysed).
+
+    ``dE_dt`` is the change of the flow's mechanical energy between the first
+    frame of the first window and the last frame of the last, over that time;
+    ``energy_closure = (P_in - D_rate - dE_dt) / P_in`` with the window means
+    of the wall power and the dissipation rate (:mod:`analysis.budget`).
+
+    Returns
+    -------
+    dict
+        ``dE_dt`` [m_d d_m^2/tau^3] and ``energy_closure`` (NaN without wall power).
+    """
+    span = float(ts["t_end"].iloc[-1] - ts["t_start"].iloc[0])
+    dE_dt = float(ts["E_total_last"].iloc[-1] - ts["E_total_first"].iloc[0]) / span
+    p_in, d_rate = float(ts["P_in"].mean()), float(ts["D_rate"].mean())
+    closure = (p_in - d_rate - dE_dt) / p_in if p_in != 0 else np.nan
+    return {"dE_dt": dE_dt, "energy_closure": closure}
 
 
 def write_table(df: pd.DataFrame, path: str | Path) -> None:

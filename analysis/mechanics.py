@@ -1,0 +1,165 @@
+"""Contact mechanics of one frame: branch vectors, force vectors, relative velocities, power.
+
+For a contact between atoms ``i`` (the dump's ``id1``) and ``j`` (``id2``):
+
+``d = r_i - r_j``
+    The branch vector [d_m], minimum image in the periodic x direction;
+    ``n = d / |d|`` points from ``j`` to ``i``.
+``F``
+    The full contact force on ``i`` due to ``j``, ``(fnx + ftx, fny + fty)``
+    [m_d d_m / tau^2]; the force on ``j`` is ``-F``.  Its normal part is
+    ``fn n`` with ``fn = k_n x - gamma_n m_eff v_n`` (gran/hooke), its
+    tangential part ``F_t = (ftx, fty)``.
+``v_n = (v_i - v_j) . n``
+    Normal relative velocity [d_m/tau], positive when the disks separate.
+``du``
+    Velocity of ``i``'s contact point relative to ``j``'s, rotation included
+    [d_m/tau]: ``v_i - v_j - (a_i w_i + a_j w_j) (z x n)`` with ``a`` the
+    radii (the lever arm gran/hooke uses) and ``w`` the spins about z.
+
+Power (rates of energy per contact, [m_d d_m^2 / tau^3]):
+
+``power_normal = (k_n x - fn) v_n = gamma_n m_eff v_n^2``
+    Dissipated by the normal dashpot (>= 0).
+``power_friction = -F_t . du``
+    Taken out of the motion by the tangential force: friction and tangential
+    damping, minus the rate at which the tangential spring stores energy
+    (bounded, so its mean vanishes in a steady state; the dump does not hold
+    the spring's stretch, so it cannot be separated).
+
+``F . du = d(k_n x^2/2)/dt - power_normal - power_friction`` for each contact:
+the work the pair's forces do on the two disks' motion.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .readers import TYPE_FLOW, AtomFrame, ContactFrame, contact_atom_index
+
+
+@dataclass
+class ContactMechanics:
+    """Per-contact mechanics of one frame (arrays of length ``n_contacts``).
+
+    Attributes
+    ----------
+    i, j : ndarray of int64
+        Row indices (into the atom frame) of ``id1`` and ``id2``.
+    flow_i, flow_j : ndarray of bool
+        Whether ``i`` / ``j`` is a flow disk (a wall contact has one False).
+    d : ndarray, shape (n, 2)
+        Branch vector ``r_i - r_j`` [d_m].
+    force : ndarray, shape (n, 2)
+        Full contact force on ``i`` [m_d d_m / tau^2].
+    force_t : ndarray, shape (n, 2)
+        Its tangential part ``(ftx, fty)``.
+    x : ndarray
+        Compression ``a_i + a_j - |d|`` [d_m].
+    v_n : ndarray
+        Normal relative velocity (> 0 separating) [d_m/tau].
+    du : ndarray, shape (n, 2)
+        Relative velocity of the contact points, rotation included [d_m/tau].
+    power_normal, power_friction : ndarray
+        Dissipation by the normal dashpot, and the tangential force's power
+        taken out of the motion (see the module notes) [m_d d_m^2/tau^3].
+    """
+
+    i: np.ndarray
+    j: np.ndarray
+    flow_i: np.ndarray
+    flow_j: np.ndarray
+    d: np.ndarray
+    force: np.ndarray
+    force_t: np.ndarray
+    x: np.ndarray
+    v_n: np.ndarray
+    du: np.ndarray
+    power_normal: np.ndarray
+    power_friction: np.ndarray
+
+    @property
+    def n_contacts(self) -> int:
+        """Number of contacts."""
+        return len(self.i)
+
+    @property
+    def dissipation(self) -> np.ndarray:
+        """``power_normal + power_friction`` per contact [m_d d_m^2/tau^3]."""
+        return self.power_normal + self.power_friction
+
+    @property
+    def wall(self) -> np.ndarray:
+        """Whether the contact is between a flow disk and a wall disk."""
+        return self.flow_i != self.flow_j
+
+
+def minimum_image(delta, period: float) -> np.ndarray:
+    """``delta`` folded into ``[-period/2, period/2]`` (the nearest periodic image)."""
+    delta = np.asarray(delta, dtype=float)
+    return delta - period * np.round(delta / period)
+
+
+def contact_mechanics(atoms: AtomFrame, contacts: ContactFrame, k_n: float) -> ContactMechanics:
+    """Branch, force, relative velocity and power of every contact of a frame.
+
+    Parameters
+    ----------
+    atoms, contacts : AtomFrame, ContactFrame
+        The same timestep; the contact frame must carry the force vectors
+        (``fnx fny ftx fty``).
+    k_n : float
+        Normal spring constant [m_d/tau^2] (the run's ``meta['k_n']``).
+
+    Returns
+    -------
+    ContactMechanics
+    """
+    i, j = contact_atom_index(atoms, contacts)
+    d = np.column_stack(
+        (minimum_image(atoms.x[i] - atoms.x[j], atoms.L_x), atoms.y[i] - atoms.y[j])
+    )
+    dist = np.hypot(d[:, 0], d[:, 1])
+    n = d / dist[:, None]
+    z_cross_n = np.column_stack((-n[:, 1], n[:, 0]))
+    dv = np.column_stack((atoms.vx[i] - atoms.vx[j], atoms.vy[i] - atoms.vy[j]))
+    lever = atoms.radius[i] * atoms.omegaz[i] + atoms.radius[j] * atoms.omegaz[j]
+    du = dv - lever[:, None] * z_cross_n
+    v_n = np.einsum("ij,ij->i", dv, n)
+    x = atoms.radius[i] + atoms.radius[j] - dist
+    force_t = np.column_stack((contacts.ftx, contacts.fty))
+    force = np.column_stack((contacts.fnx, contacts.fny)) + force_t
+    return ContactMechanics(
+        i=i,
+        j=j,
+        flow_i=atoms.type[i] == TYPE_FLOW,
+        flow_j=atoms.type[j] == TYPE_FLOW,
+        d=d,
+        force=force,
+        force_t=force_t,
+        x=x,
+        v_n=v_n,
+        du=du,
+        power_normal=(k_n * x - contacts.fn) * v_n,
+        power_friction=-np.einsum("ij,ij->i", force_t, du),
+    )
+
+
+def force_on_flow(mech: ContactMechanics) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Wall contacts seen from their flow disk.
+
+    Returns
+    -------
+    flow_row, wall_row : ndarray of int64
+        Atom rows of the flow disk and of the wall disk of every wall contact.
+    force : ndarray, shape (n_wall_contacts, 2)
+        Contact force on the flow disk due to the wall disk [m_d d_m / tau^2].
+    """
+    wall = mech.wall
+    flip = mech.flow_j[wall]  # id2 is the flow disk: the force on it is -F
+    flow_row = np.where(flip, mech.j[wall], mech.i[wall])
+    wall_row = np.where(flip, mech.i[wall], mech.j[wall])
+    force = np.where(flip[:, None], -mech.force[wall], mech.force[wall])
+    return flow_row, wall_row, force
