@@ -52,7 +52,6 @@ def _errorbar_by_steadiness(ax, x, y, xerr, yerr, steady, fmt, label, **kw):
         **kw,
     )
     if (~steady).any():
-        color = line[0].get_color()
         ax.errorbar(
             x[~steady],
             y[~steady],
@@ -60,9 +59,8 @@ def _errorbar_by_steadiness(ax, x, y, xerr, yerr, steady, fmt, label, **kw):
             yerr=None if yerr is None else yerr[~steady],
             fmt=fmt.replace("-", ""),
             mfc="none",
-            color=color,
             label=f"{label} (not steady)",
-            **kw,
+            **(kw | {"color": line[0].get_color()}),
         )
 
 
@@ -302,4 +300,104 @@ def energy_distributions(dist: pd.DataFrame):
         ax.set_xlabel(f"per-particle {kind} energy [" + ENERGY_UNIT + "]")
         ax.set_ylabel("probability density")
         ax.legend(fontsize=7)
+    return fig
+
+
+def _runs_of(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame) -> pd.DataFrame:
+    """Steady and sweep run rows in one table (``protocol`` tells them apart)."""
+    frames = [df for df in (steady_runs, sweep_runs) if not df.empty and "P" in df]
+    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+
+
+#: Marker of each protocol in the run-level figures.
+PROTOCOL_MARKERS = {"steady": "s", "sweep": "o"}
+
+
+def _scatter_runs(ax, runs: pd.DataFrame, x: str, y, yerr=None, xerr=None) -> None:
+    """One point per run, coloured by nu, marked by protocol; unsteady runs open."""
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    nus = sorted(_nu_label(runs).unique())
+    for k, nu in enumerate(nus):
+        for protocol, marker in PROTOCOL_MARKERS.items():
+            sel = (_nu_label(runs) == nu) & (runs["protocol"] == protocol)
+            if not sel.any():
+                continue
+            grp = runs[sel]
+            _errorbar_by_steadiness(
+                ax,
+                grp[x].to_numpy(),
+                (grp.eval(y) if isinstance(y, str) else y[sel]).to_numpy(),
+                None if xerr is None else xerr[sel].to_numpy(),
+                None if yerr is None else yerr[sel].to_numpy(),
+                _steady_mask(grp),
+                marker,
+                f"ν={nu:.3g} {protocol}",
+                color=colours[k % len(colours)],
+                ms=4,
+                capsize=2,
+            )
+
+
+def elastic_kinetic_ratio(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame):
+    """E_e / T_k against the estimate R_E from the measured pressure and the wall speed.
+
+    One point per run (steady and sweep runs); the dashed line is
+    ``E_e / T_k = R_E``, the dotted lines mark 1 on both axes (the crossover
+    the paper's estimate predicts).
+
+    Parameters
+    ----------
+    steady_runs, sweep_runs : DataFrame
+        System rows with ``R_E, E_e, T_k, nu, protocol, steady`` and ``*_err``.
+    """
+    runs = _runs_of(steady_runs, sweep_runs)
+    fig, ax = plt.subplots(figsize=(6.8, 4.2), layout="constrained")
+    if runs.empty:
+        _empty(ax, "runs with stress columns")
+        return fig
+    ratio = runs["E_e"] / runs["T_k"]
+    err = ratio * np.hypot(runs["E_e_err"] / runs["E_e"], runs["T_k_err"] / runs["T_k"])
+    _scatter_runs(ax, runs, "R_E", ratio, yerr=err, xerr=runs["R_E_err"])
+    lo = np.nanmin([runs["R_E"].min(), ratio.min(), 0.5])
+    hi = np.nanmax([runs["R_E"].max(), ratio.max(), 2.0])
+    ax.plot([lo, hi], [lo, hi], "k--", lw=0.8, label=r"$E_e/T_k = R_E$")
+    ax.axhline(1.0, color="grey", ls=":", lw=0.8)
+    ax.axvline(1.0, color="grey", ls=":", lw=0.8)
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(r"$R_E = (P d_m)^2 / (k_n m v^2)$")
+    ax.set_ylabel(r"$E_e / T_k$")
+    fig.legend(*ax.get_legend_handles_labels(), fontsize=7, loc="outside right upper")
+    return fig
+
+
+def rheology(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame):
+    """Run-level rheology: mu_eff, nu and T_g / (P d_m^2) against the inertial number I.
+
+    ``I = (v/H) d_m / sqrt(P / rho_grain)`` with the wall shear rate, P the
+    pressure and rho_grain the disks' areal density; one point per run.
+
+    Parameters
+    ----------
+    steady_runs, sweep_runs : DataFrame
+        System rows with ``I, mu_eff, nu_measured, T_g, P, nu, protocol, steady``.
+    """
+    runs = _runs_of(steady_runs, sweep_runs)
+    fig, axes = plt.subplots(1, 3, figsize=(14, 3.9), layout="constrained")
+    if runs.empty:
+        for ax in axes:
+            _empty(ax, "runs with stress columns")
+        return fig
+    _scatter_runs(axes[0], runs, "I", "mu_eff", yerr=runs["mu_eff_err"], xerr=runs["I_err"])
+    axes[0].set_ylabel(r"$\mu_{eff} = -\sigma_{xy}/\sigma_{yy}$")
+    _scatter_runs(axes[1], runs, "I", "nu_measured", xerr=runs["I_err"])
+    axes[1].set_ylabel(r"volume fraction $\nu$")
+    scaled = runs["T_g"] / runs["P"]
+    _scatter_runs(axes[2], runs, "I", scaled, yerr=scaled * runs["T_g_err"] / runs["T_g"])
+    axes[2].set_yscale("log")
+    axes[2].set_ylabel(r"$T_g / (P d_m^2)$")
+    for ax in axes:
+        ax.set_xscale("log")
+        ax.set_xlabel(r"inertial number $I$")
+    fig.legend(*axes[0].get_legend_handles_labels(), fontsize=7, loc="outside right upper")
     return fig

@@ -17,6 +17,8 @@ FIGURE_INPUTS = {
     "fig3_tg_vs_u": ("sweep", "sweep_fits"),
     "fig4_temperatures": ("sweep",),
     "energy_distributions": ("energy_distributions",),
+    "elastic_kinetic_ratio": ("steady_runs", "sweep_runs"),
+    "rheology": ("steady_runs", "sweep_runs"),
 }
 FIGURES = tuple(FIGURE_INPUTS)
 #: Aggregate tables (basename under results/<study>/tables/).
