@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import distributions, rundir, tables, thermo
+from . import distributions, heat, rundir, tables, thermo
 
 #: Quantities averaged into the ramp's y-profiles.
 PROFILE_QUANTITIES = ("E_e", "E_e_mean", "T_k", "T_e", "T_g", "n_c")
@@ -130,3 +130,30 @@ def energy_distribution_table(run_dirs, settings=None) -> tuple[pd.DataFrame, pd
     if not hists:
         return pd.DataFrame(), pd.DataFrame()
     return pd.concat(hists, ignore_index=True), pd.concat(moments, ignore_index=True)
+
+
+def heat_profiles(cells_paths) -> pd.DataFrame:
+    """Heat-flux profiles (:func:`analysis.heat.strip_profile`) of runs, labelled by run.
+
+    Returns
+    -------
+    DataFrame
+        One row per run and strip: ``nu, v_wall, seed, H``, then the profile
+        columns, with ``y_from_top`` the strip centre's distance from the
+        moving wall [d_m].
+    """
+    out = []
+    for path in cells_paths:
+        meta = rundir.read_meta(Path(path).parent)
+        cells = tables.read_table(path)
+        if "q_y" not in cells:
+            continue
+        prof = heat.strip_profile(cells)
+        H = float(cells.loc[~cells["transient"].astype(bool), "H"].mean())
+        prof.insert(0, "nu", float(meta["nu"]))
+        prof.insert(1, "v_wall", float(meta["v_wall"]))
+        prof.insert(2, "seed", int(meta["seed"]))
+        prof.insert(3, "H", H)
+        prof["y_from_top"] = H - prof["y"]
+        out.append(prof)
+    return pd.concat(out, ignore_index=True) if out else pd.DataFrame()

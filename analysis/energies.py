@@ -139,13 +139,39 @@ def sample_elastic_energy(inst_sample, inst_x, n_samples: int, k_n: float) -> np
     return elastic_energy(sum_x2, k_n)
 
 
-def _deviation(cell, n_cells, weight, value):
-    """Per sample: ``value`` minus the ``weight``-weighted mean of its cell (0 for zero weight)."""
+def _weighted_mean(cell, n_cells, weight, value):
+    """Per cell: the ``weight``-weighted mean of ``value`` (0 for zero weight)."""
     sw = np.bincount(cell, weights=weight, minlength=n_cells)
     swv = np.bincount(cell, weights=weight * value, minlength=n_cells)
     with np.errstate(invalid="ignore", divide="ignore"):
-        mean = np.where(sw > 0, swv / sw, 0.0)
-    return value - mean[cell]
+        return np.where(sw > 0, swv / sw, 0.0)
+
+
+def _deviation(cell, n_cells, weight, value):
+    """Per sample: ``value`` minus the ``weight``-weighted mean of its cell (0 for zero weight)."""
+    return value - _weighted_mean(cell, n_cells, weight, value)[cell]
+
+
+def cell_mean_flow(
+    cell, mass, radius, vx, vy, omegaz, *, n_cells: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The mean flow of every cell that :func:`comoving_velocities` subtracts.
+
+    Returns
+    -------
+    Vx, Vy : ndarray, shape (n_cells,)
+        Mass-weighted mean velocity [d_m/tau] (0 in empty cells).
+    Omega : ndarray, shape (n_cells,)
+        Mean spin weighted by the inertia ``m d^2`` [1/tau].
+    """
+    cell = np.asarray(cell, dtype=np.int64)
+    mass = np.asarray(mass, dtype=float)
+    inert = mass * np.square(2.0 * np.asarray(radius, dtype=float))  # m d^2
+    return (
+        _weighted_mean(cell, n_cells, mass, np.asarray(vx, dtype=float)),
+        _weighted_mean(cell, n_cells, mass, np.asarray(vy, dtype=float)),
+        _weighted_mean(cell, n_cells, inert, np.asarray(omegaz, dtype=float)),
+    )
 
 
 def _weighted_deviation_sq(cell, n_cells, weight, value):
@@ -180,12 +206,11 @@ def comoving_velocities(
         ``omegaz`` minus the cell's mean weighted by the inertia ``m d^2`` [1/tau].
     """
     cell = np.asarray(cell, dtype=np.int64)
-    mass = np.asarray(mass, dtype=float)
-    inert = mass * np.square(2.0 * np.asarray(radius, dtype=float))  # m d^2
+    Vx, Vy, Omega = cell_mean_flow(cell, mass, radius, vx, vy, omegaz, n_cells=n_cells)
     return (
-        _deviation(cell, n_cells, mass, np.asarray(vx, dtype=float)),
-        _deviation(cell, n_cells, mass, np.asarray(vy, dtype=float)),
-        _deviation(cell, n_cells, inert, np.asarray(omegaz, dtype=float)),
+        np.asarray(vx, dtype=float) - Vx[cell],
+        np.asarray(vy, dtype=float) - Vy[cell],
+        np.asarray(omegaz, dtype=float) - Omega[cell],
     )
 
 

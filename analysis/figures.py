@@ -401,3 +401,64 @@ def rheology(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame):
         ax.set_xlabel(r"inertial number $I$")
     fig.legend(*axes[0].get_legend_handles_labels(), fontsize=7, loc="outside right upper")
     return fig
+
+
+def heat_profiles(profiles: pd.DataFrame):
+    """Temperatures and the flux of fluctuation energy across the gap, per steady nu.
+
+    Top row: T_g and T_k (log axis) against the distance from the moving wall;
+    bottom row: ``q_y`` with its kinetic and collisional parts (positive:
+    towards the moving wall), with block errors.  Seeds of one nu are drawn
+    separately.
+
+    Parameters
+    ----------
+    profiles : DataFrame
+        :func:`analysis.aggregate.heat_profiles`.
+    """
+    nus = sorted(_nu_label(profiles).unique()) if not profiles.empty else []
+    fig, axes = plt.subplots(
+        2,
+        max(1, len(nus)),
+        figsize=(4.0 * max(1, len(nus)), 6.4),
+        squeeze=False,
+        sharex="col",
+        layout="constrained",
+    )
+    if not nus:
+        _empty(axes[0][0], "steady runs with heat fluxes")
+        _empty(axes[1][0], "steady runs with heat fluxes")
+        return fig
+    for k, nu in enumerate(nus):
+        top, bottom = axes[0][k], axes[1][k]
+        for seed, grp in profiles[_nu_label(profiles) == nu].groupby("seed"):
+            y = grp["y_from_top"]
+            for col, fmt in (("T_g", "o-"), ("T_k", "s--")):
+                top.errorbar(
+                    y,
+                    grp[col],
+                    yerr=grp[f"{col}_err"],
+                    fmt=fmt,
+                    ms=3,
+                    capsize=2,
+                    label=f"{col} seed {seed}",
+                )
+            for col, fmt in (("q_y", "o-"), ("q_y_kin", "v:"), ("q_y_coll", "^--")):
+                bottom.errorbar(
+                    y,
+                    grp[col],
+                    yerr=grp[f"{col}_err"],
+                    fmt=fmt,
+                    ms=3,
+                    capsize=2,
+                    label=f"{col} seed {seed}",
+                )
+        top.set_yscale("log")
+        top.set_title(f"ν = {nu:.3g}")
+        top.set_ylabel("temperature [" + ENERGY_UNIT + "]")
+        bottom.axhline(0.0, color="grey", lw=0.6)
+        bottom.set_ylabel(r"$q_y$ [$m_d/\tau^3$]")
+        bottom.set_xlabel(r"distance from the moving wall [$d_m$]")
+        top.legend(fontsize=6)
+        bottom.legend(fontsize=6)
+    return fig

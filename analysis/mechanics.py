@@ -27,8 +27,9 @@ Power (rates of energy per contact, [m_d d_m^2 / tau^3]):
     (bounded, so its mean vanishes in a steady state; the dump does not hold
     the spring's stretch, so it cannot be separated).
 
-``F . du = d(k_n x^2/2)/dt - power_normal - power_friction`` for each contact:
-the work the pair's forces do on the two disks' motion.
+``F . du = -d(k_n x^2/2)/dt - power_normal - power_friction`` for each contact
+(``F . du`` is the work rate of the pair's forces on the two disks' motion, and
+``v_n = -dx/dt``).
 """
 
 from __future__ import annotations

@@ -130,12 +130,24 @@ def cell_contact_virial(
     ndarray, shape (n_cells, 4)
         Columns in :data:`COMPONENTS` order [m_d d_m^2 / tau^2].
     """
+    return virial_of_pieces(mech, branch_pieces(mech, s, x, grid), grid.n_cells)
+
+
+def branch_pieces(
+    mech: ContactMechanics, s: np.ndarray, x: np.ndarray, grid: CellGrid
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`branch_cell_fractions` of a frame's contacts from the atoms' ``s`` and ``x``."""
     ds = s[mech.i] - s[mech.j]
-    contact, cell, frac = branch_cell_fractions(s[mech.j], ds, x[mech.j], mech.d[:, 0], grid)
-    out = np.empty((grid.n_cells, len(COMPONENTS)))
+    return branch_cell_fractions(s[mech.j], ds, x[mech.j], mech.d[:, 0], grid)
+
+
+def virial_of_pieces(mech: ContactMechanics, pieces, n_cells: int) -> np.ndarray:
+    """Per cell, ``sum_c F_c,a d_c,b l_c`` from :func:`branch_pieces` (shape (n_cells, 4))."""
+    contact, cell, frac = pieces
+    out = np.empty((n_cells, len(COMPONENTS)))
     for k, (a, b) in enumerate(COMPONENTS):
         fd = mech.force[:, _AXES[a]] * mech.d[:, _AXES[b]]
-        out[:, k] = np.bincount(cell, weights=fd[contact] * frac, minlength=grid.n_cells)
+        out[:, k] = np.bincount(cell, weights=fd[contact] * frac, minlength=n_cells)
     return out
 
 

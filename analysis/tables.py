@@ -21,7 +21,18 @@ from typing import Iterator
 import numpy as np
 import pandas as pd
 
-from . import budget, cells, contacts, energies, estimates, mechanics, readers, rundir, stationarity
+from . import (
+    budget,
+    cells,
+    contacts,
+    energies,
+    estimates,
+    heat,
+    mechanics,
+    readers,
+    rundir,
+    stationarity,
+)
 from . import stress as stress_
 from .settings import AnalysisSettings, resolve
 
@@ -90,6 +101,18 @@ class FrameSamples:
     frame_values : dict
         Wall loads (:data:`analysis.stress.WALL_LOAD_KEYS`) and energy budget
         (:data:`analysis.budget.BUDGET_KEYS`) of the frame.
+    atoms : AtomFrame
+        The whole frame (walls included), for quantities that need the
+        window's mean flow first (the heat flux).
+    atom_cell : ndarray of int64
+        Cell of every atom (wall disks clipped into the edge strips).
+    atom_s : ndarray
+        Normalised height ``(y - bottom_inner) / H`` of every atom.
+    mech : ContactMechanics
+        The frame's contacts.
+    pieces : tuple of ndarray
+        The branch pieces inside the gap, ``(contact, cell, fraction)``
+        (:func:`analysis.stress.branch_pieces`).
     """
 
     frame: int
@@ -110,6 +133,11 @@ class FrameSamples:
     virial_system: np.ndarray
     dissipation_cells: np.ndarray
     frame_values: dict
+    atoms: readers.AtomFrame
+    atom_cell: np.ndarray
+    atom_s: np.ndarray
+    mech: mechanics.ContactMechanics
+    pieces: tuple
 
 
 def cell_grid(meta: dict, settings: AnalysisSettings | dict | None = None) -> cells.CellGrid:
@@ -188,6 +216,7 @@ def iter_samples(
         s = (af.y - bottom) / H
         atom_cell = grid.assign(s, af.x)
         mech = mechanics.contact_mechanics(af, cf, k_n)
+        pieces = stress_.branch_pieces(mech, s, af.x, grid)
         yield FrameSamples(
             frame=k,
             time=t,
@@ -203,10 +232,15 @@ def iter_samples(
             inst_owner=flow_index[inst.owner],
             inst_x=inst.x,
             cell_area=L_x * H / grid.n_cells,
-            virial_cells=stress_.cell_contact_virial(mech, s, af.x, grid),
+            virial_cells=stress_.virial_of_pieces(mech, pieces, grid.n_cells),
             virial_system=stress_.contact_virial(mech),
             dissipation_cells=budget.cell_dissipation(mech, atom_cell, grid.n_cells),
             frame_values=stress_.wall_loads(af, mech) | budget.frame_budget(af, mech, k_n),
+            atoms=af,
+            atom_cell=atom_cell,
+            atom_s=s,
+            mech=mech,
+            pieces=pieces,
         )
 
 
@@ -344,6 +378,7 @@ def _window_rows(
         "y_hi": y_hi[strip],
         **stats,
         **window_mechanics(buf, cat, grid, v_wall),
+        **heat.window_fluxes(buf, cat, grid, k_n),
         **whole,
     }
 
@@ -553,6 +588,10 @@ def system_summary(
             row[q], row[q + "_err"] = block_average(ts[q])
     if "P_in" in ts:
         row.update(energy_closure(ts))
+    if "q_y" in cells_df:
+        profile = heat.strip_profile(cells_df)
+        row.update(heat.fourier_test(profile))
+        row["heat_balance_closure"] = heat.balance_closure(profile)
     return pd.DataFrame([row])
 
 

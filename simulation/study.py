@@ -19,12 +19,14 @@ FIGURE_INPUTS = {
     "energy_distributions": ("energy_distributions",),
     "elastic_kinetic_ratio": ("steady_runs", "sweep_runs"),
     "rheology": ("steady_runs", "sweep_runs"),
+    "heat_profiles": ("heat_profiles",),
 }
 FIGURES = tuple(FIGURE_INPUTS)
 #: Aggregate tables (basename under results/<study>/tables/).
 TABLES = (
     "steady_runs",
     "steady_timeseries",
+    "heat_profiles",
     "sweep_runs",
     "sweep",
     "sweep_fits",

@@ -37,6 +37,7 @@ rule aggregate_steady:
     output:
         runs=f"{RESULTS}/tables/steady_runs.csv",
         timeseries=f"{RESULTS}/tables/steady_timeseries.csv",
+        heat=f"{RESULTS}/tables/heat_profiles.csv",
     params:
         inputs=ANALYSIS_INPUTS,
     log:

@@ -1,4 +1,5 @@
-"""Rule aggregate_steady: system rows of the steady runs and their per-window series (Fig. 2)."""
+"""Rule aggregate_steady: system rows of the steady runs, their per-window series (Fig. 2) and
+their heat-flux profiles."""
 
 from analysis import aggregate, tables
 from simulation.rulelog import setup_logging
@@ -7,4 +8,5 @@ log = setup_logging(snakemake)
 tables.write_table(aggregate.concat_tables(snakemake.input.system), snakemake.output.runs)
 series = aggregate.steady_timeseries(snakemake.input.cells)
 tables.write_table(series, snakemake.output.timeseries)
+tables.write_table(aggregate.heat_profiles(snakemake.input.cells), snakemake.output.heat)
 log.info("%d steady runs, %d windows", len(snakemake.input.system), len(series))
