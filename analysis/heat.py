@@ -244,6 +244,6 @@ def balance_closure(profile: pd.DataFrame) -> float:
     the strip fluxes do not resolve.  NaN with fewer than three strips.
     """
     inner = profile.iloc[1:-1]
-    if inner.empty:
-        return np.nan
+    if inner.empty or not inner["Gamma"].mean() > 0:
+        return np.nan  # too few strips, or nothing dissipated (a gas without contacts)
     return float(np.sqrt(np.mean(inner["balance_residual"] ** 2)) / inner["Gamma"].mean())

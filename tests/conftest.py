@@ -53,6 +53,31 @@ def sheared_run(tiny_config, prepared_packing, tmp_path_factory) -> Path:
 
 
 @pytest.fixture(scope="session")
+def mechanics_run(default_config, tmp_path_factory) -> Path:
+    """The quick study's packing at nu = 0.86, sheared at v = 1 over a strain of 1 (seconds)."""
+    base = tmp_path_factory.mktemp("mechanics")
+    runs.prepare(default_config, 0.86, 1, base / "packing")
+    runs.shear(
+        default_config,
+        base / "packing",
+        base / "run",
+        v_wall=1.0,
+        strain=1.0,
+        max_time=50.0,
+        protocol="steady",
+    )
+    return base / "run"
+
+
+@pytest.fixture(scope="session")
+def mechanics_tables(mechanics_run, default_config):
+    """``analyze_run`` of :func:`mechanics_run`: (cells, system)."""
+    from analysis import tables
+
+    return tables.analyze_run(mechanics_run, default_config["analysis"])
+
+
+@pytest.fixture(scope="session")
 def ramp_run(tiny_config, tmp_path_factory) -> Path:
     """A real ramp run from in.ramp.lmp: packing at ramp.nu_start, sheared up to ramp.nu_end."""
     base = tmp_path_factory.mktemp("ramp")

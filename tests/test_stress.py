@@ -7,7 +7,6 @@ import pytest
 from conftest import REPO_ROOT
 
 from analysis import budget, cells, estimates, mechanics, readers, rundir, stress, tables
-from simulation import runs
 from simulation.lammps_runner import run_lammps
 
 SHEAR_TEMPLATE = REPO_ROOT / "lammps_inputs" / "in.shear.lmp"
@@ -88,30 +87,8 @@ def test_derived_quantities_by_hand():
 
 
 # --------------------------------------------------------------------------
-# a real steady run of the quick study's packing at nu = 0.86
+# a real steady run of the quick study's packing at nu = 0.86 (conftest.mechanics_run)
 # --------------------------------------------------------------------------
-@pytest.fixture(scope="module")
-def mechanics_run(default_config, tmp_path_factory):
-    """Prepared at nu = 0.86 and sheared at v = 1 over a strain of 1 (a few seconds)."""
-    base = tmp_path_factory.mktemp("mechanics")
-    runs.prepare(default_config, 0.86, 1, base / "packing")
-    runs.shear(
-        default_config,
-        base / "packing",
-        base / "run",
-        v_wall=1.0,
-        strain=1.0,
-        max_time=50.0,
-        protocol="steady",
-    )
-    return base / "run"
-
-
-@pytest.fixture(scope="module")
-def mechanics_tables(mechanics_run, default_config):
-    return tables.analyze_run(mechanics_run, default_config["analysis"])
-
-
 def test_momentum_balance_stress_uniform_and_equal_to_wall_loads(mechanics_tables):
     cells_df, system = mechanics_tables
     row = system.iloc[0]

@@ -1,0 +1,141 @@
+"""Heat flux of fluctuation energy: a gas at rest, a hand-built contact, a real steady run."""
+
+from __future__ import annotations
+
+import gzip
+import json
+
+import numpy as np
+import pytest
+
+from analysis import heat, readers, tables
+
+ATOM_HEADER = " ".join(("id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz", "omegaz"))
+CONTACT_HEADER = " ".join(readers.CONTACT_COLUMNS)
+L_X, Y_TOP = 10.0, 11.0  # box length; the top wall row's centre height (bottom row at 0)
+
+
+def _frame(kind, step, header, rows):
+    count = "ATOMS" if kind == "ATOMS" else "ENTRIES"
+    body = "".join(" ".join(repr(float(v)) for v in row) + "\n" for row in rows)
+    return (
+        f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF {count}\n{len(rows)}\n"
+        f"ITEM: BOX BOUNDS pp ff pp\n0 {L_X}\n-1 {Y_TOP + 1}\n-0.5 0.5\n"
+        f"ITEM: {kind} {header}\n{body}"
+    )
+
+
+def _walls():
+    """Two rows of wall disks (diameter 1) at y = 0 and y = Y_TOP, at rest."""
+    rows = []
+    for k in range(int(L_X)):
+        rows.append([0, 2, 0.5, 1.0, k + 0.5, 0.0, 0, 0, 0, 0, 0])
+        rows.append([0, 3, 0.5, 1.0, k + 0.5, Y_TOP, 0, 0, 0, 0, 0])
+    return rows
+
+
+def write_run(run_dir, flow_frames, contact_frames, every=10):
+    """A run directory from per-frame flow-disk rows and contact rows (ids assigned here)."""
+    run_dir.mkdir(parents=True)
+    with (
+        gzip.open(run_dir / "atoms.dump.gz", "wt") as fa,
+        gzip.open(run_dir / "contacts.dump.gz", "wt") as fc,
+    ):
+        for k, (flow, contacts) in enumerate(zip(flow_frames, contact_frames)):
+            rows = [list(r) for r in flow] + _walls()
+            for n, row in enumerate(rows):
+                row[0] = n + 1
+            fa.write(_frame("ATOMS", k * every, ATOM_HEADER, rows))
+            fc.write(_frame("ENTRIES", k * every, CONTACT_HEADER, contacts))
+    meta = {
+        "protocol": "steady",
+        "k_n": 1000.0,
+        "d_wall": 1.0,
+        "L_x": L_X,
+        "H": Y_TOP - 1.0,
+        "H_end": Y_TOP - 1.0,
+        "nu": 0.1,
+        "v_wall": 0.0,
+        "vy_wall": 0.0,
+        "dt": 0.01,
+        "sample_every": every,
+        "n_frames": len(flow_frames),
+        "strain": 0.0,
+        "seed": 1,
+        "files": {"atoms": "atoms.dump.gz", "contacts": "contacts.dump.gz"},
+    }
+    (run_dir / "meta.json").write_text(json.dumps(meta))
+    return run_dir
+
+
+def test_gas_at_rest_has_no_flux(tmp_path):
+    rng = np.random.default_rng(7)
+    n_flow, n_frames = 200, 60
+    frames = []
+    for _ in range(n_frames):
+        x = rng.uniform(0, L_X, n_flow)
+        y = rng.uniform(1.0, Y_TOP - 1.0, n_flow)
+        v = rng.normal(size=(n_flow, 2))
+        w = rng.normal(size=n_flow)
+        frames.append(
+            [[0, 1, 0.5, 1.0, x[i], y[i], 0, v[i, 0], v[i, 1], 0, w[i]] for i in range(n_flow)]
+        )
+    run = write_run(tmp_path / "gas", frames, [[] for _ in frames])
+    settings = {"cell_width": 2.0, "window_frames": 5, "transient_fraction": 0.0}
+    cells, system = tables.analyze_run(run, settings)
+    assert (cells["q_y_coll"] == 0).all() and (cells["q_y_pot"] == 0).all()
+    profile = heat.strip_profile(cells)
+    # zero within errors in every strip (4 standard errors), and errors that are real
+    assert (profile["q_y_err"] > 0).all()
+    assert (np.abs(profile["q_y"]) < 4 * profile["q_y_err"]).all()
+    # a drift upwards (every disk's v_y shifted) is mean flow, not heat: the flux is unchanged
+    shifted = [[r[:8] + [r[8] + 3.0] + r[9:] for r in f] for f in frames]
+    cells_s, _ = tables.analyze_run(
+        write_run(tmp_path / "drift", shifted, [[] for _ in frames]), settings
+    )
+    np.testing.assert_allclose(cells_s["q_y_kin"], cells["q_y_kin"], atol=1e-9)
+
+
+def test_hand_built_contact_gives_the_hand_computed_collisional_flux(tmp_path):
+    # disk 2 sits on disk 1 (branch d = r_1 - r_2 ... ids below): i = id 1 above, j = id 2 below
+    dist = 0.99
+    flow = [
+        [0, 1, 0.5, 1.0, 5.0, 5.0 + dist, 0, 1.0, 0.0, 0, 2.0],  # i: v = (1, 0), spin 2
+        [0, 1, 0.5, 1.0, 5.0, 5.0, 0, 0.5, 0.0, 0, 0.0],  # j: v = (0.5, 0), at rest
+    ]
+    # force on id 1 due to id 2: normal (0, 3) plus tangential (2, 0)
+    contact = [[1, 2, dist, 3.0, 2.0, 0.0, 3.0, 2.0, 0.0]]
+    run = write_run(tmp_path / "pair", [flow], [contact])
+    settings = {"cell_width": 100.0, "window_frames": 1, "transient_fraction": 0.0}
+    ((_, buf),) = list(tables.iter_windows(run, settings))
+    grid = tables.cell_grid(json.loads((run / "meta.json").read_text()), settings)
+    assert grid.n_cells == 1
+    q = heat.window_fluxes(buf, tables.window_samples(buf), grid, 1000.0)
+    # one strip: mean flow V = (0.75, 0), mean spin 1 (equal inertia); n = (0, 1), z x n = (-1, 0)
+    # u'_i = (0.25, 0) - 0.5 * (2 - 1) * (-1, 0) = (0.75, 0)
+    # u'_j = (-0.25, 0) + 0.5 * (0 - 1) * (-1, 0) = (0.25, 0)
+    # F . (u'_i + u'_j) / 2 = (2, 3) . (0.5, 0) = 1, times d_y = 0.99, over the area L_x * H
+    area = L_X * (Y_TOP - 1.0)
+    assert q["q_y_coll"][0] == pytest.approx(1.0 * dist / area, rel=1e-12)
+    assert q["q_y_kin"][0] == pytest.approx(0.0, abs=1e-15)  # no vertical motion
+    # each disk carries half the spring energy k_n x^2 / 2, but nothing moves vertically
+    assert q["q_y_pot"][0] == pytest.approx(0.0, abs=1e-15)
+
+
+def test_steady_run_strip_dissipation_balances_the_wall_power(mechanics_tables, mechanics_run):
+    cells, system = mechanics_tables
+    row = system.iloc[0]
+    profile = heat.strip_profile(cells)
+    meta = json.loads((mechanics_run / "meta.json").read_text())
+    strip_area = float(meta["L_x"]) * (profile["y"].iloc[1] - profile["y"].iloc[0])
+    # the strips' dissipation adds up to the system's, which the walls' power feeds
+    assert profile["Gamma"].sum() * strip_area == pytest.approx(row["D_rate"], rel=0.01)
+    assert abs(row["energy_closure"]) < 0.05
+    # the production by the mean shear carries the wall's power into the bulk, up to the slip
+    produced = profile["production"].sum() * strip_area
+    assert 0.8 * row["P_in"] < produced < 1.1 * row["P_in"]
+    # and the local balance closes to the reported closure
+    assert row["heat_balance_closure"] == pytest.approx(heat.balance_closure(profile))
+    assert row["heat_balance_closure"] < 0.3
+    for name in ("T_g", "T_k"):
+        assert 0.0 <= row[f"fourier_share_{name}"] <= 1.0
