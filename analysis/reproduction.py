@@ -70,6 +70,86 @@ def steady_ratios(results: Path) -> pd.DataFrame:
     )
 
 
+def _all_runs(results: Path) -> pd.DataFrame:
+    """System rows of every steady and sweep run of a study (``protocol`` tells them apart)."""
+    frames = [_table(results, name) for name in ("steady_runs", "sweep_runs")]
+    frames = [f for f in frames if not f.empty]
+    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+
+
+def mechanics_table(results: Path) -> pd.DataFrame:
+    """Per steady and sweep run: pressure, mu_eff, I, R_E, E_e/T_k, the momentum balance
+    (sigma_yy / f_top_y, sigma_xy / f_top_x) and the energy closure."""
+    runs = _all_runs(results)
+    if runs.empty or "P" not in runs:
+        return pd.DataFrame()
+    return pd.DataFrame(
+        {
+            "protocol": runs["protocol"],
+            "nu": runs["nu"].round(4),
+            "v_wall": runs["v_wall"],
+            "seed": runs["seed"],
+            "steady": runs.get("steady", True),
+            "P": runs["P"],
+            "mu_eff": runs["mu_eff"],
+            "mu_eff_err": runs["mu_eff_err"],
+            "I": runs["I"],
+            "R_E": runs["R_E"],
+            "E_e/T_k": runs["E_e"] / runs["T_k"],
+            "sigma_yy/f_top_y": runs["sigma_yy"] / runs["f_top_y"],
+            "sigma_xy/f_top_x": runs["sigma_xy"] / runs["f_top_x"],
+            "energy_closure": runs["energy_closure"],
+            "energy_closure_err": runs["energy_closure_err"],
+        }
+    ).sort_values(["protocol", "nu", "v_wall", "seed"], ignore_index=True)
+
+
+def re_crossover(results: Path) -> pd.DataFrame:
+    """Does R_E predict E_e/T_k?  A line log(E_e/T_k) = log A + b log R_E over the runs
+    (steady ones only where the stationarity flag exists), and R_E where E_e = T_k on it."""
+    runs = _all_runs(results)
+    if runs.empty or "R_E" not in runs:
+        return pd.DataFrame()
+    if "steady" in runs:
+        runs = runs[runs["steady"].astype(bool)]
+    ratio = runs["E_e"] / runs["T_k"]
+    ok = np.isfinite(np.log(ratio)) & np.isfinite(np.log(runs["R_E"])) & (runs["R_E"] > 0)
+    if ok.sum() < 3:
+        return pd.DataFrame()
+    x, y = np.log(runs["R_E"][ok]), np.log(ratio[ok])
+    (b, log_a), cov = np.polyfit(x, y, 1, cov=True)
+    return pd.DataFrame(
+        [
+            {
+                "runs": int(ok.sum()),
+                "slope_b": b,
+                "slope_b_err": float(np.sqrt(cov[0, 0])),
+                "prefactor_A": float(np.exp(log_a)),
+                "R_E_at_E_e_eq_T_k": float(np.exp(-log_a / b)),
+                "rms_scatter_decades": float(np.std(y - (b * x + log_a)) / np.log(10)),
+            }
+        ]
+    )
+
+
+def heat_table(results: Path) -> pd.DataFrame:
+    """Per steady run: the Fourier shares and conductivities for T_g and T_k and the local
+    energy-balance closure."""
+    st = _table(results, "steady_runs")
+    if st.empty or "fourier_share_T_g" not in st:
+        return pd.DataFrame()
+    cols = [
+        "fourier_share_T_g",
+        "fourier_share_T_k",
+        "kappa_T_g",
+        "kappa_T_k",
+        "heat_balance_closure",
+    ]
+    out = st[["nu", "v_wall", "seed", "n_cells", *cols]].copy()
+    out["nu"] = out["nu"].round(4)
+    return out.sort_values(["nu", "seed"], ignore_index=True)
+
+
 def fits(results: Path) -> pd.DataFrame:
     """Exponent a of U ~ T_g^a (seed-inclusive error) and the ln v slopes with their
     significance (slope / error), per nu."""
@@ -446,6 +526,12 @@ def report(results: Path, compare=()) -> str:
         markdown_table(lnv_law_test(results)),
         "## dU2 definition x T_m form (steady speeds)\n",
         markdown_table(du2_comparison(results)),
+        "## Mechanics: pressure, mu_eff, I, R_E, momentum balance, energy closure\n",
+        markdown_table(mechanics_table(results)),
+        "## Does R_E predict E_e/T_k? (steady runs)\n",
+        markdown_table(re_crossover(results)),
+        "## Heat flux: Fourier test and local balance (steady runs)\n",
+        markdown_table(heat_table(results)),
     ]
     if compare:
         table = (

@@ -608,16 +608,32 @@ def energy_closure(ts: pd.DataFrame) -> dict[str, float]:
     ``energy_closure = (P_in - D_rate - dE_dt) / P_in`` with the window means
     of the wall power and the dissipation rate (:mod:`analysis.budget`).
 
+    The change of ``E`` between two frames is exact; the error is in the rates,
+    which are means over frames of sums that fluctuate strongly (much of the
+    dissipation comes from a few sliding contacts and brief collisions).
+    ``energy_closure_err`` measures it from the windows: in each, the mean of
+    ``P_in - D_rate`` over its frames against the exact ``dE/dt`` between its
+    first and last frame; the block error of that mismatch over ``P_in``.  The
+    closure is consistent with zero where it is within a few of these errors.
+
     Returns
     -------
     dict
-        ``dE_dt`` [m_d d_m^2/tau^3] and ``energy_closure`` (NaN without wall power).
+        ``dE_dt`` [m_d d_m^2/tau^3], ``energy_closure`` and ``energy_closure_err``
+        (NaN without wall power).
     """
     span = float(ts["t_end"].iloc[-1] - ts["t_start"].iloc[0])
     dE_dt = float(ts["E_total_last"].iloc[-1] - ts["E_total_first"].iloc[0]) / span
     p_in, d_rate = float(ts["P_in"].mean()), float(ts["D_rate"].mean())
-    closure = (p_in - d_rate - dE_dt) / p_in if p_in != 0 else np.nan
-    return {"dE_dt": dE_dt, "energy_closure": closure}
+    if p_in == 0:
+        return {"dE_dt": dE_dt, "energy_closure": np.nan, "energy_closure_err": np.nan}
+    exact = (ts["E_total_last"] - ts["E_total_first"]) / (ts["t_end"] - ts["t_start"])
+    err = block_average(ts["P_in"] - ts["D_rate"] - exact)[1] / abs(p_in)
+    return {
+        "dE_dt": dE_dt,
+        "energy_closure": (p_in - d_rate - dE_dt) / p_in,
+        "energy_closure_err": float(err),
+    }
 
 
 def write_table(df: pd.DataFrame, path: str | Path) -> None:
