@@ -23,7 +23,7 @@ import pytest
 import yaml
 from conftest import REPO_ROOT, TINY_CONFIG, run_snakemake
 
-from analysis import contacts, energies, readers, rundir, tables
+from analysis import budget, contacts, energies, mechanics, readers, rundir, tables
 from simulation import checkpoints, config, params, runs
 from simulation.lammps_runner import LammpsError, run_lammps
 
@@ -396,13 +396,13 @@ fix            freeze walls freeze
 fix            integrate flow nve/sphere disc
 fix            twod all enforce2d
 compute        cprop all property/local patom1 patom2 cutoff radius
-compute        cpair all pair/local dist force p4 cutoff radius
+compute        cpair all pair/local dist force p4 fx fy p1 p2 cutoff radius
 dump           atoms all custom {every} atoms.dump id type radius mass x y z vx vy vz omegaz
 dump_modify    atoms sort id format float %.17g
 dump           contacts all local {every} contacts.dump c_cprop[1] c_cprop[2] &
-               c_cpair[1] c_cpair[2] c_cpair[3]
+               c_cpair[1] c_cpair[2] c_cpair[3] c_cpair[4] c_cpair[5] c_cpair[6] c_cpair[7]
 dump_modify    contacts format float %.17g colname 1 id1 colname 2 id2 colname 3 dist &
-               colname 4 fn colname 5 ft
+               colname 4 fn colname 5 ft colname 6 fnx colname 7 fny colname 8 ftx colname 9 fty
 thermo_modify  lost error
 thermo         {every}
 run            {n_steps}
@@ -447,6 +447,11 @@ def test_energy_is_conserved_without_damping_and_friction(tiny_config, prepared_
         x = contacts.compressions(af, cf)
         np.testing.assert_allclose(cf.fn, contact.k_n * x, rtol=1e-9, atol=1e-12)  # undamped spring
         e_el = float(0.5 * contact.k_n * np.sum(x**2))
+        frame = budget.frame_budget(
+            af, mechanics.contact_mechanics(af, cf, contact.k_n), contact.k_n
+        )
+        assert frame["D_rate"] == pytest.approx(0.0, abs=1e-9 * max(1.0, e_kin))
+        assert frame["E_total"] == pytest.approx(e_kin + e_el, rel=1e-12)
         energy.append(e_kin + e_el)
         elastic.append(e_el)
     energy = np.array(energy)
