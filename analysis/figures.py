@@ -433,18 +433,14 @@ def heat_profiles(profiles: pd.DataFrame):
         top, bottom = axes[0][k], axes[1][k]
         for seed, grp in profiles[_nu_label(profiles) == nu].groupby("seed"):
             y = grp["y_from_top"]
-            for col, fmt in (("T_g", "o-"), ("T_k", "s--")):
-                top.errorbar(
-                    y,
-                    grp[col],
-                    yerr=grp[f"{col}_err"],
-                    fmt=fmt,
-                    ms=3,
-                    capsize=2,
-                    label=f"{col} seed {seed}",
-                )
-            for col, fmt in (("q_y", "o-"), ("q_y_kin", "v:"), ("q_y_coll", "^--")):
-                bottom.errorbar(
+            for ax, col, fmt in (
+                (top, "T_g", "o-"),
+                (top, "T_k", "s--"),
+                (bottom, "q_y", "o-"),
+                (bottom, "q_y_kin", "v:"),
+                (bottom, "q_y_coll", "^--"),
+            ):
+                ax.errorbar(
                     y,
                     grp[col],
                     yerr=grp[f"{col}_err"],

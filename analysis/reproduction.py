@@ -132,22 +132,42 @@ def re_crossover(results: Path) -> pd.DataFrame:
     )
 
 
+#: Per-run numbers of the Fourier test and the local energy balance (analysis.heat).
+HEAT_COLUMNS = (
+    "fourier_share_T_g",
+    "fourier_share_T_k",
+    "kappa_T_g",
+    "kappa_T_k",
+    "heat_balance_closure",
+)
+
+
 def heat_table(results: Path) -> pd.DataFrame:
     """Per steady run: the Fourier shares and conductivities for T_g and T_k and the local
     energy-balance closure."""
     st = _table(results, "steady_runs")
     if st.empty or "fourier_share_T_g" not in st:
         return pd.DataFrame()
-    cols = [
-        "fourier_share_T_g",
-        "fourier_share_T_k",
-        "kappa_T_g",
-        "kappa_T_k",
-        "heat_balance_closure",
-    ]
-    out = st[["nu", "v_wall", "seed", "n_cells", *cols]].copy()
+    out = st[["nu", "v_wall", "seed", "n_cells", *HEAT_COLUMNS]].copy()
     out["nu"] = out["nu"].round(4)
     return out.sort_values(["nu", "seed"], ignore_index=True)
+
+
+def heat_by_speed(results: Path) -> pd.DataFrame:
+    """The heat numbers of the sweeps' steady runs per nu and speed: seed mean and
+    seed-to-seed standard error (``std / sqrt(n_seeds)``, NaN for one seed)."""
+    runs = _table(results, "sweep_runs")
+    if runs.empty or "fourier_share_T_g" not in runs:
+        return pd.DataFrame()
+    if "steady" in runs:
+        runs = runs[runs["steady"].astype(bool)]
+    rows = []
+    for (nu, v), grp in runs.groupby([runs["nu"].round(4), "v_wall"]):
+        row = {"nu": nu, "v_wall": v, "seeds": len(grp)}
+        for col in HEAT_COLUMNS:
+            row[col], row[f"{col}_err"] = tables.block_average(grp[col])
+        rows.append(row)
+    return pd.DataFrame(rows)
 
 
 def fits(results: Path) -> pd.DataFrame:
@@ -532,6 +552,8 @@ def report(results: Path, compare=()) -> str:
         markdown_table(re_crossover(results)),
         "## Heat flux: Fourier test and local balance (steady runs)\n",
         markdown_table(heat_table(results)),
+        "## Heat flux over the sweeps (steady runs, seed mean and error)\n",
+        markdown_table(heat_by_speed(results)),
     ]
     if compare:
         table = (

@@ -123,13 +123,18 @@ def test_system_contact_virial_equals_lammps_compute_pressure(mechanics_run):
     assert compared >= 10
 
 
-def test_strip_virials_and_wall_rows_sum_to_the_system_virial(mechanics_run, default_config):
-    meta = rundir.read_meta(mechanics_run)
-    grid = tables.cell_grid(meta, default_config["analysis"])
-    af, cf = next(readers.iter_run_frames(mechanics_run, meta=meta))
+def _first_frame(run, analysis_settings):
+    """The run's first frame: (meta, grid, atoms, mechanics, normalised height of every atom)."""
+    meta = rundir.read_meta(run)
+    grid = tables.cell_grid(meta, analysis_settings)
+    af, cf = next(readers.iter_run_frames(run, meta=meta))
     mech = mechanics.contact_mechanics(af, cf, float(meta["k_n"]))
     bottom, top = cells.wall_edges(af, float(meta["d_wall"]))
-    s = (af.y - bottom) / (top - bottom)
+    return meta, grid, af, mech, (af.y - bottom) / (top - bottom)
+
+
+def test_strip_virials_and_wall_rows_sum_to_the_system_virial(mechanics_run, default_config):
+    _, grid, af, mech, s = _first_frame(mechanics_run, default_config["analysis"])
     per_cell = stress.cell_contact_virial(mech, s, af.x, grid)
     # the wall-row part of each wall contact's branch: the part with s < 0 or s >= 1
     s_i, s_j = s[mech.i], s[mech.j]
@@ -263,12 +268,8 @@ def test_energy_budget_closes_at_dense_sampling(dense_run):
 
 
 def test_cell_dissipation_sums_to_the_frame_dissipation(mechanics_run, default_config):
-    meta = rundir.read_meta(mechanics_run)
-    grid = tables.cell_grid(meta, default_config["analysis"])
-    af, cf = next(readers.iter_run_frames(mechanics_run, meta=meta))
-    mech = mechanics.contact_mechanics(af, cf, float(meta["k_n"]))
-    bottom, top = cells.wall_edges(af, float(meta["d_wall"]))
-    atom_cell = grid.assign((af.y - bottom) / (top - bottom), af.x)
+    meta, grid, af, mech, s = _first_frame(mechanics_run, default_config["analysis"])
+    atom_cell = grid.assign(s, af.x)
     per_cell = budget.cell_dissipation(mech, atom_cell, grid.n_cells)
     frame = budget.frame_budget(af, mech, float(meta["k_n"]))
     assert per_cell.sum() == pytest.approx(frame["D_rate"], rel=1e-12)

@@ -72,6 +72,24 @@ def test_tiny_study_tables_are_sane(tiny_study):
     assert (sweep["T_m"] > 0).all()
 
 
+def test_every_run_has_the_mechanics_and_heat_columns(tiny_study):
+    from analysis import heat, tables
+
+    results = tiny_study / "results" / load_config(TINY_CONFIG)["study"]
+    systems = sorted(results.glob("*/*/*/seed~*/system.csv"))
+    assert {p.relative_to(results).parts[0] for p in systems} == {"steady", "sweep", "ramp"}
+    for path in systems:
+        row = pd.read_csv(path).iloc[0]
+        for col in ("P", "mu_eff", "I", "R_E", "P_in", "D_rate", "dE_dt", "energy_closure"):
+            assert col in row.index, (path, col)
+        assert row["P"] > 0 and row["D_rate"] > 0, path
+        cells = pd.read_csv(path.parent / "cells.csv")
+        for col in (*tables.MECHANICS_COLUMNS, *heat.FLUX_COLUMNS):
+            assert col in cells, (path, col)
+    heat_profiles = pd.read_csv(results / "tables" / "heat_profiles.csv")
+    assert set(heat_profiles["nu"].round(2)) == set(load_config(TINY_CONFIG)["steady"]["nu"])
+
+
 def test_rerun_does_nothing(tiny_study):
     proc = _snakemake(tiny_study, "-n", "--cores", "2", "--configfile", str(TINY_CONFIG))
     assert "Nothing to be done" in proc.stdout + proc.stderr
