@@ -23,6 +23,7 @@ include: "workflow/rules/prepare.smk"
 include: "workflow/rules/shear.smk"
 include: "workflow/rules/analyze.smk"
 include: "workflow/rules/figures.smk"
+include: "workflow/rules/snapshots.smk"
 
 report: "workflow/report/workflow.rst"
 

@@ -8,6 +8,14 @@ from conftest import REPO_ROOT
 from nbclient import NotebookClient
 
 NOTEBOOKS = sorted((REPO_ROOT / "analysis" / "notebooks").glob("*.ipynb"))
+#: What each notebook must show, as (output type, text in it): a notebook added without an
+#: entry here fails its test.
+EXPECTED = {
+    # the comparison table of the T_m forms
+    "explore_sweep.ipynb": [("text/html", "sqrt_ratio")],
+    # a picture (the snapshots, the profiles) and the table of the re-analysis
+    "explore_run.ipynb": [("image/png", ""), ("text/html", "n_strips")],
+}
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
@@ -25,6 +33,7 @@ def test_notebook_executes(path, tiny_study, monkeypatch):
         for o in c.get("outputs", [])
         if o.get("output_type") == "error"
     ]
-    assert not errors
-    # the comparison table of the T_m forms was produced
-    assert any("sqrt_ratio" in str(o) for c in nb.cells for o in c.get("outputs", []))
+    assert not errors, errors
+    data = [o.get("data", {}) for c in nb.cells for o in c.get("outputs", [])]
+    for kind, text in EXPECTED[path.name]:
+        assert any(text in str(d.get(kind, "")) for d in data if kind in d), (kind, text)

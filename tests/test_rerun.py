@@ -55,6 +55,7 @@ POST_RULES = {
     "aggregate_ramp",
     "energy_distributions",
     "figure",
+    "snapshot",
 }
 #: Writes results/<study>/config.json: reruns on a config change only.
 CONFIG_RULES = {"study_config"}

@@ -33,4 +33,6 @@ def all_outputs():
         [f"{RESULTS}/figures/{name}.{ext}" for name in study.FIGURES for ext in ("png", "pdf")]
         + [f"{RESULTS}/tables/{name}.csv" for name in study.TABLES]
         + [f"{RESULTS}/config.json"]
+        # defined in snapshots.smk (included after this file, before `all` asks for them)
+        + snapshot_outputs()
     )

@@ -1,0 +1,658 @@
+"""Snapshots of a run: the packing to scale, its force chains, a per-disk energy in colour.
+
+The picture a photoelastic experiment gives: every disk drawn with its own
+radius (wall disks grey), every contact of the frame drawn as a segment between
+the two centres whose width is proportional to its normal force ``fn``, and the
+flow disks coloured by a per-disk energy on a log scale.  Two quantities
+(:data:`QUANTITIES`), both in ``m_d (d_m/tau)^2``:
+
+``kinetic`` (the default)
+    The fluctuating kinetic energy about the local mean flow,
+    ``e_kin' = m (u'^2 + v'^2)/2 + (m r^2/2) omega'^2/2``, the primes being
+    deviations from the mass-weighted mean velocity (inertia-weighted mean
+    spin) of the disk's cell over the analysis window that holds the frame:
+    the per-disk summand of ``T_k`` (``beta = 1/2``), as in
+    :mod:`analysis.distributions`.  It is the default because the segments
+    already show the contact forces (``e_el`` of a disk is about
+    ``sum fn^2 / (2 k_n)``, so an elastic colour would repeat them), while the
+    kinetic colour shows the other half of the paper's story, where the
+    packing is agitated.
+``elastic``
+    ``e_el = (k_n/2) sum_c x_c^2`` over the disk's contacts in the frame, the
+    per-disk summand of ``E_e``.  Disks without a contact have 0 and are drawn
+    white.
+
+Periodic images: the box is periodic in x, so a contact whose partners lie on
+either side of the boundary is drawn with the minimum image, as two half
+segments, one from each partner towards the other's image (each clipped at the
+box edge), and a disk that overlaps the boundary is drawn at both edges.
+
+Cost: the dumps are streamed (:func:`analysis.readers.iter_run_frames`) and
+only the frames of the windows drawn are held; reading stops after the last
+frame drawn.  matplotlib's :class:`~matplotlib.collections.EllipseCollection`
+and :class:`~matplotlib.collections.LineCollection` draw thousands of disks and
+contacts in one call each.  Figures are built with
+:class:`matplotlib.figure.Figure`, without pyplot, so importing this module
+sets no backend.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Iterator
+
+import numpy as np
+from matplotlib import colormaps
+from matplotlib.cm import ScalarMappable
+from matplotlib.collections import EllipseCollection, LineCollection
+from matplotlib.colors import LogNorm
+from matplotlib.figure import Figure
+
+from . import cells, contacts, energies, readers, rundir, tables
+from .settings import AnalysisSettings, resolve
+
+#: Per-disk colour quantities.
+QUANTITIES = ("kinetic", "elastic")
+DEFAULT_QUANTITY = "kinetic"
+#: Colour-bar labels of :data:`QUANTITIES`.
+QUANTITY_LABELS = {
+    "kinetic": r"fluctuating kinetic energy $e_{kin}'$",
+    "elastic": r"elastic energy $e_{el}$",
+}
+ENERGY_UNIT = r"$m_d (d_m/\tau)^2$"
+#: Colour of the wall disks, and of flow disks whose quantity is 0 (log scale: no colour).
+WALL_COLOR = "0.6"
+ZERO_COLOR = "white"
+#: Percentiles of the positive values drawn that span the colour scale (beyond: end colours).
+COLOR_PERCENTILES = (1.0, 99.0)
+#: Figure defaults: panel width [inches], width of the strongest contact drawn [d_m], colours.
+PANEL_WIDTH_IN = 6.0
+MAX_WIDTH_DM = 0.4
+CMAP = "viridis"
+#: ``gid`` of the artists of a panel, for finding them in a drawn figure.
+GID_FLOW, GID_WALL, GID_CONTACTS = "flow_disks", "wall_disks", "contacts"
+
+
+@dataclass
+class SnapshotFrame:
+    """One frame of a run with the per-disk colour quantity.
+
+    Attributes
+    ----------
+    frame : int
+        Frame index in the dumps (0 = step 0).
+    time : float
+        ``timestep * dt`` [tau].
+    L_x : float
+        Periodic length [d_m] (from ``meta.json``).
+    atoms : AtomFrame
+        The frame's atoms (rows sorted by id).
+    contacts : ContactFrame
+        The frame's contacts.
+    quantity : str
+        One of :data:`QUANTITIES`.
+    value : ndarray, shape (n_atoms,)
+        The quantity per atom [m_d (d_m/tau)^2]; NaN for wall disks.
+    """
+
+    frame: int
+    time: float
+    L_x: float
+    atoms: readers.AtomFrame
+    contacts: readers.ContactFrame
+    quantity: str
+    value: np.ndarray
+
+
+# --------------------------------------------------------------------------
+# reading: only the windows drawn
+# --------------------------------------------------------------------------
+def iter_window_frames(
+    run_dir: str | Path, windows, meta: dict | None = None, backend: str = "numpy"
+) -> Iterator[tuple[range, list[tuple[int, readers.AtomFrame, readers.ContactFrame]]]]:
+    """Stream the frames of the given windows: ``(window, [(frame, atoms, contacts), ...])``.
+
+    Frames outside the windows are read (the dumps are sequential) but not kept;
+    reading stops after the last frame of the last window.
+
+    Parameters
+    ----------
+    run_dir : path
+        A finished run.
+    windows : sequence of range
+        Frame windows (e.g. from :func:`analysis.tables.analysed_windows`); a
+        window given twice is yielded once.
+    meta : dict, optional
+        The run's ``meta.json`` (read if not given).
+    backend : {"numpy", "mdanalysis"}
+        Per-atom parser.
+    """
+    meta = rundir.read_meta(run_dir) if meta is None else meta
+    wins = list(dict.fromkeys(windows))
+    owner = {f: k for k, w in enumerate(wins) for f in w}
+    if not owner:
+        return
+    last = max(owner)
+    held: dict[int, list] = {}
+    for f, (af, cf) in enumerate(readers.iter_run_frames(run_dir, backend, meta)):
+        k = owner.get(f)
+        if k is not None:
+            held.setdefault(k, []).append((f, af, cf))
+            if len(held[k]) == len(wins[k]):
+                yield wins[k], held.pop(k)
+        if f >= last:
+            return
+
+
+# --------------------------------------------------------------------------
+# the colour quantities
+# --------------------------------------------------------------------------
+def elastic_energy_per_disk(
+    atoms: readers.AtomFrame, contact_frame: readers.ContactFrame, k_n: float
+) -> np.ndarray:
+    """``e_el = (k_n/2) sum_c x_c^2`` of every flow disk over its contacts [m_d (d_m/tau)^2].
+
+    A flow-flow contact counts for both disks, a flow-wall contact for the flow
+    disk (:func:`analysis.contacts.contact_instances`).
+
+    Returns
+    -------
+    ndarray, shape (n_atoms,)
+        Indexed like ``atoms``; 0 for flow disks without contacts, NaN for walls.
+    """
+    inst = contacts.contact_instances(atoms, contact_frame)
+    e = energies.sample_elastic_energy(inst.owner, inst.x, atoms.n_atoms, k_n)
+    return np.where(atoms.type == readers.TYPE_FLOW, e, np.nan)
+
+
+def kinetic_fluctuation_per_disk(
+    frames: list[readers.AtomFrame], grid: cells.CellGrid, d_wall: float | None
+) -> list[np.ndarray]:
+    """Fluctuating kinetic energy ``e_kin'`` of every flow disk in each frame of one window.
+
+    The local mean flow is the mass-weighted mean velocity (and the ``m d^2``
+    weighted mean spin) of each cell over all frames of the window, as in
+    ``T_k``; disks are assigned to cells exactly as in
+    :func:`analysis.tables.iter_samples`.
+
+    Parameters
+    ----------
+    frames : list of AtomFrame
+        The frames of one window.
+    grid : CellGrid
+        The run's cells (:func:`analysis.tables.cell_grid`).
+    d_wall : float
+        Wall-disk diameter [d_m] (``meta['d_wall']``); None for the Lees-Edwards
+        geometry (no walls: the gap is the box height, :func:`analysis.cells.gap_edges`).
+
+    Returns
+    -------
+    list of ndarray, shape (n_atoms,) each
+        Per frame, indexed like its atoms [m_d (d_m/tau)^2]; NaN for walls.
+    """
+    flows = [af.type == readers.TYPE_FLOW for af in frames]
+    cell_ids = []
+    for af, flow in zip(frames, flows):
+        geometry = {"geometry": cells.LEES_EDWARDS} if d_wall is None else {"d_wall": d_wall}
+        bottom, top = cells.gap_edges(af, geometry)
+        cell_ids.append(grid.assign((af.y[flow] - bottom) / (top - bottom), af.x[flow]))
+
+    def flat(name):
+        return np.concatenate([getattr(af, name)[flow] for af, flow in zip(frames, flows)])
+
+    e = energies.comoving_kinetic_energy(
+        np.concatenate(cell_ids),
+        *(flat(name) for name in ("mass", "radius", "vx", "vy", "omegaz")),
+        n_cells=grid.n_cells,
+    )
+    out, start = [], 0
+    for flow in flows:
+        value = np.full(flow.size, np.nan)
+        value[flow] = e[start : start + flow.sum()]
+        start += flow.sum()
+        out.append(value)
+    return out
+
+
+def check_quantity(quantity: str) -> None:
+    """Refuse a colour quantity not in :data:`QUANTITIES` (before anything is read).
+
+    Raises
+    ------
+    ValueError
+        Naming the quantities there are.
+    """
+    if quantity not in QUANTITIES:
+        raise ValueError(f"quantity must be one of {QUANTITIES}, got {quantity!r}")
+
+
+def window_snapshots(
+    window_frames: list[tuple[int, readers.AtomFrame, readers.ContactFrame]],
+    meta: dict,
+    settings: AnalysisSettings | dict | None = None,
+    quantity: str = DEFAULT_QUANTITY,
+) -> list[SnapshotFrame]:
+    """The frames of one window (from :func:`iter_window_frames`) with their colour quantity.
+
+    Raises
+    ------
+    ValueError
+        For a quantity not in :data:`QUANTITIES`.
+    """
+    check_quantity(quantity)
+    if quantity == "kinetic":
+        grid = tables.cell_grid(meta, settings)
+        values = kinetic_fluctuation_per_disk(
+            [af for _, af, _ in window_frames],
+            grid,
+            None if cells.is_lees_edwards(meta) else float(meta["d_wall"]),
+        )
+    else:
+        k_n = float(meta["k_n"])
+        values = [elastic_energy_per_disk(af, cf, k_n) for _, af, cf in window_frames]
+    dt, L_x = float(meta["dt"]), float(meta["L_x"])
+    return [
+        SnapshotFrame(f, af.timestep * dt, L_x, af, cf, quantity, value)
+        for (f, af, cf), value in zip(window_frames, values)
+    ]
+
+
+def analysed_snapshots(
+    run_dir: str | Path,
+    settings: AnalysisSettings | dict | None = None,
+    quantity: str = DEFAULT_QUANTITY,
+    meta: dict | None = None,
+    backend: str = "numpy",
+) -> list[SnapshotFrame]:
+    """The first and the last analysed frame of a run, with their colour quantity.
+
+    They are the first frame of the first analysed window and the last frame of
+    the last one (:func:`analysis.tables.analysed_windows`: the transient
+    windows of a steady or sweep run are skipped).  Only those two windows are
+    held, and reading stops at the last analysed frame.
+
+    Returns
+    -------
+    list of SnapshotFrame
+        ``[first, last]``.
+    """
+    check_quantity(quantity)
+    meta = rundir.read_meta(run_dir) if meta is None else meta
+    cfg = resolve(settings)
+    wins = tables.analysed_windows(meta, cfg)
+    first, last = wins[0], wins[-1]
+    drawn = {}
+    for _, frames in iter_window_frames(run_dir, [first, last], meta, backend):
+        for snap in window_snapshots(frames, meta, cfg, quantity):
+            if snap.frame in (first.start, last.stop - 1):
+                drawn[snap.frame] = snap
+    return [drawn[first.start], drawn[last.stop - 1]]
+
+
+# --------------------------------------------------------------------------
+# geometry: periodic images
+# --------------------------------------------------------------------------
+def contact_segments(
+    x: np.ndarray, y: np.ndarray, i: np.ndarray, j: np.ndarray, L_x: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Segments between the centres of contacting disks, with the minimum image in x.
+
+    Segment ``k < n_contacts`` runs from the centre of ``i[k]`` to the image of
+    ``j[k]`` nearest to it.  A contact whose partners lie on opposite sides of
+    the periodic boundary (``|x_j - x_i| > L_x/2``) gets a second segment,
+    appended after all the first ones in contact order, from the centre of
+    ``j[k]`` to the image of ``i[k]`` nearest to it; clipped at the box, the two
+    halves show the contact at both edges.
+
+    Parameters
+    ----------
+    x, y : ndarray
+        Centres of all atoms [d_m], x wrapped into the box.
+    i, j : ndarray of int
+        Row indices of the partners of each contact.
+    L_x : float
+        Periodic length [d_m].
+
+    Returns
+    -------
+    segments : ndarray, shape (n_segments, 2, 2)
+        ``[[x0, y0], [x1, y1]]`` per segment [d_m].
+    contact : ndarray of int64, shape (n_segments,)
+        The contact each segment draws.
+    """
+    i, j = np.asarray(i, dtype=np.int64), np.asarray(j, dtype=np.int64)
+    raw = x[j] - x[i]
+    dx = raw - L_x * np.round(raw / L_x)  # minimum image
+    first = np.stack([np.column_stack([x[i], y[i]]), np.column_stack([x[i] + dx, y[j]])], axis=1)
+    cross = np.flatnonzero(dx != raw)
+    second = np.stack(
+        [
+            np.column_stack([x[j[cross]], y[j[cross]]]),
+            np.column_stack([x[j[cross]] - dx[cross], y[i[cross]]]),
+        ],
+        axis=1,
+    ).reshape(-1, 2, 2)
+    return np.concatenate([first, second]), np.concatenate([np.arange(i.size), cross])
+
+
+def periodic_images(
+    x: np.ndarray, radius: np.ndarray, x_lo: float, L_x: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """The disks as drawn: every disk, then the images of those that overlap the periodic
+    boundary, at the other edge.
+
+    Parameters
+    ----------
+    x, radius : ndarray
+        Centres (wrapped into ``[x_lo, x_lo + L_x)``) and radii [d_m].
+    x_lo, L_x : float
+        Lower x bound of the box and its length [d_m].
+
+    Returns
+    -------
+    index : ndarray of int64, shape (n_drawn,)
+        The disk each drawn circle is.
+    x_drawn : ndarray, shape (n_drawn,)
+        The x at which it is drawn [d_m].
+    """
+    left = np.flatnonzero(x - radius < x_lo)  # also seen at the right edge
+    right = np.flatnonzero(x + radius > x_lo + L_x)  # also seen at the left edge
+    index = np.concatenate([np.arange(x.size), left, right])
+    return index, np.concatenate([x, x[left] + L_x, x[right] - L_x])
+
+
+# --------------------------------------------------------------------------
+# drawing
+# --------------------------------------------------------------------------
+def color_norm(snaps: list[SnapshotFrame]) -> LogNorm:
+    """Log colour scale over the positive values of the frames drawn
+    (:data:`COLOR_PERCENTILES`, so that a few extreme disks do not flatten the rest)."""
+    values = np.concatenate([s.value[np.isfinite(s.value) & (s.value > 0)] for s in snaps])
+    if values.size == 0:
+        return LogNorm(1.0, 10.0)
+    lo, hi = np.percentile(values, COLOR_PERCENTILES)
+    return LogNorm(lo, hi) if hi > lo else LogNorm(lo / 10.0, lo * 10.0)
+
+
+def largest_normal_force(snaps: list[SnapshotFrame]) -> float:
+    """The largest normal force of the frames drawn [m_d d_m / tau^2] (1 with no contacts)."""
+    fn = np.concatenate([s.contacts.fn for s in snaps])
+    return float(fn.max()) if fn.size and fn.max() > 0 else 1.0
+
+
+def draw_snapshot(
+    ax, snap: SnapshotFrame, norm, cmap, fn_max: float, max_width_pt: float
+) -> dict[str, object]:
+    """Draw one frame into ``ax`` (data units: d_m, equal aspect).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    snap : SnapshotFrame
+    norm : matplotlib.colors.Normalize
+        Colour scale of the quantity.
+    cmap : matplotlib.colors.Colormap
+    fn_max : float
+        Normal force drawn ``max_width_pt`` wide [m_d d_m / tau^2]; a contact
+        of force ``fn`` is ``max_width_pt * fn / fn_max`` wide (0 for ``fn <= 0``).
+    max_width_pt : float
+        Width of a contact of force ``fn_max`` [points].
+
+    Returns
+    -------
+    dict
+        The collections drawn, by :data:`GID_FLOW`, :data:`GID_WALL`, :data:`GID_CONTACTS`.
+        Disks are drawn in atom order, then their periodic images
+        (:func:`periodic_images`); segments as :func:`contact_segments` orders them.
+    """
+    af, cf = snap.atoms, snap.contacts
+    x_lo = float(af.box[0, 0])
+    drawn = {}
+    for gid, kind in (
+        (GID_FLOW, af.type == readers.TYPE_FLOW),
+        (GID_WALL, af.type != readers.TYPE_FLOW),
+    ):
+        rows = np.flatnonzero(kind)
+        index, x_drawn = periodic_images(af.x[rows], af.radius[rows], x_lo, snap.L_x)
+        k = rows[index]
+        disks = EllipseCollection(
+            2.0 * af.radius[k],
+            2.0 * af.radius[k],
+            np.zeros(k.size),
+            units="xy",  # widths in data units: each disk is drawn to scale
+            offsets=np.column_stack([x_drawn, af.y[k]]),
+            offset_transform=ax.transData,
+            edgecolors="0.2",
+            linewidths=0.2,
+            gid=gid,
+        )
+        if gid == GID_FLOW:
+            disks.set_array(snap.value[k])  # 0 is masked by the log scale: ZERO_COLOR
+            disks.set_cmap(cmap)
+            disks.set_norm(norm)
+        else:
+            disks.set_facecolor(WALL_COLOR)
+        ax.add_collection(disks)
+        drawn[gid] = disks
+    i, j = readers.contact_atom_index(af, cf)
+    segments, contact = contact_segments(af.x, af.y, i, j, snap.L_x)
+    widths = max_width_pt * np.clip(cf.fn[contact], 0.0, None) / fn_max
+    chains = LineCollection(
+        segments, linewidths=widths, colors="k", capstyle="round", zorder=3, gid=GID_CONTACTS
+    )
+    ax.add_collection(chains)
+    drawn[GID_CONTACTS] = chains
+    ax.set_xlim(x_lo, x_lo + snap.L_x)
+    ax.set_aspect("equal")
+    return drawn
+
+
+def chain_width_pt(max_width_dm: float, panel_width_in: float, L_x: float) -> float:
+    """Width in points of a length ``max_width_dm`` [d_m] in a panel ``panel_width_in`` inches
+    wide that spans ``L_x`` [d_m]."""
+    return max_width_dm * panel_width_in * 72.0 / L_x
+
+
+def snapshot_figure(
+    snaps: list[SnapshotFrame],
+    titles: list[str] | None = None,
+    suptitle: str | None = None,
+    panel_width_in: float = PANEL_WIDTH_IN,
+    max_width_dm: float = MAX_WIDTH_DM,
+    cmap: str = CMAP,
+    norm=None,
+    fn_max: float | None = None,
+) -> Figure:
+    """Panels of frames side by side, on one colour scale and one force scale.
+
+    Parameters
+    ----------
+    snaps : list of SnapshotFrame
+        One panel each, all of the same quantity.
+    titles : list of str, optional
+        One per panel.
+    suptitle : str, optional
+    panel_width_in : float
+        Width of a panel [inches]; its height follows from the packing (equal aspect).
+    max_width_dm : float
+        Width of a contact of force ``fn_max`` [d_m].
+    cmap : str
+        Colour map of the quantity.
+    norm : matplotlib.colors.Normalize, optional
+        Colour scale (default: :func:`color_norm` of ``snaps``).
+    fn_max : float, optional
+        Normal force drawn ``max_width_dm`` wide [m_d d_m / tau^2] (default:
+        :func:`largest_normal_force` of ``snaps``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Axes: the panels, then the colour bar.
+    """
+    L_x = snaps[0].L_x
+    y_lo = min(float(np.min(s.atoms.y - s.atoms.radius)) for s in snaps)
+    y_hi = max(float(np.max(s.atoms.y + s.atoms.radius)) for s in snaps)
+    panel_h = panel_width_in * (y_hi - y_lo) / L_x
+    # a fixed layout (inches), so that the points per d_m, and with them the chain widths, are
+    # known before drawing
+    gap, left, right, bottom, top, bar = 0.3, 0.6, 1.4, 0.8, 0.8, 0.15
+    width = left + len(snaps) * panel_width_in + (len(snaps) - 1) * gap + right
+    height = bottom + panel_h + top
+    fig = Figure(figsize=(width, height))
+    norm = color_norm(snaps) if norm is None else norm
+    cmap_obj = colormaps[cmap].with_extremes(bad=ZERO_COLOR)
+    fn_max = largest_normal_force(snaps) if fn_max is None else fn_max
+    max_width_pt = chain_width_pt(max_width_dm, panel_width_in, L_x)
+    for k, snap in enumerate(snaps):
+        x0 = left + k * (panel_width_in + gap)
+        ax = fig.add_axes((x0 / width, bottom / height, panel_width_in / width, panel_h / height))
+        draw_snapshot(ax, snap, norm, cmap_obj, fn_max, max_width_pt)
+        ax.set_ylim(y_lo, y_hi)
+        ax.set_xlabel(r"$x$ [$d_m$]")
+        if k == 0:
+            ax.set_ylabel(r"$y$ [$d_m$]")
+        else:
+            ax.tick_params(labelleft=False)
+        if titles:
+            ax.set_title(titles[k], fontsize=9)
+    cax = fig.add_axes(
+        ((width - right + 0.2) / width, bottom / height, bar / width, panel_h / height)
+    )
+    cbar = fig.colorbar(ScalarMappable(norm, cmap_obj), cax=cax, extend="both")
+    cbar.set_label(f"{QUANTITY_LABELS[snaps[0].quantity]} [{ENERGY_UNIT}]", fontsize=8)
+    note = (
+        f"contact width proportional to its normal force $f_n$ ({max_width_dm:g} $d_m$ at "
+        f"$f_n$ = {fn_max:.3g} $m_d d_m/\\tau^2$); grey: wall disks"
+    )
+    if snaps[0].quantity == "elastic":
+        note += "; white: no contact"
+    fig.text(left / width, 0.1 / height, note, fontsize=7)
+    if suptitle:
+        fig.suptitle(suptitle, y=1.0 - 0.2 / height, fontsize=10)
+    return fig
+
+
+def run_title(meta: dict) -> str:
+    """A run's parameters as a figure title."""
+    return (
+        f"{meta['protocol']} run: ν = {float(meta['nu']):.3g}, v = {float(meta['v_wall']):g} "
+        f"$d_m/\\tau$, seed {meta['seed']}, {meta['n_flow']} disks"
+    )
+
+
+def run_snapshot(
+    run_dir: str | Path,
+    settings: AnalysisSettings | dict | None = None,
+    quantity: str = DEFAULT_QUANTITY,
+    meta: dict | None = None,
+    **figure_options,
+) -> Figure:
+    """The snapshot figure of a run: its first and last analysed frames side by side.
+
+    Parameters
+    ----------
+    run_dir : path
+        A finished run.
+    settings : AnalysisSettings or dict, optional
+        Used: ``window_frames``, ``transient_fraction`` (which frames are
+        analysed), ``cell_width``, ``x_bins`` (the cells of the local mean flow).
+    quantity : str
+        Colour quantity, one of :data:`QUANTITIES`.
+    meta : dict, optional
+        The run's ``meta.json`` (read if not given).
+    **figure_options
+        Passed to :func:`snapshot_figure` (``panel_width_in``, ``max_width_dm``, ``cmap``).
+    """
+    meta = rundir.read_meta(run_dir) if meta is None else meta
+    snaps = analysed_snapshots(run_dir, settings, quantity, meta)
+    titles = [
+        f"{which} analysed frame ({s.frame}), t = {s.time:.4g} $\\tau$"
+        for which, s in zip(("first", "last"), snaps)
+    ]
+    return snapshot_figure(snaps, titles, run_title(meta), **figure_options)
+
+
+# --------------------------------------------------------------------------
+# animation (on request only)
+# --------------------------------------------------------------------------
+def animate_run(
+    run_dir: str | Path,
+    path: str | Path,
+    settings: AnalysisSettings | dict | None = None,
+    quantity: str = DEFAULT_QUANTITY,
+    fps: float = 5.0,
+    dpi: int = 100,
+    panel_width_in: float = PANEL_WIDTH_IN,
+    max_width_dm: float = MAX_WIDTH_DM,
+    cmap: str = CMAP,
+) -> int:
+    """Write an animated GIF of every frame of the complete windows of a run.
+
+    The transient windows are included (the start of shearing is worth seeing).
+    The colour and force scales are those of the first window, so that the
+    frames are comparable; one window is held at a time.  Written with
+    matplotlib's Pillow writer (no external encoder needed) to a temporary
+    file that is renamed over ``path`` once complete.
+
+    Parameters
+    ----------
+    run_dir, settings, quantity
+        As in :func:`run_snapshot`.
+    path : path
+        The ``.gif`` to write.
+    fps : float
+        Frames per second.
+    dpi : int
+        Resolution [dots per inch].
+    panel_width_in, max_width_dm, cmap
+        As in :func:`snapshot_figure`.
+
+    Returns
+    -------
+    int
+        Number of frames written.
+    """
+    from matplotlib.animation import PillowWriter
+
+    check_quantity(quantity)
+    meta = rundir.read_meta(run_dir)
+    cfg = resolve(settings)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp.gif")
+    writer, fig, n = PillowWriter(fps=fps), None, 0
+    try:
+        for _, frames in iter_window_frames(run_dir, tables.all_windows(meta, cfg), meta):
+            snaps = window_snapshots(frames, meta, cfg, quantity)
+            for snap in snaps:
+                title = f"frame {snap.frame}, t = {snap.time:.4g} $\\tau$"
+                if fig is None:  # the first window fixes the layout and both scales
+                    norm, fn_max = color_norm(snaps), largest_normal_force(snaps)
+                    fig = snapshot_figure(
+                        [snap],
+                        [title],
+                        run_title(meta),
+                        panel_width_in,
+                        max_width_dm,
+                        cmap,
+                        norm,
+                        fn_max,
+                    )
+                    ax = fig.axes[0]
+                    cmap_obj = next(c.cmap for c in ax.collections if c.get_gid() == GID_FLOW)
+                    max_width_pt = chain_width_pt(max_width_dm, panel_width_in, snap.L_x)
+                    writer.setup(fig, tmp, dpi=dpi)
+                else:  # redraw the panel in place: the writer grabs this figure
+                    for coll in list(ax.collections):
+                        coll.remove()
+                    draw_snapshot(ax, snap, norm, cmap_obj, fn_max, max_width_pt)
+                    ax.set_title(title, fontsize=9)
+                writer.grab_frame()
+                n += 1
+        if fig is not None:
+            writer.finish()
+            tmp.replace(path)
+    finally:
+        tmp.unlink(missing_ok=True)
+    return n
