@@ -67,6 +67,61 @@ def frame_budget(atoms: AtomFrame, mech: ContactMechanics, k_n: float) -> dict[s
     }
 
 
+def frame_budget_lees_edwards(
+    atoms: AtomFrame,
+    mech: ContactMechanics,
+    k_n: float,
+    gamma_dot: float,
+    strain_rate_y: float = 0.0,
+) -> dict[str, float]:
+    """:func:`frame_budget` of bulk shear in a periodic box (Lees-Edwards), no walls.
+
+    The kinetic energy is taken about the affine flow ``u = (gamma_dot, eps_y) (y - ylo)``,
+    with ``eps_y = (dL_y/dt) / L_y`` (0 at fixed volume), which a disk keeps when it crosses
+    the boundary in y (its velocity is shifted by the image's there, so the lab-frame energy
+    jumps).  With ``c = v - u`` and ``W_ay = sum_i m c_a c_y + sum_c F_a d_y`` the power of
+    the deformation is ``P_in = -(gamma_dot W_xy + eps_y W_yy)``, i.e.
+    ``-sigma_xy gamma_dot L_x L_y`` at fixed volume, with ``sigma`` compressive-positive
+    (:mod:`analysis.stress`), and ``dE/dt = P_in - D`` exactly as for the walls (the
+    constant offset of ``u`` does not matter: the total ``sum_i m c_y`` stays 0).
+
+    Parameters
+    ----------
+    atoms : AtomFrame
+    mech : ContactMechanics
+        Of the same frame, with the Lees-Edwards images
+        (:func:`analysis.mechanics.contact_mechanics` with ``images``).
+    k_n : float
+        Normal spring constant [m_d/tau^2].
+    gamma_dot : float
+        Shear rate of the deformation [1/tau].
+    strain_rate_y : float
+        ``(dL_y/dt) / L_y`` [1/tau]: < 0 while the box is compressed (the ramp).
+
+    Returns
+    -------
+    dict
+        :data:`BUDGET_KEYS`; ``P_in_top`` (no moving wall) is NaN.
+    """
+    flow = atoms.type == TYPE_FLOW
+    m, height = atoms.mass[flow], atoms.y[flow] - atoms.box[1, 0]
+    c_x = atoms.vx[flow] - gamma_dot * height
+    c_y = atoms.vy[flow] - strain_rate_y * height
+    e_kin = kinetic_energy(m, atoms.radius[flow], c_x, c_y, atoms.omegaz[flow])
+    w_xy = float(np.sum(m * c_x * c_y) + mech.force[:, 0] @ mech.d[:, 1])
+    w_yy = float(np.sum(m * c_y * c_y) + mech.force[:, 1] @ mech.d[:, 1])
+    d_normal = float(mech.power_normal.sum())
+    d_friction = float(mech.power_friction.sum())
+    return {
+        "P_in": -(gamma_dot * w_xy + strain_rate_y * w_yy),
+        "P_in_top": np.nan,
+        "D_rate": d_normal + d_friction,
+        "D_rate_normal": d_normal,
+        "D_rate_friction": d_friction,
+        "E_total": float(e_kin.sum() + 0.5 * k_n * np.sum(mech.x * mech.x)),
+    }
+
+
 def cell_dissipation(mech: ContactMechanics, atom_cell: np.ndarray, n_cells: int) -> np.ndarray:
     """Dissipation rate attributed to each cell in one frame [m_d d_m^2/tau^3].
 

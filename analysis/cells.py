@@ -10,6 +10,9 @@ edge = mean y of the top-wall disks - d_wall/2, ``H_frame`` their difference
 run, so no cell is ever narrower than about ``cell_width``.  A particle
 belongs to the cell of its centre in each frame; centres slightly outside
 [0, 1) (a disk pressed into a wall row) go to the edge strip.
+
+In the Lees-Edwards geometry (bulk shear in a periodic box, no walls) the gap
+is the box height: ``s = (y - ylo) / L_y`` (:func:`gap_edges`).
 """
 
 from __future__ import annotations
@@ -37,6 +40,26 @@ def wall_edges(atoms: AtomFrame, d_wall: float) -> tuple[float, float]:
             f"timestep {atoms.timestep}: no wall disks of type {TYPE_BOTTOM} or {TYPE_TOP}"
         )
     return float(bottom.mean() + 0.5 * d_wall), float(top.mean() - 0.5 * d_wall)
+
+
+#: Geometries of a run (``meta["geometry"]``; a run without that key has walls).
+WALLS, LEES_EDWARDS = "walls", "lees_edwards"
+
+
+def is_lees_edwards(meta: dict) -> bool:
+    """Whether a run is bulk shear in a periodic box (Lees-Edwards) rather than between walls."""
+    return meta.get("geometry", WALLS) == LEES_EDWARDS
+
+
+def gap_edges(atoms: AtomFrame, meta: dict) -> tuple[float, float]:
+    """Bottom and top of the sheared layer in this frame [d_m].
+
+    Walls: :func:`wall_edges` (the inner edges of the wall rows).  Lees-Edwards: the box's
+    ``ylo`` and ``yhi``, so the gap is the box height ``L_y`` and ``s = (y - ylo) / L_y``.
+    """
+    if is_lees_edwards(meta):
+        return float(atoms.box[1, 0]), float(atoms.box[1, 1])
+    return wall_edges(atoms, float(meta["d_wall"]))
 
 
 def flow_area(atoms: AtomFrame) -> float:

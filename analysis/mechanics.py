@@ -4,7 +4,10 @@ For a contact between atoms ``i`` (the dump's ``id1``) and ``j`` (``id2``):
 
 ``d = r_i - r_j``
     The branch vector [d_m], minimum image in the periodic x direction;
-    ``n = d / |d|`` points from ``j`` to ``i``.
+    ``n = d / |d|`` points from ``j`` to ``i``.  In the Lees-Edwards geometry
+    also in y: the image of ``j`` ``k`` boxes up is shifted along x by ``k``
+    times the box tilt and moves along x at ``k`` times the image speed
+    ``gamma_dot L_y`` (:class:`LeesEdwardsImages`).
 ``F``
     The full contact force on ``i`` due to ``j``, ``(fnx + ftx, fny + fty)``
     [m_d d_m / tau^2]; the force on ``j`` is ``-F``.  Its normal part is
@@ -103,7 +106,81 @@ def minimum_image(delta, period: float) -> np.ndarray:
     return delta - period * np.round(delta / period)
 
 
-def contact_mechanics(atoms: AtomFrame, contacts: ContactFrame, k_n: float) -> ContactMechanics:
+@dataclass(frozen=True)
+class LeesEdwardsImages:
+    """The periodic images in y of a Lees-Edwards box, as the forces of a frame saw them.
+
+    The image of a disk ``k`` boxes up sits at ``(x + k tilt, y + k L_y)`` and moves at
+    ``(vx + k u_x, vy + k u_y)``.
+
+    Attributes
+    ----------
+    L_y, tilt : float
+        Box height and tilt factor ``xy`` [d_m].
+    u_x, u_y : float
+        Velocity of the image above the box relative to the box [d_m/tau]:
+        ``u_x = gamma_dot L_y`` (the run's ``v_wall``), ``u_y = dL_y/dt`` (its ``vy_wall``,
+        0 at fixed volume).
+    """
+
+    L_y: float
+    tilt: float
+    u_x: float
+    u_y: float = 0.0
+
+    def nearest(self, dx, dy, dvx, dvy) -> tuple[np.ndarray, ...]:
+        """``(dx, dy, dvx, dvy)`` of ``r_i - r_j`` to the nearest image of ``j`` in y.
+
+        ``k = round(dy / L_y)`` brings ``|dy|`` to at most ``L_y / 2``; ``dx`` is still to
+        be folded in x (:func:`minimum_image`).
+        """
+        k = np.round(dy / self.L_y)
+        return dx - k * self.tilt, dy - k * self.L_y, dvx - k * self.u_x, dvy - k * self.u_y
+
+
+def forces_images(
+    atoms: AtomFrame, contacts: ContactFrame, u_x: float, u_y: float, dt: float
+) -> LeesEdwardsImages:
+    """The images a frame's dumped contacts were computed with.
+
+    fix deform changes the box at the end of a step, after the forces: in every frame but
+    the first of a run (its setup) the ghost images the forces saw sit where the box of the
+    step before put them, tilt ``xy - u_x dt`` and height ``L_y - u_y dt``.  Of that box and
+    the dumped one, the one whose branch lengths across the boundary in y match the dump's
+    ``dist`` is chosen; without such a contact the former.
+
+    Parameters
+    ----------
+    atoms, contacts : AtomFrame, ContactFrame
+        The same timestep.
+    u_x, u_y : float
+        Velocity of the image above the box relative to the box [d_m/tau]
+        (:class:`LeesEdwardsImages`).
+    dt : float
+        Time step [tau].
+    """
+    lagged = LeesEdwardsImages(atoms.L_y - u_y * dt, atoms.tilt - u_x * dt, u_x, u_y)
+    dumped = LeesEdwardsImages(atoms.L_y, atoms.tilt, u_x, u_y)
+    i, j = contact_atom_index(atoms, contacts)
+    dy = atoms.y[i] - atoms.y[j]
+    across = np.abs(dy) > 0.5 * atoms.L_y
+    if not across.any():
+        return lagged
+    dx, dy = atoms.x[i][across] - atoms.x[j][across], dy[across]
+    mismatch = []
+    for images in (lagged, dumped):
+        ddx, ddy, _, _ = images.nearest(dx, dy, 0.0, 0.0)
+        dist = np.hypot(minimum_image(ddx, atoms.L_x), ddy)
+        mismatch.append(np.max(np.abs(dist - contacts.dist[across])))
+    return (lagged, dumped)[int(np.argmin(mismatch))]
+
+
+def contact_mechanics(
+    atoms: AtomFrame,
+    contacts: ContactFrame,
+    k_n: float,
+    images: LeesEdwardsImages | None = None,
+) -> ContactMechanics:
     """Branch, force, relative velocity and power of every contact of a frame.
 
     Parameters
@@ -113,19 +190,24 @@ def contact_mechanics(atoms: AtomFrame, contacts: ContactFrame, k_n: float) -> C
         (``fnx fny ftx fty``).
     k_n : float
         Normal spring constant [m_d/tau^2] (the run's ``meta['k_n']``).
+    images : LeesEdwardsImages, optional
+        Lees-Edwards geometry: branches and relative velocities go to the nearest image in
+        y (:func:`forces_images`).  None (walls): y is not periodic.
 
     Returns
     -------
     ContactMechanics
     """
     i, j = contact_atom_index(atoms, contacts)
-    d = np.column_stack(
-        (minimum_image(atoms.x[i] - atoms.x[j], atoms.L_x), atoms.y[i] - atoms.y[j])
-    )
+    dx, dy = atoms.x[i] - atoms.x[j], atoms.y[i] - atoms.y[j]
+    dvx, dvy = atoms.vx[i] - atoms.vx[j], atoms.vy[i] - atoms.vy[j]
+    if images is not None:
+        dx, dy, dvx, dvy = images.nearest(dx, dy, dvx, dvy)
+    d = np.column_stack((minimum_image(dx, atoms.L_x), dy))
     dist = np.hypot(d[:, 0], d[:, 1])
     n = d / dist[:, None]
     z_cross_n = np.column_stack((-n[:, 1], n[:, 0]))
-    dv = np.column_stack((atoms.vx[i] - atoms.vx[j], atoms.vy[i] - atoms.vy[j]))
+    dv = np.column_stack((dvx, dvy))
     lever = atoms.radius[i] * atoms.omegaz[i] + atoms.radius[j] * atoms.omegaz[j]
     du = dv - lever[:, None] * z_cross_n
     v_n = np.einsum("ij,ij->i", dv, n)

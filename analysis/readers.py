@@ -73,7 +73,9 @@ class AtomFrame:
     timestep : int
         LAMMPS step of the frame.
     box : ndarray, shape (3, 2)
-        ``[[xlo, xhi], [ylo, yhi], [zlo, zhi]]`` [d_m].
+        ``[[xlo, xhi], [ylo, yhi], [zlo, zhi]]`` [d_m]: the box's own edges, also for a
+        triclinic box (whose dump header holds the bounds of its bounding box, from
+        which the edges are recovered).
     id, type : ndarray of int64
         Atom ids and types (1 flow, 2 bottom wall, 3 top wall).
     radius, mass : ndarray of float64
@@ -84,6 +86,9 @@ class AtomFrame:
         Velocities [d_m/tau].
     omegaz : ndarray of float64
         Angular velocity about z [1/tau].
+    tilt : float
+        Tilt factor ``xy`` of a triclinic box [d_m] (the Lees-Edwards shear: the periodic
+        image above the box is shifted by ``tilt`` along x); 0 for an orthogonal box.
     """
 
     timestep: int
@@ -97,6 +102,7 @@ class AtomFrame:
     vx: np.ndarray
     vy: np.ndarray
     omegaz: np.ndarray
+    tilt: float = 0.0
 
     @property
     def n_atoms(self) -> int:
@@ -107,6 +113,11 @@ class AtomFrame:
     def L_x(self) -> float:
         """Periodic box length in x [d_m]."""
         return float(self.box[0, 1] - self.box[0, 0])
+
+    @property
+    def L_y(self) -> float:
+        """Box height in y [d_m]."""
+        return float(self.box[1, 1] - self.box[1, 0])
 
 
 @dataclass
@@ -336,21 +347,50 @@ def _frame_size(path, last, head) -> tuple[int, int]:
 
 
 def _frame_layout(path, step, head, item, needed) -> tuple[np.ndarray, dict[str, int]]:
-    """Box and column index of a frame of kind ``item`` from its header lines."""
+    """Box and column index of a frame of kind ``item`` from its header lines.
+
+    The box is ``(3, 2)`` for an orthogonal box and ``(3, 3)`` (third column the tilt
+    factors ``xy, xz, yz``, the bounds those of the bounding box) for a triclinic one,
+    whose header is ``ITEM: BOX BOUNDS xy xz yz ...``.
+    """
     where = f"{path}: timestep {step}"
+    n_box = 3 if head[4].split()[3:4] == [b"xy"] else 2
     try:
-        box = np.array([head[5].split()[:2], head[6].split()[:2], head[7].split()[:2]], dtype=float)
+        box = np.array([line.split()[:n_box] for line in head[5:8]], dtype=float)
     except ValueError as exc:
         raise DumpError(f"{where}: malformed frame header ({exc})") from None
+    if box.shape != (3, n_box):
+        raise DumpError(f"{where}: malformed frame header (box bounds {box.tolist()})")
     if not head[2].startswith(b"ITEM: NUMBER OF " + item.encode()):
         raise DumpError(f"{where}: expected 'ITEM: NUMBER OF {item}', got {head[2].strip()!r}")
     return box, _column_index(path, step, head[8].decode(), item, needed)
 
 
+def box_and_tilt(bounds: np.ndarray) -> tuple[np.ndarray, float]:
+    """The box edges ``[[xlo, xhi], [ylo, yhi], [zlo, zhi]]`` and the tilt ``xy`` of a dump's
+    box bounds.
+
+    Parameters
+    ----------
+    bounds : ndarray, shape (3, 2) or (3, 3)
+        As :func:`iter_dump_blocks` yields them: orthogonal (returned as they are, tilt 0)
+        or triclinic, where LAMMPS writes the bounding box ``xlo + min(0, xy, xz, xy + xz)``
+        ... ``xhi + max(0, xy, xz, xy + xz)`` and ``ylo + min(0, yz)`` ... in the first two
+        columns and ``xy, xz, yz`` in the third.
+    """
+    if bounds.shape[1] == 2:
+        return bounds, 0.0
+    xy, xz, yz = bounds[:, 2]
+    box = bounds[:, :2].copy()
+    box[0] -= (min(0.0, xy, xz, xy + xz), max(0.0, xy, xz, xy + xz))
+    box[1] -= (min(0.0, yz), max(0.0, yz))
+    return box, float(xy)
+
+
 # --------------------------------------------------------------------------
 # per-atom frames
 # --------------------------------------------------------------------------
-def _atom_frame(path, step, box, cols, table) -> AtomFrame:
+def _atom_frame(path, step, box, cols, table, tilt: float = 0.0) -> AtomFrame:
     get = {c: table[:, cols[c]] for c in ATOM_COLUMNS}
     ids = get["id"].astype(np.int64)
     order = np.argsort(ids, kind="stable")
@@ -362,6 +402,7 @@ def _atom_frame(path, step, box, cols, table) -> AtomFrame:
         id=ids[order],
         type=get["type"][order].astype(np.int64),
         **{c: np.ascontiguousarray(get[c][order]) for c in ATOM_COLUMNS[2:]},
+        tilt=tilt,
     )
 
 
@@ -388,7 +429,8 @@ def iter_atom_frames(path: str | Path, backend: str = "numpy") -> Iterator[AtomF
     """
     if backend == "numpy":
         for step, box, cols, table in iter_dump_blocks(path, "ATOMS", ATOM_COLUMNS):
-            yield _atom_frame(path, step, box, cols, table)
+            edges, tilt = box_and_tilt(box)
+            yield _atom_frame(path, step, edges, cols, table, tilt)
     elif backend == "mdanalysis":
         yield from _iter_atom_frames_mda(path)
     else:
@@ -413,11 +455,14 @@ def _iter_atom_frames_mda(path: str | Path) -> Iterator[AtomFrame]:
                 step = int(d["step"])
                 # MDAnalysis keeps box lengths only, so this box is [0, L]; the
                 # analysis uses lengths (L_x), never the lower bounds
-                box = np.column_stack([np.zeros(3), ts.dimensions[:3]])
+                box, tilt = np.column_stack([np.zeros(3), ts.dimensions[:3]]), 0.0
+                if ts.dimensions[5] != 90.0:  # triclinic: b = (xy, L_y), at angle gamma to x
+                    b_len, gamma = ts.dimensions[1], np.radians(ts.dimensions[5])
+                    box[1, 1], tilt = b_len * np.sin(gamma), float(b_len * np.cos(gamma))
                 table = np.column_stack([d[c] for c in ATOM_COLUMNS])
                 cols = {c: i for i, c in enumerate(ATOM_COLUMNS)}
                 last = step
-                yield _atom_frame(path, step, box, cols, table)
+                yield _atom_frame(path, step, box, cols, table, tilt)
     except DumpError:
         raise
     except (EOFError, OSError, zlib.error, ValueError, IndexError) as exc:

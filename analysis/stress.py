@@ -59,7 +59,12 @@ def _crossings(start, delta, lo, hi):
 
 
 def branch_cell_fractions(
-    s_j: np.ndarray, ds: np.ndarray, x_j: np.ndarray, dx: np.ndarray, grid: CellGrid
+    s_j: np.ndarray,
+    ds: np.ndarray,
+    x_j: np.ndarray,
+    dx: np.ndarray,
+    grid: CellGrid,
+    tilt: float | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Split every branch between the cells it passes through.
 
@@ -76,17 +81,22 @@ def branch_cell_fractions(
     x_j, dx : ndarray, shape (n,)
         Start and extent in x [d_m] (``dx`` the minimum image).
     grid : CellGrid
+    tilt : float, optional
+        Lees-Edwards geometry: the box tilt ``xy`` [d_m].  ``s`` is then periodic: a
+        piece beyond ``s = 1`` (or below 0) goes to the cell it wraps into, shifted along
+        x by the tilt.  None (walls): pieces outside the gap belong to no cell.
 
     Returns
     -------
     contact, cell, fraction : ndarray
         One entry per piece inside the gap: contact index, flat cell id and the
         fraction of the branch's length in that cell.  Per contact the fractions
-        sum to 1 minus the part outside the gap.
+        sum to 1 minus the part outside the gap (to 1 with a tilt).
     """
     n = len(s_j)
     cuts = [np.zeros(n), np.ones(n)]
-    cuts += _crossings(s_j * grid.n_y, ds * grid.n_y, 0, grid.n_y)
+    s_range = (0, grid.n_y) if tilt is None else (-np.inf, np.inf)
+    cuts += _crossings(s_j * grid.n_y, ds * grid.n_y, *s_range)
     if grid.n_x > 1:
         width = grid.L_x / grid.n_x
         cuts += _crossings(x_j / width, dx / width, -np.inf, np.inf)
@@ -94,8 +104,13 @@ def branch_cell_fractions(
     length = np.diff(t, axis=1)
     mid = 0.5 * (t[:, 1:] + t[:, :-1])
     s_mid = s_j[:, None] + mid * ds[:, None]
-    inside = (length > 0) & (s_mid >= 0.0) & (s_mid < 1.0)
     x_mid = x_j[:, None] + mid * dx[:, None]
+    if tilt is None:
+        inside = (length > 0) & (s_mid >= 0.0) & (s_mid < 1.0)
+    else:  # periodic in y: wrap each piece into the box
+        wraps = np.floor(s_mid)
+        s_mid, x_mid = s_mid - wraps, x_mid - wraps * tilt
+        inside = length > 0
     contact = np.broadcast_to(np.arange(n)[:, None], length.shape)[inside]
     return contact, grid.assign(s_mid[inside], x_mid[inside]), length[inside]
 
@@ -134,9 +149,23 @@ def cell_contact_virial(
 
 
 def branch_pieces(
-    mech: ContactMechanics, s: np.ndarray, x: np.ndarray, grid: CellGrid
+    mech: ContactMechanics,
+    s: np.ndarray,
+    x: np.ndarray,
+    grid: CellGrid,
+    lees_edwards: tuple[float, float] | None = None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`branch_cell_fractions` of a frame's contacts from the atoms' ``s`` and ``x``."""
+    """:func:`branch_cell_fractions` of a frame's contacts from the atoms' ``s`` and ``x``.
+
+    ``lees_edwards = (L_y, tilt)`` of the frame in the Lees-Edwards geometry: each branch
+    then runs from ``j`` along the minimum-image ``mech.d``, possibly across the periodic
+    boundary in y.  None for the walls.
+    """
+    if lees_edwards is not None:
+        L_y, tilt = lees_edwards
+        return branch_cell_fractions(
+            s[mech.j], mech.d[:, 1] / L_y, x[mech.j], mech.d[:, 0], grid, tilt
+        )
     ds = s[mech.i] - s[mech.j]
     return branch_cell_fractions(s[mech.j], ds, x[mech.j], mech.d[:, 0], grid)
 
@@ -178,6 +207,11 @@ def kinetic_stress_sums(cell, mass, u, v, n_cells: int) -> np.ndarray:
 
 #: Keys of :func:`wall_loads`: force of the flow on each wall per length [m_d / tau^2].
 WALL_LOAD_KEYS = ("f_top_x", "f_top_y", "f_bottom_x", "f_bottom_y")
+
+
+def no_wall_loads() -> dict[str, float]:
+    """:data:`WALL_LOAD_KEYS` as NaN, for a geometry without walls (Lees-Edwards)."""
+    return dict.fromkeys(WALL_LOAD_KEYS, np.nan)
 
 
 def wall_loads(atoms: AtomFrame, mech: ContactMechanics) -> dict[str, float]:

@@ -197,12 +197,11 @@ def iter_samples(
     """
     meta = rundir.read_meta(run_dir) if meta is None else meta
     grid = cell_grid(meta, settings)
-    d_wall, L_x = float(meta["d_wall"]), float(meta["L_x"])
+    L_x = float(meta["L_x"])
     v_wall, dt = float(meta["v_wall"]), float(meta["dt"])
-    k_n = float(meta["k_n"])
     strain, prev = 0.0, None
     for k, (af, cf) in enumerate(readers.iter_run_frames(run_dir, backend, meta)):
-        bottom, top = cells.wall_edges(af, d_wall)
+        bottom, top = cells.gap_edges(af, meta)
         H = top - bottom
         t = af.timestep * dt
         if prev is not None:  # trapezoid rule: exact for constant H, second order for a ramp
@@ -215,8 +214,7 @@ def iter_samples(
         inst = contacts.contact_instances(af, cf)
         s = (af.y - bottom) / H
         atom_cell = grid.assign(s, af.x)
-        mech = mechanics.contact_mechanics(af, cf, k_n)
-        pieces = stress_.branch_pieces(mech, s, af.x, grid)
+        mech, pieces, frame_values = _frame_mechanics(af, cf, s, grid, meta)
         yield FrameSamples(
             frame=k,
             time=t,
@@ -235,13 +233,36 @@ def iter_samples(
             virial_cells=stress_.virial_of_pieces(mech, pieces, grid.n_cells),
             virial_system=stress_.contact_virial(mech),
             dissipation_cells=budget.cell_dissipation(mech, atom_cell, grid.n_cells),
-            frame_values=stress_.wall_loads(af, mech) | budget.frame_budget(af, mech, k_n),
+            frame_values=frame_values,
             atoms=af,
             atom_cell=atom_cell,
             atom_s=s,
             mech=mech,
             pieces=pieces,
         )
+
+
+def _frame_mechanics(af, cf, s, grid, meta) -> tuple[mechanics.ContactMechanics, tuple, dict]:
+    """A frame's contacts, their branch pieces in the cells, and its wall loads and budget.
+
+    Walls: plain y, the walls' loads and power.  Lees-Edwards: the Lees-Edwards image in y
+    (image velocity ``(v_wall, vy_wall) = (gamma_dot, dL_y/dt / L_y) L_y``), branches across
+    the periodic boundary, no wall loads (NaN) and the power of the deformation
+    (:func:`analysis.budget.frame_budget_lees_edwards`).
+    """
+    k_n = float(meta["k_n"])
+    if not cells.is_lees_edwards(meta):
+        mech = mechanics.contact_mechanics(af, cf, k_n)
+        pieces = stress_.branch_pieces(mech, s, af.x, grid)
+        return mech, pieces, stress_.wall_loads(af, mech) | budget.frame_budget(af, mech, k_n)
+    v_wall, vy_wall = float(meta["v_wall"]), float(meta.get("vy_wall", 0.0))
+    images = mechanics.forces_images(af, cf, v_wall, vy_wall, float(meta["dt"]))
+    mech = mechanics.contact_mechanics(af, cf, k_n, images)
+    pieces = stress_.branch_pieces(mech, s, af.x, grid, lees_edwards=(af.L_y, images.tilt))
+    frame_values = stress_.no_wall_loads() | budget.frame_budget_lees_edwards(
+        af, mech, k_n, v_wall / af.L_y, vy_wall / af.L_y
+    )
+    return mech, pieces, frame_values
 
 
 #: Per-sample arrays of :class:`FrameSamples`, in the argument order of
