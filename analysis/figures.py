@@ -48,7 +48,8 @@ def _errorbar_by_steadiness(ax, x, y, xerr, yerr, steady, fmt, label, **kw):
         xerr=None if xerr is None else xerr[steady],
         yerr=None if yerr is None else yerr[steady],
         fmt=fmt,
-        label=label,
+        # drawn even when empty, for the colour; a leading "_" keeps it out of the legend
+        label=label if steady.any() else f"_{label}",
         **kw,
     )
     if (~steady).any():

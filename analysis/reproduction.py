@@ -105,31 +105,36 @@ def mechanics_table(results: Path) -> pd.DataFrame:
 
 
 def re_crossover(results: Path) -> pd.DataFrame:
-    """Does R_E predict E_e/T_k?  A line log(E_e/T_k) = log A + b log R_E over the runs
-    (steady ones only where the stationarity flag exists), and R_E where E_e = T_k on it."""
+    """Does R_E predict E_e/T_k?  A line log(E_e/T_k) = log A + b log R_E over the runs, and
+    R_E where E_e = T_k on it: once over every steady and sweep run (both sides of the
+    crossover), once over the steady ones only (where the stationarity flag exists)."""
     runs = _all_runs(results)
     if runs.empty or "R_E" not in runs:
         return pd.DataFrame()
+    selections = {"all runs": np.ones(len(runs), dtype=bool)}
     if "steady" in runs:
-        runs = runs[runs["steady"].astype(bool)]
-    ratio = runs["E_e"] / runs["T_k"]
-    ok = np.isfinite(np.log(ratio)) & np.isfinite(np.log(runs["R_E"])) & (runs["R_E"] > 0)
-    if ok.sum() < 3:
-        return pd.DataFrame()
-    x, y = np.log(runs["R_E"][ok]), np.log(ratio[ok])
-    (b, log_a), cov = np.polyfit(x, y, 1, cov=True)
-    return pd.DataFrame(
-        [
+        selections["steady runs"] = runs["steady"].astype(bool).to_numpy()
+    rows = []
+    for name, keep in selections.items():
+        sel = runs[keep]
+        ratio = sel["E_e"] / sel["T_k"]
+        ok = (sel["R_E"] > 0) & (ratio > 0) & np.isfinite(ratio)
+        if ok.sum() < 3:
+            continue
+        x, y = np.log(sel["R_E"][ok]), np.log(ratio[ok])
+        (b, log_a), cov = np.polyfit(x, y, 1, cov=True)
+        rows.append(
             {
-                "runs": int(ok.sum()),
+                "runs": name,
+                "n": int(ok.sum()),
                 "slope_b": b,
                 "slope_b_err": float(np.sqrt(cov[0, 0])),
                 "prefactor_A": float(np.exp(log_a)),
                 "R_E_at_E_e_eq_T_k": float(np.exp(-log_a / b)),
                 "rms_scatter_decades": float(np.std(y - (b * x + log_a)) / np.log(10)),
             }
-        ]
-    )
+        )
+    return pd.DataFrame(rows)
 
 
 #: Per-run numbers of the Fourier test and the local energy balance (analysis.heat).
@@ -548,7 +553,7 @@ def report(results: Path, compare=()) -> str:
         markdown_table(du2_comparison(results)),
         "## Mechanics: pressure, mu_eff, I, R_E, momentum balance, energy closure\n",
         markdown_table(mechanics_table(results)),
-        "## Does R_E predict E_e/T_k? (steady runs)\n",
+        "## Does R_E predict E_e/T_k?\n",
         markdown_table(re_crossover(results)),
         "## Heat flux: Fourier test and local balance (steady runs)\n",
         markdown_table(heat_table(results)),
