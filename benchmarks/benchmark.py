@@ -1,21 +1,33 @@
 #!/usr/bin/env python
-"""Benchmark of the workflow on this machine; writes docs/performance.md.
+"""Benchmark of the workflow on this machine; writes its numbers into docs/performance.md.
 
-Measures, in one run:
+Sections (``--sections``, all by default):
 
-1. LAMMPS throughput (atom-steps/s) of the shear stage as the workflow runs it
-   (in.shear.lmp with its dumps, computes and thermo) against the same system
-   from a minimal hand-written input with no computes or dumps;
-2. serial against 2 MPI ranks on that system;
-3. ``snakemake --cores 1`` against ``--cores 2`` on a small sweep;
-4. analysis throughput (contacts/s, frames/s), peak memory, and the ratio
-   analysis time / simulation time;
-5. (with --studies) the wall time of the default study and of the paper config.
+``parallel``
+    2 MPI ranks on the paper's 2000-disk packing with each processor grid; 1 rank, 2 ranks
+    and 2 OpenMP threads for 2000, 8000 and 32 000 disks with LAMMPS's communication share;
+    the workflow's own shear stage on 1 and 2 ranks; a strong-scaling estimate for a node
+    (``benchmarks/parallel.py``).
+``shear``
+    LAMMPS throughput of the workflow's shear input (dumps, computes, thermo) against a bare
+    input on the same system, and the cost growth with N (serial).
+``analysis``
+    analysis throughput (contacts/s, frames/s), peak memory, analysis time / simulation time.
+``scheduling``
+    ``snakemake --cores 1`` against ``--cores 2`` on a small sweep.
 
-Usage (from the project root, in the project's venv)::
+Every LAMMPS timing is the median of ``--repeats`` runs (3).  The 1-minute load average is
+recorded before and after; when it is above ``--max-load`` (0.5) before the start, the machine
+is busy: the numbers are printed and saved beside the scratch runs, and docs/performance.md
+is left as it is.  Each section replaces its own generated block of the page (between
+``<!-- begin generated: <section> -->`` and ``<!-- end generated: <section> -->``), which
+names the command, the date and the load averages; the notes around the blocks are kept.
 
-    python benchmarks/benchmark.py                       # items 1-4, about 15 minutes
-    python benchmarks/benchmark.py --studies config/config.yaml config/paper.yaml
+Usage (from the project root, in the project's venv, on an otherwise idle machine)::
+
+    python benchmarks/benchmark.py                       # every section, about 25 minutes
+    python benchmarks/benchmark.py --sections parallel   # about 8 minutes
+    python benchmarks/benchmark.py --studies config/config.yaml   # + whole-study wall times
 """
 
 from __future__ import annotations
@@ -24,7 +36,7 @@ import argparse
 import json
 import os
 import platform
-import re
+import shlex
 import shutil
 import subprocess
 import sys
@@ -34,40 +46,16 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(REPO))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+import parallel  # noqa: E402
 
 from analysis import rundir  # noqa: E402
 from simulation import config, params, runs  # noqa: E402
-from simulation.lammps_runner import resolve_executable  # noqa: E402
 
-LOOP_RE = re.compile(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps with (\d+) atoms")
-
-BARE_INPUT = """\
-# minimal hand-written shear input: same system, no computes, no dumps, no thermo output
-read_restart   {restart}
-comm_modify    vel yes
-group          flow type 1
-group          bottom type 2
-group          top type 3
-group          walls union bottom top
-pair_style     gran/hooke {k_n!r} NULL {gamma_n!r} NULL {mu!r} 1
-pair_coeff     * *
-neighbor       {skin!r} bin
-neigh_modify   delay 0 every 1 check yes exclude type 2 2 exclude type 3 3 exclude type 2 3
-timestep       {dt!r}
-fix            freeze walls freeze
-fix            integrate flow nve/sphere disc
-fix            twod all enforce2d
-fix            drive top move linear {v_wall!r} 0.0 0.0 units box
-thermo         {n_steps}
-run            {n_steps}
-"""
-
-
-def loop_throughput(log: Path) -> tuple[float, int]:
-    """(atom-steps per second, ranks) of the last run in a LAMMPS log."""
-    matches = LOOP_RE.findall(log.read_text())
-    seconds, procs, steps, atoms = matches[-1]
-    return int(steps) * int(atoms) / float(seconds), int(procs)
+SECTIONS = ("parallel", "shear", "analysis", "scheduling")
+#: Above this 1-minute load average before the start the machine counts as busy.
+MAX_LOAD = 0.5
 
 
 def bench_cfg(n_flow: int, wall_length: float, frames: int) -> dict:
@@ -79,74 +67,29 @@ def bench_cfg(n_flow: int, wall_length: float, frames: int) -> dict:
     return cfg
 
 
-def shear_vs_bare(
-    work: Path,
-    n_flow: int,
-    wall_length: float,
-    n_steps_time: float,
-    ranks: int = 1,
-    lmp_args: tuple[str, ...] = (),
-) -> dict:
-    """Workflow shear stage against the bare input on the same packing (nu = 0.86).
-
-    ``lmp_args`` are extra LAMMPS command-line flags for both (e.g. the OpenMP suffix).
-    """
+def shear_vs_bare(work: Path, n_flow: int, wall_length: float, n_steps_time: float) -> dict:
+    """Workflow shear stage against the bare input on the same packing (nu = 0.86), serial."""
     cfg = bench_cfg(n_flow, wall_length, frames=100)
-    if lmp_args:
-        cfg["lammps"]["executable"] = " ".join(["lmp", *lmp_args])
-    if ranks > 1:
-        cfg["lammps"]["ranks"] = ranks
-        cfg["lammps"]["launcher"] = f"{resolve_executable('mpirun')} -np {{ranks}}"
     pack = work / f"pack_{n_flow}"
     if not (pack / rundir.META).exists():
         runs.prepare(cfg, 0.86, 1, pack)
-    tag = f"{n_flow}_r{ranks}{'_omp' if lmp_args else ''}"
-    run_dir = work / f"shear_{tag}"
+    run_dir = work / f"shear_{n_flow}"
     shutil.rmtree(run_dir, ignore_errors=True)
     t0 = time.perf_counter()
     meta = runs.shear(cfg, pack, run_dir, 1.0, strain=1e9, max_time=n_steps_time, protocol="bench")
     wall_shear = time.perf_counter() - t0
-    workflow_rate, _ = loop_throughput(run_dir / rundir.LOG)
-    contact = params.ContactModel.from_config(cfg["contact"])
-    bare_dir = work / f"bare_{tag}"
-    bare_dir.mkdir(exist_ok=True)
-    (bare_dir / "in.bare.lmp").write_text(
-        BARE_INPUT.format(
-            restart=(pack / rundir.PACKING_RESTART).resolve(),
-            k_n=contact.k_n,
-            gamma_n=contact.gamma_n,
-            mu=contact.mu,
-            skin=cfg["contact"]["skin"],
-            dt=contact.dt,
-            v_wall=1.0,
-            n_steps=meta["n_steps"],
-        )
+    workflow = parallel.parse_log((run_dir / rundir.LOG).read_text())
+    bare = parallel.bare_run(
+        work / f"bare_{n_flow}", cfg, pack, meta["n_steps"], before=parallel.TEMPLATE_GRID
     )
-    cmd = [
-        resolve_executable("lmp"),
-        *lmp_args,
-        "-in",
-        "in.bare.lmp",
-        "-log",
-        "log.lammps",
-        "-screen",
-        "none",
-    ]
-    if ranks > 1:
-        cmd = [resolve_executable("mpirun"), "-np", str(ranks)] + cmd
-    subprocess.run(cmd, cwd=bare_dir, check=True, env=dict(os.environ, OMP_NUM_THREADS="1"))
-    bare_rate, _ = loop_throughput(bare_dir / "log.lammps")
-    bare_seconds = meta["n_steps"] * (meta["n_flow"] + 2 * meta["n_wall"]) / bare_rate
     return {
         "n_flow": n_flow,
-        "ranks": ranks,
-        "openmp": " ".join(lmp_args) or "-",
         "n_steps": meta["n_steps"],
         "frames": meta["n_frames"],
-        "workflow_atom_steps_per_s": workflow_rate,
-        "bare_atom_steps_per_s": bare_rate,
-        "ratio": workflow_rate / bare_rate,
-        "stage_ratio": bare_seconds / wall_shear,
+        "workflow_atom_steps_per_s": workflow["atom_steps_per_s"],
+        "bare_atom_steps_per_s": bare["atom_steps_per_s"],
+        "ratio": workflow["atom_steps_per_s"] / bare["atom_steps_per_s"],
+        "stage_ratio": bare["loop_s"] / wall_shear,
         "shear_wall_s": wall_shear,
         "run_dir": run_dir,
     }
@@ -283,56 +226,77 @@ def machine() -> str:
     mem_gb = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**30
     return (
         f"{cpu}, {os.cpu_count()} cores, {mem_gb:.0f} GiB, "
-        f"{platform.system()} {platform.release()}, Python {platform.python_version()}"
+        f"{platform.system()}, Python {platform.python_version()}"
     )
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(
-        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+def paper_packing(work: Path, packing: str | None) -> tuple[dict, Path]:
+    """The paper's config and its 2000-disk packing at nu = 0.86, seed 1 (made unless given)."""
+    cfg = config.load_config(REPO / "config" / "paper.yaml")
+    cfg["output"]["checkpoints"] = 0
+    if packing:
+        return cfg, Path(packing)
+    pack = work / "paper_pack"
+    if not (pack / rundir.META).exists():
+        runs.prepare(cfg, 0.86, 1, pack)
+    return cfg, pack
+
+
+def paper_sampling(cfg: dict, packing: Path, max_time: float) -> dict:
+    """``cfg`` with the frames that give a ``max_time`` run the paper's steady-run sampling."""
+    contact = params.ContactModel.from_config(cfg["contact"])
+    st, out = cfg["steady"], cfg["output"]
+    steady = params.run_length(
+        contact,
+        st["v_wall"],
+        rundir.read_meta(packing)["H"],
+        st["strain"],
+        st["max_time"],
+        out["frames"],
+        out["min_sample_tc"],
+        st["min_time"],
     )
-    ap.add_argument(
-        "--studies",
-        nargs="*",
-        default=[],
-        metavar="CONFIG",
-        help="also time these studies end to end (e.g. config/config.yaml config/paper.yaml)",
-    )
-    ap.add_argument("--n-flow", type=int, default=2000, help="disks of the dense benchmark system")
-    ap.add_argument(
-        "--time", type=float, default=10.0, help="simulated time of each shear benchmark [tau]"
-    )
-    ap.add_argument(
-        "--scaling",
-        type=int,
-        nargs="+",
-        default=[500, 2000, 8000],
-        help="disk numbers of the cost-growth measurement",
-    )
-    ap.add_argument(
-        "--heavy-frames",
-        type=int,
-        default=2500,
-        help="frames of the dump-heavy run for the analysis throughput",
-    )
-    ap.add_argument("--out", default=str(REPO / "docs" / "performance.md"))
-    args = ap.parse_args()
-    work = Path(tempfile.mkdtemp(prefix="gt-bench-"))
+    frames = max(2, int(max_time / contact.dt) // steady.sample_every)
+    return {**cfg, "output": dict(out, frames=frames)}
+
+
+def run_parallel(work: Path, args) -> dict:
+    cfg, pack = paper_packing(work, args.packing)
+    length = rundir.read_meta(pack)["L_x"]
+    decomp = parallel.decompositions(work / "decomp", cfg, pack, args.atom_steps, args.repeats)
+    sizes = parallel.sizes(work / "sizes", cfg, pack, args.replicate, args.atom_steps, args.repeats)
+    flow = paper_sampling(cfg, pack, args.workflow_time)
+    stage = parallel.workflow_speedup(work / "stage", flow, pack, args.workflow_time, args.repeats)
+    scaling = {
+        k: parallel.strong_scaling(dict(rows)["1 rank"], dict(rows)["2 MPI ranks"], k * length)
+        for k, rows in sizes.items()
+    }
+    n_flow = rundir.read_meta(pack)["n_flow"]
+    return {
+        "n_flow": n_flow,
+        "decompositions": decomp,
+        "sizes": sizes,
+        "workflow": stage,
+        "workflow_frames": flow["output"]["frames"],
+        "strong_scaling": scaling,
+    }
+
+
+def run_shear(work: Path, args) -> dict:
     wall = args.n_flow / 40.0  # keeps the paper's aspect ratio (2000 disks, 50 d_m)
-    print(f"working in {work}", flush=True)
     serial = shear_vs_bare(work, args.n_flow, wall, args.time)
     print("serial", serial, flush=True)
-    mpi2 = shear_vs_bare(work, args.n_flow, wall, args.time, ranks=2)
-    print("mpi2", mpi2, flush=True)
-    omp2 = shear_vs_bare(
-        work, args.n_flow, wall, args.time, lmp_args=("-sf", "omp", "-pk", "omp", "2")
-    )
-    print("omp2", omp2, flush=True)
     scaling = []
     for n in args.scaling:
         r = serial if n == args.n_flow else shear_vs_bare(work, n, n / 40.0, args.time / 4)
         scaling.append((n, r["workflow_atom_steps_per_s"], r["bare_atom_steps_per_s"]))
         print("scaling", n, r["workflow_atom_steps_per_s"], r["bare_atom_steps_per_s"], flush=True)
+    return {"serial": serial, "scaling": scaling}
+
+
+def run_analysis(work: Path, args, shear: dict | None) -> dict:
+    wall = args.n_flow / 40.0
+    serial = shear["serial"] if shear else shear_vs_bare(work, args.n_flow, wall, args.time)
     # the ratio: a production-like run (100 frames); the throughput: >= 1e7 contact records
     cost = analysis_cost(
         serial["run_dir"], bench_cfg(args.n_flow, wall, 100), serial["shear_wall_s"]
@@ -341,90 +305,310 @@ def main() -> None:
     heavy_dir, heavy_s = dump_heavy_run(work, args.n_flow, wall, args.heavy_frames)
     heavy = analysis_cost(heavy_dir, bench_cfg(args.n_flow, wall, args.heavy_frames), heavy_s)
     print("analysis (dump-heavy)", heavy, flush=True)
-    cores = snakemake_cores(work)
-    print("cores", cores, flush=True)
-    studies = {}
+    return {"cost": cost, "heavy": heavy}
+
+
+def parse_args(argv=None):
+    ap = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    ap.add_argument("--sections", nargs="+", choices=SECTIONS, default=list(SECTIONS))
+    ap.add_argument("--repeats", type=int, default=3, help="runs per LAMMPS timing (median)")
+    ap.add_argument(
+        "--max-load", type=float, default=MAX_LOAD, help="1-min load above which not to publish"
+    )
+    ap.add_argument(
+        "--studies",
+        nargs="*",
+        default=[],
+        metavar="CONFIG",
+        help="also time these studies end to end (e.g. config/config.yaml config/paper.yaml)",
+    )
+    ap.add_argument(
+        "--packing",
+        help="parallel: a prepared run directory of the paper's nu = 0.86 packing to reuse "
+        "(default: prepare it, about 1 min)",
+    )
+    ap.add_argument(
+        "--replicate",
+        type=int,
+        nargs="+",
+        default=[1, 4, 16],
+        help="parallel: copies of the 2000-disk packing along x (1, 4, 16: 2000, 8000, 32 000)",
+    )
+    ap.add_argument(
+        "--atom-steps",
+        type=float,
+        default=6e7,
+        help="parallel: atom-steps of each bare timing run (6e7: about 5 s serial)",
+    )
+    ap.add_argument(
+        "--workflow-time",
+        type=float,
+        default=5.0,
+        help="parallel: simulated time of each workflow shear run [tau]",
+    )
+    ap.add_argument("--n-flow", type=int, default=2000, help="shear: disks of the dense system")
+    ap.add_argument(
+        "--time", type=float, default=10.0, help="shear: simulated time of each shear run [tau]"
+    )
+    ap.add_argument(
+        "--scaling",
+        type=int,
+        nargs="+",
+        default=[500, 2000, 8000],
+        help="shear: disk numbers of the cost-growth measurement",
+    )
+    ap.add_argument(
+        "--heavy-frames",
+        type=int,
+        default=2500,
+        help="analysis: frames of the dump-heavy run for the analysis throughput",
+    )
+    ap.add_argument("--out", default=str(REPO / "docs" / "performance.md"))
+    return ap.parse_args(argv)
+
+
+def main(argv=None) -> None:
+    args = parse_args(argv)
+    load_before = os.getloadavg()[0]
+    busy = load_before > args.max_load
+    if busy:
+        print(
+            f"WARNING: 1-min load average {load_before:.2f} > {args.max_load}: the machine is "
+            "busy; measuring anyway, but the results will not be published",
+            flush=True,
+        )
+    work = Path(tempfile.mkdtemp(prefix="gt-bench-"))
+    print(f"working in {work}", flush=True)
+    results = {}
+    if "parallel" in args.sections:
+        results["parallel"] = run_parallel(work, args)
+    if "shear" in args.sections:
+        results["shear"] = run_shear(work, args)
+    if "analysis" in args.sections:
+        results["analysis"] = run_analysis(work, args, results.get("shear"))
+    if "scheduling" in args.sections:
+        results["scheduling"] = snakemake_cores(work)
+        print("cores", results["scheduling"], flush=True)
     if args.studies:
-        for cf in args.studies:
-            studies[cf] = study_time(cf, work)
-            print("study", cf, studies[cf], flush=True)
-    write_report(Path(args.out), serial, mpi2, omp2, scaling, cost, heavy, cores, studies)
+        results["studies"] = {cf: study_time(cf, work) for cf in args.studies}
+    load_after = os.getloadavg()[0]
+    stamp = header(argv, load_before, load_after, args.repeats)
+    (work / "results.json").write_text(json.dumps(results, indent=1, default=str))
+    if busy:
+        print(
+            f"WARNING: not published (load {load_before:.2f} before, {load_after:.2f} after); "
+            f"results in {work / 'results.json'}. Rerun on an idle machine.",
+            flush=True,
+        )
+        return
+    blocks = {name: REPORTS[name](results[name]) for name in results if name in REPORTS}
+    publish(Path(args.out), {name: [stamp, "", *lines] for name, lines in blocks.items()})
     shutil.rmtree(work, ignore_errors=True)
 
 
-def write_report(out: Path, serial, mpi2, omp2, scaling, cost, heavy, cores, studies) -> None:
-    lines = [
-        "# Performance",
-        "",
-        f"Machine: {machine()}.",
-        f"Measured {time.strftime('%Y-%m-%d')} with `python benchmarks/benchmark.py"
-        f"{' --studies ' + ' '.join(studies) if studies else ''}` "
-        "(LAMMPS from the PyPI `lammps[mpi]` wheel).",
-        "",
-        "## Shear stage against bare LAMMPS (nu = 0.86)",
-        "",
-        "`ratio`: LAMMPS loop throughput of the workflow's input over the bare input's. "
-        "`stage ratio`:",
-        "bare loop time over the whole shear stage's wall time (Python, LAMMPS start-up, "
-        "and the gzip",
-        "of the dumps after the run included).",
-        "",
-        "| system | MPI ranks | OpenMP | steps | frames | workflow [atom-steps/s] "
-        "| bare input [atom-steps/s] | ratio | stage ratio |",
-        "|---|---|---|---|---|---|---|---|---|",
+def header(argv, load_before: float, load_after: float, repeats: int) -> str:
+    """The first line of every generated block: command, date, machine, load, repeats."""
+    argv = sys.argv[1:] if argv is None else argv
+    # scratch and output paths name this machine, not the measurement
+    argv = ["<path>" if os.path.isabs(a) else a for a in argv]
+    command = shlex.join(["python", "benchmarks/benchmark.py", *argv])
+    return (
+        f"Measured {time.strftime('%Y-%m-%d')} with `{command}` on {machine()}; "
+        f"1-min load average {load_before:.2f} before, {load_after:.2f} after (the benchmark's "
+        f"own runs included). LAMMPS timings: median of {repeats} runs."
+    )
+
+
+def publish(out: Path, blocks: dict[str, list[str]]) -> None:
+    """Replace each named generated block of ``out`` with its lines; the rest is kept."""
+    text = out.read_text()
+    for name, lines in blocks.items():
+        begin, end = f"<!-- begin generated: {name} -->", f"<!-- end generated: {name} -->"
+        if begin not in text or end not in text:
+            raise SystemExit(f"{out}: no `{begin}` ... `{end}` block to write into")
+        head, rest = text.split(begin, 1)
+        text = head + begin + "\n" + "\n".join(lines) + "\n" + end + rest.split(end, 1)[1]
+    out.write_text(text)
+    print(f"wrote {', '.join(blocks)} into {out}")
+
+
+def _table(header: list[str], rows: list[list]) -> list[str]:
+    return [
+        "| " + " | ".join(header) + " |",
+        "|" + "---|" * len(header),
+        *["| " + " | ".join(str(c) for c in row) + " |" for row in rows],
     ]
-    for r in (serial, mpi2, omp2):
-        lines.append(
-            f"| {r['n_flow']} disks | {r['ranks']} | {r['openmp']} | {r['n_steps']} | "
-            f"{r['frames']} | {r['workflow_atom_steps_per_s']:.3g} | "
-            f"{r['bare_atom_steps_per_s']:.3g} | {r['ratio']:.3f} | {r['stage_ratio']:.3f} |"
-        )
+
+
+def report_parallel(res: dict) -> list[str]:
+    serial = res["decompositions"][0][1]
+    decomp = [
+        [
+            label,
+            f"{s['loop_s']:.2f}",
+            f"{serial['loop_s'] / s['loop_s']:.2f}x",
+            f"{s['comm_pct']:.0f} %",
+            f"{s['nlocal']['min']:.0f}-{s['nlocal']['max']:.0f}",
+            f"{s['nghost']['ave']:.0f}",
+        ]
+        for label, s in res["decompositions"]
+    ]
+    lines = [
+        f"Processor grids, {res['n_flow']} disks (paper packing, nu = 0.86), bare input, "
+        f"{serial['steps']} steps:",
+        "",
+        *_table(
+            ["run", "loop [s]", "vs 1 rank", "Comm", "atoms per rank", "ghosts per rank"], decomp
+        ),
+        "",
+        "1 rank, 2 MPI ranks (the template's grid) and 2 OpenMP threads, bare input; the larger "
+        "systems are the packing replicated along x (same gap, longer walls):",
+        "",
+    ]
+    rows = []
+    for k, modes in res["sizes"].items():
+        base = dict(modes)["1 rank"]
+        for label, s in modes:
+            rows.append(
+                [
+                    f"{k * res['n_flow']} disks ({s['atoms']} atoms)",
+                    s["steps"],
+                    label,
+                    f"{s['loop_s']:.2f}",
+                    f"{base['loop_s'] / s['loop_s']:.2f}x",
+                    f"{s['atom_steps_per_s']:.3g}",
+                    f"{s['comm_pct']:.1f} %",
+                ]
+            )
+    lines += _table(
+        ["system", "steps", "run", "loop [s]", "vs 1 rank", "atom-steps/s", "Comm"], rows
+    )
+    one, two = res["workflow"][1], res["workflow"][2]
+    loop_x, stage_x = one["loop_s"] / two["loop_s"], one["stage_s"] / two["stage_s"]
     lines += [
         "",
-        f"On 2 cores, against serial (workflow input): 2 MPI ranks speed up "
-        f"{mpi2['workflow_atom_steps_per_s'] / serial['workflow_atom_steps_per_s']:.2f}x, "
-        "2 OpenMP threads "
-        f"{omp2['workflow_atom_steps_per_s'] / serial['workflow_atom_steps_per_s']:.2f}x.",
+        f"The workflow's shear stage (`simulation.runs.shear`, `lammps.ranks` 1 and 2, "
+        f"{one['steps']} steps, {res['workflow_frames']} frames: the sampling interval of "
+        "the paper's steady runs):",
         "",
-        "## Cost growth with N (serial)",
+        *_table(
+            ["ranks", "LAMMPS loop [s]", "whole stage [s]", "Comm"],
+            [
+                [r, f"{s['loop_s']:.2f}", f"{s['stage_s']:.2f}", f"{s['comm_pct']:.1f} %"]
+                for r, s in res["workflow"].items()
+            ],
+        ),
         "",
-        "Constant atom-steps/s means cost linear in N. The workflow column includes the dumps",
-        "(100 frames per run, so shorter runs sample more densely).",
+        f"2 ranks against 1: **{loop_x:.2f}x** in the LAMMPS loop, {stage_x:.2f}x for the "
+        "whole stage (start-up, Python and the gzip of the dumps included).",
         "",
-        "| disks | bare input [atom-steps/s] | workflow input [atom-steps/s] |",
-        "|---|---|---|",
-        *[f"| {n} | {bare:.3g} | {rate:.3g} |" for n, rate, bare in scaling],
-        "",
-        "## Analysis",
-        "",
-        "| run | frames | contact records | analysis [s] | contacts/s | frames/s "
-        "| peak RSS [MB] | analysis / simulation |",
-        "|---|---|---|---|---|---|---|---|",
-        *[
-            f"| {label} | {c['frames']} | {c['contacts']:.3g} | {c['seconds']:.2f} | "
-            f"{c['contacts_per_s']:.3g} | {c['frames_per_s']:.3g} | {c['peak_rss_mb']:.0f} | "
-            f"{c['analysis_over_simulation']:.3f} |"
-            for label, c in (
-                ("shear run as the workflow samples it", cost),
-                ("dump-heavy run (a frame per contact time)", heavy),
-            )
-        ],
-        "",
-        "The first row is the ratio that matters (the workflow's sampling); the second measures",
-        "throughput on >= 1e7 contact records, where the simulation itself is dominated by output.",
-        "",
-        "## Workflow scheduling",
-        "",
-        f"Small sweep (7 runs of 200 disks): `--cores 1` {cores['cores1_s']:.1f} s, `--cores 2` "
-        f"{cores['cores2_s']:.1f} s, speedup {cores['speedup']:.2f}.",
+        "Strong-scaling estimate for one cluster node (speedup on P ranks; model in "
+        "`benchmarks/parallel.py`: serial cost per atom plus the 2-rank `Comm` time per ghost "
+        "atom, x slabs; `-`: slabs thinner than the ghost cutoff):",
         "",
     ]
-    if studies:
-        lines += ["## Whole studies (`snakemake --cores 2`)", ""]
-        lines += [f"- `{cf}`: {sec / 60:.1f} min" for cf, sec in studies.items()]
-        lines.append("")
-    out.write_text("\n".join(lines))
-    print(f"wrote {out}")
+    ranks = [p for p, _, _ in next(iter(res["strong_scaling"].values()))]
+    lines += _table(
+        ["system", *[f"P = {p}" for p in ranks]],
+        [
+            [f"{k * res['n_flow']} disks"]
+            + [f"{s:.1f}x ({100 * s / p:.0f} %)" if s else "-" for p, s, _ in est]
+            for k, est in res["strong_scaling"].items()
+        ],
+    )
+    return lines
+
+
+def report_shear(res: dict) -> list[str]:
+    r = res["serial"]
+    return [
+        "`ratio`: LAMMPS loop throughput of the workflow's input over the bare input's. "
+        "`stage ratio`: bare loop time over the whole shear stage's wall time (Python, LAMMPS "
+        "start-up, and the gzip of the dumps after the run included).",
+        "",
+        *_table(
+            [
+                "system",
+                "steps",
+                "frames",
+                "workflow [atom-steps/s]",
+                "bare input [atom-steps/s]",
+                "ratio",
+                "stage ratio",
+            ],
+            [
+                [
+                    f"{r['n_flow']} disks",
+                    r["n_steps"],
+                    r["frames"],
+                    f"{r['workflow_atom_steps_per_s']:.3g}",
+                    f"{r['bare_atom_steps_per_s']:.3g}",
+                    f"{r['ratio']:.3f}",
+                    f"{r['stage_ratio']:.3f}",
+                ]
+            ],
+        ),
+        "",
+        "Cost growth with N (serial; constant atom-steps/s means cost linear in N):",
+        "",
+        *_table(
+            ["disks", "bare input [atom-steps/s]", "workflow input [atom-steps/s]"],
+            [[n, f"{bare:.3g}", f"{rate:.3g}"] for n, rate, bare in res["scaling"]],
+        ),
+    ]
+
+
+def report_analysis(res: dict) -> list[str]:
+    return _table(
+        [
+            "run",
+            "frames",
+            "contact records",
+            "analysis [s]",
+            "contacts/s",
+            "frames/s",
+            "peak RSS [MB]",
+            "analysis / simulation",
+        ],
+        [
+            [
+                label,
+                c["frames"],
+                f"{c['contacts']:.3g}",
+                f"{c['seconds']:.2f}",
+                f"{c['contacts_per_s']:.3g}",
+                f"{c['frames_per_s']:.3g}",
+                f"{c['peak_rss_mb']:.0f}",
+                f"{c['analysis_over_simulation']:.3f}",
+            ]
+            for label, c in (
+                ("shear run as the workflow samples it", res["cost"]),
+                ("dump-heavy run (a frame per contact time)", res["heavy"]),
+            )
+        ],
+    )
+
+
+def report_scheduling(res: dict) -> list[str]:
+    return [
+        f"Small sweep (7 runs of 200 disks): `--cores 1` {res['cores1_s']:.1f} s, `--cores 2` "
+        f"{res['cores2_s']:.1f} s, speedup {res['speedup']:.2f}."
+    ]
+
+
+def report_studies(res: dict) -> list[str]:
+    return [f"- `{cf}`: {sec / 60:.1f} min" for cf, sec in res.items()]
+
+
+REPORTS = {
+    "parallel": report_parallel,
+    "shear": report_shear,
+    "analysis": report_analysis,
+    "scheduling": report_scheduling,
+    "studies": report_studies,
+}
 
 
 if __name__ == "__main__":

@@ -16,6 +16,7 @@ from pathlib import Path
 import jsonschema
 import yaml
 
+from analysis.cells import LEES_EDWARDS, WALLS
 from analysis.settings import AnalysisSettings, resolve
 
 from . import params
@@ -23,7 +24,18 @@ from . import params
 #: Project root: run control belongs to this workflow and reads its schema and templates.
 REPO_ROOT = Path(__file__).resolve().parent.parent
 SCHEMA_PATH = REPO_ROOT / "workflow" / "schemas" / "config.schema.yaml"
-TEMPLATE_NAMES = ("in.prepare.lmp", "in.shear.lmp", "in.ramp.lmp")
+#: The LAMMPS template of each stage, per geometry (``geometry`` in the config): frozen-disk
+#: walls, or bulk shear in a periodic box (Lees-Edwards).
+TEMPLATES = {
+    WALLS: {"prepare": "in.prepare.lmp", "shear": "in.shear.lmp", "ramp": "in.ramp.lmp"},
+    LEES_EDWARDS: {
+        "prepare": "in.le_prepare.lmp",
+        "shear": "in.le_shear.lmp",
+        "ramp": "in.le_ramp.lmp",
+    },
+}
+#: Templates of the walls geometry (the default).
+TEMPLATE_NAMES = tuple(TEMPLATES[WALLS].values())
 
 
 #: Exponent numbers YAML 1.1 (PyYAML) leaves as strings: 2.0e5, 2e5, 2e+5 (only 2.0e+5 parses).
@@ -208,9 +220,14 @@ def _check_relations(cfg: dict, check_templates: bool) -> None:
         )
     if check_templates:
         tdir = template_dir(cfg)
-        for name in TEMPLATE_NAMES:
+        for name in TEMPLATES[cfg["geometry"]].values():
             if not (tdir / name).is_file():
                 raise ConfigError(f"lammps.templates: {tdir / name} does not exist")
+
+
+def template_name(cfg: dict, stage: str) -> str:
+    """File name of the template of ``stage`` (prepare, shear, ramp) for the config's geometry."""
+    return TEMPLATES[cfg["geometry"]][stage]
 
 
 def template_dir(cfg: dict) -> Path:

@@ -6,7 +6,9 @@ so its cost is ``n_flow * s * H / (v * dt)`` atom-steps: slow speeds and wide
 gaps dominate.  A ladder is one chain of runs (each rung waits for the next
 faster one), so the longest chain bounds the wall time from below however many
 cores there are.  ``python -m simulation.cost config/paper.yaml`` prints the
-table, the total and the longest chain; ``--rate`` is the measured LAMMPS
+table, the total, the longest chain and a greedy schedule of the runs on
+``--cores`` (:func:`makespan`), also with every run on 2 MPI ranks when
+``--mpi-speedup`` gives their measured speed; ``--rate`` is the measured LAMMPS
 throughput in atom-steps per second per core (``docs/performance.md``).
 """
 
@@ -56,6 +58,7 @@ def run_costs(cfg: dict) -> pd.DataFrame:
                 "seed": run.seed,
                 "start": run.start,
                 "chain": chain.path,
+                "previous": run.previous.path if run.previous else None,
                 "H": H,
                 "strain": length.strain,
                 "time": length.n_steps * contact.dt,
@@ -81,6 +84,38 @@ def summary(costs: pd.DataFrame, rate: float = DEFAULT_RATE, cores: int = 2) -> 
     }
 
 
+def makespan(costs: pd.DataFrame, rate: float, cores: int, ranks: int = 1, speedup: float = 1.0):
+    """Wall time of the shear runs on ``cores`` cores, each run on ``ranks`` ranks [s].
+
+    A greedy list schedule, as a workflow manager would run the plan: whenever ``ranks``
+    cores are free, the ready run with the longest remaining chain below it starts (a rung
+    is ready once the next faster rung has finished).  ``speedup`` is the measured speed of a
+    ``ranks``-rank run against a serial one.  This ordering is the best a greedy scheduler
+    does; Snakemake, which does not look at chain lengths, can only be slower.
+    """
+    if costs.empty:
+        return 0.0
+    seconds = costs.set_index("path")["atom_steps"] / rate / (speedup if ranks > 1 else 1.0)
+    previous = costs.set_index("path")["previous"]
+    below = {}  # wall time of a run and every run that waits for it (its chain's rest)
+    for path in reversed(costs["path"].tolist()):  # a ladder lists its rungs fastest first
+        below[path] = seconds[path] + max(
+            (below[c] for c in previous.index[previous == path]), default=0.0
+        )
+    lanes = max(1, cores // ranks)
+    now, running, done = 0.0, [], set()
+    waiting = set(costs["path"])
+    while waiting or running:
+        ready = [p for p in waiting if pd.isna(previous[p]) or previous[p] in done]
+        for path in sorted(ready, key=below.get, reverse=True)[: lanes - len(running)]:
+            waiting.discard(path)
+            running.append((now + seconds[path], path))
+        running.sort()
+        now, finished = running.pop(0)
+        done.add(finished)
+    return now
+
+
 def main(argv=None) -> None:
     """Print the cost table of a config file."""
     ap = argparse.ArgumentParser(
@@ -91,10 +126,17 @@ def main(argv=None) -> None:
         "--rate", type=float, default=DEFAULT_RATE, help="LAMMPS throughput per core [atom-steps/s]"
     )
     ap.add_argument("--cores", type=int, default=2)
+    ap.add_argument(
+        "--mpi-speedup",
+        type=float,
+        default=None,
+        help="measured speed of a 2-rank run against a serial one (docs/performance.md): "
+        "also print the wall time with every run on 2 ranks",
+    )
     args = ap.parse_args(argv)
     costs = run_costs(load_config(args.config))
     with pd.option_context("display.width", 200, "display.max_rows", 500):
-        print(costs.drop(columns="chain").to_string(index=False, float_format="%.4g"))
+        print(costs.drop(columns=["chain", "previous"]).to_string(index=False, float_format="%.4g"))
     s = summary(costs, args.rate, args.cores)
     print(
         f"\n{s['runs']} shear runs, {s['core_seconds'] / 60:.1f} core-minutes at "
@@ -102,6 +144,14 @@ def main(argv=None) -> None:
         f"{s['longest_chain_s'] / 60:.1f} min; at least {s['wall_estimate_s'] / 60:.1f} min "
         f"on {args.cores} cores (shear runs only)"
     )
+    serial = makespan(costs, args.rate, args.cores)
+    print(f"greedy schedule, serial runs: {serial / 60:.1f} min on {args.cores} cores")
+    if args.mpi_speedup:
+        parallel = makespan(costs, args.rate, args.cores, ranks=2, speedup=args.mpi_speedup)
+        print(
+            f"greedy schedule, every run on 2 ranks ({args.mpi_speedup:g}x): "
+            f"{parallel / 60:.1f} min on {args.cores} cores"
+        )
 
 
 if __name__ == "__main__":

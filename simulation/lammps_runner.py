@@ -2,7 +2,10 @@
 
 The runner never edits templates; it passes every variable on the command
 line, runs in the run directory, keeps LAMMPS's log, and turns a failed run
-into a :class:`LammpsError` carrying LAMMPS's own ``ERROR`` line.
+into a :class:`LammpsError` carrying LAMMPS's own ``ERROR`` line.  While LAMMPS runs, its
+screen output is copied to ``lammps.stdout`` and read for progress (step, percent done, ETA;
+:mod:`simulation.progress`), logged on the ``simulation.lammps_runner`` logger, which the
+rule scripts send to the rule log and the console.
 
 LAMMPS reads its input file line by line while it runs, so a template edited
 during a long run would be read half old, half new.  The runner therefore
@@ -13,6 +16,7 @@ input it ran.
 
 from __future__ import annotations
 
+import logging
 import os
 import re
 import shlex
@@ -22,6 +26,10 @@ import sys
 from pathlib import Path
 
 from analysis.rundir import atomic_write
+
+from .progress import DEFAULT_INTERVAL, ProgressReporter
+
+log = logging.getLogger(__name__)
 
 _VAR_RE = re.compile(r"^\s*variable\s+(\S+)\s+index\s", re.MULTILINE)
 _VERSION_RE = re.compile(r"^LAMMPS \((.+?)\)", re.MULTILINE)
@@ -136,6 +144,9 @@ def build_command(
         cmd += _resolve_first(launcher_prefix(launcher, ranks))
     cmd += _resolve_first(executable)
     cmd += ["-in", str(Path(template).resolve()), "-log", log_file, "-nocite"]
+    # progress is read from the screen: echo the substituted input lines there too (each
+    # `run N` says how far a run goes) and write each line at once, not per 4 kB buffer
+    cmd += ["-echo", "both", "-nonbuf"]
     for name, value in variables.items():
         cmd += ["-var", name, format_value(value)]
     return cmd
@@ -149,11 +160,14 @@ def run_lammps(
     launcher: str = "",
     ranks: int = 1,
     log_file: str = "log.lammps",
+    progress_interval: float = DEFAULT_INTERVAL,
 ) -> str:
     """Run LAMMPS in ``run_dir`` and return its version string.
 
     Runs a copy of the template (:func:`stage_inputs`).  Screen output goes to
-    ``run_dir/lammps.stdout``; the log to ``log_file``.
+    ``run_dir/lammps.stdout``; the log to ``log_file``.  Progress (step, percent of the
+    current run, ETA) is logged every ``progress_interval`` seconds of wall time and at the
+    end of each run (:class:`simulation.progress.ProgressReporter`).
 
     Raises
     ------
@@ -180,8 +194,8 @@ def run_lammps(
     else:
         env.setdefault("OMP_NUM_THREADS", "1")
     stdout_path = run_dir / "lammps.stdout"
-    with open(stdout_path, "w") as out:
-        proc = subprocess.run(cmd, cwd=run_dir, stdout=out, stderr=subprocess.STDOUT, env=env)
+    reporter = ProgressReporter(_label(run_dir), log.info, progress_interval)
+    returncode = _run_watched(cmd, run_dir, env, stdout_path, reporter)
     text = stdout_path.read_text(errors="replace")
     log_path = run_dir / log_file
     log_text = log_path.read_text(errors="replace") if log_path.exists() else ""
@@ -190,13 +204,51 @@ def run_lammps(
         for ln in (text + "\n" + log_text).splitlines()
         if ln.lstrip().startswith("ERROR")
     ]
-    if proc.returncode != 0 or errors:
-        first = errors[0] if errors else f"exit code {proc.returncode}, no ERROR line"
+    if returncode != 0 or errors:
+        first = errors[0] if errors else f"exit code {returncode}, no ERROR line"
         raise LammpsError(
             f"LAMMPS failed in {run_dir} running {Path(template).name}: {first} (log: {log_path})"
         )
     match = _VERSION_RE.search(log_text) or _VERSION_RE.search(text)
     return match.group(1) if match else "unknown"
+
+
+def _label(run_dir: Path) -> str:
+    """``run_dir`` as progress messages name it: relative to the working directory if inside."""
+    try:
+        return str(run_dir.resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(run_dir)
+
+
+def _run_watched(
+    cmd: list[str], run_dir: Path, env: dict, stdout_path: Path, reporter: ProgressReporter
+) -> int:
+    """Run ``cmd``, copying its output line by line to ``stdout_path`` and ``reporter``.
+
+    Returns the exit code.  If reading is interrupted, LAMMPS is killed rather than left
+    running without a reader.
+    """
+    with (
+        open(stdout_path, "w", buffering=1) as out,
+        subprocess.Popen(
+            cmd,
+            cwd=run_dir,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            env=env,
+            text=True,
+            errors="replace",
+        ) as proc,
+    ):
+        try:
+            for line in proc.stdout:
+                out.write(line)
+                reporter.feed(line)
+        except BaseException:
+            proc.kill()
+            raise
+    return proc.returncode
 
 
 def read_summary(path: str | Path) -> dict:

@@ -401,6 +401,19 @@ def run_length(
     )
 
 
+def shear_rate(v_wall: float, gap: float) -> float:
+    """Mean shear rate ``gamma_dot = v_wall / gap`` [1/tau] of plane shear across ``gap`` [d_m].
+
+    For the walls geometry ``gap`` is H and ``v_wall`` the top wall's speed; for the
+    Lees-Edwards geometry ``gap`` is the box height L_y (the H of the same disks, L_x and nu)
+    and ``v_wall = gamma_dot L_y`` the speed of the periodic image above the box relative
+    to the box, the wall-equivalent speed.
+    """
+    if gap <= 0:
+        raise ValueError(f"gap must be > 0, got {gap}")
+    return v_wall / gap
+
+
 def ramp_wall_speed(
     A_flow: float, L_x: float, H_start: float, nu_end: float, duration: float
 ) -> float:

@@ -25,7 +25,7 @@ from pathlib import Path
 import analysis
 
 from . import runs, study
-from .config import template_dir
+from .config import template_dir, template_name
 from .lammps_runner import included_templates
 
 
@@ -59,21 +59,24 @@ def _digest_of(*parts) -> str:
 def prepare_inputs(cfg: dict, nu: float, seed: int) -> str:
     """What a packing depends on: its template and every LAMMPS variable it is given."""
     variables, _, _ = runs.prepare_variables(cfg, nu, seed)
-    return _digest_of(template_digest(cfg, "in.prepare.lmp"), variables)
+    return _digest_of(template_digest(cfg, template_name(cfg, "prepare")), variables)
 
 
 def shear_inputs(cfg: dict, run: study.ShearRun) -> str:
     """What a shear run depends on beyond its start state: template, run spec (with the whole
     ladder above it), contact model and sampling."""
     return _digest_of(
-        template_digest(cfg, "in.shear.lmp"), dataclasses.asdict(run), cfg["contact"], cfg["output"]
+        template_digest(cfg, template_name(cfg, "shear")),
+        dataclasses.asdict(run),
+        cfg["contact"],
+        cfg["output"],
     )
 
 
 def ramp_inputs(cfg: dict) -> str:
     """What the ramp depends on beyond its packing: templates, ramp section, contact, sampling."""
     return _digest_of(
-        template_digest(cfg, "in.ramp.lmp"), cfg["ramp"], cfg["contact"], cfg["output"]
+        template_digest(cfg, template_name(cfg, "ramp")), cfg["ramp"], cfg["contact"], cfg["output"]
     )
 
 

@@ -7,15 +7,16 @@ import sys
 def setup_logging(snakemake) -> logging.Logger:
     """Logger writing to ``snakemake.log[0]`` and to stderr.
 
-    Writing to stderr too makes failures show in Snakemake's output.
+    Writing to stderr too makes failures show in Snakemake's output.  The ``simulation``
+    package's own messages (the progress of a LAMMPS run) go to the same two places.
     """
-    logger = logging.getLogger(snakemake.rule)
-    logger.setLevel(logging.INFO)
     fmt = logging.Formatter("%(asctime)s %(levelname)s %(message)s")
-    for handler in (
-        logging.FileHandler(snakemake.log[0], mode="w"),
-        logging.StreamHandler(sys.stderr),
-    ):
+    handlers = (logging.FileHandler(snakemake.log[0], mode="w"), logging.StreamHandler(sys.stderr))
+    for handler in handlers:
         handler.setFormatter(fmt)
-        logger.addHandler(handler)
-    return logger
+    for name in (snakemake.rule, "simulation"):
+        logger = logging.getLogger(name)
+        logger.setLevel(logging.INFO)
+        for handler in handlers:
+            logger.addHandler(handler)
+    return logging.getLogger(snakemake.rule)

@@ -26,10 +26,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from analysis import rundir
+from analysis.cells import LEES_EDWARDS, WALLS
 from analysis.rundir import ATOMS_DUMP, CONTACTS_DUMP, FINAL_RESTART, LOG, read_meta
 
 from . import checkpoints, params
-from .config import template_dir
+from .config import template_dir, template_name
 from .lammps_runner import included_templates, read_summary, run_lammps, template_variables
 
 SUMMARY = "summary.txt"
@@ -73,6 +74,7 @@ def _lammps_kwargs(cfg: dict, parallel: bool) -> dict:
         "launcher": lm["launcher"],
         "ranks": lm["ranks"] if parallel else 1,
         "log_file": LOG,
+        "progress_interval": lm["progress_interval"],
     }
 
 
@@ -112,6 +114,8 @@ def prepare_variables(
         "snapshot_file": rundir.PACKING_SNAPSHOT,
         "summary_file": SUMMARY,
     }
+    if cfg["geometry"] == LEES_EDWARDS:
+        del variables["n_wall"]  # a periodic box: no wall rows
     return variables, contact, pk
 
 
@@ -132,7 +136,7 @@ def prepare(cfg: dict, nu: float, seed: int, run_dir: str | Path) -> dict:
     variables, contact, pk = prepare_variables(cfg, nu, seed)
     (Path(run_dir) / rundir.META).unlink(missing_ok=True)  # incomplete until it ends
     version = run_lammps(
-        template_dir(cfg) / "in.prepare.lmp",
+        template_dir(cfg) / template_name(cfg, "prepare"),
         variables,
         run_dir,
         **_lammps_kwargs(cfg, parallel=False),
@@ -146,8 +150,7 @@ def prepare(cfg: dict, nu: float, seed: int, run_dir: str | Path) -> dict:
         "protocol": "prepare",
         **_contact_meta(contact),
         "n_flow": pk.n_flow,
-        "n_wall": pk.n_wall,
-        "d_wall": summary["d_wall"],
+        **_geometry_meta(cfg, pk, summary),
         "L_x": pk.L_x,
         "H": summary["H"],
         "nu": summary["nu"],
@@ -170,6 +173,14 @@ def prepare(cfg: dict, nu: float, seed: int, run_dir: str | Path) -> dict:
     }
     rundir.write_json(Path(run_dir) / rundir.META, meta)
     return meta
+
+
+def _geometry_meta(cfg: dict, pk: params.Packing, summary: dict) -> dict:
+    """The geometry of a packing: its wall rows, or (Lees-Edwards) none and the box height."""
+    if cfg["geometry"] == LEES_EDWARDS:
+        # no walls: the analysis takes the box height L_y as the gap H (also in meta "H")
+        return {"geometry": LEES_EDWARDS, "n_wall": 0, "d_wall": 0.0, "L_y": summary["L_y"]}
+    return {"geometry": WALLS, "n_wall": pk.n_wall, "d_wall": summary["d_wall"]}
 
 
 # --------------------------------------------------------------------------
@@ -260,6 +271,9 @@ def shear_variables(
         "final_restart": FINAL_RESTART,
         "summary_file": SUMMARY,
     }
+    if start_meta.get("geometry") == LEES_EDWARDS:
+        # the affine profile the start state already carries (none at rest)
+        variables["v_start"] = 0.0 if start_meta["protocol"] == "prepare" else start_meta["v_wall"]
     if "template_dir" in template_variables(template_dir(cfg) / spec.template):
         # declared by in.ramp.lmp for its include; run_lammps points it at the staged copies
         variables["template_dir"] = str(template_dir(cfg))
@@ -357,6 +371,7 @@ def shear_meta(
         "H_end": summary["H_final"],
         "vy_wall": variables["vy_wall"],
         "v_wall": float(spec.v_wall),
+        **_shear_geometry_meta(start_meta, spec),
         "v_star": float(spec.v_wall) / contact.v_star_unit,
         "n_steps": length.n_steps,
         "sample_every": length.sample_every,
@@ -385,6 +400,19 @@ def shear_meta(
             "final_restart": FINAL_RESTART,
         },
         "lammps_variables": variables,
+    }
+
+
+def _shear_geometry_meta(start_meta: dict, spec: ShearSpec) -> dict:
+    """Geometry of a shear run; Lees-Edwards: gamma_dot and L_y, with v_wall = gamma_dot L_y."""
+    geometry = start_meta.get("geometry", WALLS)
+    if geometry != LEES_EDWARDS:
+        return {"geometry": geometry}
+    L_y = float(start_meta["L_y"])
+    return {
+        "geometry": geometry,
+        "L_y": L_y,
+        "gamma_dot": params.shear_rate(float(spec.v_wall), L_y),
     }
 
 
@@ -441,7 +469,14 @@ def shear(
     min_time : float
         Floor on the simulated time [tau].
     """
-    spec = ShearSpec(protocol, float(v_wall), float(strain), float(max_time), float(min_time))
+    spec = ShearSpec(
+        protocol,
+        float(v_wall),
+        float(strain),
+        float(max_time),
+        float(min_time),
+        template=template_name(cfg, "shear"),
+    )
     return run_shear_spec(cfg, spec, start_dir, run_dir)
 
 
@@ -455,6 +490,6 @@ def ramp(cfg: dict, packing_dir: str | Path, run_dir: str | Path) -> dict:
         strain,
         float(r["time"]),
         nu_end=float(r["nu_end"]),
-        template="in.ramp.lmp",
+        template=template_name(cfg, "ramp"),
     )
     return run_shear_spec(cfg, spec, packing_dir, run_dir)

@@ -63,6 +63,8 @@ class Snippet:
         Extra LAMMPS commands inserted before ``run``.
     limit_damping : bool
         Add gran/hooke's ``limit_damping`` keyword (clamps tensile normal force).
+    triclinic : bool
+        Make the box triclinic (tilt 0), as fix deform needs for a shear (``extra``).
     """
 
     disks: list[Disk]
@@ -75,6 +77,7 @@ class Snippet:
     every: int = 0
     extra: list[str] = field(default_factory=list)
     limit_damping: bool = False
+    triclinic: bool = False
 
     def script(self) -> str:
         """The LAMMPS input text."""
@@ -86,7 +89,8 @@ class Snippet:
             "atom_modify map array",
             "boundary p p p",
             "comm_modify vel yes",
-            f"region box block {_f(xlo)} {_f(xhi)} {_f(ylo)} {_f(yhi)} -0.5 0.5 units box",
+            f"region box {'prism' if self.triclinic else 'block'} {_f(xlo)} {_f(xhi)} "
+            f"{_f(ylo)} {_f(yhi)} -0.5 0.5{' 0.0 0.0 0.0' if self.triclinic else ''} units box",
             "create_box 1 box",
         ]
         for disk in self.disks:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import copy
 import json
+import re
 import sys
 
 import numpy as np
@@ -122,6 +123,37 @@ def test_two_ranks_really_run_in_parallel(serial_and_mpi):
     log = (serial_and_mpi[2][0] / "log.lammps").read_text()
     assert "with 2 MPI tasks" in log
     assert "with 1 MPI tasks" in (serial_and_mpi[1][0] / "log.lammps").read_text()
+
+
+def _atoms_per_rank(log: str) -> tuple[float, float]:
+    """(max, min) atoms per rank of the last run in a LAMMPS log."""
+    mx, mn = re.findall(r"^Nlocal:\s+\S+ ave\s+(\S+) max\s+(\S+) min", log, re.MULTILINE)[-1]
+    return float(mx), float(mn)
+
+
+@pytest.mark.slow
+def test_two_ranks_share_the_disks(serial_and_mpi):
+    """The template cuts the box along x, so each rank holds about half the atoms.
+
+    The restart keeps the tall box of the start of the compression, where LAMMPS's default
+    grid would cut along y above the packing and leave one rank nearly every disk.
+    """
+    log = (serial_and_mpi[2][0] / "log.lammps").read_text()
+    assert "2 by 1 by 1 MPI processor grid" in log
+    most, fewest = _atoms_per_rank(log)
+    assert most <= 1.3 * fewest, (most, fewest)
+
+
+@pytest.mark.slow
+def test_the_ramp_on_two_ranks_stays_balanced(tiny_config, tmp_path):
+    """x slabs hold equal shares while the top wall closes the gap (the ramp)."""
+    cfg = _mpi_config(tiny_config, 2)
+    runs.prepare(cfg, cfg["ramp"]["nu_start"], 1, tmp_path / "packing")
+    runs.ramp(cfg, tmp_path / "packing", tmp_path / "ramp")
+    log = (tmp_path / "ramp" / "log.lammps").read_text()
+    assert "with 2 MPI tasks" in log
+    most, fewest = _atoms_per_rank(log)
+    assert most <= 1.3 * fewest, (most, fewest)
 
 
 @pytest.mark.slow

@@ -26,7 +26,14 @@ from simulation import config, params, runs
 from simulation.lammps_runner import included_templates, resolve_executable, template_variables
 
 TEMPLATE_DIR = Path(__file__).resolve().parent.parent / "lammps_inputs"
-TEMPLATES = ("in.prepare.lmp", "in.shear.lmp", "in.ramp.lmp")
+TEMPLATES = (
+    "in.prepare.lmp",
+    "in.shear.lmp",
+    "in.ramp.lmp",
+    "in.le_prepare.lmp",
+    "in.le_shear.lmp",
+    "in.le_ramp.lmp",
+)
 #: Variables that name files; their defaults are file names for a hand run, not physics.
 FILE_VARIABLES = {"restart_file", "snapshot_file", "summary_file"}
 CONTACT_VARIABLES = ("k_n", "gamma_n", "mu", "dt", "skin")
@@ -134,6 +141,34 @@ def test_prepare_defaults_are_the_workflows_values():
     assert compared >= 20
 
 
+def test_le_prepare_defaults_are_the_workflows_values():
+    """in.le_prepare.lmp: the workflow's values for the schema defaults at nu = 0.80."""
+    cfg = config.validate({"study": "x", "geometry": "lees_edwards", "ramp": {"enabled": False}})
+    variables, _, _ = runs.prepare_variables(cfg, 0.80, 12345)
+    defaults = index_defaults(TEMPLATE_DIR / "in.le_prepare.lmp")
+    assert set(defaults) == set(variables)
+    for var in sorted(set(defaults) - FILE_VARIABLES):
+        expected, text = variables[var], defaults[var]
+        if isinstance(expected, (int, float)):
+            assert _number(text) == pytest.approx(float(expected), rel=1e-12, abs=0.0), var
+        else:
+            assert text == str(expected), var
+    # the same packing recipe as the walls geometry, without the wall rows
+    walls = index_defaults(TEMPLATE_DIR / "in.prepare.lmp")
+    assert {k: v for k, v in walls.items() if k != "n_wall"} == defaults
+
+
+def test_le_shear_defaults_are_the_schemas_protocol():
+    """in.le_shear.lmp: v_wall (= gamma_dot L_y) is the schema's steady speed, from rest."""
+    defaults = index_defaults(TEMPLATE_DIR / "in.le_shear.lmp")
+    assert float(defaults["v_wall"]) == config.section_defaults("steady")["v_wall"]
+    assert float(defaults["v_start"]) == 0.0
+    shear = index_defaults(TEMPLATE_DIR / "in.shear.lmp")
+    # the same run control and outputs as in.shear.lmp, and the start profile's speed
+    assert set(defaults) - {"v_start"} == set(shear)
+    assert float(defaults["vy_wall"]) == 0.0
+
+
 # ---------------------------------------------------------------------------
 # (b) in.shear.lmp and in.ramp.lmp: the schema's contact model
 # ---------------------------------------------------------------------------
@@ -155,14 +190,18 @@ def test_contact_defaults_are_the_schemas(name):
         )
 
 
-def test_ramp_takes_its_contact_model_from_the_included_shear_template():
-    own_text = (TEMPLATE_DIR / "in.ramp.lmp").read_text()
+@pytest.mark.parametrize(
+    "ramp_name, shear_name",
+    [("in.ramp.lmp", "in.shear.lmp"), ("in.le_ramp.lmp", "in.le_shear.lmp")],
+)
+def test_ramp_takes_its_contact_model_from_the_included_shear_template(ramp_name, shear_name):
+    own_text = (TEMPLATE_DIR / ramp_name).read_text()
     own = [m.group(1) for line in own_text.splitlines() if (m := _VARIABLE_RE.match(line))]
-    assert [p.name for p in included_templates(TEMPLATE_DIR / "in.ramp.lmp")] == ["in.shear.lmp"]
-    # the ramp sets only its protocol, before the include; the contact model is in.shear.lmp's
+    assert [p.name for p in included_templates(TEMPLATE_DIR / ramp_name)] == [shear_name]
+    # the ramp sets only its protocol, before the include; the contact model is the shear's
     assert set(own) == {"vy_wall", "n_steps", "template_dir"}
-    ramp = index_defaults(TEMPLATE_DIR / "in.ramp.lmp")
-    shear = index_defaults(TEMPLATE_DIR / "in.shear.lmp")
+    ramp = index_defaults(TEMPLATE_DIR / ramp_name)
+    shear = index_defaults(TEMPLATE_DIR / shear_name)
     for var in CONTACT_VARIABLES:
         assert ramp[var] == shear[var]
     # ... while the ramp's own protocol defaults do override the shear's

@@ -18,6 +18,15 @@ properties:
     minItems: 1
     default: [1]
     description: Random seeds; every packing and run is repeated for each seed.
+  geometry:
+    enum: [walls, lees_edwards]
+    default: walls
+    description: >
+      walls: the disks sit between two walls of frozen disks, periodic in x, sheared by
+      moving the top wall at v_wall. lees_edwards: bulk shear in a box periodic in x and
+      y (no walls), deformed by fix deform at gamma_dot = v_wall / L_y, with L_y the
+      height the gap H would have; v_wall is then the wall-equivalent speed (in the
+      ramp the box height shrinks as the gap would).
 
   lammps:
     type: object
@@ -39,10 +48,19 @@ properties:
         minimum: 1
         default: 1
         description: MPI ranks per shear/ramp run (needs a launcher when > 1).
+      progress_interval:
+        type: number
+        minimum: 0
+        default: 30
+        description: >
+          Wall time between two progress lines of a LAMMPS run (step, percent, ETA) in
+          its rule log and on the console [s]; 0 = at every thermo output.
       templates:
         type: string
         default: lammps_inputs
-        description: Directory holding in.prepare.lmp, in.shear.lmp, in.ramp.lmp.
+        description: >
+          Directory holding in.prepare.lmp, in.shear.lmp, in.ramp.lmp (walls) and
+          in.le_prepare.lmp, in.le_shear.lmp, in.le_ramp.lmp (lees_edwards).
 
   system:
     type: object

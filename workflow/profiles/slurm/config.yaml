@@ -1,6 +1,6 @@
 # Profile for Snakemake's SLURM executor (pip install -e ".[slurm]", i.e. snakemake-executor-plugin-slurm):
-#   snakemake --profile workflow/profiles/slurm --configfile config/paper.yaml \
-#             --default-resources slurm_account=<account> slurm_partition=<partition>
+#   snakemake --profile workflow/profiles/slurm --configfile config/paper.yaml
+# with your account and partition set under default-resources below (not on the command line).
 # Step by step, MPI, timeouts and checks: docs/cluster.md.
 #
 # LAMMPS rules (shear, ramp) take tasks = lammps.ranks from the config and, for ranks > 1,
@@ -16,10 +16,20 @@ latency-wait: 60
 retries: 2
 rerun-incomplete: true
 keep-going: true
+# Job states from squeue, not the plugin's default sacct: on a cluster without accounting
+# (no slurmdbd) sacct never reports a finished job and Snakemake would wait for it forever.
+# squeue shows a finished job for MinJobAge seconds (SLURM's default 300); where MinJobAge is
+# below 3 x the first status delay (slurm-init-seconds-before-status-checks, 40 s) and sacct
+# exists, the plugin switches to sacct by itself, which needs accounting (docs/cluster.md, §6).
+slurm-status-command: squeue
 printshellcmds: true
 show-failed-logs: true
 default-resources:
-  # empty: the cluster's default partition; set yours here or with --default-resources
+  # account and partition belong here: `--default-resources` on the command line replaces
+  # this whole block (runtime, memory and cpus_per_task included), it does not add to it.
+  # Empty: the cluster's default partition; no slurm_account: the plugin guesses one (or use
+  # --slurm-no-account on clusters without accounts).
+  # slurm_account: <account>
   slurm_partition: ""
   runtime: 30
   mem_mb_per_cpu: 1000
