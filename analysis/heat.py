@@ -126,8 +126,8 @@ def window_fluxes(buf, cat: dict, grid, k_n: float) -> dict[str, np.ndarray]:
     inv_area = 1.0 / np.array([f.cell_area for f in buf])[cat["frame"]]
     n_t = len(buf)
     q_kin = np.bincount(cell, weights=e_kin * vy_prime * inv_area, minlength=n_cells) / n_t
-    # spring energy carried by each sample: half of each flow-flow contact's, all of a
-    # wall contact's (an instance per disk and collision; see analysis.contacts)
+    # per frame: the spring energy each flow disk carries (half of each of its flow-flow
+    # contacts', all of its wall contacts') and the contacts' transfer along their branches
     q_pot = np.zeros(n_cells)
     q_coll = np.zeros(n_cells)
     offset = 0
@@ -135,9 +135,9 @@ def window_fluxes(buf, cat: dict, grid, k_n: float) -> dict[str, np.ndarray]:
         mech = f.mech
         n_flow = len(f.cell)
         share = np.where(mech.flow_i & mech.flow_j, 0.5, 1.0) * 0.5 * k_n * mech.x**2
-        e_pot = np.zeros(f.atoms.n_atoms)
-        np.add.at(e_pot, mech.i, share * mech.flow_i)
-        np.add.at(e_pot, mech.j, share * mech.flow_j)
+        n_atoms = f.atoms.n_atoms
+        e_pot = np.bincount(mech.i, weights=share * mech.flow_i, minlength=n_atoms)
+        e_pot += np.bincount(mech.j, weights=share * mech.flow_j, minlength=n_atoms)
         flow = f.atoms.type == TYPE_FLOW
         vy_f = vy_prime[offset : offset + n_flow]
         q_pot += np.bincount(f.cell, weights=e_pot[flow] * vy_f, minlength=n_cells) / f.cell_area
