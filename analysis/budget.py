@@ -30,6 +30,20 @@ from .readers import TYPE_FLOW, TYPE_TOP, AtomFrame
 BUDGET_KEYS = ("P_in", "P_in_top", "D_rate", "D_rate_normal", "D_rate_friction", "E_total")
 
 
+def _budget(p_in, p_in_top, mech: ContactMechanics, e_kin, k_n: float) -> dict[str, float]:
+    """:data:`BUDGET_KEYS` from the power input, the contacts and the disks' kinetic energies."""
+    d_normal = float(mech.power_normal.sum())
+    d_friction = float(mech.power_friction.sum())
+    return {
+        "P_in": p_in,
+        "P_in_top": p_in_top,
+        "D_rate": d_normal + d_friction,
+        "D_rate_normal": d_normal,
+        "D_rate_friction": d_friction,
+        "E_total": float(e_kin.sum() + 0.5 * k_n * np.sum(mech.x * mech.x)),
+    }
+
+
 def frame_budget(atoms: AtomFrame, mech: ContactMechanics, k_n: float) -> dict[str, float]:
     """Wall power, dissipation rate and mechanical energy of the flow in one frame.
 
@@ -55,16 +69,8 @@ def frame_budget(atoms: AtomFrame, mech: ContactMechanics, k_n: float) -> dict[s
     e_kin = kinetic_energy(
         atoms.mass[flow], atoms.radius[flow], atoms.vx[flow], atoms.vy[flow], atoms.omegaz[flow]
     )
-    d_normal = float(mech.power_normal.sum())
-    d_friction = float(mech.power_friction.sum())
-    return {
-        "P_in": float(power.sum()),
-        "P_in_top": float(power[atoms.type[wall_row] == TYPE_TOP].sum()),
-        "D_rate": d_normal + d_friction,
-        "D_rate_normal": d_normal,
-        "D_rate_friction": d_friction,
-        "E_total": float(e_kin.sum() + 0.5 * k_n * np.sum(mech.x * mech.x)),
-    }
+    p_in_top = float(power[atoms.type[wall_row] == TYPE_TOP].sum())
+    return _budget(float(power.sum()), p_in_top, mech, e_kin, k_n)
 
 
 def frame_budget_lees_edwards(
@@ -110,16 +116,7 @@ def frame_budget_lees_edwards(
     e_kin = kinetic_energy(m, atoms.radius[flow], c_x, c_y, atoms.omegaz[flow])
     w_xy = float(np.sum(m * c_x * c_y) + mech.force[:, 0] @ mech.d[:, 1])
     w_yy = float(np.sum(m * c_y * c_y) + mech.force[:, 1] @ mech.d[:, 1])
-    d_normal = float(mech.power_normal.sum())
-    d_friction = float(mech.power_friction.sum())
-    return {
-        "P_in": -(gamma_dot * w_xy + strain_rate_y * w_yy),
-        "P_in_top": np.nan,
-        "D_rate": d_normal + d_friction,
-        "D_rate_normal": d_normal,
-        "D_rate_friction": d_friction,
-        "E_total": float(e_kin.sum() + 0.5 * k_n * np.sum(mech.x * mech.x)),
-    }
+    return _budget(-(gamma_dot * w_xy + strain_rate_y * w_yy), np.nan, mech, e_kin, k_n)
 
 
 def cell_dissipation(mech: ContactMechanics, atom_cell: np.ndarray, n_cells: int) -> np.ndarray:
