@@ -31,7 +31,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .energies import cell_mean_flow, comoving_kinetic_energy
+from .energies import cell_mean_flow, comoving_velocities, kinetic_energy
 from .readers import TYPE_FLOW
 
 #: Per-cell flux columns of the cells table.
@@ -119,10 +119,9 @@ def window_fluxes(buf, cat: dict, grid, k_n: float) -> dict[str, np.ndarray]:
     """
     cell, n_cells = cat["cell"], grid.n_cells
     args = (cell, cat["mass"], cat["radius"], cat["vx"], cat["vy"], cat["omegaz"])
-    Vy = cell_mean_flow(*args, n_cells=n_cells)[1]
     strip_flow = cell_mean_flow(cell // grid.n_x, *args[1:], n_cells=grid.n_y)
-    e_kin = comoving_kinetic_energy(*args, n_cells=n_cells)
-    vy_prime = cat["vy"] - Vy[cell]
+    u, vy_prime, w = comoving_velocities(*args, n_cells=n_cells)
+    e_kin = kinetic_energy(cat["mass"], cat["radius"], u, vy_prime, w)
     inv_area = 1.0 / np.array([f.cell_area for f in buf])[cat["frame"]]
     n_t = len(buf)
     q_kin = np.bincount(cell, weights=e_kin * vy_prime * inv_area, minlength=n_cells) / n_t

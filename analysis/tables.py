@@ -324,16 +324,16 @@ def window_mechanics(
     n_t, n_cells = len(buf), grid.n_cells
     area = np.array([f.cell_area for f in buf])
     cell, mass = cat["cell"], cat["mass"]
-    u, v, _ = energies.comoving_velocities(
-        cell, mass, cat["radius"], cat["vx"], cat["vy"], cat["omegaz"], n_cells=n_cells
-    )
+    flow_args = (cell, mass, cat["radius"], cat["vx"], cat["vy"], cat["omegaz"])
+    u, v, _ = energies.comoving_velocities(*flow_args, n_cells=n_cells)
     inv_area = 1.0 / area[cat["frame"]]
     kinetic = stress_.kinetic_stress_sums(cell, mass * inv_area, u, v, n_cells) / n_t
     contact = sum(f.virial_cells / f.cell_area for f in buf) / n_t
     sigma = {f"sigma_{c}": kinetic[:, k] + contact[:, k] for k, c in enumerate(stress_.COMPONENTS)}
     m_cell = np.bincount(cell, weights=mass, minlength=n_cells)
+    # the mean flow T_k is taken about; NaN (not 0) in a cell without disks
+    vx_mean = np.where(m_cell > 0, energies.cell_mean_flow(*flow_args, n_cells=n_cells)[0], np.nan)
     with np.errstate(invalid="ignore", divide="ignore"):
-        vx_mean = np.bincount(cell, weights=mass * cat["vx"], minlength=n_cells) / m_cell
         rho = m_cell / np.bincount(cell, weights=np.pi * cat["radius"] ** 2, minlength=n_cells)
     H = float(np.mean([f.H for f in buf]))
     profile = vx_mean.reshape(grid.n_y, grid.n_x)
