@@ -211,10 +211,10 @@ def iter_samples(
             continue
         flow = af.type == readers.TYPE_FLOW
         flow_index = np.cumsum(flow) - 1  # atom row -> flow-disk index
-        inst = contacts.contact_instances(af, cf)
         s = (af.y - bottom) / H
         atom_cell = grid.assign(s, af.x)
         mech, pieces, frame_values = _frame_mechanics(af, cf, s, grid, meta)
+        inst = contacts.contact_instances(af, cf, rows=(mech.i, mech.j))
         yield FrameSamples(
             frame=k,
             time=t,
