@@ -16,7 +16,9 @@ Sections (``--sections``, all by default):
 ``scheduling``
     ``snakemake --cores 1`` against ``--cores 2`` on a small sweep.
 
-Every LAMMPS timing is the median of ``--repeats`` runs (3).  The 1-minute load average is
+The parallel timings are the medians of ``--repeats`` (5) interleaved rounds, each round
+running every variant once, and a speedup is the median of its per-round ratios
+(``benchmarks/parallel.py``).  The 1-minute load average is
 recorded before and after; when it is above ``--max-load`` (0.5) before the start, the machine
 is busy: the numbers are printed and saved beside the scratch runs, and docs/performance.md
 is left as it is.  Each section replaces its own generated block of the page (between
@@ -38,6 +40,7 @@ import os
 import platform
 import shlex
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -268,8 +271,7 @@ def run_parallel(work: Path, args) -> dict:
     flow = paper_sampling(cfg, pack, args.workflow_time)
     stage = parallel.workflow_speedup(work / "stage", flow, pack, args.workflow_time, args.repeats)
     scaling = {
-        k: parallel.strong_scaling(dict(rows)["1 rank"], dict(rows)["2 MPI ranks"], k * length)
-        for k, rows in sizes.items()
+        k: parallel.strong_scaling(rows[parallel.MPI2], k * length) for k, rows in sizes.items()
     }
     n_flow = rundir.read_meta(pack)["n_flow"]
     return {
@@ -279,6 +281,7 @@ def run_parallel(work: Path, args) -> dict:
         "workflow": stage,
         "workflow_frames": flow["output"]["frames"],
         "strong_scaling": scaling,
+        "repeats": args.repeats,
     }
 
 
@@ -313,7 +316,12 @@ def parse_args(argv=None):
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     ap.add_argument("--sections", nargs="+", choices=SECTIONS, default=list(SECTIONS))
-    ap.add_argument("--repeats", type=int, default=3, help="runs per LAMMPS timing (median)")
+    ap.add_argument(
+        "--repeats",
+        type=int,
+        default=5,
+        help="parallel: interleaved rounds of every timing (medians over the rounds)",
+    )
     ap.add_argument(
         "--max-load", type=float, default=MAX_LOAD, help="1-min load above which not to publish"
     )
@@ -394,7 +402,7 @@ def main(argv=None) -> None:
     if args.studies:
         results["studies"] = {cf: study_time(cf, work) for cf in args.studies}
     load_after = os.getloadavg()[0]
-    stamp = header(argv, load_before, load_after, args.repeats)
+    stamp = header(argv, load_before, load_after)
     (work / "results.json").write_text(json.dumps(results, indent=1, default=str))
     if busy:
         print(
@@ -408,8 +416,8 @@ def main(argv=None) -> None:
     shutil.rmtree(work, ignore_errors=True)
 
 
-def header(argv, load_before: float, load_after: float, repeats: int) -> str:
-    """The first line of every generated block: command, date, machine, load, repeats."""
+def header(argv, load_before: float, load_after: float) -> str:
+    """The first line of every generated block: command, date, machine, load averages."""
     argv = sys.argv[1:] if argv is None else argv
     # scratch and output paths name this machine, not the measurement
     argv = ["<path>" if os.path.isabs(a) else a for a in argv]
@@ -417,7 +425,7 @@ def header(argv, load_before: float, load_after: float, repeats: int) -> str:
     return (
         f"Measured {time.strftime('%Y-%m-%d')} with `{command}` on {machine()}; "
         f"1-min load average {load_before:.2f} before, {load_after:.2f} after (the benchmark's "
-        f"own runs included). LAMMPS timings: median of {repeats} runs."
+        "own runs included)."
     )
 
 
@@ -442,71 +450,106 @@ def _table(header: list[str], rows: list[list]) -> list[str]:
     ]
 
 
+def _speedup(stats: dict, key: str = "loop_s", factor: float = 1.0) -> str:
+    """``1.61x (1.52-1.70), best 1.66x``: the median per-round speedup, its range over the
+    rounds and the ratio of the fastest runs (:func:`parallel.interleaved`), times ``factor``."""
+    ratios = [factor * r for r in stats[f"{key}_speedup_all"]]
+    best = factor * stats[f"{key}_best_speedup"]
+    return (
+        f"{statistics.median(ratios):.2f}x ({min(ratios):.2f}-{max(ratios):.2f}), best {best:.2f}x"
+    )
+
+
 def report_parallel(res: dict) -> list[str]:
-    serial = res["decompositions"][0][1]
-    decomp = [
-        [
-            label,
-            f"{s['loop_s']:.2f}",
-            f"{serial['loop_s'] / s['loop_s']:.2f}x",
-            f"{s['comm_pct']:.0f} %",
-            f"{s['nlocal']['min']:.0f}-{s['nlocal']['max']:.0f}",
-            f"{s['nghost']['ave']:.0f}",
-        ]
-        for label, s in res["decompositions"]
-    ]
+    decomp = res["decompositions"]
+    serial = decomp["1 rank"]
     lines = [
+        f"Every timing below is the median of {res['repeats']} interleaved rounds (each round "
+        "runs every variant of its table once); `vs 1 rank` is the median of the per-round "
+        "ratios of the 1-rank loop time to the variant's, with their range, and `best` the "
+        "ratio of the fastest 1-rank run to the variant's fastest run (the least disturbed "
+        "pair: on a shared host the same serial run varies by 20-40 % from one minute to the "
+        "next).",
+        "",
         f"Processor grids, {res['n_flow']} disks (paper packing, nu = 0.86), bare input, "
         f"{serial['steps']} steps:",
         "",
         *_table(
-            ["run", "loop [s]", "vs 1 rank", "Comm", "atoms per rank", "ghosts per rank"], decomp
+            ["run", "loop [s]", "vs 1 rank", "Comm", "atoms per rank", "ghosts per rank"],
+            [
+                [
+                    label,
+                    f"{s['loop_s']:.2f}",
+                    _speedup(s),
+                    f"{s['comm_pct']:.0f} %",
+                    f"{s['nlocal']['min']:.0f}-{s['nlocal']['max']:.0f}",
+                    f"{s['nghost']['ave']:.0f}",
+                ]
+                for label, s in decomp.items()
+            ],
         ),
         "",
-        "1 rank, 2 MPI ranks (the template's grid) and 2 OpenMP threads, bare input; the larger "
-        "systems are the packing replicated along x (same gap, longer walls):",
+        "1 rank, 2 MPI ranks (the template's grid; free, and pinned with `mpirun -bind-to "
+        "core`), 2 OpenMP threads and two 1-rank runs side by side, bare input; the larger "
+        "systems are the packing replicated along x (same gap, longer walls). For the runs "
+        "side by side, `loop` is the mean of the two and `vs 1 rank` is twice the 1-rank loop"
+        " time over it: the throughput of both cores on independent work, the ceiling of a "
+        "2-way speedup on this machine.",
         "",
     ]
     rows = []
     for k, modes in res["sizes"].items():
-        base = dict(modes)["1 rank"]
-        for label, s in modes:
+        for label, s in modes.items():
+            side = label == parallel.SIDE_BY_SIDE
             rows.append(
                 [
                     f"{k * res['n_flow']} disks ({s['atoms']} atoms)",
                     s["steps"],
                     label,
                     f"{s['loop_s']:.2f}",
-                    f"{base['loop_s'] / s['loop_s']:.2f}x",
-                    f"{s['atom_steps_per_s']:.3g}",
-                    f"{s['comm_pct']:.1f} %",
+                    _speedup(s, factor=2.0 if side else 1.0),
+                    f"{(2 if side else 1) * s['atom_steps_per_s']:.3g}",
+                    "-" if side else f"{s['comm_pct']:.1f} %",
                 ]
             )
     lines += _table(
         ["system", "steps", "run", "loop [s]", "vs 1 rank", "atom-steps/s", "Comm"], rows
     )
-    one, two = res["workflow"][1], res["workflow"][2]
-    loop_x, stage_x = one["loop_s"] / two["loop_s"], one["stage_s"] / two["stage_s"]
+    wf = res["workflow"]
+    one = wf["1 rank"]
     lines += [
         "",
         f"The workflow's shear stage (`simulation.runs.shear`, `lammps.ranks` 1 and 2, "
         f"{one['steps']} steps, {res['workflow_frames']} frames: the sampling interval of "
-        "the paper's steady runs):",
+        "the paper's steady runs), `lammps.launcher` `mpirun -np {ranks}` and `mpirun "
+        "-bind-to core -np {ranks}`; `vs 1 rank` for the LAMMPS loop and for the whole stage "
+        "(start-up, Python and the gzip of the dumps included):",
         "",
         *_table(
-            ["ranks", "LAMMPS loop [s]", "whole stage [s]", "Comm"],
             [
-                [r, f"{s['loop_s']:.2f}", f"{s['stage_s']:.2f}", f"{s['comm_pct']:.1f} %"]
-                for r, s in res["workflow"].items()
+                "run",
+                "LAMMPS loop [s]",
+                "whole stage [s]",
+                "vs 1 rank (loop)",
+                "vs 1 rank (stage)",
+                "Comm",
+            ],
+            [
+                [
+                    label,
+                    f"{s['loop_s']:.2f}",
+                    f"{s['stage_s']:.2f}",
+                    _speedup(s),
+                    _speedup(s, "stage_s"),
+                    f"{s['comm_pct']:.1f} %",
+                ]
+                for label, s in wf.items()
             ],
         ),
         "",
-        f"2 ranks against 1: **{loop_x:.2f}x** in the LAMMPS loop, {stage_x:.2f}x for the "
-        "whole stage (start-up, Python and the gzip of the dumps included).",
-        "",
         "Strong-scaling estimate for one cluster node (speedup on P ranks; model in "
-        "`benchmarks/parallel.py`: serial cost per atom plus the 2-rank `Comm` time per ghost "
-        "atom, x slabs; `-`: slabs thinner than the ghost cutoff):",
+        "`benchmarks/parallel.py`: the pinned 2-rank run's computation split P ways plus its "
+        "`Comm` time, x slabs; `-`: slabs thinner than the ghost cutoff):",
         "",
     ]
     ranks = [p for p, _, _ in next(iter(res["strong_scaling"].values()))]

@@ -1,17 +1,25 @@
 """Parallel runs of the shear stage: decomposition, MPI against OpenMP, strong scaling.
 
-Used by ``benchmarks/benchmark.py`` (its ``parallel`` section).  Every timing is the median
-of ``repeats`` runs; LAMMPS's own loop time and its MPI task timing breakdown are read from
-the log, so start-up is excluded and the communication share is LAMMPS's ``Comm`` line.
+Used by ``benchmarks/benchmark.py`` (its ``parallel`` section).  The runs compared with each
+other are interleaved (:func:`interleaved`): each round runs every variant once, and a
+speedup is the median over the rounds of the serial loop time over the variant's loop time
+*of the same round*, so that the slow drifts of a shared host's speed (here the same serial
+run takes anywhere from 4.3 to 6.2 s) fall on both sides of a ratio.  LAMMPS's own loop
+time and its MPI task timing breakdown are read from the log, so start-up is excluded and
+the communication share is LAMMPS's ``Comm`` line.
 
 - :func:`decompositions`: 2 ranks on the 2000-disk packing with LAMMPS's default processor
   grid, with the template's grid and with ``balance`` along y;
-- :func:`sizes`: 1 rank, 2 ranks and 2 OpenMP threads for the packing replicated along x
-  (the periodic direction) to 4 and 16 times its disks, with the template's grid;
+- :func:`sizes`: 1 rank, 2 ranks (free and pinned to a core each), 2 OpenMP threads and
+  two 1-rank copies side by side for
+  the packing replicated along x (the periodic direction) to 4 and 16 times its disks, with
+  the template's grid.  The copies side by side measure what the two cores deliver together
+  for independent work, the ceiling of any 2-way speedup on the machine;
 - :func:`workflow_speedup`: the workflow's own shear stage (``simulation.runs.shear``) on 1
-  and 2 ranks (``lammps.ranks``), loop and whole-stage speedup;
-- :func:`strong_scaling`: time per step on P ranks of a node, from the measured cost per
-  atom (serial) and per ghost atom (2 ranks).
+  and 2 ranks (``lammps.ranks``; ``mpirun`` with and without ``-bind-to core`` in
+  ``lammps.launcher``), loop and whole-stage speedup;
+- :func:`strong_scaling`: time per step on P ranks of a node, from the 2-rank run's
+  computation and communication times.
 """
 
 from __future__ import annotations
@@ -22,6 +30,7 @@ import shutil
 import statistics
 import subprocess
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 from analysis import rundir
@@ -43,12 +52,19 @@ DECOMPOSITIONS = (
     (f"`{' '.join(TEMPLATE_GRID.split())}` (the template)", TEMPLATE_GRID, ""),
     ("default grid + `balance 1.0 shift y 20 1.0`", "", "balance 1.0 shift y 20 1.0"),
 )
-#: How a run is parallelised: (label, ranks, extra lmp flags).
+#: mpirun (MPICH's hydra) flags that pin each rank to a core of its own.
+BIND = ("-bind-to", "core")
+#: The 2-rank mode the strong-scaling estimate starts from (a cluster's srun pins ranks too).
+MPI2 = "2 MPI ranks, `-bind-to core`"
+#: How a run is parallelised: (label, ranks, extra lmp flags, extra mpirun flags).
 MODES = (
-    ("1 rank", 1, ()),
-    ("2 MPI ranks", 2, ()),
-    ("2 OpenMP threads", 1, ("-sf", "omp", "-pk", "omp", "2")),
+    ("1 rank", 1, (), ()),
+    ("2 MPI ranks", 2, (), ()),
+    (MPI2, 2, (), BIND),
+    ("2 OpenMP threads", 1, ("-sf", "omp", "-pk", "omp", "2"), ()),
 )
+#: The label of two 1-rank copies run at the same time (see :func:`side_by_side`).
+SIDE_BY_SIDE = "two 1-rank runs side by side"
 
 BARE_INPUT = """\
 # minimal shear input: the workflow's system and contact model, no computes, dumps or thermo
@@ -93,43 +109,62 @@ def parse_log(text: str) -> dict:
     return out
 
 
-def median_run(repeats: int, run, keys=("loop_s",)) -> dict:
-    """``run()`` ``repeats`` times: its result with the medians of ``keys`` (all in ``*_all``)."""
-    results = [run() for _ in range(repeats)]
-    out = dict(results[0])
-    for key in keys:
-        out[f"{key}_all"] = [r[key] for r in results]
-        out[key] = statistics.median(out[f"{key}_all"])
-    # the share and the counts of the run with the median loop time
-    middle = sorted(results, key=lambda r: r["loop_s"])[len(results) // 2]
-    out.update(comm_pct=middle["comm_pct"], nlocal=middle["nlocal"], nghost=middle["nghost"])
-    out["atom_steps_per_s"] = out["steps"] * out["atoms"] / out["loop_s"]
+def interleaved(
+    repeats: int, variants: dict[str, Callable[[], dict]], keys=("loop_s",)
+) -> dict[str, dict]:
+    """Run every variant once per round, ``repeats`` rounds; {label: stats}.
+
+    The first variant is the reference.  A variant's stats are those of its run with the
+    median loop time, with the medians of ``keys`` (all values in ``<key>_all``) and, for each
+    key, ``<key>_speedup``: the median over the rounds of the reference's value over the
+    variant's in the same round (``<key>_speedup_all``), and ``<key>_best_speedup``: the
+    reference's smallest value over the variant's smallest, the two least disturbed runs.
+    The order within a round rotates by one each round, so no variant always runs first or
+    last.
+    """
+    labels = list(variants)
+    rounds = []
+    for r in range(repeats):
+        order = labels[r % len(labels) :] + labels[: r % len(labels)]
+        rounds.append({label: variants[label]() for label in order})
+    out = {}
+    for label in labels:
+        results = [rnd[label] for rnd in rounds]
+        middle = sorted(results, key=lambda res: res["loop_s"])[len(results) // 2]
+        stats = dict(middle)
+        for key in keys:
+            stats[f"{key}_all"] = [res[key] for res in results]
+            stats[key] = statistics.median(stats[f"{key}_all"])
+            ratios = [rnd[labels[0]][key] / rnd[label][key] for rnd in rounds]
+            stats[f"{key}_speedup_all"] = ratios
+            stats[f"{key}_speedup"] = statistics.median(ratios)
+            best = min(rnd[labels[0]][key] for rnd in rounds) / min(stats[f"{key}_all"])
+            stats[f"{key}_best_speedup"] = best
+        stats["atom_steps_per_s"] = stats["steps"] * stats["atoms"] / stats["loop_s"]
+        out[label] = stats
     return out
 
 
-def lmp_command(ranks: int, flags: tuple[str, ...], input_file: str) -> list[str]:
-    """``lmp`` (under ``mpirun -np ranks`` for ranks > 1) on ``input_file``, no screen output."""
+def lmp_command(
+    ranks: int, flags: tuple[str, ...], input_file: str, mpi_flags: tuple[str, ...] = ()
+) -> list[str]:
+    """``lmp`` (under ``mpirun [mpi_flags] -np ranks`` for ranks > 1) on ``input_file``, no
+    screen output."""
     cmd = [resolve_executable("lmp"), *flags, "-in", input_file, "-log", "log.lammps"]
     cmd += ["-screen", "none", "-nocite"]
     if ranks > 1:
-        cmd = [resolve_executable("mpirun"), "-np", str(ranks), *cmd]
+        cmd = [resolve_executable("mpirun"), *mpi_flags, "-np", str(ranks), *cmd]
     return cmd
 
 
-def bare_run(
-    work: Path,
-    cfg: dict,
-    packing: Path,
-    n_steps: int,
-    ranks: int = 1,
-    flags: tuple[str, ...] = (),
-    before: str = "",
-    after: str = "",
-) -> dict:
-    """One bare-input run on ``packing`` (a prepared run directory); :func:`parse_log`'s dict."""
+def write_bare(
+    work: Path, cfg: dict, packing: Path, n_steps: int, before: str = "", after: str = ""
+) -> Path:
+    """The bare input on ``packing`` (a prepared run directory) in ``work``; its path."""
     contact = params.ContactModel.from_config(cfg["contact"])
     work.mkdir(parents=True, exist_ok=True)
-    (work / "in.bare.lmp").write_text(
+    path = work / "in.bare.lmp"
+    path.write_text(
         BARE_INPUT.format(
             before=before,
             after=after,
@@ -143,10 +178,49 @@ def bare_run(
             n_steps=n_steps,
         )
     )
-    # one thread per rank; the OpenMP runs set their thread count with -pk omp
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    subprocess.run(lmp_command(ranks, flags, "in.bare.lmp"), cwd=work, check=True, env=env)
+    return path
+
+
+#: One thread per rank; the OpenMP runs set their thread count with -pk omp.
+ENV = dict(os.environ, OMP_NUM_THREADS="1")
+
+
+def bare_run(
+    work: Path,
+    cfg: dict,
+    packing: Path,
+    n_steps: int,
+    ranks: int = 1,
+    flags: tuple[str, ...] = (),
+    before: str = "",
+    after: str = "",
+    mpi_flags: tuple[str, ...] = (),
+) -> dict:
+    """One bare-input run on ``packing`` (a prepared run directory); :func:`parse_log`'s dict."""
+    inp = write_bare(work, cfg, packing, n_steps, before, after)
+    cmd = lmp_command(ranks, flags, inp.name, mpi_flags)
+    subprocess.run(cmd, cwd=work, check=True, env=ENV)
     return parse_log((work / "log.lammps").read_text())
+
+
+def side_by_side(
+    work: Path, cfg: dict, packing: Path, n_steps: int, before: str = "", after: str = ""
+) -> dict:
+    """Two 1-rank bare runs started together (in ``work/a`` and ``work/b``).
+
+    Returns the first copy's :func:`parse_log` dict with ``loop_s`` the mean loop time of the
+    two; a 1-rank loop time over it, doubled, is what the two cores deliver together.
+    """
+    procs = []
+    for name in ("a", "b"):
+        inp = write_bare(work / name, cfg, packing, n_steps, before, after)
+        cmd = lmp_command(1, (), inp.name)
+        procs.append((work / name, subprocess.Popen(cmd, cwd=work / name, env=ENV)))
+    for run_dir, proc in procs:
+        if proc.wait() != 0:
+            raise subprocess.CalledProcessError(proc.returncode, proc.args)
+    logs = [parse_log((run_dir / "log.lammps").read_text()) for run_dir, _ in procs]
+    return dict(logs[0], loop_s=statistics.mean(log["loop_s"] for log in logs))
 
 
 def steps_for(atoms: int, atom_steps: float) -> int:
@@ -161,80 +235,93 @@ def n_atoms(packing: Path) -> int:
 
 
 def decompositions(work: Path, cfg: dict, packing: Path, atom_steps: float, repeats: int):
-    """Serial and each of :data:`DECOMPOSITIONS` on 2 ranks; list of (label, stats)."""
+    """Serial and each of :data:`DECOMPOSITIONS` on 2 ranks, interleaved; {label: stats}."""
     n_steps = steps_for(n_atoms(packing), atom_steps)
-    rows = [("1 rank", median_run(repeats, lambda: bare_run(work, cfg, packing, n_steps)))]
+    variants = {"1 rank": lambda: bare_run(work, cfg, packing, n_steps)}
     for label, before, after in DECOMPOSITIONS:
-        stats = median_run(
-            repeats, lambda: bare_run(work, cfg, packing, n_steps, 2, (), before, after)
+        variants[label] = lambda b=before, a=after: bare_run(
+            work, cfg, packing, n_steps, 2, (), b, a
         )
-        rows.append((label, stats))
-        print("decomposition", label, stats["loop_s"], flush=True)
-    return rows
-
-
-def sizes(work: Path, cfg: dict, packing: Path, factors, atom_steps: float, repeats: int):
-    """:data:`MODES` for the packing replicated ``k`` times along x; {k: [(mode, stats)]}."""
-    out = {}
-    for k in factors:
-        n_steps = steps_for(k * n_atoms(packing), atom_steps)
-        rows = []
-        for label, ranks, flags in MODES:
-            stats = median_run(
-                repeats,
-                lambda: bare_run(
-                    work, cfg, packing, n_steps, ranks, flags, TEMPLATE_GRID, f"replicate {k} 1 1"
-                ),
-            )
-            rows.append((label, stats))
-            print("size", k, label, stats["loop_s"], stats["comm_pct"], flush=True)
-        out[k] = rows
+    out = interleaved(repeats, variants)
+    for label, stats in out.items():
+        print("decomposition", label, stats["loop_s"], stats["loop_s_speedup"], flush=True)
     return out
 
 
-def workflow_speedup(work: Path, cfg: dict, packing: Path, max_time: float, repeats: int):
-    """``simulation.runs.shear`` (the workflow's stage) on 1 and 2 ranks; {ranks: stats}.
+def sizes(work: Path, cfg: dict, packing: Path, factors, atom_steps: float, repeats: int):
+    """:data:`MODES` and :func:`side_by_side` for the packing replicated ``k`` times along x.
 
-    The stats are the log's (:func:`parse_log`) plus ``stage_s``, the whole stage's wall time.
+    Returns {k: {label: stats}}, the modes interleaved (:func:`interleaved`).
     """
     out = {}
-    for ranks in (1, 2):
+    for k in factors:
+        n_steps = steps_for(k * n_atoms(packing), atom_steps)
+        after = f"replicate {k} 1 1"
+        variants = {
+            label: lambda r=ranks, f=flags, m=mpi: bare_run(
+                work, cfg, packing, n_steps, r, f, TEMPLATE_GRID, after, m
+            )
+            for label, ranks, flags, mpi in MODES
+        }
+        variants[SIDE_BY_SIDE] = lambda: side_by_side(
+            work / "pair", cfg, packing, n_steps, TEMPLATE_GRID, after
+        )
+        out[k] = interleaved(repeats, variants)
+        for label, stats in out[k].items():
+            print("size", k, label, stats["loop_s"], stats["loop_s_speedup"], flush=True)
+    return out
+
+
+#: The workflow runs timed: (label, ranks, mpirun flags in ``lammps.launcher``).
+WORKFLOW_RUNS = (("1 rank", 1, ()), ("2 ranks", 2, ()), ("2 ranks, `-bind-to core`", 2, BIND))
+
+
+def workflow_speedup(work: Path, cfg: dict, packing: Path, max_time: float, repeats: int):
+    """``simulation.runs.shear`` (the workflow's stage) for :data:`WORKFLOW_RUNS`, interleaved.
+
+    Returns {label: stats}, the stats :func:`parse_log`'s plus ``stage_s``, the whole stage's
+    wall time, with their speedups (:func:`interleaved`).
+    """
+    variants = {}
+    for k, (label, ranks, mpi_flags) in enumerate(WORKFLOW_RUNS):
         c = {**cfg, "lammps": dict(cfg["lammps"], ranks=ranks)}
         if ranks > 1:
-            c["lammps"]["launcher"] = f"{resolve_executable('mpirun')} -np {{ranks}}"
+            mpirun = " ".join([resolve_executable("mpirun"), *mpi_flags])
+            c["lammps"]["launcher"] = f"{mpirun} -np {{ranks}}"
 
-        def once(c=c, ranks=ranks):
-            run_dir = work / f"workflow_r{ranks}"
+        def once(c=c, k=k):
+            run_dir = work / f"workflow_{k}"
             shutil.rmtree(run_dir, ignore_errors=True)
             t0 = time.perf_counter()
             runs.shear(c, packing, run_dir, c["steady"]["v_wall"], 1e9, max_time, "bench")
             stage = time.perf_counter() - t0
             return dict(parse_log((run_dir / rundir.LOG).read_text()), stage_s=stage)
 
-        stats = median_run(repeats, once, keys=("loop_s", "stage_s"))
-        out[ranks] = stats
-        print("workflow", ranks, stats["loop_s"], stats["stage_s"], flush=True)
+        variants[label] = once
+    out = interleaved(repeats, variants, keys=("loop_s", "stage_s"))
+    for label, stats in out.items():
+        print("workflow", label, stats["loop_s"], stats["loop_s_speedup"], flush=True)
     return out
 
 
-def strong_scaling(serial: dict, mpi2: dict, length: float, ranks=(2, 4, 8, 16, 32, 64, 128)):
+def strong_scaling(mpi2: dict, length: float, ranks=(2, 4, 8, 16, 32, 64, 128)):
     """Estimated speedup on P ranks of a node with x slabs (the template's grid).
 
-    Model: a step costs ``a * N / P`` (the serial cost per atom ``a``) plus ``g * G`` for the
-    ``G`` ghost atoms of a rank (``g`` from the 2-rank run's ``Comm`` time over its ghosts, so
-    it includes the waiting for the slower rank).  A slab has two neighbours at any P, so ``G``
-    is the 2-rank value while a slab is wider than the ghost cutoff; thinner slabs (more ranks
-    than ``L_x / cutoff``) are not modelled.  Returns [(P, speedup or None, slab width)].
+    Model: a rank's step costs its share of the computation plus its communication, in the
+    proportions of the 2-rank run (its ``comm_pct``).  The computation falls as 2/P from
+    its 2-rank value, which already carries what two busy cores lose against one (shared
+    caches, memory bandwidth, the host).  The communication (the waiting for the slower rank
+    included) stays as it is: a slab has two neighbours at any P, so its ghost atoms are
+    those of the 2-rank run while a slab is wider than the ghost cutoff.  Thinner slabs (more
+    ranks than ``L_x / cutoff``) are not modelled.  At P = 2 the model gives the measured
+    2-rank speedup ``loop_s_speedup``.  Returns [(P, speedup or None, slab width)].
     """
-    a = serial["loop_s"] / (serial["steps"] * serial["atoms"])
-    ghosts = mpi2["nghost"]["ave"]
-    g = mpi2["loop_s"] * mpi2["comm_pct"] / 100.0 / (mpi2["steps"] * ghosts)
-    t1 = a * serial["atoms"]
+    comm = mpi2["comm_pct"] / 100.0
     out = []
     for p in ranks:
         width = length / p
         if width < mpi2["ghost_cutoff"]:
             out.append((p, None, width))
             continue
-        out.append((p, t1 / (t1 / p + g * ghosts), width))
+        out.append((p, mpi2["loop_s_speedup"] / ((1.0 - comm) * 2 / p + comm), width))
     return out

@@ -43,20 +43,47 @@ def test_bare_run_log_gives_loop_comm_and_counts(tiny_config, prepared_packing, 
     assert stats["ghost_cutoff"] > 1.0
 
 
+def test_side_by_side_runs_two_copies_at_once(tiny_config, prepared_packing, tmp_path):
+    stats = parallel.side_by_side(
+        tmp_path, tiny_config, prepared_packing, 300, parallel.TEMPLATE_GRID
+    )
+    logs = [parallel.parse_log((tmp_path / n / "log.lammps").read_text()) for n in "ab"]
+    assert [log["procs"] for log in logs] == [1, 1]
+    assert stats["loop_s"] == pytest.approx((logs[0]["loop_s"] + logs[1]["loop_s"]) / 2)
+
+
 def test_strong_scaling_model():
-    """Calibrated on 1 and 2 ranks; slabs thinner than the ghost cutoff are not estimated."""
-    serial = {"loop_s": 10.0, "steps": 1000, "atoms": 1000}
-    mpi2 = {
-        "loop_s": 6.0,
-        "steps": 1000,
-        "comm_pct": 100 / 6,  # 1 s of the 6 s
-        "nghost": {"ave": 100.0},
-        "ghost_cutoff": 1.3,
-    }
-    est = dict((p, s) for p, s, _ in parallel.strong_scaling(serial, mpi2, 20.0, (2, 4, 32)))
-    assert est[2] == pytest.approx(10 / 6)
-    assert est[4] == pytest.approx(10 / 3.5)
+    """Calibrated on the 2-rank run; slabs thinner than the ghost cutoff are not estimated."""
+    # 2 ranks at 1.6x, a sixth of the 2-rank loop in Comm
+    mpi2 = {"loop_s_speedup": 1.6, "comm_pct": 100 / 6, "ghost_cutoff": 1.3}
+    est = dict((p, s) for p, s, _ in parallel.strong_scaling(mpi2, 20.0, (2, 4, 32)))
+    assert est[2] == pytest.approx(1.6)  # the measured speedup
+    # 4 ranks: the computation (5/6 of the 2-rank loop) halves, the communication stays
+    assert est[4] == pytest.approx(1.6 / (5 / 12 + 1 / 6))
     assert est[32] is None  # 20 / 32 < 1.3
+
+
+def test_interleaved_rounds_rotate_and_pair_the_ratios():
+    """Each round runs every variant once, in rotated order; a speedup pairs the same round."""
+    calls = []
+    # round r: the machine runs at speed 1/(r + 1); the variant is always 2x the reference
+    loops = {"ref": [4.0, 8.0, 12.0], "fast": [2.0, 4.0, 6.0]}
+
+    def run(label):
+        def once():
+            calls.append(label)
+            loop = loops[label][sum(c == label for c in calls) - 1]
+            return {"loop_s": loop, "steps": 10, "atoms": 5}
+
+        return once
+
+    out = parallel.interleaved(3, {"ref": run("ref"), "fast": run("fast")})
+    assert calls == ["ref", "fast", "fast", "ref", "ref", "fast"]
+    assert out["fast"]["loop_s_speedup_all"] == [2.0, 2.0, 2.0]
+    assert out["fast"]["loop_s_speedup"] == 2.0
+    assert out["fast"]["loop_s"] == 4.0 and out["ref"]["loop_s_all"] == [4.0, 8.0, 12.0]
+    assert out["fast"]["loop_s_best_speedup"] == 4.0 / 2.0
+    assert out["fast"]["atom_steps_per_s"] == pytest.approx(10 * 5 / 4.0)
 
 
 def test_publish_replaces_only_its_block(tmp_path):
