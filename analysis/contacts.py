@@ -54,17 +54,14 @@ class ContactInstances:
     x: np.ndarray
 
 
-def contact_instances(
-    atoms: AtomFrame, contacts: ContactFrame, rows: tuple[np.ndarray, np.ndarray] | None = None
-) -> ContactInstances:
+def contact_instances(atoms: AtomFrame, contacts: ContactFrame) -> ContactInstances:
     """Every (flow disk, collision) pair of a frame.
 
     A flow-flow contact gives two instances (one per disk, same ``x``), a
     flow-wall contact one (the flow disk's).  Wall-wall pairs, should any be
-    present, give none.  ``rows``: the partners' atom rows
-    (:func:`analysis.readers.contact_atom_index`), when the caller has them already.
+    present, give none.
     """
-    i, j = contact_atom_index(atoms, contacts) if rows is None else rows
+    i, j = contact_atom_index(atoms, contacts)
     x = atoms.radius[i] + atoms.radius[j] - contacts.dist
     fi = atoms.type[i] == TYPE_FLOW
     fj = atoms.type[j] == TYPE_FLOW

@@ -509,11 +509,18 @@ def contact_atom_index(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Row indices into ``atoms`` of both partners of every contact.
 
+    The lookup is done once per pair of frames: the (read-only) result is kept on
+    ``contacts`` with the atom frame it belongs to, so the dump check of
+    :func:`iter_run_frames` and every analysis of the frame share it.
+
     Raises
     ------
     DumpError
         If a contact names an id that is not an atom of the frame.
     """
+    cached = contacts.__dict__.get("_atom_rows")
+    if cached is not None and cached[0] is atoms:
+        return cached[1], cached[2]
     i = np.searchsorted(atoms.id, contacts.id1)
     j = np.searchsorted(atoms.id, contacts.id2)
     n = atoms.n_atoms
@@ -525,6 +532,8 @@ def contact_atom_index(
             f"{path}: timestep {contacts.timestep}: contact id(s) "
             f"{sorted(set(bad.tolist()))[:10]} are not atoms of the atoms dump"
         )
+    i.flags.writeable = j.flags.writeable = False  # shared by every caller
+    contacts.__dict__["_atom_rows"] = (atoms, i, j)
     return i, j
 
 

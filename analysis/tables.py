@@ -214,7 +214,7 @@ def iter_samples(
         s = (af.y - bottom) / H
         atom_cell = grid.assign(s, af.x)
         mech, pieces, frame_values = _frame_mechanics(af, cf, s, grid, meta)
-        inst = contacts.contact_instances(af, cf, rows=(mech.i, mech.j))
+        inst = contacts.contact_instances(af, cf)
         yield FrameSamples(
             frame=k,
             time=t,
