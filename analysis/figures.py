@@ -18,6 +18,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from .cells import LEES_EDWARDS, WALLS  # noqa: E402
 from .rundir import atomic_write  # noqa: E402
 
 ENERGY_UNIT = r"$m_d (d_m/\tau)^2$"
@@ -97,13 +98,16 @@ def _panels_per_nu(df: pd.DataFrame, what: str, width: float, height: float, sha
     return fig, axes[0], nus
 
 
-def fig1_profiles(profiles: pd.DataFrame):
+def fig1_profiles(profiles: pd.DataFrame, geometry: str = WALLS):
     """Paper Fig. 1: E_e/v^2 and T_k/v^2 against distance y from the shearing wall.
 
     Parameters
     ----------
     profiles : DataFrame
         Columns ``nu_bin, y_from_top, E_e, T_k, v_wall`` (one row per cell and nu bin).
+    geometry : {"walls", "lees_edwards"}
+        The study's geometry: in the Lees-Edwards box y is measured from the top of the
+        box, which moves at the shear speed but is no wall.
     """
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.8), sharex=True)
     if profiles.empty:
@@ -125,8 +129,9 @@ def fig1_profiles(profiles: pd.DataFrame):
             )
     axes[0].set_ylabel(r"$E_e / v^2$")
     axes[1].set_ylabel(r"$T_k / v^2$")
+    where = "the top of the box" if geometry == LEES_EDWARDS else "the shearing wall"
     for ax in axes:
-        ax.set_xlabel(r"distance from the shearing wall $y$ [$d_m$]")
+        ax.set_xlabel(rf"distance from {where} $y$ [$d_m$]")
     axes[1].legend(fontsize=8)
     fig.suptitle("Elastic energy and kinetic temperature across the gap (ramp in ν)")
     return fig

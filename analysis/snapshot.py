@@ -94,6 +94,8 @@ class SnapshotFrame:
         One of :data:`QUANTITIES`.
     value : ndarray, shape (n_atoms,)
         The quantity per atom [m_d (d_m/tau)^2]; NaN for wall disks.
+    periodic_y : bool
+        The Lees-Edwards box: y is periodic (contacts across it are drawn at both edges).
     """
 
     frame: int
@@ -103,6 +105,7 @@ class SnapshotFrame:
     contacts: readers.ContactFrame
     quantity: str
     value: np.ndarray
+    periodic_y: bool = False
 
 
 # --------------------------------------------------------------------------
@@ -252,8 +255,9 @@ def window_snapshots(
         k_n = float(meta["k_n"])
         values = [elastic_energy_per_disk(af, cf, k_n) for _, af, cf in window_frames]
     dt, L_x = float(meta["dt"]), float(meta["L_x"])
+    periodic_y = cells.is_lees_edwards(meta)
     return [
-        SnapshotFrame(f, af.timestep * dt, L_x, af, cf, quantity, value)
+        SnapshotFrame(f, af.timestep * dt, L_x, af, cf, quantity, value, periodic_y)
         for (f, af, cf), value in zip(window_frames, values)
     ]
 
@@ -294,16 +298,21 @@ def analysed_snapshots(
 # geometry: periodic images
 # --------------------------------------------------------------------------
 def contact_segments(
-    x: np.ndarray, y: np.ndarray, i: np.ndarray, j: np.ndarray, L_x: float
+    x: np.ndarray,
+    y: np.ndarray,
+    i: np.ndarray,
+    j: np.ndarray,
+    L_x: float,
+    y_images: tuple[float, float] | None = None,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Segments between the centres of contacting disks, with the minimum image in x.
+    """Segments between the centres of contacting disks, with the minimum image.
 
     Segment ``k < n_contacts`` runs from the centre of ``i[k]`` to the image of
     ``j[k]`` nearest to it.  A contact whose partners lie on opposite sides of
-    the periodic boundary (``|x_j - x_i| > L_x/2``) gets a second segment,
-    appended after all the first ones in contact order, from the centre of
-    ``j[k]`` to the image of ``i[k]`` nearest to it; clipped at the box, the two
-    halves show the contact at both edges.
+    a periodic boundary (``|x_j - x_i| > L_x/2``, or ``|y_j - y_i| > L_y/2`` in the
+    Lees-Edwards box) gets a second segment, appended after all the first ones in
+    contact order, from the centre of ``j[k]`` to the image of ``i[k]`` nearest to
+    it; clipped at the box, the two halves show the contact at both edges.
 
     Parameters
     ----------
@@ -313,6 +322,9 @@ def contact_segments(
         Row indices of the partners of each contact.
     L_x : float
         Periodic length [d_m].
+    y_images : (float, float), optional
+        ``(L_y, tilt)`` of a Lees-Edwards box [d_m]: y is periodic too, and the image
+        above the box is shifted by ``tilt`` along x.  None: y is not periodic (walls).
 
     Returns
     -------
@@ -323,13 +335,21 @@ def contact_segments(
     """
     i, j = np.asarray(i, dtype=np.int64), np.asarray(j, dtype=np.int64)
     raw = x[j] - x[i]
-    dx = raw - L_x * np.round(raw / L_x)  # minimum image
-    first = np.stack([np.column_stack([x[i], y[i]]), np.column_stack([x[i] + dx, y[j]])], axis=1)
-    cross = np.flatnonzero(dx != raw)
+    shift_y = np.zeros(i.size)  # images of j along y: j + shift_y * (tilt, L_y)
+    if y_images is not None:
+        L_y, tilt = y_images
+        shift_y = -np.round((y[j] - y[i]) / L_y)
+        raw_x = raw + shift_y * tilt
+    else:
+        L_y, raw_x = 0.0, raw
+    dx = raw_x - L_x * np.round(raw_x / L_x)  # minimum image
+    y_j = y[j] + shift_y * L_y
+    first = np.stack([np.column_stack([x[i], y[i]]), np.column_stack([x[i] + dx, y_j])], axis=1)
+    cross = np.flatnonzero((dx != raw) | (shift_y != 0))
     second = np.stack(
         [
             np.column_stack([x[j[cross]], y[j[cross]]]),
-            np.column_stack([x[j[cross]] - dx[cross], y[i[cross]]]),
+            np.column_stack([x[j[cross]] - dx[cross], y[i[cross]] - shift_y[cross] * L_y]),
         ],
         axis=1,
     ).reshape(-1, 2, 2)
@@ -436,7 +456,8 @@ def draw_snapshot(
         ax.add_collection(disks)
         drawn[gid] = disks
     i, j = readers.contact_atom_index(af, cf)
-    segments, contact = contact_segments(af.x, af.y, i, j, snap.L_x)
+    y_images = (af.L_y, af.tilt) if snap.periodic_y else None
+    segments, contact = contact_segments(af.x, af.y, i, j, snap.L_x, y_images)
     widths = max_width_pt * np.clip(cf.fn[contact], 0.0, None) / fn_max
     chains = LineCollection(
         segments, linewidths=widths, colors="k", capstyle="round", zorder=3, gid=GID_CONTACTS

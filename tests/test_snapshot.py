@@ -231,6 +231,25 @@ def test_contact_segments_across_the_boundary():
     np.testing.assert_allclose(segments[2], [[9.9, 1.3], [10.2, 1.0]])
 
 
+def test_contact_segments_across_the_lees_edwards_boundary():
+    """Disk 1 touches the image of disk 0 above the box (y + L_y, x + tilt)."""
+    x = np.array([2.0, 3.9, 5.0, 5.8])
+    y = np.array([0.3, 7.6, 4.0, 4.0])
+    L_y, tilt = 8.0, 1.5
+    segments, contact = snapshot.contact_segments(
+        x, y, [0, 2], [1, 3], L_x=10.0, y_images=(L_y, tilt)
+    )
+    np.testing.assert_array_equal(contact, [0, 1, 0])
+    # from disk 0 to the image of disk 1 below the box: (3.9 - tilt, 7.6 - L_y)
+    np.testing.assert_allclose(segments[0], [[2.0, 0.3], [2.4, -0.4]])
+    np.testing.assert_allclose(segments[1], [[5.0, 4.0], [5.8, 4.0]])
+    # from disk 1 to the image of disk 0 above the box: (2.0 + tilt, 0.3 + L_y)
+    np.testing.assert_allclose(segments[2], [[3.9, 7.6], [3.5, 8.3]])
+    # the walls' segments are the same without the y images
+    walls, _ = snapshot.contact_segments(x, y, [2], [3], L_x=10.0)
+    np.testing.assert_array_equal(walls[0], segments[1])
+
+
 def test_an_unknown_quantity_is_refused(sheared_run):
     with pytest.raises(ValueError, match="quantity must be one of"):
         snapshot.analysed_snapshots(sheared_run, quantity="potential")

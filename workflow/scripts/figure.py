@@ -1,11 +1,17 @@
 """Rule figure: draw one of the paper's figures from the aggregate tables."""
 
+import inspect
+
 from analysis import figures, tables
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)
 name = snakemake.wildcards.name
 frames = [tables.read_table(p) for p in snakemake.input.tables]
-fig = getattr(figures, name)(*frames)
+draw = getattr(figures, name)
+# a figure that labels its axes by the geometry (walls or Lees-Edwards) is told the study's
+options = {"geometry": snakemake.config["geometry"]}
+kwargs = {k: v for k, v in options.items() if k in inspect.signature(draw).parameters}
+fig = draw(*frames, **kwargs)
 figures.save(fig, snakemake.output.png, snakemake.output.pdf)
 log.info("drew %s", name)
