@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 from conftest import REPO_ROOT
@@ -179,6 +181,12 @@ DENSE_EVERY = 5
 DENSE_STEPS = 1500
 
 
+#: Significant digits of the dumped contact forces (the template's ``format float``).
+FORCE_DIGITS = int(
+    re.search(r"contacts format float %\.(\d+)g", SHEAR_TEMPLATE.read_text()).group(1)
+)
+
+
 @pytest.fixture(scope="module")
 def dense_run(mechanics_run, default_config, tmp_path_factory):
     """The template with a per-atom force dump added, from the steady run's final state."""
@@ -235,12 +243,19 @@ def test_dumped_contact_forces_sum_to_the_per_atom_forces(dense_run):
             np.add.at(arr, i, np.column_stack((fx, fy)))
             np.add.at(arr, j, -np.column_stack((fx, fy)))
         scale = np.abs(f_atoms[:, 1:]).max()
-        # at the run's first step both use the same velocities: equal to rounding; later,
-        # pair/local re-evaluates the damping with the end-of-step velocities, while the
-        # integrated force used the half-step ones: O(gamma_n dt / 2) of each contact's force
-        # apart, which add up over a disk's contacts (measured: up to 3 % of the largest force)
-        tol = 1e-12 if k == 0 else 2.0 * float(meta["gamma_n"]) * float(meta["dt"])
-        np.testing.assert_allclose(full[rows], f_atoms[:, 1:], rtol=0, atol=tol * scale)
+        if k == 0:
+            # at the run's first step both use the same velocities: equal to the rounding of
+            # the dumped forces, half a unit of their last digit for each of a disk's contacts
+            contact_force = np.abs(np.column_stack((cf.force_x, cf.force_y))).max()
+            most_contacts = np.bincount(np.concatenate([i, j])).max()
+            atol = most_contacts * 0.5 * 10.0 ** (1 - FORCE_DIGITS) * contact_force
+        else:
+            # later, pair/local re-evaluates the damping with the end-of-step velocities, while
+            # the integrated force used the half-step ones: O(gamma_n dt / 2) of each contact's
+            # force apart, which add up over a disk's contacts (measured: up to 3 % of the
+            # largest force)
+            atol = 2.0 * float(meta["gamma_n"]) * float(meta["dt"]) * scale
+        np.testing.assert_allclose(full[rows], f_atoms[:, 1:], rtol=0, atol=atol)
         # the normal part alone does not balance: the tangential columns carry real force
         assert np.abs(normal[rows] - f_atoms[:, 1:]).max() > 0.1 * scale
 
