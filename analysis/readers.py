@@ -8,7 +8,8 @@ Two files per run (named in its ``meta.json``, see :mod:`analysis.rundir`):
 ``contacts.dump.gz``
     ``dump local``: ``id1 id2 dist fn ft fnx fny ftx fty``, one row per
     touching pair; ``(fnx + ftx, fny + fty)`` is the full contact force on
-    ``id1`` due to ``id2``.
+    ``id1`` due to ``id2``.  ``dist`` has 17 significant digits, the forces 10
+    (dumps written before the forces were shortened have 17: both read alike).
 
 Both are read one frame at a time, so memory does not depend on the run
 length, and columns are found by *name* (a dump with its columns in another
