@@ -493,8 +493,8 @@ def report_parallel(res: dict) -> list[str]:
         "core`), 2 OpenMP threads and two 1-rank runs side by side, bare input; the larger "
         "systems are the packing replicated along x (same gap, longer walls). For the runs "
         "side by side, `loop` is the mean of the two and `vs 1 rank` is twice the 1-rank loop"
-        " time over it: the throughput of both cores on independent work, the ceiling of a "
-        "2-way speedup on this machine.",
+        " time over it: the throughput of both cores on independent work, what a 2-way "
+        "split of one run can reach at best (up to the noise).",
         "",
     ]
     rows = []

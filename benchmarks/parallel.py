@@ -14,7 +14,7 @@ the communication share is LAMMPS's ``Comm`` line.
   two 1-rank copies side by side for
   the packing replicated along x (the periodic direction) to 4 and 16 times its disks, with
   the template's grid.  The copies side by side measure what the two cores deliver together
-  for independent work, the ceiling of any 2-way speedup on the machine;
+  for independent work, what a 2-way split of one run can reach at best;
 - :func:`workflow_speedup`: the workflow's own shear stage (``simulation.runs.shear``) on 1
   and 2 ranks (``lammps.ranks``; ``mpirun`` with and without ``-bind-to core`` in
   ``lammps.launcher``), loop and whole-stage speedup;
