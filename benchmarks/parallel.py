@@ -11,10 +11,10 @@ the communication share is LAMMPS's ``Comm`` line.
 - :func:`decompositions`: 2 ranks on the 2000-disk packing with LAMMPS's default processor
   grid, with the template's grid and with ``balance`` along y;
 - :func:`sizes`: 1 rank, 2 ranks (free and pinned to a core each), 2 OpenMP threads and
-  two 1-rank copies side by side for
-  the packing replicated along x (the periodic direction) to 4 and 16 times its disks, with
-  the template's grid.  The copies side by side measure what the two cores deliver together
-  for independent work, what a 2-way split of one run can reach at best;
+  two 1-rank copies side by side for the packing replicated along x (the periodic
+  direction) to 4 and 16 times its disks, with the template's grid.  The copies side by
+  side measure what the two cores deliver together for independent work, what a 2-way
+  split of one run can reach at best;
 - :func:`workflow_speedup`: the workflow's own shear stage (``simulation.runs.shear``) on 1
   and 2 ranks (``lammps.ranks``; ``mpirun`` with and without ``-bind-to core`` in
   ``lammps.launcher``), loop and whole-stage speedup;
@@ -216,9 +216,10 @@ def side_by_side(
         inp = write_bare(work / name, cfg, packing, n_steps, before, after)
         cmd = lmp_command(1, (), inp.name)
         procs.append((work / name, subprocess.Popen(cmd, cwd=work / name, env=ENV)))
-    for run_dir, proc in procs:
-        if proc.wait() != 0:
-            raise subprocess.CalledProcessError(proc.returncode, proc.args)
+    codes = [proc.wait() for _, proc in procs]  # both finish before either is judged
+    for code, (_, proc) in zip(codes, procs):
+        if code != 0:
+            raise subprocess.CalledProcessError(code, proc.args)
     logs = [parse_log((run_dir / "log.lammps").read_text()) for run_dir, _ in procs]
     return dict(logs[0], loop_s=statistics.mean(log["loop_s"] for log in logs))
 
