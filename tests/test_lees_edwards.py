@@ -12,12 +12,13 @@
 from __future__ import annotations
 
 import numpy as np
+import pandas as pd
 import pytest
 import yaml
 from conftest import REPO_ROOT, TINY_CONFIG
 from lammps_snippets import Disk, Snippet, read_atom_frames, read_local_frames
 
-from analysis import mechanics, readers, rundir, stress, tables
+from analysis import figures, mechanics, readers, rundir, stress, tables
 from analysis.cells import CellGrid
 from simulation import config, params, runs
 from simulation.lammps_runner import run_lammps
@@ -414,3 +415,14 @@ def test_ramp_branches_and_budget(le_ramp, le_config):
     assert abs(row["P_in"] - row["D_rate"] - row["dE_dt"]) < 3.0 * np.hypot(
         row["P_in_err"], row["D_rate_err"]
     )
+
+
+@pytest.mark.parametrize(
+    ("geometry", "where"), [("walls", "the shearing wall"), ("lees_edwards", "the top of the box")]
+)
+def test_fig1_names_what_y_is_measured_from(geometry, where):
+    profiles = pd.DataFrame(
+        {"nu_bin": 0.8, "y_from_top": [1.0, 2.0], "E_e": 1.0, "T_k": 2.0, "v_wall": 1.0}
+    )
+    fig = figures.fig1_profiles(profiles, geometry)
+    assert {ax.get_xlabel() for ax in fig.axes} == {rf"distance from {where} $y$ [$d_m$]"}
