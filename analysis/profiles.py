@@ -1,8 +1,10 @@
 """Profiles across the gap of one run: the mean flow, and the cell table averaged over time.
 
-:func:`velocity_profile` measures the mean shear flow from the dumps (the cell
-table holds fluctuations about it, not the flow itself); :func:`gap_profile`
-averages columns of a run's ``cells.csv`` over its analysed windows and x-bins.
+:func:`velocity_profile` measures the mean flow, both components, from the dumps
+(``cells.csv`` holds its x component per cell, ``vx_mean``: with one x-bin,
+``gap_profile(cells, ["vx_mean"])`` gives the same x profile without reading a dump);
+:func:`gap_profile` averages columns of a run's ``cells.csv`` over its analysed windows
+and x-bins.
 Both put one row per y-strip, with ``y_mid`` [d_m above the bottom wall's inner
 edge] and ``y_from_top = H - y_mid``, the paper's distance from the shearing wall.
 """

@@ -41,6 +41,15 @@ def test_velocity_profile_is_the_shear_flow(sheared_run, tiny_config):
     assert p["n_particles"].sum() == pytest.approx(meta["n_flow"])
 
 
+def test_velocity_profile_is_the_cell_tables_vx_mean(sheared_run, tiny_config):
+    """With one x-bin the dumps' profile and the cells' vx_mean averaged per strip agree."""
+    cfg = dict(tiny_config["analysis"], x_bins=1)
+    from_dumps = profiles.velocity_profile(sheared_run, cfg)
+    cells, _ = tables.analyze_run(sheared_run, cfg)
+    from_cells = profiles.gap_profile(cells, ["vx_mean"])
+    np.testing.assert_allclose(from_cells["vx_mean"], from_dumps["vx_mean"], rtol=1e-12)
+
+
 def test_velocity_profile_of_a_strip_by_hand(sheared_run, tiny_config):
     cfg = tiny_config["analysis"]
     meta = rundir.read_meta(sheared_run)
