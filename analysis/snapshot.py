@@ -382,6 +382,47 @@ def periodic_images(
     return index, np.concatenate([x, x[left] + L_x, x[right] - L_x])
 
 
+def lees_edwards_images(
+    x: np.ndarray,
+    y: np.ndarray,
+    radius: np.ndarray,
+    x_lo: float,
+    L_x: float,
+    y_lo: float,
+    L_y: float,
+    tilt: float,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The disks as drawn in a Lees-Edwards box: every disk, then the images across y of those
+    that overlap the bottom or the top (shifted by ``tilt`` along x), then the images across x
+    of all of these (:func:`periodic_images`).
+
+    Parameters
+    ----------
+    x, y, radius : ndarray
+        Centres (x wrapped into ``[x_lo, x_lo + L_x)``) and radii [d_m].
+    x_lo, L_x, y_lo, L_y : float
+        Lower bounds and edges of the box [d_m].
+    tilt : float
+        The box tilt ``xy`` [d_m]: the image above the box is shifted by it along x.
+
+    Returns
+    -------
+    index : ndarray of int64, shape (n_drawn,)
+        The disk each drawn circle is.
+    x_drawn, y_drawn : ndarray, shape (n_drawn,)
+        Where it is drawn [d_m].
+    """
+    below = np.flatnonzero(y - radius < y_lo)  # also seen above the top
+    above = np.flatnonzero(y + radius > y_lo + L_y)  # also seen below the bottom
+    x_images = np.concatenate([x[below] + tilt, x[above] - tilt])
+    x_images = x_lo + np.mod(x_images - x_lo, L_x)  # back into the box (the disks are)
+    index = np.concatenate([np.arange(x.size), below, above])
+    xs = np.concatenate([x, x_images])
+    ys = np.concatenate([y, y[below] + L_y, y[above] - L_y])
+    sub, x_drawn = periodic_images(xs, radius[index], x_lo, L_x)
+    return index[sub], x_drawn, ys[sub]
+
+
 # --------------------------------------------------------------------------
 # drawing
 # --------------------------------------------------------------------------
@@ -424,7 +465,8 @@ def draw_snapshot(
     dict
         The collections drawn, by :data:`GID_FLOW`, :data:`GID_WALL`, :data:`GID_CONTACTS`.
         Disks are drawn in atom order, then their periodic images
-        (:func:`periodic_images`); segments as :func:`contact_segments` orders them.
+        (:func:`periodic_images`, or :func:`lees_edwards_images` in the Lees-Edwards box);
+        segments as :func:`contact_segments` orders them.
     """
     af, cf = snap.atoms, snap.contacts
     x_lo = float(af.box[0, 0])
@@ -434,14 +476,21 @@ def draw_snapshot(
         (GID_WALL, af.type != readers.TYPE_FLOW),
     ):
         rows = np.flatnonzero(kind)
-        index, x_drawn = periodic_images(af.x[rows], af.radius[rows], x_lo, snap.L_x)
+        if snap.periodic_y:
+            y_lo = float(af.box[1, 0])
+            index, x_drawn, y_drawn = lees_edwards_images(
+                af.x[rows], af.y[rows], af.radius[rows], x_lo, snap.L_x, y_lo, af.L_y, af.tilt
+            )
+        else:
+            index, x_drawn = periodic_images(af.x[rows], af.radius[rows], x_lo, snap.L_x)
+            y_drawn = af.y[rows[index]]
         k = rows[index]
         disks = EllipseCollection(
             2.0 * af.radius[k],
             2.0 * af.radius[k],
             np.zeros(k.size),
             units="xy",  # widths in data units: each disk is drawn to scale
-            offsets=np.column_stack([x_drawn, af.y[k]]),
+            offsets=np.column_stack([x_drawn, y_drawn]),
             offset_transform=ax.transData,
             edgecolors="0.2",
             linewidths=0.2,
@@ -512,8 +561,12 @@ def snapshot_figure(
         Axes: the panels, then the colour bar.
     """
     L_x = snaps[0].L_x
-    y_lo = min(float(np.min(s.atoms.y - s.atoms.radius)) for s in snaps)
-    y_hi = max(float(np.max(s.atoms.y + s.atoms.radius)) for s in snaps)
+    if snaps[0].periodic_y:  # the periodic box: its images fill the edges
+        y_lo = min(float(s.atoms.box[1, 0]) for s in snaps)
+        y_hi = max(float(s.atoms.box[1, 1]) for s in snaps)
+    else:  # between walls: the packing, wall disks included
+        y_lo = min(float(np.min(s.atoms.y - s.atoms.radius)) for s in snaps)
+        y_hi = max(float(np.max(s.atoms.y + s.atoms.radius)) for s in snaps)
     panel_h = panel_width_in * (y_hi - y_lo) / L_x
     # a fixed layout (inches), so that the points per d_m, and with them the chain widths, are
     # known before drawing
@@ -544,8 +597,10 @@ def snapshot_figure(
     cbar.set_label(f"{QUANTITY_LABELS[snaps[0].quantity]} [{ENERGY_UNIT}]", fontsize=8)
     note = (
         f"contact width proportional to its normal force $f_n$ ({max_width_dm:g} $d_m$ at "
-        f"$f_n$ = {fn_max:.3g} $m_d d_m/\\tau^2$); grey: wall disks"
+        f"$f_n$ = {fn_max:.3g} $m_d d_m/\\tau^2$)"
     )
+    if not snaps[0].periodic_y:
+        note += "; grey: wall disks"
     if snaps[0].quantity == "elastic":
         note += "; white: no contact"
     fig.text(left / width, 0.1 / height, note, fontsize=7)

@@ -250,6 +250,30 @@ def test_contact_segments_across_the_lees_edwards_boundary():
     np.testing.assert_array_equal(walls[0], segments[1])
 
 
+def test_lees_edwards_images_across_both_boundaries():
+    """A disk at the bottom is also drawn above the top, shifted by the tilt and wrapped in x;
+    one in the corner also at the other x edge."""
+    x = np.array([5.0, 0.2, 5.0])
+    y = np.array([0.3, 7.8, 4.0])
+    radius = np.full(3, 0.5)
+    index, x_drawn, y_drawn = snapshot.lees_edwards_images(
+        x, y, radius, x_lo=0.0, L_x=10.0, y_lo=0.0, L_y=8.0, tilt=6.0
+    )
+    drawn = sorted(
+        zip(index.tolist(), np.round(x_drawn, 9).tolist(), np.round(y_drawn, 9).tolist())
+    )
+    assert drawn == sorted(
+        [
+            (0, 5.0, 0.3),
+            (1, 0.2, 7.8),
+            (2, 5.0, 4.0),
+            (0, 1.0, 8.3),  # 5 + 6 wrapped into [0, 10)
+            (1, 4.2, -0.2),  # 0.2 - 6 wrapped
+            (1, 10.2, 7.8),  # the corner disk at the right x edge too
+        ]
+    )
+
+
 def test_an_unknown_quantity_is_refused(sheared_run):
     with pytest.raises(ValueError, match="quantity must be one of"):
         snapshot.analysed_snapshots(sheared_run, quantity="potential")
