@@ -37,8 +37,8 @@ from analysis import rundir
 from simulation import params, runs
 from simulation.config import REPO_ROOT
 from simulation.lammps_runner import resolve_executable
+from simulation.progress import LOOP_RE
 
-LOOP_RE = re.compile(r"Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms")
 COMM_RE = re.compile(r"^Comm\s*\|.*\|\s*(\S+)\s*$", re.MULTILINE)
 COUNT_RE = r"^{}:\s+(\S+) ave\s+(\S+) max\s+(\S+) min"
 GHOST_CUTOFF_RE = re.compile(r"ghost atom cutoff = (\S+)")

@@ -8,22 +8,152 @@ faster one), so the longest chain bounds the wall time from below however many
 cores there are.  ``python -m simulation.cost config/paper.yaml`` prints the
 table, the total, the longest chain and a greedy schedule of the runs on
 ``--cores`` (:func:`makespan`), also with every run on 2 MPI ranks when
-``--mpi-speedup`` gives their measured speed; ``--rate`` is the measured LAMMPS
-throughput in atom-steps per second per core (``docs/performance.md``).
+``--mpi-speedup`` gives their measured speed.
+
+Seconds come from a :class:`Throughput`: by default one LAMMPS rate for every run
+(``--rate``, atom-steps per second per core), or, with ``--calibrate RESULTS``, the
+rates a finished study measured on this machine (:func:`calibrate`): one per volume
+fraction (a denser packing has more contacts per disk, and a step costs up to twice as
+much) and the cost of writing a frame, which dominates the short, fast runs.
 """
 
 from __future__ import annotations
 
 import argparse
+from dataclasses import dataclass
+from pathlib import Path
 
+import numpy as np
 import pandas as pd
+
+from analysis import rundir
 
 from . import params, study
 from .config import load_config
+from .progress import LOOP_RE
 
 #: Serial gran/hooke throughput measured on the benchmark machine [atom-steps/s]
-#: (docs/performance.md); pass --rate for another machine.
+#: (docs/performance.md); pass --rate, or --calibrate, for another machine.
 DEFAULT_RATE = 1.2e7
+#: The ``protocol`` of the runs the cost model covers (``meta.json``).
+SHEAR_PROTOCOLS = ("steady", "sweep")
+#: Volume fractions closer than this are one (the meta's nu carries the packing's roundoff).
+NU_DECIMALS = 6
+
+
+@dataclass(frozen=True)
+class Throughput:
+    """How fast serial shear runs go on one core.
+
+    A run's LAMMPS loop lasts ``atom_steps / rate(nu) + frames * n_flow * s_per_disk_frame``
+    seconds.  Between the volume fractions of ``rate_by_nu`` the time per atom-step
+    (``1 / rate``) is interpolated linearly; beyond them it is held at the nearest one.
+
+    Attributes
+    ----------
+    rate_by_nu : dict
+        {volume fraction: atom-steps per second} (atom-steps counted over the flow disks).
+    s_per_disk_frame : float
+        Seconds of dumping one frame, per flow disk (atoms and contacts) [s].
+    """
+
+    rate_by_nu: dict
+    s_per_disk_frame: float = 0.0
+
+    @classmethod
+    def uniform(cls, rate: float) -> Throughput:
+        """One rate [atom-steps/s] for every run, frames free."""
+        if not rate > 0:
+            raise ValueError(f"rate must be > 0 atom-steps/s, got {rate}")
+        return cls({0.0: float(rate)})
+
+    def seconds(self, costs: pd.DataFrame) -> pd.Series:
+        """Loop seconds of each run of ``costs`` (:func:`run_costs`'s columns)."""
+        nus = sorted(self.rate_by_nu)
+        per_atom_step = np.interp(
+            costs["nu"].to_numpy(float), nus, [1.0 / self.rate_by_nu[nu] for nu in nus]
+        )
+        frames = costs["frames"] * costs["n_flow"] * self.s_per_disk_frame
+        return costs["atom_steps"] * per_atom_step + frames
+
+
+def _seconds(costs: pd.DataFrame, rate: float | Throughput) -> pd.Series:
+    """Loop seconds of each run, indexed by its path."""
+    if isinstance(rate, Throughput):
+        seconds = rate.seconds(costs)
+    else:
+        seconds = costs["atom_steps"] / rate
+    return pd.Series(seconds.to_numpy(float), index=costs["path"])
+
+
+def measured_runs(results: str | Path) -> pd.DataFrame:
+    """The serial shear runs finished under ``results`` (a study's results directory).
+
+    One row per run directory with a ``meta.json`` of a shear protocol
+    (:data:`SHEAR_PROTOCOLS`), one rank, and a LAMMPS log: path (relative to
+    ``results``), nu, v_wall, n_flow, frames, steps, atom_steps and loop_s, the LAMMPS
+    loop time summed over the log's runs.  A resumed run's log holds the steps since the
+    resume, and its frames are counted in proportion.
+    """
+    results = Path(results)
+    if not results.is_dir():
+        raise FileNotFoundError(f"no results directory {results}")
+    rows = []
+    for meta_path in sorted(results.rglob(rundir.META)):
+        run_dir = meta_path.parent
+        meta = rundir.read_meta(run_dir)
+        log_path = run_dir / rundir.LOG
+        if meta.get("protocol") not in SHEAR_PROTOCOLS or meta.get("ranks", 1) != 1:
+            continue
+        if not log_path.exists():
+            continue
+        loops = LOOP_RE.findall(log_path.read_text(errors="replace"))
+        seconds = sum(float(loop[0]) for loop in loops)
+        steps = sum(int(loop[2]) for loop in loops)
+        if steps == 0 or seconds <= 0:
+            continue
+        rows.append(
+            {
+                "path": run_dir.relative_to(results).as_posix(),
+                "nu": round(float(meta["nu"]), NU_DECIMALS),
+                "v_wall": meta["v_wall"],
+                "n_flow": meta["n_flow"],
+                "frames": meta["n_frames"] * steps / meta["n_steps"],
+                "steps": steps,
+                "atom_steps": steps * meta["n_flow"],
+                "loop_s": seconds,
+            }
+        )
+    return pd.DataFrame(rows)
+
+
+def calibrate(measured: pd.DataFrame) -> Throughput:
+    """The :class:`Throughput` that fits measured runs (:func:`measured_runs`) best.
+
+    Least squares in the relative error of every run's loop time, with one time per
+    atom-step for each volume fraction and one frame cost for all.  When the runs cannot
+    separate the two (every run dumps at the same interval) or the fitted frame cost is
+    negative (noise), the frames are taken as free and each volume fraction gets the rate
+    of its runs together (their atom-steps over their seconds).
+    """
+    if measured.empty:
+        raise ValueError("no finished serial shear runs to calibrate the cost model on")
+    nus = sorted(measured["nu"].unique())
+    design = np.zeros((len(measured), len(nus) + 1))
+    for row, nu in enumerate(measured["nu"]):
+        design[row, nus.index(nu)] = measured["atom_steps"].iloc[row]
+    design[:, -1] = measured["frames"] * measured["n_flow"]
+    weighted = design / measured["loop_s"].to_numpy(float)[:, None]
+    # unit columns: atom-steps (1e8) and disk-frames (1e4) apart, the rank test would see
+    # roundoff in the small column as independence
+    scale = np.linalg.norm(weighted, axis=0)
+    if np.all(scale > 0) and np.linalg.matrix_rank(weighted / scale) == design.shape[1]:
+        coef, *_ = np.linalg.lstsq(weighted / scale, np.ones(len(measured)), rcond=None)
+        coef = coef / scale
+        if coef[-1] >= 0 and np.all(coef[:-1] > 0):
+            return Throughput({nu: 1.0 / c for nu, c in zip(nus, coef[:-1])}, float(coef[-1]))
+    totals = measured.groupby("nu")[["atom_steps", "loop_s"]].sum()
+    return Throughput((totals["atom_steps"] / totals["loop_s"]).to_dict())
 
 
 def run_costs(cfg: dict) -> pd.DataFrame:
@@ -64,17 +194,23 @@ def run_costs(cfg: dict) -> pd.DataFrame:
                 "time": length.n_steps * contact.dt,
                 "steps": length.n_steps,
                 "atom_steps": length.n_steps * cfg["system"]["n_flow"],
+                "n_flow": cfg["system"]["n_flow"],
+                "frames": length.n_frames,
             }
         )
     return pd.DataFrame(rows)
 
 
-def summary(costs: pd.DataFrame, rate: float = DEFAULT_RATE, cores: int = 2) -> dict:
-    """Total core-seconds, the longest chain and a wall-time estimate on ``cores`` cores."""
+def summary(costs: pd.DataFrame, rate: float | Throughput = DEFAULT_RATE, cores: int = 2) -> dict:
+    """Total core-seconds, the longest chain and a wall-time estimate on ``cores`` cores.
+
+    ``rate`` is atom-steps per second for every run, or a :class:`Throughput`.
+    """
     if costs.empty:
         return {"runs": 0, "core_seconds": 0.0, "longest_chain_s": 0.0, "wall_estimate_s": 0.0}
-    per_chain = costs.groupby("chain")["atom_steps"].sum() / rate
-    total = float(costs["atom_steps"].sum() / rate)
+    seconds = _seconds(costs, rate)
+    per_chain = seconds.groupby(costs.set_index("path")["chain"]).sum()
+    total = float(seconds.sum())
     return {
         "runs": len(costs),
         "core_seconds": total,
@@ -84,7 +220,13 @@ def summary(costs: pd.DataFrame, rate: float = DEFAULT_RATE, cores: int = 2) -> 
     }
 
 
-def makespan(costs: pd.DataFrame, rate: float, cores: int, ranks: int = 1, speedup: float = 1.0):
+def makespan(
+    costs: pd.DataFrame,
+    rate: float | Throughput,
+    cores: int,
+    ranks: int = 1,
+    speedup: float = 1.0,
+) -> float:
     """Wall time of the shear runs on ``cores`` cores, each run on ``ranks`` ranks [s].
 
     A greedy list schedule, as a workflow manager would run the plan: whenever ``ranks``
@@ -95,7 +237,7 @@ def makespan(costs: pd.DataFrame, rate: float, cores: int, ranks: int = 1, speed
     """
     if costs.empty:
         return 0.0
-    seconds = costs.set_index("path")["atom_steps"] / rate / (speedup if ranks > 1 else 1.0)
+    seconds = _seconds(costs, rate) / (speedup if ranks > 1 else 1.0)
     previous = costs.set_index("path")["previous"]
     below = {}  # wall time of a run and every run that waits for it (its chain's rest)
     for path in reversed(costs["path"].tolist()):  # a ladder lists its rungs fastest first
@@ -125,6 +267,13 @@ def main(argv=None) -> None:
     ap.add_argument(
         "--rate", type=float, default=DEFAULT_RATE, help="LAMMPS throughput per core [atom-steps/s]"
     )
+    ap.add_argument(
+        "--calibrate",
+        nargs="+",
+        metavar="RESULTS",
+        help="results directories of finished studies (e.g. results/quick): fit the rates "
+        "per volume fraction and the frame cost to their serial shear runs (replaces --rate)",
+    )
     ap.add_argument("--cores", type=int, default=2)
     ap.add_argument(
         "--mpi-speedup",
@@ -137,17 +286,34 @@ def main(argv=None) -> None:
     costs = run_costs(load_config(args.config))
     with pd.option_context("display.width", 200, "display.max_rows", 500):
         print(costs.drop(columns=["chain", "previous"]).to_string(index=False, float_format="%.4g"))
-    s = summary(costs, args.rate, args.cores)
+    throughput = Throughput.uniform(args.rate)
+    if args.calibrate:
+        measured = pd.concat([measured_runs(r) for r in args.calibrate], ignore_index=True)
+        throughput = calibrate(measured)
+        print(f"\ncalibrated on {len(measured)} serial shear runs of {' '.join(args.calibrate)}:")
+        for nu, rate in sorted(throughput.rate_by_nu.items()):
+            print(f"  nu = {nu:g}: {rate:.3g} atom-steps/s")
+        print(f"  a frame: {throughput.s_per_disk_frame:.3g} s per flow disk")
+        model = throughput.seconds(measured)
+        print(
+            f"  their loops: {measured['loop_s'].sum() / 60:.1f} core-min measured, "
+            f"{model.sum() / 60:.1f} modelled (largest misfit of a run: "
+            f"{(model / measured['loop_s'] - 1).abs().max():.0%})"
+        )
+    rate_text = (
+        "the calibrated rates" if args.calibrate else f"{args.rate:.3g} atom-steps/s"
+    )
+    s = summary(costs, throughput, args.cores)
     print(
         f"\n{s['runs']} shear runs, {s['core_seconds'] / 60:.1f} core-minutes at "
-        f"{args.rate:.3g} atom-steps/s; longest chain {s.get('longest_chain', '-')}: "
+        f"{rate_text}; longest chain {s.get('longest_chain', '-')}: "
         f"{s['longest_chain_s'] / 60:.1f} min; at least {s['wall_estimate_s'] / 60:.1f} min "
         f"on {args.cores} cores (shear runs only)"
     )
-    serial = makespan(costs, args.rate, args.cores)
+    serial = makespan(costs, throughput, args.cores)
     print(f"greedy schedule, serial runs: {serial / 60:.1f} min on {args.cores} cores")
     if args.mpi_speedup:
-        parallel = makespan(costs, args.rate, args.cores, ranks=2, speedup=args.mpi_speedup)
+        parallel = makespan(costs, throughput, args.cores, ranks=2, speedup=args.mpi_speedup)
         print(
             f"greedy schedule, every run on 2 ranks ({args.mpi_speedup:g}x): "
             f"{parallel / 60:.1f} min on {args.cores} cores"

@@ -20,7 +20,11 @@ from collections.abc import Callable
 DEFAULT_INTERVAL = 30.0
 
 _RUN_RE = re.compile(r"^\s*run\s+(\d+)(\s+upto)?\b")
-_LOOP_RE = re.compile(r"^Loop time of (\S+) on (\d+) procs for (\d+) steps")
+#: The line that ends a LAMMPS run: loop seconds, ranks, steps, atoms (also read by
+#: ``simulation.cost`` and the benchmarks).
+LOOP_RE = re.compile(
+    r"^Loop time of (\S+) on (\d+) procs for (\d+) steps with (\d+) atoms", re.MULTILINE
+)
 
 
 def format_duration(seconds: float) -> str:
@@ -80,7 +84,7 @@ class ProgressReporter:
         if words[:1] == ["Step"]:
             self._columns = words
             return
-        if match := _LOOP_RE.match(line):
+        if match := LOOP_RE.match(line):
             self._end(float(match.group(1)), int(match.group(3)))
             return
         if self._columns and len(words) == len(self._columns) and words[0].isdigit():

@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import pandas as pd
 import pytest
+from conftest import TINY_CONFIG
 
+from analysis import rundir
 from simulation import cost
+from simulation.config import load_config
 
 RATE = 1.0  # atom-steps per second: a run's atom_steps are its seconds
 
@@ -42,3 +45,64 @@ def test_ladder_rungs_name_the_run_they_continue(default_config):
     ladder = costs[costs["start"] == "ladder"]
     assert not ladder.empty and ladder["previous"].isin(costs["path"]).all()
     assert costs.loc[costs["start"] == "rest", "previous"].isna().all()
+
+
+def _runs(rows: list[tuple[float, float, float, float]]) -> pd.DataFrame:
+    """Runs as (nu, atom_steps, frames, loop_s), 100 flow disks each."""
+    return pd.DataFrame(
+        [
+            {"path": f"r{i}", "nu": nu, "atom_steps": a, "frames": f, "n_flow": 100, "loop_s": s}
+            for i, (nu, a, f, s) in enumerate(rows)
+        ]
+    )
+
+
+def test_throughput_interpolates_the_time_per_atom_step_and_adds_the_frames():
+    tp = cost.Throughput({0.80: 2.0e7, 0.86: 1.0e7}, s_per_disk_frame=1e-5)
+    runs = _runs([(0.80, 2e8, 0, 0), (0.83, 3e8, 50, 0), (0.90, 1e8, 0, 0), (0.70, 4e7, 0, 0)])
+    # by hand: 2e8 / 2e7 = 10 s; at 0.83, halfway: (0.5e-7 + 1e-7) / 2 = 0.75e-7 s per
+    # atom-step, 22.5 s, plus 50 frames * 100 disks * 1e-5 s = 0.05 s; beyond the ends the
+    # nearest rate: 1e8 / 1e7 = 10 s and 4e7 / 2e7 = 2 s
+    assert tp.seconds(runs).tolist() == pytest.approx([10.0, 22.55, 10.0, 2.0])
+    assert cost.Throughput.uniform(4.0).seconds(runs).tolist() == pytest.approx(
+        [5e7, 7.5e7, 2.5e7, 1e7]
+    )
+    with pytest.raises(ValueError, match="rate must be > 0"):
+        cost.Throughput.uniform(0.0)
+
+
+def test_calibration_recovers_the_rates_and_the_frame_cost():
+    true = cost.Throughput({0.80: 2.5e7, 0.86: 1.2e7}, s_per_disk_frame=2e-5)
+    runs = _runs([(0.80, 1e9, 100, 0), (0.80, 1e8, 100, 0), (0.86, 5e8, 100, 0), (0.86, 5e7, 50, 0)])
+    runs["loop_s"] = true.seconds(runs)
+    fit = cost.calibrate(runs)
+    assert fit.rate_by_nu == pytest.approx(true.rate_by_nu, rel=1e-9)
+    assert fit.s_per_disk_frame == pytest.approx(2e-5, rel=1e-9)
+
+
+def test_calibration_without_a_frame_signal_takes_each_fraction_s_runs_together():
+    """Every run dumps at the same interval: the frame cost cannot be told from the steps."""
+    runs = _runs([(0.80, 1e9, 100, 60.0), (0.80, 2e9, 200, 100.0), (0.86, 1e9, 100, 80.0)])
+    fit = cost.calibrate(runs)
+    assert fit.s_per_disk_frame == 0.0
+    assert fit.rate_by_nu == pytest.approx({0.80: 3e9 / 160.0, 0.86: 1e9 / 80.0})
+    with pytest.raises(ValueError, match="no finished serial shear runs"):
+        cost.calibrate(runs.iloc[:0])
+
+
+def test_a_finished_study_calibrates_the_model_of_its_own_config(tiny_study, capsys):
+    """The runs found are the plan's shear runs, with the steps their meta.json records."""
+    cfg = load_config(TINY_CONFIG)
+    results = tiny_study / "results" / cfg["study"]
+    measured = cost.measured_runs(results)
+    assert set(measured["path"]) == set(cost.run_costs(cfg)["path"])
+    for row in measured.itertuples():
+        meta = rundir.read_meta(results / row.path)
+        assert row.steps == meta["n_steps"] and row.frames == meta["n_frames"]
+        assert row.atom_steps == row.steps * meta["n_flow"] and row.loop_s > 0
+    cost.main([str(TINY_CONFIG), "--calibrate", str(results)])
+    out = capsys.readouterr().out
+    assert f"calibrated on {len(measured)} serial shear runs" in out
+    assert "at the calibrated rates" in out
+    with pytest.raises(FileNotFoundError, match="no results directory"):
+        cost.measured_runs(tiny_study / "no_such_results")
