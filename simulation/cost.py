@@ -37,7 +37,8 @@ from .progress import LOOP_RE
 DEFAULT_RATE = 1.2e7
 #: The ``protocol`` of the runs the cost model covers (``meta.json``).
 SHEAR_PROTOCOLS = ("steady", "sweep")
-#: Volume fractions closer than this are one (the meta's nu carries the packing's roundoff).
+#: Decimals a run's nu is rounded to, so that the runs of one volume fraction group together
+#: (the nu in meta.json carries the packing's roundoff, e.g. 0.799999999999998).
 NU_DECIMALS = 6
 
 
