@@ -301,9 +301,7 @@ def main(argv=None) -> None:
             f"{model.sum() / 60:.1f} modelled (largest misfit of a run: "
             f"{(model / measured['loop_s'] - 1).abs().max():.0%})"
         )
-    rate_text = (
-        "the calibrated rates" if args.calibrate else f"{args.rate:.3g} atom-steps/s"
-    )
+    rate_text = "the calibrated rates" if args.calibrate else f"{args.rate:.3g} atom-steps/s"
     s = summary(costs, throughput, args.cores)
     print(
         f"\n{s['runs']} shear runs, {s['core_seconds'] / 60:.1f} core-minutes at "

@@ -73,7 +73,9 @@ def test_throughput_interpolates_the_time_per_atom_step_and_adds_the_frames():
 
 def test_calibration_recovers_the_rates_and_the_frame_cost():
     true = cost.Throughput({0.80: 2.5e7, 0.86: 1.2e7}, s_per_disk_frame=2e-5)
-    runs = _runs([(0.80, 1e9, 100, 0), (0.80, 1e8, 100, 0), (0.86, 5e8, 100, 0), (0.86, 5e7, 50, 0)])
+    runs = _runs(
+        [(0.80, 1e9, 100, 0), (0.80, 1e8, 100, 0), (0.86, 5e8, 100, 0), (0.86, 5e7, 50, 0)]
+    )
     runs["loop_s"] = true.seconds(runs)
     fit = cost.calibrate(runs)
     assert fit.rate_by_nu == pytest.approx(true.rate_by_nu, rel=1e-9)
