@@ -35,6 +35,8 @@ from .progress import LOOP_RE
 #: Serial gran/hooke throughput measured on the benchmark machine [atom-steps/s]
 #: (docs/performance.md); pass --rate, or --calibrate, for another machine.
 DEFAULT_RATE = 1.2e7
+#: Atom-steps per unit of a Snakemake job priority (:func:`job_priorities`).
+PRIORITY_UNIT = 1e6
 #: The ``protocol`` of the runs the cost model covers (``meta.json``).
 SHEAR_PROTOCOLS = ("steady", "sweep")
 #: Decimals a run's nu is rounded to, so that the runs of one volume fraction group together
@@ -221,6 +223,54 @@ def summary(costs: pd.DataFrame, rate: float | Throughput = DEFAULT_RATE, cores:
     }
 
 
+def chain_seconds(costs: pd.DataFrame, rate: float | Throughput) -> pd.Series:
+    """Seconds of each run and of the longest chain of runs that wait for it, by path.
+
+    The critical path below a run: its own seconds plus the largest ``chain_seconds`` of
+    the runs that start from its final state (a ladder's next slower rung).  ``rate`` as in
+    :func:`summary`; with ``rate = 1`` the values are atom-steps.
+    """
+    seconds = _seconds(costs, rate)
+    previous = costs.set_index("path")["previous"]
+    below = {}
+    for path in reversed(costs["path"].tolist()):  # a ladder lists its rungs fastest first
+        below[path] = seconds[path] + max(
+            (below[c] for c in previous.index[previous == path]), default=0.0
+        )
+    return pd.Series(below).reindex(costs["path"])
+
+
+def job_priorities(cfg: dict) -> dict[str, float]:
+    """Snakemake priority of every shear run and ramp of a validated config, by run path.
+
+    The priority is the work of the longest chain a run starts (:func:`chain_seconds`), in
+    millions of atom-steps (:data:`PRIORITY_UNIT`), so that of the runs ready at a time the
+    scheduler starts the one with the most work waiting behind it: a ladder's slow rungs
+    then do not trail alone on one core at the end of a study while the other idles.  A
+    ramp is a chain of one run.  Atom-steps, not seconds, so that the order needs no
+    measured rate.
+    """
+    costs = run_costs(cfg)
+    out = {}
+    if not costs.empty:
+        out = (chain_seconds(costs, 1.0) / PRIORITY_UNIT).to_dict()
+    contact = params.ContactModel.from_config(cfg["contact"])
+    n_flow, ramp, output = cfg["system"]["n_flow"], cfg["ramp"], cfg["output"]
+    for run in study.plan(cfg).ramps:
+        H = params.packing(cfg["system"], run.nu_start).H_nominal
+        length = params.run_length(
+            contact,
+            run.v_wall,
+            H,
+            run.v_wall * ramp["time"] / H,
+            ramp["time"],
+            output["frames"],
+            output["min_sample_tc"],
+        )
+        out[run.path] = length.n_steps * n_flow / PRIORITY_UNIT
+    return out
+
+
 def makespan(
     costs: pd.DataFrame,
     rate: float | Throughput,
@@ -238,13 +288,10 @@ def makespan(
     """
     if costs.empty:
         return 0.0
-    seconds = _seconds(costs, rate) / (speedup if ranks > 1 else 1.0)
+    factor = speedup if ranks > 1 else 1.0
+    seconds = _seconds(costs, rate) / factor
+    below = (chain_seconds(costs, rate) / factor).to_dict()
     previous = costs.set_index("path")["previous"]
-    below = {}  # wall time of a run and every run that waits for it (its chain's rest)
-    for path in reversed(costs["path"].tolist()):  # a ladder lists its rungs fastest first
-        below[path] = seconds[path] + max(
-            (below[c] for c in previous.index[previous == path]), default=0.0
-        )
     lanes = max(1, cores // ranks)
     now, running, done = 0.0, [], set()
     waiting = set(costs["path"])

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import re
+
 import pandas as pd
 import pytest
-from conftest import TINY_CONFIG
+from conftest import TINY_CONFIG, run_snakemake
 
 from analysis import rundir
-from simulation import cost
+from simulation import cost, params, study
 from simulation.config import load_config
 
 RATE = 1.0  # atom-steps per second: a run's atom_steps are its seconds
@@ -108,3 +110,49 @@ def test_a_finished_study_calibrates_the_model_of_its_own_config(tiny_study, cap
     assert "at the calibrated rates" in out
     with pytest.raises(FileNotFoundError, match="no results directory"):
         cost.measured_runs(tiny_study / "no_such_results")
+
+
+def test_chain_seconds_are_a_run_and_the_longest_chain_behind_it():
+    costs = _costs([("a1", None, 1.0), ("a2", "a1", 2.0), ("a3", "a2", 10.0), ("b1", None, 4.0)])
+    # by hand: a3 10, a2 2 + 10, a1 1 + 12; b1 has no successor
+    assert cost.chain_seconds(costs, RATE).to_dict() == {
+        "a1": 13.0,
+        "a2": 12.0,
+        "a3": 10.0,
+        "b1": 4.0,
+    }
+
+
+def test_job_priorities_put_the_longest_chain_first(default_config):
+    """Every rung outranks the slower rungs after it; the ramp is a chain of one run."""
+    priorities = cost.job_priorities(default_config)
+    costs = cost.run_costs(default_config)
+    plan = study.plan(default_config)
+    assert set(priorities) == set(costs["path"]) | {r.path for r in plan.ramps}
+    for row in costs.dropna(subset=["previous"]).itertuples():
+        assert priorities[row.previous] > priorities[row.path]
+    first_rungs = costs.loc[costs["previous"].isna(), "path"]
+    longest = max(first_rungs, key=priorities.get)
+    chain = costs.loc[costs["chain"] == longest]
+    assert priorities[longest] == pytest.approx(chain["atom_steps"].sum() / cost.PRIORITY_UNIT)
+    ramp = plan.ramps[0]
+    contact = params.ContactModel.from_config(default_config["contact"])
+    steps = default_config["ramp"]["time"] / contact.dt
+    assert priorities[ramp.path] * cost.PRIORITY_UNIT == pytest.approx(
+        steps * default_config["system"]["n_flow"], rel=1e-3
+    )
+
+
+def test_the_workflow_gives_its_lammps_jobs_these_priorities(tmp_path):
+    """Snakemake's dry run lists the priority of every shear and ramp job."""
+    proc = run_snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(TINY_CONFIG))
+    shown = {}
+    for block in proc.stdout.split("\n\n"):
+        out = re.search(r"output: results/[^/]+/(\S+)/meta\.json", block)
+        prio = re.search(r"priority: (\S+)", block)
+        if re.search(r"^(?:local)?rule (shear|ramp):", block, re.MULTILINE) and out:
+            shown[out.group(1)] = float(prio.group(1)) if prio else 0.0
+    expected = cost.job_priorities(load_config(TINY_CONFIG))
+    assert shown.keys() == expected.keys()
+    for path, value in expected.items():
+        assert shown[path] == pytest.approx(value, rel=1e-3)

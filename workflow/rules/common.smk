@@ -2,12 +2,15 @@
 # Paths name their parameters: results/<study>/<protocol>/nu~<nu>/v~<v>/seed~<seed>/
 import json
 
-from simulation import provenance, study
+from simulation import cost, provenance, study
 
 STUDY = config["study"]
 RESULTS = f"results/{STUDY}"
 SEEDS = config["seeds"]
 PLAN = study.plan(config)
+# Job priorities: the work of the longest chain of runs each LAMMPS run starts, so that the
+# scheduler runs the critical path first (simulation.cost.job_priorities).
+JOB_PRIORITY = cost.job_priorities(config)
 
 # An edit reruns what it affects (the `params` rerun trigger compares these digests with the
 # ones recorded with each job's outputs): a template or a config value a LAMMPS stage is run
