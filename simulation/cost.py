@@ -241,22 +241,26 @@ def chain_seconds(costs: pd.DataFrame, rate: float | Throughput) -> pd.Series:
 
 
 def job_priorities(cfg: dict) -> dict[str, float]:
-    """Snakemake priority of every shear run and ramp of a validated config, by run path.
+    """Snakemake priority of every shear run, ramp and packing of a config, by run path.
 
     The priority is the work of the longest chain a run starts (:func:`chain_seconds`), in
     millions of atom-steps (:data:`PRIORITY_UNIT`), so that of the runs ready at a time the
     scheduler starts the one with the most work waiting behind it: a ladder's slow rungs
     then do not trail alone on one core at the end of a study while the other idles.  A
-    ramp is a chain of one run.  Atom-steps, not seconds, so that the order needs no
+    ramp is a chain of one run.  A packing (``prepare/...``) gets the largest priority of
+    the runs that start from it: Snakemake does not pass a job's priority on to the jobs it
+    waits for, and a packing left at priority 0 would start only once no run is ready,
+    holding back the chains it starts.  Atom-steps, not seconds, so that the order needs no
     measured rate.
     """
+    plan = study.plan(cfg)
     costs = run_costs(cfg)
     out = {}
     if not costs.empty:
         out = (chain_seconds(costs, 1.0) / PRIORITY_UNIT).to_dict()
     contact = params.ContactModel.from_config(cfg["contact"])
     n_flow, ramp, output = cfg["system"]["n_flow"], cfg["ramp"], cfg["output"]
-    for run in study.plan(cfg).ramps:
+    for run in plan.ramps:
         H = params.packing(cfg["system"], run.nu_start).H_nominal
         length = params.run_length(
             contact,
@@ -268,6 +272,10 @@ def job_priorities(cfg: dict) -> dict[str, float]:
             output["min_sample_tc"],
         )
         out[run.path] = length.n_steps * n_flow / PRIORITY_UNIT
+    starts = [(r.start_path, r.path) for r in plan.shear_runs if r.previous is None]
+    starts += [(study.packing_path(r.nu_start, r.seed), r.path) for r in plan.ramps]
+    for packing, run_path in starts:
+        out[packing] = max(out.get(packing, 0.0), out[run_path])
     return out
 
 
@@ -283,8 +291,9 @@ def makespan(
     A greedy list schedule, as a workflow manager would run the plan: whenever ``ranks``
     cores are free, the ready run with the longest remaining chain below it starts (a rung
     is ready once the next faster rung has finished).  ``speedup`` is the measured speed of a
-    ``ranks``-rank run against a serial one.  This ordering is the best a greedy scheduler
-    does; Snakemake, which does not look at chain lengths, can only be slower.
+    ``ranks``-rank run against a serial one.  The workflow hands Snakemake this order as job
+    priorities (:func:`job_priorities`); Snakemake's own bookkeeping between jobs and the
+    analysis jobs beside the runs come on top.
     """
     if costs.empty:
         return 0.0

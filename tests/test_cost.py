@@ -128,9 +128,13 @@ def test_job_priorities_put_the_longest_chain_first(default_config):
     priorities = cost.job_priorities(default_config)
     costs = cost.run_costs(default_config)
     plan = study.plan(default_config)
-    assert set(priorities) == set(costs["path"]) | {r.path for r in plan.ramps}
+    packings = {study.packing_path(nu, seed) for nu, seed in plan.packings()}
+    assert set(priorities) == set(costs["path"]) | {r.path for r in plan.ramps} | packings
     for row in costs.dropna(subset=["previous"]).itertuples():
         assert priorities[row.previous] > priorities[row.path]
+    # a packing ranks with the most urgent run it starts, which waits for it
+    for run in plan.shear_runs:
+        assert priorities[study.packing_path(run.nu, run.seed)] >= priorities[run.path]
     first_rungs = costs.loc[costs["previous"].isna(), "path"]
     longest = max(first_rungs, key=priorities.get)
     chain = costs.loc[costs["chain"] == longest]
@@ -144,13 +148,13 @@ def test_job_priorities_put_the_longest_chain_first(default_config):
 
 
 def test_the_workflow_gives_its_lammps_jobs_these_priorities(tmp_path):
-    """Snakemake's dry run lists the priority of every shear and ramp job."""
+    """Snakemake's dry run lists the priority of every packing, shear and ramp job."""
     proc = run_snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(TINY_CONFIG))
     shown = {}
     for block in proc.stdout.split("\n\n"):
         out = re.search(r"output: results/[^/]+/(\S+)/meta\.json", block)
         prio = re.search(r"priority: (\S+)", block)
-        if re.search(r"^(?:local)?rule (shear|ramp):", block, re.MULTILINE) and out:
+        if re.search(r"^(?:local)?rule (prepare|shear|ramp):", block, re.MULTILINE) and out:
             shown[out.group(1)] = float(prio.group(1)) if prio else 0.0
     expected = cost.job_priorities(load_config(TINY_CONFIG))
     assert shown.keys() == expected.keys()
