@@ -12,6 +12,14 @@ PLAN = study.plan(config)
 # scheduler runs the critical path first (simulation.cost.job_priorities).
 JOB_PRIORITY = cost.job_priorities(config)
 
+
+def job_priority(run_path):
+    """Snakemake priority of the LAMMPS job writing ``run_path`` (its directory under
+    RESULTS, as in the rule's output); 0 for a run the plan does not hold (a target asked
+    for by hand)."""
+    return JOB_PRIORITY.get(run_path, 0.0)
+
+
 # An edit reruns what it affects (the `params` rerun trigger compares these digests with the
 # ones recorded with each job's outputs): a template or a config value a LAMMPS stage is run
 # with reruns that stage and everything after it; an edit of the analysis package or of the

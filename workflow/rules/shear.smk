@@ -46,7 +46,7 @@ rule shear:
         ),
     log:
         f"{RESULTS}/logs/{{protocol}}/nu~{{nu}}_v~{{v}}_seed~{{seed}}.log",
-    priority: lambda w: JOB_PRIORITY[PLAN.find_shear(w.protocol, w.nu, w.v, w.seed).path]
+    priority: lambda w: job_priority(f"{w.protocol}/nu~{w.nu}/v~{w.v}/seed~{w.seed}")
     threads: lammps_threads()
     resources:
         runtime=240,
@@ -67,7 +67,7 @@ rule ramp:
         inputs=provenance.ramp_inputs(config),
     log:
         f"{RESULTS}/logs/ramp/nu~{{nu_start}}-{{nu_end}}_v~{{v}}_seed~{{seed}}.log",
-    priority: lambda w: JOB_PRIORITY[f"ramp/nu~{w.nu_start}-{w.nu_end}/v~{w.v}/seed~{w.seed}"]
+    priority: lambda w: job_priority(f"ramp/nu~{w.nu_start}-{w.nu_end}/v~{w.v}/seed~{w.seed}")
     threads: lammps_threads()
     resources:
         runtime=240,
