@@ -9,7 +9,7 @@ rule prepare:
         inputs=lambda w: provenance.prepare_inputs(config, float(w.nu), int(w.seed)),
     log:
         f"{RESULTS}/logs/prepare/nu~{{nu}}_seed~{{seed}}.log",
-    priority: lambda w: job_priority(f"prepare/nu~{w.nu}/seed~{w.seed}")
+    priority: lambda w: job_priority(study.packing_path(float(w.nu), int(w.seed)))
     threads: 1
     resources:
         runtime=60,

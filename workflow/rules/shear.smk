@@ -46,7 +46,7 @@ rule shear:
         ),
     log:
         f"{RESULTS}/logs/{{protocol}}/nu~{{nu}}_v~{{v}}_seed~{{seed}}.log",
-    priority: lambda w: job_priority(f"{w.protocol}/nu~{w.nu}/v~{w.v}/seed~{w.seed}")
+    priority: lambda w: job_priority(PLAN.find_shear(w.protocol, w.nu, w.v, w.seed).path)
     threads: lammps_threads()
     resources:
         runtime=240,
