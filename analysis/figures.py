@@ -5,6 +5,11 @@ aggregate rules) and returns a :class:`matplotlib.figure.Figure`;
 :func:`save` writes it.  Energies are per particle in ``m_d (d_m/tau)^2``;
 Figs. 1 and 2 scale them by ``v^2`` as the paper does (the mean disk mass is
 1, so the paper's additional scaling by the mean mass is implicit).
+
+The figures are plain :class:`~matplotlib.figure.Figure` objects, made without
+pyplot: importing this module sets no backend and registers no figure with
+pyplot, so it leaves a notebook's or an application's matplotlib setup alone,
+and a figure nobody holds is freed like any other object.
 """
 
 from __future__ import annotations
@@ -12,26 +17,35 @@ from __future__ import annotations
 from pathlib import Path
 
 import matplotlib
+import numpy as np
+import pandas as pd
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")  # files only; works without a display (clusters, CI)
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-
-from .cells import LEES_EDWARDS, WALLS  # noqa: E402
-from .rundir import atomic_write  # noqa: E402
+from .cells import LEES_EDWARDS, WALLS
+from .rundir import atomic_write
 
 ENERGY_UNIT = r"$m_d (d_m/\tau)^2$"
 
 
-def save(fig, png: str | Path, pdf: str | Path | None = None, dpi: int = 150) -> None:
-    """Write ``fig`` as PNG (and PDF) atomically, so no half-written figure remains."""
+def save(fig: Figure, png: str | Path, pdf: str | Path | None = None, dpi: int = 150) -> None:
+    """Write ``fig`` as PNG (and PDF) atomically, so no half-written figure remains.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure; it needs no backend (``savefig`` picks the renderer of the format).
+    png : str or Path
+        The PNG file.
+    pdf : str or Path, optional
+        The PDF file, if one is wanted.
+    dpi : int
+        Resolution of the PNG.
+    """
     for path in (png, pdf):
         if path is None:
             continue
         with atomic_write(path, "wb") as fh:
             fig.savefig(fh, format=Path(path).suffix.lstrip("."), dpi=dpi, bbox_inches="tight")
-    plt.close(fig)
 
 
 def _steady_mask(grp: pd.DataFrame) -> np.ndarray:
@@ -86,13 +100,8 @@ def _panels_per_nu(df: pd.DataFrame, what: str, width: float, height: float, sha
     With no data, one panel saying so and an empty list of nu.
     """
     nus = sorted(_nu_label(df).unique()) if not df.empty else []
-    fig, axes = plt.subplots(
-        1,
-        max(1, len(nus)),
-        figsize=(width * max(1, len(nus)), height),
-        sharey=sharey,
-        squeeze=False,
-    )
+    fig = Figure(figsize=(width * max(1, len(nus)), height))
+    axes = fig.subplots(1, max(1, len(nus)), sharey=sharey, squeeze=False)
     if not nus:
         _empty(axes[0][0], what)
     return fig, axes[0], nus
@@ -109,12 +118,13 @@ def fig1_profiles(profiles: pd.DataFrame, geometry: str = WALLS):
         The study's geometry: in the Lees-Edwards box y is measured from the top of the
         box, which moves at the shear speed but is no wall.
     """
-    fig, axes = plt.subplots(1, 2, figsize=(9, 3.8), sharex=True)
+    fig = Figure(figsize=(9, 3.8))
+    axes = fig.subplots(1, 2, sharex=True)
     if profiles.empty:
         for ax in axes:
             _empty(ax, "ramp profiles")
         return fig
-    colors = plt.cm.viridis(np.linspace(0, 0.9, profiles["nu_bin"].nunique()))
+    colors = matplotlib.colormaps["viridis"](np.linspace(0, 0.9, profiles["nu_bin"].nunique()))
     for color, (nu, grp) in zip(colors, profiles.groupby("nu_bin")):
         grp = grp.sort_values("y_from_top")
         for ax, col, marker in ((axes[0], "E_e", "o-"), (axes[1], "T_k", "s-")):
@@ -292,7 +302,8 @@ def energy_distributions(dist: pd.DataFrame):
     dist : DataFrame
         Columns ``nu, kind ('kinetic' or 'elastic'), bin_lo, bin_hi, pdf``.
     """
-    fig, axes = plt.subplots(1, 2, figsize=(9, 3.8))
+    fig = Figure(figsize=(9, 3.8))
+    axes = fig.subplots(1, 2)
     if dist.empty:
         for ax in axes:
             _empty(ax, "energy distributions")
@@ -321,7 +332,7 @@ PROTOCOL_MARKERS = {"steady": "s", "sweep": "o"}
 
 def _scatter_runs(ax, runs: pd.DataFrame, x: str, y, yerr=None, xerr=None) -> None:
     """One point per run, coloured by nu, marked by protocol; unsteady runs open."""
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    colours = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
     nus = sorted(_nu_label(runs).unique())
     for k, nu in enumerate(nus):
         for protocol, marker in PROTOCOL_MARKERS.items():
@@ -357,7 +368,8 @@ def elastic_kinetic_ratio(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame):
         System rows with ``R_E, E_e, T_k, nu, protocol, steady`` and ``*_err``.
     """
     runs = _runs_of(steady_runs, sweep_runs)
-    fig, ax = plt.subplots(figsize=(6.8, 4.2), layout="constrained")
+    fig = Figure(figsize=(6.8, 4.2), layout="constrained")
+    ax = fig.subplots()
     if runs.empty:
         _empty(ax, "runs with stress columns")
         return fig
@@ -389,7 +401,8 @@ def rheology(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame):
         System rows with ``I, mu_eff, nu_measured, T_g, P, nu, protocol, steady``.
     """
     runs = _runs_of(steady_runs, sweep_runs)
-    fig, axes = plt.subplots(1, 3, figsize=(14, 3.9), layout="constrained")
+    fig = Figure(figsize=(14, 3.9), layout="constrained")
+    axes = fig.subplots(1, 3)
     if runs.empty:
         for ax in axes:
             _empty(ax, "runs with stress columns")
@@ -423,14 +436,8 @@ def heat_profiles(profiles: pd.DataFrame):
         :func:`analysis.aggregate.heat_profiles`.
     """
     nus = sorted(_nu_label(profiles).unique()) if not profiles.empty else []
-    fig, axes = plt.subplots(
-        2,
-        max(1, len(nus)),
-        figsize=(4.0 * max(1, len(nus)), 6.4),
-        squeeze=False,
-        sharex="col",
-        layout="constrained",
-    )
+    fig = Figure(figsize=(4.0 * max(1, len(nus)), 6.4), layout="constrained")
+    axes = fig.subplots(2, max(1, len(nus)), squeeze=False, sharex="col")
     if not nus:
         _empty(axes[0][0], "steady runs with heat fluxes")
         _empty(axes[1][0], "steady runs with heat fluxes")
