@@ -23,6 +23,7 @@ from matplotlib.figure import Figure
 
 from .cells import LEES_EDWARDS, WALLS
 from .rundir import atomic_write
+from .studytables import nominal_nu
 
 ENERGY_UNIT = r"$m_d (d_m/\tau)^2$"
 
@@ -84,22 +85,12 @@ def _empty(ax, what: str) -> None:
     ax.text(0.5, 0.5, f"no {what} in this study", ha="center", va="center", transform=ax.transAxes)
 
 
-#: Decimals a volume fraction is compared with: the packings of different seeds hit the same
-#: nu only to round-off, and averages over seeds differ in the last digits.
-NU_DECIMALS = 4
-
-
-def _nu_label(df: pd.DataFrame) -> pd.Series:
-    """The nominal volume fraction of each row (``nu`` rounded to :data:`NU_DECIMALS`)."""
-    return df["nu"].round(NU_DECIMALS)
-
-
 def _panels_per_nu(df: pd.DataFrame, what: str, width: float, height: float, sharey: bool = False):
     """One panel per volume fraction in ``df['nu']``: (figure, axes, sorted nu values).
 
     With no data, one panel saying so and an empty list of nu.
     """
-    nus = sorted(_nu_label(df).unique()) if not df.empty else []
+    nus = sorted(nominal_nu(df).unique()) if not df.empty else []
     fig = Figure(figsize=(width * max(1, len(nus)), height))
     axes = fig.subplots(1, max(1, len(nus)), sharey=sharey, squeeze=False)
     if not nus:
@@ -160,7 +151,7 @@ def fig2_timeseries(series: pd.DataFrame):
     if not nus:
         return fig
     for ax, nu in zip(axes, nus):
-        grp = series[_nu_label(series) == nu].sort_values("crossings")
+        grp = series[nominal_nu(series) == nu].sort_values("crossings")
         v2 = grp["v_wall"].to_numpy() ** 2
         ax.semilogy(grp["crossings"], grp["T_k"] / v2, "-", label=r"$T_k$")
         ax.semilogy(grp["crossings"], grp["T_e"] / v2, "--", label=r"$T_e$")
@@ -200,7 +191,7 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
     if not nus:
         return fig
     for ax, nu in zip(axes, nus):
-        grp = sweep[_nu_label(sweep) == nu].sort_values("v_wall")
+        grp = sweep[nominal_nu(sweep) == nu].sort_values("v_wall")
         _errorbar_by_steadiness(
             ax,
             grp["U"].to_numpy(),
@@ -212,7 +203,7 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
             "data",
             ms=4,
         )
-        fit = fits[_nu_label(fits) == nu]
+        fit = fits[nominal_nu(fits) == nu]
         if not fit.empty and np.isfinite(fit.iloc[0]["a"]):
             f = fit.iloc[0]
             t_g = np.geomspace(grp["T_g"].min(), grp["T_g"].max(), 50)
@@ -230,8 +221,8 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
         ax.legend(fontsize=7, loc="upper left")
     # inset: U and T_g against ln v for slow shearing at the densest nu
     nu = nus[-1]
-    grp = sweep[_nu_label(sweep) == nu].sort_values("v_wall")
-    fit = fits[_nu_label(fits) == nu]
+    grp = sweep[nominal_nu(sweep) == nu].sort_values("v_wall")
+    fit = fits[nominal_nu(fits) == nu]
     if not fit.empty and np.isfinite(fit.iloc[0]["v_slow_max"]):
         f = fit.iloc[0]
         grp = grp[grp["v_wall"] <= f["v_slow_max"]]
@@ -261,7 +252,7 @@ def fig4_temperatures(sweep: pd.DataFrame):
     if not nus:
         return fig
     for ax, nu in zip(axes, nus):
-        grp = sweep[_nu_label(sweep) == nu].sort_values("v_wall")
+        grp = sweep[nominal_nu(sweep) == nu].sort_values("v_wall")
         steady = _steady_mask(grp)
         for col, marker, label in (
             ("T_g", "o", r"$T_g$"),
@@ -333,10 +324,10 @@ PROTOCOL_MARKERS = {"steady": "s", "sweep": "o"}
 def _scatter_runs(ax, runs: pd.DataFrame, x: str, y, yerr=None, xerr=None) -> None:
     """One point per run, coloured by nu, marked by protocol; unsteady runs open."""
     colours = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
-    nus = sorted(_nu_label(runs).unique())
+    nus = sorted(nominal_nu(runs).unique())
     for k, nu in enumerate(nus):
         for protocol, marker in PROTOCOL_MARKERS.items():
-            sel = (_nu_label(runs) == nu) & (runs["protocol"] == protocol)
+            sel = (nominal_nu(runs) == nu) & (runs["protocol"] == protocol)
             if not sel.any():
                 continue
             grp = runs[sel]
@@ -435,7 +426,7 @@ def heat_profiles(profiles: pd.DataFrame):
     profiles : DataFrame
         :func:`analysis.aggregate.heat_profiles`.
     """
-    nus = sorted(_nu_label(profiles).unique()) if not profiles.empty else []
+    nus = sorted(nominal_nu(profiles).unique()) if not profiles.empty else []
     fig = Figure(figsize=(4.0 * max(1, len(nus)), 6.4), layout="constrained")
     axes = fig.subplots(2, max(1, len(nus)), squeeze=False, sharex="col")
     if not nus:
@@ -444,7 +435,7 @@ def heat_profiles(profiles: pd.DataFrame):
         return fig
     for k, nu in enumerate(nus):
         top, bottom = axes[0][k], axes[1][k]
-        for seed, grp in profiles[_nu_label(profiles) == nu].groupby("seed"):
+        for seed, grp in profiles[nominal_nu(profiles) == nu].groupby("seed"):
             y = grp["y_from_top"]
             for ax, col, fmt in (
                 (top, "T_g", "o-"),

@@ -238,7 +238,7 @@ def test_figures_draw_one_panel_per_nominal_nu():
 
 
 def test_chi2_survival_hand_values():
-    from analysis.reproduction import chi2_survival
+    from analysis.claims import chi2_survival
 
     assert chi2_survival(2.0, 2) == pytest.approx(np.exp(-1.0))  # dof 2: exp(-x/2)
     assert chi2_survival(3.841458820694124, 1) == pytest.approx(0.05, rel=1e-9)

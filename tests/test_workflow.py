@@ -102,7 +102,8 @@ def test_report_has_the_figures(tiny_study):
 
 
 def test_reproduction_report_from_the_tables(tiny_study):
-    from analysis import reproduction
+    from analysis import claims, reproduction
+    from analysis.studytables import StudyTables
 
     results = tiny_study / "results" / load_config(TINY_CONFIG)["study"]
     text = reproduction.report(results, compare=[results])
@@ -113,10 +114,11 @@ def test_reproduction_report_from_the_tables(tiny_study):
         "Main numbers side by side",
     ):
         assert heading in text
-    ratios = reproduction.steady_ratios(results)
+    study = StudyTables(results)
+    ratios = claims.steady_ratios(study)
     assert (ratios["T_e/T_k"] > 0).all()
     # T_m/T_g of both forms at both sweep ends
-    tr = reproduction.temperature_ratios(results)
+    tr = claims.temperature_ratios(study)
     assert len(tr) == 2 and (tr["T_m/T_g (sqrt_ratio)"] > 0).all()
 
 

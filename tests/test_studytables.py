@@ -1,0 +1,60 @@
+"""A study's tables are read once each, and a table the study lacks is an empty frame."""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+from analysis import claims, reproduction, tables
+from analysis.studytables import StudyTables
+
+
+def _runs(protocol: str, nus) -> pd.DataFrame:
+    """System rows of a few made-up runs (enough columns for the steady-run claims)."""
+    n = len(nus)
+    return pd.DataFrame(
+        {
+            "protocol": protocol,
+            "nu": nus,
+            "v_wall": 1.0,
+            "seed": range(1, n + 1),
+            "strain": 4.0,
+            "strain_analysed": 3.0,
+            "T_k": 2.0,
+            "T_e": 1.0,
+            "E_e": 3.0,
+        }
+    )
+
+
+@pytest.fixture
+def study_dir(tmp_path):
+    """A study with steady runs only: no sweep, no ramp, and an empty sweep_runs table."""
+    (tmp_path / "tables").mkdir()
+    # seed averages land on nu to round-off only
+    tables.write_table(_runs("steady", [0.86 + 1e-12, 0.8]), tmp_path / "tables/steady_runs.csv")
+    tables.write_table(pd.DataFrame(), tmp_path / "tables/sweep_runs.csv")
+    return tmp_path
+
+
+def test_each_table_is_read_once(study_dir, monkeypatch):
+    reads = []
+    real = tables.read_table
+    monkeypatch.setattr(tables, "read_table", lambda path: reads.append(path) or real(path))
+    study = StudyTables(study_dir)
+    assert study.steady_runs is study.steady_runs
+    assert len(study.all_runs) == 2  # the empty sweep_runs table adds no rows
+    claims.steady_ratios(study)
+    claims.strains(study)
+    assert sorted(p.name for p in reads) == ["steady_runs.csv", "sweep_runs.csv"]
+
+
+def test_missing_tables_are_empty_and_the_report_still_renders(study_dir):
+    study = StudyTables(str(study_dir))  # a str is taken as a path
+    assert study.results == study_dir and study.name == study_dir.name
+    assert study.sweep.empty and study.ramp_profiles.empty and study.ramp_cells.empty
+    ratios = claims.steady_ratios(study)
+    assert sorted(ratios["nu"]) == [0.8, 0.86]
+    text = reproduction.report(study_dir)
+    assert "| 0.86 | 1 | 4 | 0.5 | 1.5 |" in text
+    assert "## Power-law and ln v fits\n\n(no data)\n" in text
