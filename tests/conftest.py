@@ -1,4 +1,8 @@
-"""Shared fixtures: configs and real (tiny) LAMMPS runs reused across tests."""
+"""Shared fixtures (configs, real tiny LAMMPS runs reused across tests) and the two test tiers.
+
+A test that runs LAMMPS or Snakemake is marked ``slow``; ``pytest -m "not slow"`` runs the rest
+in seconds. A test not marked ``slow`` that starts LAMMPS or Snakemake fails.
+"""
 
 from __future__ import annotations
 
@@ -14,6 +18,78 @@ from simulation import config, runs
 TESTS_DIR = Path(__file__).resolve().parent
 REPO_ROOT = TESTS_DIR.parent
 TINY_CONFIG = TESTS_DIR / "configs" / "tiny.yaml"
+
+#: The fixtures that run LAMMPS or Snakemake. A test that requests one, directly or through
+#: another fixture, is marked ``slow`` at collection (:func:`pytest_collection_modifyitems`);
+#: a new fixture that runs either belongs here (tests/test_tiers.py checks), unless its module
+#: is marked slow as a whole (``pytestmark = pytest.mark.slow``).
+LAMMPS_FIXTURES = frozenset(
+    {
+        # this file
+        "prepared_packing",
+        "sheared_run",
+        "mechanics_run",
+        "ramp_run",
+        "tiny_study",
+        # one test module each
+        "ladder",  # test_ladder.py
+        "le_packing",  # test_lees_edwards.py
+        "le_run",  # test_lees_edwards.py
+        "le_ramp",  # test_lees_edwards.py
+        "serial_and_mpi",  # test_mpi.py
+        "dense_run",  # test_stress.py
+    }
+)
+#: Programs a test not marked ``slow`` may not start (``lmp_serial``, ``lmp_mpi``... count as lmp).
+SLOW_PROGRAMS = frozenset({"lmp", "snakemake", "mpirun", "mpiexec", "srun", "sbatch"})
+
+
+@pytest.hookimpl(tryfirst=True)  # before -m "not slow" deselects
+def pytest_collection_modifyitems(items):
+    """Mark ``slow`` every test that requests a fixture of :data:`LAMMPS_FIXTURES`.
+
+    A test parametrized with the name of one (for ``request.getfixturevalue``) requests it too.
+    """
+    for item in items:
+        params = getattr(getattr(item, "callspec", None), "params", {}).values()
+        names = {*getattr(item, "fixturenames", ()), *(p for p in params if isinstance(p, str))}
+        if LAMMPS_FIXTURES.intersection(names):
+            item.add_marker(pytest.mark.slow)
+
+
+def starts_slow_program(args) -> bool:
+    """Whether a :class:`subprocess.Popen` command line starts LAMMPS, Snakemake or a launcher."""
+    if isinstance(args, (str, bytes)):
+        args = os.fsdecode(args).split()  # a shell command line
+    elif isinstance(args, os.PathLike):
+        args = [args]
+    names = [os.path.basename(os.fsdecode(a)) for a in args]
+    return any(n in SLOW_PROGRAMS or n.startswith("lmp_") for n in names)
+
+
+_popen_init = subprocess.Popen.__init__
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_protocol(item, nextitem):
+    """Outside the ``slow`` tier, starting LAMMPS or Snakemake fails the test (setup included)."""
+    if item.get_closest_marker("slow") is not None:
+        return (yield)
+
+    def guarded(self, args, *rest, **kwargs):
+        if starts_slow_program(args):
+            pytest.fail(
+                f"{item.nodeid} starts {args!r} but is not marked slow: mark it "
+                "@pytest.mark.slow, or add its fixture to LAMMPS_FIXTURES in tests/conftest.py",
+                pytrace=False,
+            )
+        _popen_init(self, args, *rest, **kwargs)
+
+    subprocess.Popen.__init__ = guarded
+    try:
+        return (yield)
+    finally:
+        subprocess.Popen.__init__ = _popen_init
 
 
 @pytest.fixture(scope="session")

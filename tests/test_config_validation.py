@@ -154,6 +154,7 @@ def test_refused_config_never_reaches_lammps(raw_tiny, tmp_path, monkeypatch):
 # ---------------------------------------------------------------------------
 # LAMMPS errors
 # ---------------------------------------------------------------------------
+@pytest.mark.slow
 def test_lammps_error_quotes_the_error_line(tmp_path):
     template = tmp_path / "in.typo.lmp"
     template.write_text(
@@ -173,6 +174,7 @@ def test_lammps_error_quotes_the_error_line(tmp_path):
     assert str(run_dir / "log.lammps") in str(info.value)
 
 
+@pytest.mark.slow
 def test_lammps_error_from_a_real_template(tiny_config, tmp_path):
     """in.shear.lmp with a missing restart: LAMMPS's own complaint reaches the caller."""
     template = config.template_dir(tiny_config) / "in.shear.lmp"

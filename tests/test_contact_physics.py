@@ -95,6 +95,7 @@ def test_default_model_is_the_documented_one():
     assert params.gamma_n_analytic(0.5, 2.0e5) == pytest.approx(272.530, rel=1e-5)
 
 
+@pytest.mark.slow
 def test_equal_pair_phase_averaged_restitution_is_e_n(tmp_path):
     """Mean of 32 contact phases: e = 0.49994 (target 0.5); phases spread 0.4949..0.5094."""
     model = contact_model()
@@ -116,6 +117,7 @@ def test_equal_pair_phase_averaged_restitution_is_e_n(tmp_path):
     np.testing.assert_allclose(e, predicted, rtol=0, atol=1e-9)
 
 
+@pytest.mark.slow
 def test_equal_pair_contact_time(tmp_path):
     """Phase-averaged number of overlapping steps x dt = t_c (1 - gamma_n dt / 4).
 
@@ -133,6 +135,7 @@ def test_equal_pair_contact_time(tmp_path):
     assert measured == pytest.approx(t_c * (1 - model.gamma_n * model.dt / 4), abs=model.dt / 32)
 
 
+@pytest.mark.slow
 def test_uncorrected_damping_is_biased(tmp_path):
     """'none' (continuous gamma_n): mean e = 0.49759, 0.48% low; 'discrete' is 40x closer.
 
@@ -154,6 +157,7 @@ def test_uncorrected_damping_is_biased(tmp_path):
     )
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("dt_per_tc", [0.04, 0.01])
 def test_discrete_correction_other_time_steps(tmp_path, dt_per_tc):
     """The correction holds at t_c/25 and t_c/100 too (measured |mean - 0.5| < 1e-12)."""
@@ -162,6 +166,7 @@ def test_discrete_correction_other_time_steps(tmp_path, dt_per_tc):
     assert e.mean() == pytest.approx(0.5, abs=5e-4)
 
 
+@pytest.mark.slow
 def test_unequal_pair_matches_spring_dashpot(tmp_path):
     """d = 0.9 and 1.1 (m = 0.81, 1.21, m_eff = 0.4852): e = 0.50544, t_c = 0.0050057.
 
@@ -234,6 +239,7 @@ def contact_geometry(atoms):
     return n, np.array([-n[1], n[0]]), atoms["radius"].sum() - r
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("v_t", [5.0, 0.5])
 def test_dumped_tangential_force_is_min_of_cap_and_viscous(tmp_path, v_t):
     """compute pair/local p4 = min(mu |F_n|, m_eff gamma_t |v_t,rel|), both branches.
@@ -276,6 +282,7 @@ def test_dumped_tangential_force_is_min_of_cap_and_viscous(tmp_path, v_t):
         assert n_visc > 40 and n_slide >= 2
 
 
+@pytest.mark.slow
 def test_applied_tangential_force_capped_by_abs_normal_force(tmp_path):
     """The forces LAMMPS actually integrated (recovered from the velocities).
 
@@ -316,6 +323,7 @@ def test_applied_tangential_force_capped_by_abs_normal_force(tmp_path):
     assert J_t == pytest.approx(model.mu * J_n, rel=1e-9)
 
 
+@pytest.mark.slow
 def test_applied_viscous_branch_below_cap(tmp_path):
     """v_t = 0.5: mid-contact |F_t| = m_eff gamma_t |v_t,rel| < mu |F_n| (applied forces).
 
@@ -349,6 +357,7 @@ def test_applied_viscous_branch_below_cap(tmp_path):
 # ---------------------------------------------------------------------------
 # 3. disk inertia
 # ---------------------------------------------------------------------------
+@pytest.mark.slow
 def test_nve_sphere_disc_uses_disk_inertia(tmp_path):
     """A disk spinning at w0 = 20 hits a frozen disk head-on; friction turns spin into v_t.
 
@@ -386,6 +395,7 @@ def test_nve_sphere_disc_uses_disk_inertia(tmp_path):
     assert -dv_t / (r * d_omega) == pytest.approx(0.5, rel=3e-3)
 
 
+@pytest.mark.slow
 def test_erotate_sphere_reports_sphere_value(tmp_path):
     """compute erotate/sphere = (1/5) m r^2 w^2 per disk; a disk has (1/4) m r^2 w^2."""
     disks = [

@@ -147,6 +147,7 @@ def test_job_priorities_put_the_longest_chain_first(default_config):
     )
 
 
+@pytest.mark.slow
 def test_the_workflow_gives_its_lammps_jobs_these_priorities(tmp_path):
     """Snakemake's dry run lists the priority of every packing, shear and ramp job."""
     proc = run_snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(TINY_CONFIG))

@@ -228,6 +228,7 @@ def _boundary_run(tmp_path, remap: str) -> tuple[np.ndarray, np.ndarray, np.ndar
     return setup, np.array(dv_interior), np.array(dv_boundary)
 
 
+@pytest.mark.slow
 def test_boundary_contact_feels_the_interior_force(tmp_path):
     """With remap v the boundary pair moves as the interior one; with remap x it does not.
 

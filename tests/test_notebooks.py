@@ -7,6 +7,8 @@ import pytest
 from conftest import REPO_ROOT
 from nbclient import NotebookClient
 
+pytestmark = pytest.mark.slow
+
 NOTEBOOKS = sorted((REPO_ROOT / "analysis" / "notebooks").glob("*.ipynb"))
 #: What each notebook must show, as (output type, text in it): a notebook added without an
 #: entry here fails its test.

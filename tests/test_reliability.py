@@ -27,6 +27,8 @@ from analysis import budget, contacts, energies, mechanics, readers, rundir, tab
 from simulation import checkpoints, config, params, runs
 from simulation.lammps_runner import LammpsError, run_lammps
 
+pytestmark = pytest.mark.slow
+
 #: A shear run long enough to be killed between checkpoints: 78648 steps (~0.5 s),
 #: 24 frames (sample_every 3277), a checkpoint every 6 frames (19662 steps).
 LONG = dict(v_wall=1.0, strain=100.0, max_time=8.0, protocol="steady")

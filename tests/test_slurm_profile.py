@@ -39,6 +39,7 @@ def test_profile_polls_with_squeue():
     assert _profile()["slurm-status-command"] == "squeue"
 
 
+@pytest.mark.slow
 def test_command_line_default_resources_replace_the_profile_block(tmp_path):
     """What docs/cluster.md warns about: the profile's default-resources do not survive
     ``--default-resources`` on the command line (so account and partition live in the profile)."""

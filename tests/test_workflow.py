@@ -13,6 +13,8 @@ from conftest import run_snakemake as _snakemake
 from simulation import study
 from simulation.config import load_config
 
+pytestmark = pytest.mark.slow
+
 
 @pytest.mark.parametrize("configfile", ["config/config.yaml", "config/paper.yaml"])
 def test_dry_run_plans_every_figure(configfile, tmp_path):
