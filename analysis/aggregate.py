@@ -1,8 +1,9 @@
-"""Tables across runs: steady series, sweeps with fits, ramp profiles, energy distributions.
+"""Tables across runs: steady series, sweeps with fits, ramp profiles, heat profiles.
 
-Thin functions over :mod:`analysis.tables`, :mod:`analysis.thermo` and
-:mod:`analysis.distributions`; the workflow's aggregate rules call them, and so
-can a notebook.
+Thin functions over the per-run tables (:mod:`analysis.tables`,
+:mod:`analysis.summary`) and :mod:`analysis.thermo`; the workflow's aggregate rules
+call them, and so can a notebook.  The energy distributions across runs are in
+:mod:`analysis.distributions`.
 """
 
 from __future__ import annotations
@@ -11,7 +12,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import distributions, heat, rundir, tables, thermo
+from . import heat, summary, tables, thermo
+from .runmeta import RunMeta
 
 #: Quantities averaged into the ramp's y-profiles.
 PROFILE_QUANTITIES = ("E_e", "E_e_mean", "T_k", "T_e", "T_g", "n_c")
@@ -31,13 +33,13 @@ def steady_timeseries(cells_paths) -> pd.DataFrame:
     """
     out = []
     for path in cells_paths:
-        meta = rundir.read_meta(Path(path).parent)
-        ts = tables.system_timeseries(tables.read_table(path))
-        ts.insert(0, "nu_run", float(meta["nu"]))
-        ts.insert(1, "v_wall", float(meta["v_wall"]))
-        ts.insert(2, "seed", int(meta["seed"]))
+        meta = RunMeta.read(Path(path).parent)
+        ts = summary.system_timeseries(tables.read_table(path))
+        ts.insert(0, "nu_run", meta.nu)
+        ts.insert(1, "v_wall", meta.v_wall)
+        ts.insert(2, "seed", meta.seed)
         t_mid = 0.5 * (ts["t_start"] + ts["t_end"])
-        ts["crossings"] = t_mid * float(meta["v_wall"]) / float(meta["L_x"])
+        ts["crossings"] = t_mid * meta.v_wall / meta.L_x
         out.append(ts)
     if not out:
         return pd.DataFrame()
@@ -107,31 +109,6 @@ def ramp_profiles(cells: pd.DataFrame, nu_bins, halfwidth: float) -> pd.DataFram
     )
 
 
-#: Names of the two per-particle energies in the distribution table.
-ENERGY_KINDS = {"e_kin": "kinetic", "e_el": "elastic"}
-
-
-def energy_distribution_table(run_dirs, settings=None) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Histograms and moments of per-particle energies for each run, labelled by nu."""
-    hists, moments = [], []
-    for run_dir in run_dirs:
-        meta = rundir.read_meta(run_dir)
-        hist, mom = distributions.energy_distributions(run_dir, settings)
-        hist = hist.assign(
-            kind=hist["quantity"].map(ENERGY_KINDS),
-            nu=float(meta["nu"]),
-            v_wall=float(meta["v_wall"]),
-            seed=int(meta["seed"]),
-        )
-        hists.append(hist)
-        moments.append(
-            mom.assign(nu=float(meta["nu"]), v_wall=float(meta["v_wall"]), seed=int(meta["seed"]))
-        )
-    if not hists:
-        return pd.DataFrame(), pd.DataFrame()
-    return pd.concat(hists, ignore_index=True), pd.concat(moments, ignore_index=True)
-
-
 def heat_profiles(cells_paths) -> pd.DataFrame:
     """Heat-flux profiles (:func:`analysis.heat.strip_profile`) of runs, labelled by run.
 
@@ -144,15 +121,15 @@ def heat_profiles(cells_paths) -> pd.DataFrame:
     """
     out = []
     for path in cells_paths:
-        meta = rundir.read_meta(Path(path).parent)
+        meta = RunMeta.read(Path(path).parent)
         cells = tables.read_table(path)
         if "q_y" not in cells:
             continue
         prof = heat.strip_profile(cells)
         H = float(cells.loc[~cells["transient"].astype(bool), "H"].mean())
-        prof.insert(0, "nu", float(meta["nu"]))
-        prof.insert(1, "v_wall", float(meta["v_wall"]))
-        prof.insert(2, "seed", int(meta["seed"]))
+        prof.insert(0, "nu", meta.nu)
+        prof.insert(1, "v_wall", meta.v_wall)
+        prof.insert(2, "seed", meta.seed)
         prof.insert(3, "H", H)
         prof["y_from_top"] = H - prof["y"]
         out.append(prof)

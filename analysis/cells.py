@@ -46,20 +46,21 @@ def wall_edges(atoms: AtomFrame, d_wall: float) -> tuple[float, float]:
 WALLS, LEES_EDWARDS = "walls", "lees_edwards"
 
 
-def is_lees_edwards(meta: dict) -> bool:
-    """Whether a run is bulk shear in a periodic box (Lees-Edwards) rather than between walls."""
-    return meta.get("geometry", WALLS) == LEES_EDWARDS
-
-
-def gap_edges(atoms: AtomFrame, meta: dict) -> tuple[float, float]:
+def gap_edges(atoms: AtomFrame, meta) -> tuple[float, float]:
     """Bottom and top of the sheared layer in this frame [d_m].
 
     Walls: :func:`wall_edges` (the inner edges of the wall rows).  Lees-Edwards: the box's
     ``ylo`` and ``yhi``, so the gap is the box height ``L_y`` and ``s = (y - ylo) / L_y``.
+
+    Parameters
+    ----------
+    atoms : AtomFrame
+    meta : analysis.runmeta.RunMeta
+        The run (``is_lees_edwards``, ``d_wall``).
     """
-    if is_lees_edwards(meta):
+    if meta.is_lees_edwards:
         return float(atoms.box[1, 0]), float(atoms.box[1, 1])
-    return wall_edges(atoms, float(meta["d_wall"]))
+    return wall_edges(atoms, meta.d_wall)
 
 
 def flow_area(atoms: AtomFrame) -> float:

@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from . import tables, thermo
+from . import summary, thermo
 from .studytables import NU_DECIMALS, StudyTables, nominal_nu
 
 
@@ -22,7 +22,7 @@ def crossover_nu(study: StudyTables) -> float:
     log(E_e/T_k) over the ramp's per-window system values); NaN if it never crosses."""
     if study.ramp_cells.empty:
         return float("nan")
-    ts = tables.system_timeseries(study.ramp_cells).sort_values("nu")
+    ts = summary.system_timeseries(study.ramp_cells).sort_values("nu")
     ratio = np.log(ts["E_e"].to_numpy() / ts["T_k"].to_numpy())
     nu = ts["nu"].to_numpy()
     above = np.flatnonzero(np.isfinite(ratio) & (ratio > 0))
@@ -154,7 +154,7 @@ def heat_by_speed(study: StudyTables) -> pd.DataFrame:
     for (nu, v), grp in runs.groupby([nominal_nu(runs), "v_wall"]):
         row = {"nu": nu, "v_wall": v, "seeds": len(grp)}
         for col in HEAT_COLUMNS:
-            row[col], row[f"{col}_err"] = tables.block_average(grp[col])
+            row[col], row[f"{col}_err"] = summary.block_average(grp[col])
         rows.append(row)
     return pd.DataFrame(rows)
 

@@ -1,246 +1,53 @@
-"""Distributions of per-particle kinetic and elastic energies over a run (streaming).
+"""Distributions of per-particle energies across a study's runs.
 
-Per flow disk and frame, in the analysed windows of :mod:`analysis.tables`:
-
-``e_kin``
-    Fluctuating kinetic energy ``m (u'^2 + v'^2)/2 + (m r^2/2) omega'^2 / 2``,
-    primes relative to the cell-window mean (mass-weighted velocity,
-    inertia-weighted spin, as in ``T_k``), so the mean shear flow is removed.
-``e_el``
-    ``(k_n/2) sum_c x_c^2`` over the disk's collisions in that frame
-    (disks without contacts give 0 and are counted in ``n_zero``, not in
-    the histogram when the bins are logarithmic).
-
-Histograms accumulate into fixed bins (linear or logarithmic) chosen before
-streaming; samples outside the bins are counted as under/overflow.  Moments
-are accumulated with the pairwise update of Pebay (2008), so they are exact
-to rounding whatever the run length.  Non-Gaussianity is reported as the
-excess kurtosis (0 for a Gaussian) of the energies and of the velocity
-fluctuation components ``u', v'``.  References for a 2D Maxwellian at
-temperature T: ``u'`` Gaussian (excess kurtosis 0); translational ``e_kin``
-exponential (skewness 2, excess kurtosis 6).
-Units: energies in ``m_d (d_m/tau)^2``, velocities in ``d_m/tau``.
+Each run's histograms and moments are accumulated in its one pass
+(:class:`analysis.histograms.EnergyHistograms`) and written beside its other
+tables (:data:`analysis.rundir.HISTOGRAMS_TABLE`, :data:`analysis.rundir.MOMENTS_TABLE`);
+this module gathers them into the study's tables, each row labelled with its
+run's ``nu``, ``v_wall`` and ``seed``.  Nothing here reads a dump.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
-from . import energies, rundir, tables
+from . import rundir
+from .runmeta import RunMeta
+from .tables import read_table
+
+#: Names of the two per-particle energies in the distribution table.
+ENERGY_KINDS = {"e_kin": "kinetic", "e_el": "elastic"}
 
 
-@dataclass
-class Moments:
-    """Running count, mean and central moments M2..M4 of a stream of values."""
-
-    n: int = 0
-    mean: float = 0.0
-    M2: float = 0.0
-    M3: float = 0.0
-    M4: float = 0.0
-
-    def add(self, values) -> None:
-        """Merge a batch of values (Pebay's pairwise formulas)."""
-        v = np.asarray(values, dtype=float).ravel()
-        if v.size == 0:
-            return
-        nb, mb = v.size, float(v.mean())
-        d = v - mb
-        M2b, M3b, M4b = float(d @ d), float(np.sum(d**3)), float(np.sum(d**4))
-        na, n = self.n, self.n + nb
-        delta = mb - self.mean
-        M4 = (
-            self.M4
-            + M4b
-            + delta**4 * na * nb * (na * na - na * nb + nb * nb) / n**3
-            + 6 * delta**2 * (na * na * M2b + nb * nb * self.M2) / n**2
-            + 4 * delta * (na * M3b - nb * self.M3) / n
-        )
-        M3 = (
-            self.M3
-            + M3b
-            + delta**3 * na * nb * (na - nb) / n**2
-            + 3 * delta * (na * M2b - nb * self.M2) / n
-        )
-        self.M2, self.M3, self.M4 = self.M2 + M2b + delta**2 * na * nb / n, M3, M4
-        self.mean += delta * nb / n
-        self.n = n
-
-    @property
-    def variance(self) -> float:
-        """Population variance."""
-        return self.M2 / self.n if self.n else np.nan
-
-    @property
-    def skewness(self) -> float:
-        """``m3 / m2^(3/2)``."""
-        return (self.M3 / self.n) / self.variance**1.5 if self.n and self.M2 > 0 else np.nan
-
-    @property
-    def excess_kurtosis(self) -> float:
-        """``m4 / m2^2 - 3`` (0 for a Gaussian)."""
-        return (self.M4 / self.n) / self.variance**2 - 3.0 if self.n and self.M2 > 0 else np.nan
+def _labels(meta: RunMeta) -> dict:
+    return {"nu": meta.nu, "v_wall": meta.v_wall, "seed": meta.seed}
 
 
-def energy_bins(lo: float, hi: float, n_bins: int, log: bool = True) -> np.ndarray:
-    """Bin edges from ``lo`` to ``hi``, logarithmic (``lo > 0``) or linear."""
-    if log:
-        if lo <= 0:
-            raise ValueError(f"log bins need lo > 0, got {lo}")
-        return np.logspace(np.log10(lo), np.log10(hi), n_bins + 1)
-    return np.linspace(lo, hi, n_bins + 1)
-
-
-@dataclass
-class StreamingHistogram:
-    """Counts in fixed bins plus under/overflow, zeros and moments of all samples.
-
-    Attributes
-    ----------
-    edges : ndarray
-        Bin edges (increasing).
-    counts : ndarray of int64
-        Samples per bin.
-    underflow, overflow, n_zero : int
-        Samples below the first edge, above the last, and exactly zero.
-    moments : Moments
-        Of every sample, zeros included.
-    """
-
-    edges: np.ndarray
-    counts: np.ndarray = None
-    underflow: int = 0
-    overflow: int = 0
-    n_zero: int = 0
-    moments: Moments = field(default_factory=Moments)
-
-    def __post_init__(self):
-        self.edges = np.asarray(self.edges, dtype=float)
-        if self.counts is None:
-            self.counts = np.zeros(len(self.edges) - 1, dtype=np.int64)
-
-    def add(self, values) -> None:
-        """Add a batch of samples."""
-        v = np.asarray(values, dtype=float).ravel()
-        self.moments.add(v)
-        self.n_zero += int(np.sum(v == 0))
-        self.underflow += int(np.sum(v < self.edges[0]))
-        self.overflow += int(np.sum(v > self.edges[-1]))
-        self.counts += np.histogram(v, self.edges)[0]
-
-    def table(self, name: str) -> pd.DataFrame:
-        """Bins as a table: ``quantity, bin_lo, bin_hi, count, pdf``.
-
-        The pdf is normalised over all samples.
-        """
-        width = np.diff(self.edges)
-        n = max(self.moments.n, 1)
-        return pd.DataFrame(
-            {
-                "quantity": name,
-                "bin_lo": self.edges[:-1],
-                "bin_hi": self.edges[1:],
-                "count": self.counts,
-                "pdf": self.counts / (n * width),
-            }
-        )
-
-
-def window_energies(buf: list, n_cells: int, k_n: float) -> dict[str, np.ndarray]:
-    """Per-sample ``e_kin``, ``e_el``, ``u'``, ``v'`` of one window.
-
-    ``buf`` holds that window's :class:`tables.FrameSamples`.
-    """
-    cat = tables.window_samples(buf)
-    m, r = cat["mass"], cat["radius"]
-    du, dv, dw = energies.comoving_velocities(
-        cat["cell"], m, r, cat["vx"], cat["vy"], cat["omegaz"], n_cells=n_cells
-    )
-    return {
-        "e_kin": energies.kinetic_energy(m, r, du, dv, dw),
-        "e_el": energies.sample_elastic_energy(cat["inst_sample"], cat["inst_x"], len(m), k_n),
-        "u": du,
-        "v": dv,
-    }
-
-
-def energy_distributions(
-    run_dir: str | Path,
-    settings=None,
-    n_bins: int = 60,
-    log: bool = True,
-    kin_edges=None,
-    el_edges=None,
-    decades: tuple[float, float] = (-4.0, 2.0),
-    backend: str = "numpy",
-) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """Histograms and moments of per-particle energies over a run's analysed windows.
+def energy_distribution_table(run_dirs) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """Histograms and moments of per-particle energies of each run, labelled by its parameters.
 
     Parameters
     ----------
-    run_dir : path
-        Finished run.
-    settings : AnalysisSettings or dict, optional
-        Cells and windows as in :func:`tables.analyze_run`.
-    n_bins : int
-        Bins per quantity when edges are not given.
-    log : bool
-        Logarithmic bins (default) or linear.
-    kin_edges, el_edges : array_like, optional
-        Fixed bin edges [m_d (d_m/tau)^2].  By default the edges span
-        ``mean * 10**decades`` (log) or ``[0, 10 mean]`` (linear), ``mean``
-        taken from the first analysed window, so one pass suffices.
-    decades : (float, float)
-        Span of the default log bins around the first window's mean.
-    backend : {"numpy", "mdanalysis"}
+    run_dirs : sequence of path
+        Analysed runs (their ``meta.json`` and per-run histogram and moment tables).
 
     Returns
     -------
     hist : DataFrame
-        ``quantity`` (``e_kin`` or ``e_el``), ``bin_lo, bin_hi, count, pdf``.
+        The runs' histograms (``quantity, bin_lo, bin_hi, count, pdf``) with ``kind``
+        (``kinetic`` or ``elastic``), ``nu, v_wall, seed``.
     moments : DataFrame
-        One row per quantity (``e_kin, e_el, u, v``): ``n, mean, variance,
-        skewness, excess_kurtosis, n_zero, underflow, overflow``.
+        The runs' moments (:meth:`analysis.histograms.EnergyHistograms.result`) with
+        ``nu, v_wall, seed``.
     """
-    meta = rundir.read_meta(run_dir)
-    grid = tables.cell_grid(meta, settings)
-    hists, vel = {}, {"u": Moments(), "v": Moments()}
-    for _, buf in tables.iter_windows(run_dir, settings, backend, meta):
-        e = window_energies(buf, grid.n_cells, float(meta["k_n"]))
-        if not hists:
-            for name, edges in (("e_kin", kin_edges), ("e_el", el_edges)):
-                if edges is None:
-                    mean = float(np.mean(e[name])) or 1.0
-                    edges = (
-                        energy_bins(mean * 10 ** decades[0], mean * 10 ** decades[1], n_bins, True)
-                        if log
-                        else energy_bins(0.0, 10.0 * mean, n_bins, False)
-                    )
-                hists[name] = StreamingHistogram(edges)
-        for name in hists:
-            hists[name].add(e[name])
-        for name in vel:
-            vel[name].add(e[name])
-    hist = pd.concat([h.table(k) for k, h in hists.items()], ignore_index=True)
-    rows = []
-    for name, mom, h in [(k, h.moments, h) for k, h in hists.items()] + [
-        (k, m, None) for k, m in vel.items()
-    ]:
-        rows.append(
-            {
-                "quantity": name,
-                "n": mom.n,
-                "mean": mom.mean,
-                "variance": mom.variance,
-                "skewness": mom.skewness,
-                "excess_kurtosis": mom.excess_kurtosis,
-                "n_zero": h.n_zero if h else 0,
-                "underflow": h.underflow if h else 0,
-                "overflow": h.overflow if h else 0,
-            }
-        )
-    return hist, pd.DataFrame(rows)
+    hists, moments = [], []
+    for run_dir in map(Path, run_dirs):
+        labels = _labels(RunMeta.read(run_dir))
+        hist = read_table(run_dir / rundir.HISTOGRAMS_TABLE)
+        hists.append(hist.assign(kind=hist["quantity"].map(ENERGY_KINDS), **labels))
+        moments.append(read_table(run_dir / rundir.MOMENTS_TABLE).assign(**labels))
+    if not hists:
+        return pd.DataFrame(), pd.DataFrame()
+    return pd.concat(hists, ignore_index=True), pd.concat(moments, ignore_index=True)

@@ -14,39 +14,15 @@ and a figure nobody holds is freed like any other object.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import matplotlib
 import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
 from .cells import LEES_EDWARDS, WALLS
-from .rundir import atomic_write
 from .studytables import nominal_nu
 
 ENERGY_UNIT = r"$m_d (d_m/\tau)^2$"
-
-
-def save(fig: Figure, png: str | Path, pdf: str | Path | None = None, dpi: int = 150) -> None:
-    """Write ``fig`` as PNG (and PDF) atomically, so no half-written figure remains.
-
-    Parameters
-    ----------
-    fig : matplotlib.figure.Figure
-        The figure; it needs no backend (``savefig`` picks the renderer of the format).
-    png : str or Path
-        The PNG file.
-    pdf : str or Path, optional
-        The PDF file, if one is wanted.
-    dpi : int
-        Resolution of the PNG.
-    """
-    for path in (png, pdf):
-        if path is None:
-            continue
-        with atomic_write(path, "wb") as fh:
-            fig.savefig(fh, format=Path(path).suffix.lstrip("."), dpi=dpi, bbox_inches="tight")
 
 
 def _steady_mask(grp: pd.DataFrame) -> np.ndarray:

@@ -63,7 +63,7 @@ def contact_point_fluctuations(frame, n_y: int, Vx, Vy, Omega) -> tuple[np.ndarr
 
     Parameters
     ----------
-    frame : analysis.tables.FrameSamples
+    frame : analysis.stream.FrameSamples
         With ``atoms``, ``atom_s`` and ``mech``.
     n_y : int
         Number of strips.
@@ -104,10 +104,10 @@ def window_fluxes(buf, cat: dict, grid, k_n: float) -> dict[str, np.ndarray]:
 
     Parameters
     ----------
-    buf : list of analysis.tables.FrameSamples
+    buf : list of analysis.stream.FrameSamples
         The window's frames.
     cat : dict
-        :func:`analysis.tables.window_samples` of ``buf``.
+        :func:`analysis.stream.window_samples` of ``buf``.
     grid : analysis.cells.CellGrid
     k_n : float
         Normal spring constant [m_d/tau^2].

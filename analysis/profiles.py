@@ -16,8 +16,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import rundir, tables
-from .settings import AnalysisSettings, resolve
+from . import stream
+from .runmeta import RunLayout, RunMeta
+from .settings import AnalysisSettings
+from .stream import Window
 
 
 def _strip_rows(df: pd.DataFrame, quantities) -> pd.DataFrame:
@@ -42,12 +44,12 @@ def gap_profile(cells_df: pd.DataFrame, quantities) -> pd.DataFrame:
     """Columns of a cells table averaged per y-strip over the analysed windows and x-bins.
 
     The mean is weighted by ``n_particles`` over the rows where the quantity is
-    defined, as the system values are (:func:`analysis.tables.system_timeseries`).
+    defined, as the system values are (:func:`analysis.summary.system_timeseries`).
 
     Parameters
     ----------
     cells_df : DataFrame
-        A run's ``cells.csv`` (:func:`analysis.tables.analyze_run`).
+        A run's ``cells.csv`` (:func:`analysis.runpass.analyze_run`).
     quantities : sequence of str
         Columns to average; those the table lacks are left out (e.g. columns
         added by a later version of the analysis).
@@ -62,16 +64,59 @@ def gap_profile(cells_df: pd.DataFrame, quantities) -> pd.DataFrame:
     return _strip_rows(df, [q for q in quantities if q in df])
 
 
+class VelocityProfile:
+    """Observer of the one pass: the mean flow velocity per y-strip over the analysed windows.
+
+    The mean velocity of a strip in a window is the mass-weighted one (its
+    centre-of-mass velocity, the mean flow that ``T_k`` is taken about); the
+    profile averages it over windows, weighted by the disks in the strip.
+    """
+
+    transient = False
+
+    def __init__(self, layout: RunLayout):
+        self.grid = layout.grid
+        self._rows: list[pd.DataFrame] = []
+
+    def observe(self, window: Window) -> None:
+        s, grid = window.samples, self.grid
+        mass = np.bincount(s["cell"], weights=s["mass"], minlength=grid.n_cells)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            vx = np.bincount(s["cell"], weights=s["mass"] * s["vx"], minlength=grid.n_cells) / mass
+            vy = np.bincount(s["cell"], weights=s["mass"] * s["vy"], minlength=grid.n_cells) / mass
+        strip, _ = grid.strip_and_bin(np.arange(grid.n_cells))
+        y_lo, y_hi = grid.y_bounds(window.H)
+        self._rows.append(
+            pd.DataFrame(
+                {
+                    "window": window.index,
+                    "cell": strip,
+                    "H": window.H,
+                    "y_lo": y_lo[strip],
+                    "y_hi": y_hi[strip],
+                    "n_particles": np.bincount(s["cell"], minlength=grid.n_cells)
+                    / len(window.frames),
+                    "vx_mean": vx,
+                    "vy_mean": vy,
+                }
+            )
+        )
+
+    def result(self) -> pd.DataFrame:
+        """One row per strip: ``cell, y_mid, y_from_top`` [d_m], ``n_particles``,
+        ``vx_mean, vy_mean`` [d_m/tau]."""
+        return _strip_rows(pd.concat(self._rows, ignore_index=True), ("vx_mean", "vy_mean"))
+
+
 def velocity_profile(
     run_dir: str | Path,
     settings: AnalysisSettings | dict | None = None,
     backend: str = "numpy",
 ) -> pd.DataFrame:
-    """Mean flow velocity per y-strip over the analysed windows of a run.
+    """Mean flow velocity per y-strip over the analysed windows of a run (:class:`VelocityProfile`).
 
-    The mean velocity of a strip in a window is the mass-weighted one (its
-    centre-of-mass velocity, the mean flow that ``T_k`` is taken about); the
-    profile averages it over windows, weighted by the disks in the strip.
+    A pass of its own over the run's dumps; the workflow writes the same table in the
+    run's one pass (:data:`analysis.rundir.PROFILE_TABLE`).
 
     Parameters
     ----------
@@ -85,34 +130,8 @@ def velocity_profile(
     Returns
     -------
     DataFrame
-        One row per strip: ``cell, y_mid, y_from_top`` [d_m], ``n_particles``,
-        ``vx_mean, vy_mean`` [d_m/tau].
+        See :meth:`VelocityProfile.result`.
     """
-    meta = rundir.read_meta(run_dir)
-    cfg = resolve(settings)
-    grid = tables.cell_grid(meta, cfg)
-    rows = []
-    for w, buf in tables.iter_windows(run_dir, cfg, backend, meta):
-        s = tables.window_samples(buf)
-        mass = np.bincount(s["cell"], weights=s["mass"], minlength=grid.n_cells)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            vx = np.bincount(s["cell"], weights=s["mass"] * s["vx"], minlength=grid.n_cells) / mass
-            vy = np.bincount(s["cell"], weights=s["mass"] * s["vy"], minlength=grid.n_cells) / mass
-        H = float(np.mean([f.H for f in buf]))
-        strip, _ = grid.strip_and_bin(np.arange(grid.n_cells))
-        y_lo, y_hi = grid.y_bounds(H)
-        rows.append(
-            pd.DataFrame(
-                {
-                    "window": w,
-                    "cell": strip,
-                    "H": H,
-                    "y_lo": y_lo[strip],
-                    "y_hi": y_hi[strip],
-                    "n_particles": np.bincount(s["cell"], minlength=grid.n_cells) / len(buf),
-                    "vx_mean": vx,
-                    "vy_mean": vy,
-                }
-            )
-        )
-    return _strip_rows(pd.concat(rows, ignore_index=True), ("vx_mean", "vy_mean"))
+    layout = RunMeta.read(run_dir).layout(settings)
+    (profile,) = stream.run_pass(layout, [VelocityProfile(layout)], backend)
+    return profile

@@ -47,8 +47,6 @@ from typing import Iterator
 import numpy as np
 import pandas as pd
 
-from . import rundir
-
 #: Columns the analysis needs from the per-atom dump (z, vz are ignored in 2D).
 ATOM_COLUMNS = ("id", "type", "radius", "mass", "x", "y", "vx", "vy", "omegaz")
 #: Columns the analysis needs from the per-contact dump.
@@ -538,36 +536,31 @@ def contact_atom_index(
     return i, j
 
 
-def iter_run_frames(
-    run_dir: str | Path, backend: str = "numpy", meta: dict | None = None
-) -> Iterator[tuple[AtomFrame, ContactFrame]]:
+def iter_run_frames(run, backend: str = "numpy") -> Iterator[tuple[AtomFrame, ContactFrame]]:
     """Paired ``(AtomFrame, ContactFrame)`` of a finished run, checked frame by frame.
 
     Checks: both dumps have the same timesteps; timesteps are ``0, s, 2s, ...``
-    with ``s = meta['sample_every']`` (a missing frame is an error); the
-    number of frames equals ``meta['n_frames']``; the atom count is constant;
+    with ``s = meta.sample_every`` (a missing frame is an error); the
+    number of frames equals ``meta.n_frames``; the atom count is constant;
     every contact id is an atom.
 
     Parameters
     ----------
-    run_dir : path
-        Directory with ``meta.json`` and the two dumps named in ``meta['files']``.
+    run : analysis.runmeta.RunMeta or path
+        The run (its ``meta.json`` is read if a directory is given).
     backend : {"numpy", "mdanalysis"}
         Per-atom parser.
-    meta : dict, optional
-        The run's meta dict (read from ``run_dir`` if not given).
 
     Raises
     ------
     DumpError
         On the first inconsistency, naming the file and timestep.
     """
-    run_dir = Path(run_dir)
-    meta = rundir.read_meta(run_dir) if meta is None else meta
-    a_path = run_dir / meta["files"]["atoms"]
-    c_path = run_dir / meta["files"]["contacts"]
-    every = int(meta["sample_every"])
-    n_expected = int(meta["n_frames"])
+    from .runmeta import RunMeta  # runmeta -> cells -> readers: imported here, not at the top
+
+    meta = run if isinstance(run, RunMeta) else RunMeta.read(run)
+    a_path, c_path = meta.atoms_path, meta.contacts_path
+    every, n_expected = meta.sample_every, meta.n_frames
     n_atoms = None
     k = -1
     pairs = itertools.zip_longest(iter_atom_frames(a_path, backend), iter_contact_frames(c_path))

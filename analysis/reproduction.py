@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import tables
+from . import runpass
 from .claims import (
     LNV_LAW_NU,
     crossover_nu,
@@ -81,7 +81,7 @@ def analysis_sensitivity(
         if not (run_dir / "meta.json").exists():
             continue
         base_settings = resolve(settings)
-        base = tables.analyze_run(run_dir, base_settings)[1].iloc[0]
+        base = runpass.analyze_run(run_dir, base_settings)[1].iloc[0]
         run = run_dir.relative_to(results).as_posix()
         for key, factors in SENSITIVITY_FACTORS.items():
             for f in factors:
@@ -89,7 +89,7 @@ def analysis_sensitivity(
                 new = max(1, int(round(old * f))) if key == "window_frames" else old * f
                 label = f"{key}={new:g}"
                 try:
-                    row = tables.analyze_run(run_dir, base_settings.replace(**{key: new}))[1].iloc[
+                    row = runpass.analyze_run(run_dir, base_settings.replace(**{key: new}))[1].iloc[
                         0
                     ]
                 except ValueError as exc:  # e.g. fewer frames than one window

@@ -34,9 +34,15 @@ PACKING_SNAPSHOT = "prepared.atoms.gz"
 FINAL_RESTART = "final.restart"
 #: LAMMPS log of the latest attempt.
 LOG = "log.lammps"
-#: Per-run analysis tables.
+#: Per-run results of the analysis pass (:mod:`analysis.runpass`): the cell-window table,
+#: the system row, the energy histograms and moments, the velocity profile, the frames a
+#: snapshot draws.
 CELLS_TABLE = "cells.csv"
 SYSTEM_TABLE = "system.csv"
+HISTOGRAMS_TABLE = "energy_histograms.csv"
+MOMENTS_TABLE = "energy_moments.csv"
+PROFILE_TABLE = "velocity_profile.csv"
+SNAPSHOT_DATA = "snapshot_frames.npz"
 
 
 class IncompleteRun(FileNotFoundError):

@@ -12,7 +12,7 @@ flow disks coloured by a per-disk energy on a log scale.  Two quantities
     deviations from the mass-weighted mean velocity (inertia-weighted mean
     spin) of the disk's cell over the analysis window that holds the frame:
     the per-disk summand of ``T_k`` (``beta = 1/2``), as in
-    :mod:`analysis.distributions`.  It is the default because the segments
+    :mod:`analysis.histograms`.  It is the default because the segments
     already show the contact forces (``e_el`` of a disk is about
     ``sum fn^2 / (2 k_n)``, so an elastic colour would repeat them), while the
     kinetic colour shows the other half of the paper's story, where the
@@ -27,9 +27,11 @@ either side of the boundary is drawn with the minimum image, as two half
 segments, one from each partner towards the other's image (each clipped at the
 box edge), and a disk that overlaps the boundary is drawn at both edges.
 
-Cost: the dumps are streamed (:func:`analysis.readers.iter_run_frames`) and
-only the frames of the windows drawn are held; reading stops after the last
-frame drawn.  matplotlib's :class:`~matplotlib.collections.EllipseCollection`
+Data: the frames drawn and their per-disk energies come from
+:mod:`analysis.snapshot_data`; the workflow keeps them in each run's one pass,
+so a snapshot reads no dump (:func:`saved_snapshot`); :func:`run_snapshot`
+streams a run of its own and :func:`animate_run` streams every window.
+matplotlib's :class:`~matplotlib.collections.EllipseCollection`
 and :class:`~matplotlib.collections.LineCollection` draw thousands of disks and
 contacts in one call each.  Figures are built with
 :class:`matplotlib.figure.Figure`, without pyplot, so importing this module
@@ -38,9 +40,7 @@ sets no backend.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterator
 
 import numpy as np
 from matplotlib import colormaps
@@ -49,12 +49,18 @@ from matplotlib.collections import EllipseCollection, LineCollection
 from matplotlib.colors import LogNorm
 from matplotlib.figure import Figure
 
-from . import cells, contacts, energies, readers, rundir, tables
-from .settings import AnalysisSettings, resolve
+from . import readers, rundir, stream
+from .runmeta import RunMeta
+from .settings import AnalysisSettings
+from .snapshot_data import (
+    DEFAULT_QUANTITY,
+    SnapshotFrame,
+    analysed_snapshots,
+    check_quantity,
+    load_snapshots,
+    window_snapshots,
+)
 
-#: Per-disk colour quantities.
-QUANTITIES = ("kinetic", "elastic")
-DEFAULT_QUANTITY = "kinetic"
 #: Colour-bar labels of :data:`QUANTITIES`.
 QUANTITY_LABELS = {
     "kinetic": r"fluctuating kinetic energy $e_{kin}'$",
@@ -72,226 +78,6 @@ MAX_WIDTH_DM = 0.4
 CMAP = "viridis"
 #: ``gid`` of the artists of a panel, for finding them in a drawn figure.
 GID_FLOW, GID_WALL, GID_CONTACTS = "flow_disks", "wall_disks", "contacts"
-
-
-@dataclass
-class SnapshotFrame:
-    """One frame of a run with the per-disk colour quantity.
-
-    Attributes
-    ----------
-    frame : int
-        Frame index in the dumps (0 = step 0).
-    time : float
-        ``timestep * dt`` [tau].
-    L_x : float
-        Periodic length [d_m] (from ``meta.json``).
-    atoms : AtomFrame
-        The frame's atoms (rows sorted by id).
-    contacts : ContactFrame
-        The frame's contacts.
-    quantity : str
-        One of :data:`QUANTITIES`.
-    value : ndarray, shape (n_atoms,)
-        The quantity per atom [m_d (d_m/tau)^2]; NaN for wall disks.
-    periodic_y : bool
-        The Lees-Edwards box: y is periodic (contacts across it are drawn at both edges).
-    """
-
-    frame: int
-    time: float
-    L_x: float
-    atoms: readers.AtomFrame
-    contacts: readers.ContactFrame
-    quantity: str
-    value: np.ndarray
-    periodic_y: bool = False
-
-
-# --------------------------------------------------------------------------
-# reading: only the windows drawn
-# --------------------------------------------------------------------------
-def iter_window_frames(
-    run_dir: str | Path, windows, meta: dict | None = None, backend: str = "numpy"
-) -> Iterator[tuple[range, list[tuple[int, readers.AtomFrame, readers.ContactFrame]]]]:
-    """Stream the frames of the given windows: ``(window, [(frame, atoms, contacts), ...])``.
-
-    Frames outside the windows are read (the dumps are sequential) but not kept;
-    reading stops after the last frame of the last window.
-
-    Parameters
-    ----------
-    run_dir : path
-        A finished run.
-    windows : sequence of range
-        Frame windows (e.g. from :func:`analysis.tables.analysed_windows`); a
-        window given twice is yielded once.
-    meta : dict, optional
-        The run's ``meta.json`` (read if not given).
-    backend : {"numpy", "mdanalysis"}
-        Per-atom parser.
-    """
-    meta = rundir.read_meta(run_dir) if meta is None else meta
-    wins = list(dict.fromkeys(windows))
-    owner = {f: k for k, w in enumerate(wins) for f in w}
-    if not owner:
-        return
-    last = max(owner)
-    held: dict[int, list] = {}
-    for f, (af, cf) in enumerate(readers.iter_run_frames(run_dir, backend, meta)):
-        k = owner.get(f)
-        if k is not None:
-            held.setdefault(k, []).append((f, af, cf))
-            if len(held[k]) == len(wins[k]):
-                yield wins[k], held.pop(k)
-        if f >= last:
-            return
-
-
-# --------------------------------------------------------------------------
-# the colour quantities
-# --------------------------------------------------------------------------
-def elastic_energy_per_disk(
-    atoms: readers.AtomFrame, contact_frame: readers.ContactFrame, k_n: float
-) -> np.ndarray:
-    """``e_el = (k_n/2) sum_c x_c^2`` of every flow disk over its contacts [m_d (d_m/tau)^2].
-
-    A flow-flow contact counts for both disks, a flow-wall contact for the flow
-    disk (:func:`analysis.contacts.contact_instances`).
-
-    Returns
-    -------
-    ndarray, shape (n_atoms,)
-        Indexed like ``atoms``; 0 for flow disks without contacts, NaN for walls.
-    """
-    inst = contacts.contact_instances(atoms, contact_frame)
-    e = energies.sample_elastic_energy(inst.owner, inst.x, atoms.n_atoms, k_n)
-    return np.where(atoms.type == readers.TYPE_FLOW, e, np.nan)
-
-
-def kinetic_fluctuation_per_disk(
-    frames: list[readers.AtomFrame], grid: cells.CellGrid, d_wall: float | None
-) -> list[np.ndarray]:
-    """Fluctuating kinetic energy ``e_kin'`` of every flow disk in each frame of one window.
-
-    The local mean flow is the mass-weighted mean velocity (and the ``m d^2``
-    weighted mean spin) of each cell over all frames of the window, as in
-    ``T_k``; disks are assigned to cells exactly as in
-    :func:`analysis.tables.iter_samples`.
-
-    Parameters
-    ----------
-    frames : list of AtomFrame
-        The frames of one window.
-    grid : CellGrid
-        The run's cells (:func:`analysis.tables.cell_grid`).
-    d_wall : float
-        Wall-disk diameter [d_m] (``meta['d_wall']``); None for the Lees-Edwards
-        geometry (no walls: the gap is the box height, :func:`analysis.cells.gap_edges`).
-
-    Returns
-    -------
-    list of ndarray, shape (n_atoms,) each
-        Per frame, indexed like its atoms [m_d (d_m/tau)^2]; NaN for walls.
-    """
-    flows = [af.type == readers.TYPE_FLOW for af in frames]
-    cell_ids = []
-    for af, flow in zip(frames, flows):
-        geometry = {"geometry": cells.LEES_EDWARDS} if d_wall is None else {"d_wall": d_wall}
-        bottom, top = cells.gap_edges(af, geometry)
-        cell_ids.append(grid.assign((af.y[flow] - bottom) / (top - bottom), af.x[flow]))
-
-    def flat(name):
-        return np.concatenate([getattr(af, name)[flow] for af, flow in zip(frames, flows)])
-
-    e = energies.comoving_kinetic_energy(
-        np.concatenate(cell_ids),
-        *(flat(name) for name in ("mass", "radius", "vx", "vy", "omegaz")),
-        n_cells=grid.n_cells,
-    )
-    out, start = [], 0
-    for flow in flows:
-        value = np.full(flow.size, np.nan)
-        value[flow] = e[start : start + flow.sum()]
-        start += flow.sum()
-        out.append(value)
-    return out
-
-
-def check_quantity(quantity: str) -> None:
-    """Refuse a colour quantity not in :data:`QUANTITIES` (before anything is read).
-
-    Raises
-    ------
-    ValueError
-        Naming the quantities there are.
-    """
-    if quantity not in QUANTITIES:
-        raise ValueError(f"quantity must be one of {QUANTITIES}, got {quantity!r}")
-
-
-def window_snapshots(
-    window_frames: list[tuple[int, readers.AtomFrame, readers.ContactFrame]],
-    meta: dict,
-    settings: AnalysisSettings | dict | None = None,
-    quantity: str = DEFAULT_QUANTITY,
-) -> list[SnapshotFrame]:
-    """The frames of one window (from :func:`iter_window_frames`) with their colour quantity.
-
-    Raises
-    ------
-    ValueError
-        For a quantity not in :data:`QUANTITIES`.
-    """
-    check_quantity(quantity)
-    if quantity == "kinetic":
-        grid = tables.cell_grid(meta, settings)
-        values = kinetic_fluctuation_per_disk(
-            [af for _, af, _ in window_frames],
-            grid,
-            None if cells.is_lees_edwards(meta) else float(meta["d_wall"]),
-        )
-    else:
-        k_n = float(meta["k_n"])
-        values = [elastic_energy_per_disk(af, cf, k_n) for _, af, cf in window_frames]
-    dt, L_x = float(meta["dt"]), float(meta["L_x"])
-    periodic_y = cells.is_lees_edwards(meta)
-    return [
-        SnapshotFrame(f, af.timestep * dt, L_x, af, cf, quantity, value, periodic_y)
-        for (f, af, cf), value in zip(window_frames, values)
-    ]
-
-
-def analysed_snapshots(
-    run_dir: str | Path,
-    settings: AnalysisSettings | dict | None = None,
-    quantity: str = DEFAULT_QUANTITY,
-    meta: dict | None = None,
-    backend: str = "numpy",
-) -> list[SnapshotFrame]:
-    """The first and the last analysed frame of a run, with their colour quantity.
-
-    They are the first frame of the first analysed window and the last frame of
-    the last one (:func:`analysis.tables.analysed_windows`: the transient
-    windows of a steady or sweep run are skipped).  Only those two windows are
-    held, and reading stops at the last analysed frame.
-
-    Returns
-    -------
-    list of SnapshotFrame
-        ``[first, last]``.
-    """
-    check_quantity(quantity)
-    meta = rundir.read_meta(run_dir) if meta is None else meta
-    cfg = resolve(settings)
-    wins = tables.analysed_windows(meta, cfg)
-    first, last = wins[0], wins[-1]
-    drawn = {}
-    for _, frames in iter_window_frames(run_dir, [first, last], meta, backend):
-        for snap in window_snapshots(frames, meta, cfg, quantity):
-            if snap.frame in (first.start, last.stop - 1):
-                drawn[snap.frame] = snap
-    return [drawn[first.start], drawn[last.stop - 1]]
 
 
 # --------------------------------------------------------------------------
@@ -609,22 +395,50 @@ def snapshot_figure(
     return fig
 
 
-def run_title(meta: dict) -> str:
+def run_title(meta: RunMeta) -> str:
     """A run's parameters as a figure title."""
     return (
-        f"{meta['protocol']} run: ν = {float(meta['nu']):.3g}, v = {float(meta['v_wall']):g} "
-        f"$d_m/\\tau$, seed {meta['seed']}, {meta['n_flow']} disks"
+        f"{meta.protocol} run: ν = {meta.nu:.3g}, v = {meta.v_wall:g} "
+        f"$d_m/\\tau$, seed {meta.seed}, {meta.n_flow} disks"
     )
+
+
+def frames_figure(snaps: list[SnapshotFrame], meta: RunMeta, **figure_options) -> Figure:
+    """The snapshot figure of a run's first and last analysed frames, side by side.
+
+    Parameters
+    ----------
+    snaps : list of SnapshotFrame
+        ``[first, last]`` (:func:`analysis.snapshot_data.load_snapshots`).
+    meta : RunMeta
+        The run (the title).
+    **figure_options
+        Passed to :func:`snapshot_figure` (``panel_width_in``, ``max_width_dm``, ``cmap``).
+    """
+    titles = [
+        f"{which} analysed frame ({s.frame}), t = {s.time:.4g} $\\tau$"
+        for which, s in zip(("first", "last"), snaps)
+    ]
+    return snapshot_figure(snaps, titles, run_title(meta), **figure_options)
+
+
+def saved_snapshot(
+    run_dir: str | Path, quantity: str = DEFAULT_QUANTITY, **figure_options
+) -> Figure:
+    """The snapshot figure of an analysed run, from the frames its one pass kept
+    (:data:`analysis.rundir.SNAPSHOT_DATA`): no dump is read."""
+    run_dir = Path(run_dir)
+    snaps = load_snapshots(run_dir / rundir.SNAPSHOT_DATA, quantity)
+    return frames_figure(snaps, RunMeta.read(run_dir), **figure_options)
 
 
 def run_snapshot(
     run_dir: str | Path,
     settings: AnalysisSettings | dict | None = None,
     quantity: str = DEFAULT_QUANTITY,
-    meta: dict | None = None,
     **figure_options,
 ) -> Figure:
-    """The snapshot figure of a run: its first and last analysed frames side by side.
+    """The snapshot figure of a run, from a pass of its own over the dumps.
 
     Parameters
     ----------
@@ -635,18 +449,11 @@ def run_snapshot(
         analysed), ``cell_width``, ``x_bins`` (the cells of the local mean flow).
     quantity : str
         Colour quantity, one of :data:`QUANTITIES`.
-    meta : dict, optional
-        The run's ``meta.json`` (read if not given).
     **figure_options
         Passed to :func:`snapshot_figure` (``panel_width_in``, ``max_width_dm``, ``cmap``).
     """
-    meta = rundir.read_meta(run_dir) if meta is None else meta
-    snaps = analysed_snapshots(run_dir, settings, quantity, meta)
-    titles = [
-        f"{which} analysed frame ({s.frame}), t = {s.time:.4g} $\\tau$"
-        for which, s in zip(("first", "last"), snaps)
-    ]
-    return snapshot_figure(snaps, titles, run_title(meta), **figure_options)
+    snaps = analysed_snapshots(run_dir, settings, quantity)
+    return frames_figure(snaps, RunMeta.read(run_dir), **figure_options)
 
 
 # --------------------------------------------------------------------------
@@ -692,15 +499,15 @@ def animate_run(
     from matplotlib.animation import PillowWriter
 
     check_quantity(quantity)
-    meta = rundir.read_meta(run_dir)
-    cfg = resolve(settings)
+    meta = RunMeta.read(run_dir)
+    layout = meta.layout(settings)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp.gif")
     writer, fig, n = PillowWriter(fps=fps), None, 0
     try:
-        for _, frames in iter_window_frames(run_dir, tables.all_windows(meta, cfg), meta):
-            snaps = window_snapshots(frames, meta, cfg, quantity)
+        for window in stream.iter_windows(layout, include_transient=True):
+            snaps = window_snapshots(window, quantity)
             for snap in snaps:
                 title = f"frame {snap.frame}, t = {snap.time:.4g} $\\tau$"
                 if fig is None:  # the first window fixes the layout and both scales

@@ -343,7 +343,7 @@ def stationarity(
     Parameters
     ----------
     series : pandas.DataFrame or dict of array_like
-        One row per window, in time order, e.g. :func:`analysis.tables.system_timeseries`.
+        One row per window, in time order, e.g. :func:`analysis.summary.system_timeseries`.
         Must contain ``position`` and every name in ``quantities``.
     quantities : sequence of str, optional
         Columns to test (energies in m_d (d_m/tau)^2).

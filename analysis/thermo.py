@@ -1,6 +1,6 @@
 """Sweep thermodynamics at one volume fraction: U(T_g) fits, c_v and T_m.
 
-Input: the system rows (:func:`analysis.tables.system_summary`) of the runs
+Input: the system rows (:func:`analysis.summary.system_summary`) of the runs
 of one shear-speed sweep at fixed nu.  Two fits give ``c_v = dU/dT_g``:
 
 power law (the paper's Fig. 3)
@@ -52,7 +52,7 @@ import numpy as np
 import pandas as pd
 
 from .settings import TM_FORMS, AnalysisSettings, resolve
-from .tables import block_average
+from .summary import block_average
 
 #: Columns carried from the system rows into the sweep table (with ``_err``).
 SWEEP_QUANTITIES = ("T_k", "T_e", "T_g", "U", "U_cv", "E_kin", "E_e_mean", "dU2")

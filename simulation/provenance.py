@@ -9,14 +9,18 @@ that is undone reruns nothing either.
 - a LAMMPS stage depends on its template and the templates it includes, and on the
   config values it is run with (:func:`prepare_inputs`, :func:`shear_inputs`,
   :func:`ramp_inputs`);
-- an analysis rule depends on the code of the ``analysis`` package and on the analysis
-  settings (:func:`analysis_inputs`).
+- an analysis rule depends on the modules of the ``analysis`` package its script imports,
+  directly or through other modules of the package (:func:`analysis_modules`, found by
+  reading the imports, subpackages included), and on the analysis settings
+  (:func:`analysis_inputs`): editing a figure module reruns the figures, editing what the
+  one pass over a run uses reruns the analysis of every run.
 
 Edits of ``simulation/`` itself are not tracked: use ``--forcerun`` for what they change.
 """
 
 from __future__ import annotations
 
+import ast
 import dataclasses
 import hashlib
 import json
@@ -39,15 +43,84 @@ def digest(paths) -> str:
 
 
 def template_digest(cfg: dict, name: str) -> str:
-    """Digest of the template ``name`` of the config's template directory and its includes."""
+    """Digest of the template ``name`` of the config's template directory and every file it
+    includes (nested includes too)."""
     template = template_dir(cfg) / name
     return digest([template, *included_templates(template)])
 
 
-def analysis_code_digest() -> str:
-    """Digest of every module of the ``analysis`` package (the post-processing code)."""
-    package = Path(analysis.__file__).parent
-    return digest(sorted(package.glob("*.py")))
+def _module_file(package_dir: Path, dotted: str) -> Path | None:
+    """File of module ``analysis.<dotted>``: ``<dotted>.py`` or ``<dotted>/__init__.py``."""
+    base = package_dir.joinpath(*dotted.split(".")) if dotted else package_dir
+    for path in (base.with_suffix(".py"), base / "__init__.py"):
+        if path.is_file():
+            return path
+    return None
+
+
+def _imported_modules(path: Path, package: str, current: str) -> set[str]:
+    """Modules of ``package`` that the file ``path`` (module ``current``, dotted within the
+    package, "" for the package itself) imports, as dotted names within the package."""
+    found = set()
+    here = current.split(".") if current else []
+    if path.name != "__init__.py":
+        here = here[:-1]  # a module's relative imports start from its package
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = here[: len(here) - (node.level - 1)]
+                stem = ".".join(base + ([node.module] if node.module else []))
+            elif node.module and (node.module == package or node.module.startswith(package + ".")):
+                stem = node.module[len(package) + 1 :]
+            else:
+                continue
+            # `from x import y`: y may be a module of x or a name defined in x
+            names = [f"{package}.{stem}".rstrip(".")]
+            names += [f"{package}.{stem}.{a.name}".replace("..", ".") for a in node.names]
+        else:
+            continue
+        for name in names:
+            if name == package or name.startswith(package + "."):
+                found.add(name[len(package) + 1 :])
+    return found
+
+
+def analysis_modules(script: str | Path) -> list[Path]:
+    """The files of the ``analysis`` package that ``script`` uses: those it imports, and those
+    they import, to the end (subpackages included), with the package's ``__init__.py``.
+
+    Imports are read from the source (:mod:`ast`), so nothing is executed; a name imported
+    from a module (``from .tables import read_table``) counts that module.
+    """
+    package_dir = Path(analysis.__file__).parent
+    package = analysis.__name__
+    seen: dict[str, Path] = {"": package_dir / "__init__.py"}
+    todo = [(Path(script), "<script>")]
+    while todo:
+        path, current = todo.pop()
+        context = "" if current == "<script>" else current
+        for dotted in _imported_modules(path, package, context):
+            if dotted in seen:
+                continue
+            module = _module_file(package_dir, dotted)
+            if module is not None:
+                seen[dotted] = module
+                todo.append((module, dotted))
+    return sorted(set(seen.values()))
+
+
+def analysis_code_digest(script: str | Path) -> str:
+    """Digest of the ``analysis`` modules ``script`` uses (:func:`analysis_modules`)."""
+    package_dir = Path(analysis.__file__).parent
+    modules = analysis_modules(script)
+    # names relative to the package, so that a subpackage's module of the same file name
+    # as another module is told apart
+    h = hashlib.sha256()
+    for path in modules:
+        h.update(str(path.relative_to(package_dir)).encode() + b"\0" + path.read_bytes() + b"\0")
+    return h.hexdigest()
 
 
 def _digest_of(*parts) -> str:
@@ -59,6 +132,9 @@ def _digest_of(*parts) -> str:
 def prepare_inputs(cfg: dict, nu: float, seed: int) -> str:
     """What a packing depends on: its template and every LAMMPS variable it is given."""
     variables, _, _ = runs.prepare_variables(cfg, nu, seed)
+    # where the templates are is no input of a packing (their texts are, in template_digest):
+    # a moved project reruns nothing
+    variables.pop("template_dir", None)
     return _digest_of(template_digest(cfg, template_name(cfg, "prepare")), variables)
 
 
@@ -80,6 +156,7 @@ def ramp_inputs(cfg: dict) -> str:
     )
 
 
-def analysis_inputs(cfg: dict) -> str:
-    """What a post-processing result depends on: the analysis code and the analysis settings."""
-    return _digest_of(analysis_code_digest(), cfg["analysis"])
+def analysis_inputs(cfg: dict, script: str | Path) -> str:
+    """What a post-processing result depends on: the analysis code its rule's ``script`` uses
+    (:func:`analysis_code_digest`) and the analysis settings."""
+    return _digest_of(analysis_code_digest(script), cfg["analysis"])

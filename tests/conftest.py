@@ -148,9 +148,9 @@ def mechanics_run(default_config, tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def mechanics_tables(mechanics_run, default_config):
     """``analyze_run`` of :func:`mechanics_run`: (cells, system)."""
-    from analysis import tables
+    from analysis import runpass
 
-    return tables.analyze_run(mechanics_run, default_config["analysis"])
+    return runpass.analyze_run(mechanics_run, default_config["analysis"])
 
 
 @pytest.fixture(scope="session")

@@ -10,7 +10,7 @@ import pandas as pd
 from conftest import REPO_ROOT
 from matplotlib.figure import Figure
 
-from analysis import figures
+from analysis import figure_files, figures
 from simulation import study
 
 
@@ -39,6 +39,6 @@ def test_every_workflow_figure_saves_without_pyplot(tmp_path):
         fig = getattr(figures, name)(*(pd.DataFrame() for _ in inputs))
         assert isinstance(fig, Figure), name
         png, pdf = tmp_path / f"{name}.png", tmp_path / f"{name}.pdf"
-        figures.save(fig, png, pdf)
+        figure_files.save(fig, png, pdf)
         assert png.read_bytes().startswith(b"\x89PNG"), name
         assert pdf.read_bytes().startswith(b"%PDF"), name

@@ -8,7 +8,8 @@ import json
 import numpy as np
 import pytest
 
-from analysis import heat, readers, tables
+from analysis import heat, readers, runpass, stream
+from analysis.runmeta import RunMeta
 
 ATOM_HEADER = " ".join(("id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz", "omegaz"))
 CONTACT_HEADER = " ".join(readers.CONTACT_COLUMNS)
@@ -62,6 +63,7 @@ def write_run(run_dir, flow_frames, contact_frames, every=10):
         "n_frames": len(flow_frames),
         "strain": 0.0,
         "seed": 1,
+        "n_flow": len(flow_frames[0]),
         "files": {"atoms": "atoms.dump.gz", "contacts": "contacts.dump.gz"},
     }
     (run_dir / "meta.json").write_text(json.dumps(meta))
@@ -82,7 +84,7 @@ def test_gas_at_rest_has_no_flux(tmp_path):
         )
     run = write_run(tmp_path / "gas", frames, [[] for _ in frames])
     settings = {"cell_width": 2.0, "window_frames": 5, "transient_fraction": 0.0}
-    cells, system = tables.analyze_run(run, settings)
+    cells, system = runpass.analyze_run(run, settings)
     assert (cells["q_y_coll"] == 0).all() and (cells["q_y_pot"] == 0).all()
     profile = heat.strip_profile(cells)
     # zero within errors in every strip (4 standard errors), and errors that are real
@@ -90,7 +92,7 @@ def test_gas_at_rest_has_no_flux(tmp_path):
     assert (np.abs(profile["q_y"]) < 4 * profile["q_y_err"]).all()
     # a drift upwards (every disk's v_y shifted) is mean flow, not heat: the flux is unchanged
     shifted = [[r[:8] + [r[8] + 3.0] + r[9:] for r in f] for f in frames]
-    cells_s, _ = tables.analyze_run(
+    cells_s, _ = runpass.analyze_run(
         write_run(tmp_path / "drift", shifted, [[] for _ in frames]), settings
     )
     np.testing.assert_allclose(cells_s["q_y_kin"], cells["q_y_kin"], atol=1e-9)
@@ -107,10 +109,11 @@ def test_hand_built_contact_gives_the_hand_computed_collisional_flux(tmp_path):
     contact = [[1, 2, dist, 3.0, 2.0, 0.0, 3.0, 2.0, 0.0]]
     run = write_run(tmp_path / "pair", [flow], [contact])
     settings = {"cell_width": 100.0, "window_frames": 1, "transient_fraction": 0.0}
-    ((_, buf),) = list(tables.iter_windows(run, settings))
-    grid = tables.cell_grid(json.loads((run / "meta.json").read_text()), settings)
+    layout = RunMeta.read(run).layout(settings)
+    (window,) = list(stream.iter_windows(layout))
+    grid = layout.grid
     assert grid.n_cells == 1
-    q = heat.window_fluxes(buf, tables.window_samples(buf), grid, 1000.0)
+    q = heat.window_fluxes(window.frames, window.samples, grid, 1000.0)
     # one strip: mean flow V = (0.75, 0), mean spin 1 (equal inertia); n = (0, 1), z x n = (-1, 0)
     # u'_i = (0.25, 0) - 0.5 * (2 - 1) * (-1, 0) = (0.75, 0)
     # u'_j = (-0.25, 0) + 0.5 * (0 - 1) * (-1, 0) = (0.25, 0)

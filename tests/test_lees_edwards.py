@@ -18,7 +18,7 @@ import yaml
 from conftest import REPO_ROOT, TINY_CONFIG
 from lammps_snippets import Disk, Snippet, read_atom_frames, read_local_frames
 
-from analysis import figures, mechanics, readers, rundir, stress, tables
+from analysis import figures, mechanics, readers, rundir, runpass, stress
 from analysis.cells import CellGrid
 from simulation import config, params, runs
 from simulation.lammps_runner import run_lammps
@@ -57,7 +57,7 @@ def le_run(le_config, le_packing, tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def le_tables(le_run, le_config):
-    return tables.analyze_run(le_run, le_config["analysis"])
+    return runpass.analyze_run(le_run, le_config["analysis"])
 
 
 # ---------------------------------------------------------------------------
@@ -256,7 +256,7 @@ def test_branches_match_the_dumped_distances(le_run):
     """The Lees-Edwards image (with the tilt the forces saw) gives LAMMPS's own dist."""
     meta = rundir.read_meta(le_run)
     n_across = 0
-    for af, cf in readers.iter_run_frames(le_run, meta=meta):
+    for af, cf in readers.iter_run_frames(le_run):
         images = mechanics.forces_images(af, cf, meta["v_wall"], meta["vy_wall"], meta["dt"])
         mech = mechanics.contact_mechanics(af, cf, 1.0, images)
         np.testing.assert_allclose(np.hypot(*mech.d.T), cf.dist, rtol=0, atol=1e-12)
@@ -405,11 +405,11 @@ def test_ramp_reaches_nu_end(le_config, le_ramp):
 def test_ramp_branches_and_budget(le_ramp, le_config):
     """The images of the shrinking box give LAMMPS's dist; the compression's work is in P_in."""
     meta = rundir.read_meta(le_ramp)
-    for af, cf in readers.iter_run_frames(le_ramp, meta=meta):
+    for af, cf in readers.iter_run_frames(le_ramp):
         images = mechanics.forces_images(af, cf, meta["v_wall"], meta["vy_wall"], meta["dt"])
         mech = mechanics.contact_mechanics(af, cf, 1.0, images)
         np.testing.assert_allclose(np.hypot(*mech.d.T), cf.dist, rtol=0, atol=1e-12)
-    cells_df, system = tables.analyze_run(le_ramp, le_config["analysis"])
+    cells_df, system = runpass.analyze_run(le_ramp, le_config["analysis"])
     assert cells_df["nu"].iloc[-1] > cells_df["nu"].iloc[0]
     row = system.iloc[0]
     assert row["P_in"] > 0

@@ -23,7 +23,7 @@ import pytest
 import yaml
 from conftest import TINY_CONFIG, run_snakemake
 
-from analysis import readers, tables
+from analysis import readers, runpass
 from simulation import runs
 from simulation.lammps_runner import resolve_executable
 
@@ -113,7 +113,7 @@ def serial_and_mpi(tiny_config, tmp_path_factory):
             max_time=MAX_TIME,
             protocol="steady",
         )
-        _, system = tables.analyze_run(base / f"ranks{ranks}", c["analysis"])
+        _, system = runpass.analyze_run(base / f"ranks{ranks}", c["analysis"])
         out[ranks] = (base / f"ranks{ranks}", system.iloc[0])
     return out
 

@@ -6,7 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import profiles, readers, rundir, tables
+from analysis import profiles, readers, rundir, runpass
+from analysis.runmeta import RunMeta
 
 
 def test_gap_profile_weights_by_particles_and_skips_the_transient():
@@ -34,7 +35,7 @@ def test_velocity_profile_is_the_shear_flow(sheared_run, tiny_config):
     cfg = tiny_config["analysis"]
     meta = rundir.read_meta(sheared_run)
     p = profiles.velocity_profile(sheared_run, cfg)
-    assert len(p) == tables.cell_grid(meta, cfg).n_y
+    assert len(p) == RunMeta.read(sheared_run).layout(cfg).grid.n_y
     vx = p.sort_values("y_mid")["vx_mean"].to_numpy()
     # dragged by the top wall, held by the bottom one
     assert 0 < vx[0] < vx[-1] < meta["v_wall"]
@@ -45,7 +46,7 @@ def test_velocity_profile_is_the_cell_tables_vx_mean(sheared_run, tiny_config):
     """With one x-bin the dumps' profile and the cells' vx_mean averaged per strip agree."""
     cfg = dict(tiny_config["analysis"], x_bins=1)
     from_dumps = profiles.velocity_profile(sheared_run, cfg)
-    cells, _ = tables.analyze_run(sheared_run, cfg)
+    cells, _ = runpass.analyze_run(sheared_run, cfg)
     from_cells = profiles.gap_profile(cells, ["vx_mean"])
     np.testing.assert_allclose(from_cells["vx_mean"], from_dumps["vx_mean"], rtol=1e-12)
 
@@ -56,7 +57,7 @@ def test_velocity_profile_of_a_strip_by_hand(sheared_run, tiny_config):
     n_y = max(1, round(meta["H"] / cfg["cell_width"]))
     frames = [af for af, _ in readers.iter_run_frames(sheared_run)]
     means, counts = [], []
-    for win in tables.analysed_windows(meta, cfg):
+    for win in RunMeta.read(sheared_run).layout(cfg).analysed:
         m, mv = 0.0, 0.0
         n = 0
         for f in win:

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from analysis import readers, tables
+from analysis import readers, runpass
 
 ATOM_HEADER = "id type radius mass x y z vx vy vz omegaz"
 CONTACT_HEADER = " ".join(readers.CONTACT_COLUMNS)
@@ -100,6 +100,7 @@ def write_run(run_dir: Path, frames, atom_order=None, contact_order=None, gz=Tru
         "n_frames": len(frames),
         "strain": 0.15,
         "seed": 1,
+        "n_flow": 9,
         "files": names,
     }
     (run_dir / "meta.json").write_text(json.dumps(meta))
@@ -297,7 +298,7 @@ def test_real_dump_with_columns_reordered_gives_identical_tables(
         "ENTRIES",
         [2, 1, 8, 4, 0, 6, 3, 7, 5],
     )
-    ref_cells, ref_sys = tables.analyze_run(sheared_run, tiny_config["analysis"])
-    cells, sys_ = tables.analyze_run(run, tiny_config["analysis"])
+    ref_cells, ref_sys = runpass.analyze_run(sheared_run, tiny_config["analysis"])
+    cells, sys_ = runpass.analyze_run(run, tiny_config["analysis"])
     assert cells.equals(ref_cells)
     assert sys_.equals(ref_sys)

@@ -9,7 +9,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import to_rgba
 from PIL import Image
 
-from analysis import readers, rundir, snapshot, tables
+from analysis import readers, rundir, runpass, snapshot, snapshot_data
+from analysis.runmeta import RunMeta
 from simulation import study
 from simulation.config import load_config
 
@@ -30,7 +31,7 @@ def artists(ax) -> dict:
 def test_the_frames_are_the_first_and_last_analysed(drawn, sheared_run, tiny_config):
     _, snaps = drawn
     meta = rundir.read_meta(sheared_run)
-    wins = tables.analysed_windows(meta, tiny_config["analysis"])
+    wins = RunMeta.read(sheared_run).layout(tiny_config["analysis"]).analysed
     assert [s.frame for s in snaps] == [wins[0].start, wins[-1].stop - 1]
     assert wins[0].start > 0  # the transient window is skipped
     for s in snaps:
@@ -38,21 +39,29 @@ def test_the_frames_are_the_first_and_last_analysed(drawn, sheared_run, tiny_con
         assert s.contacts.timestep == s.atoms.timestep
 
 
-def test_reading_stops_at_the_last_analysed_frame(sheared_run, tiny_config, monkeypatch):
-    meta = rundir.read_meta(sheared_run)
-    last = tables.analysed_windows(meta, tiny_config["analysis"])[-1].stop - 1
-    assert last < meta["n_frames"] - 1  # the run has a trailing incomplete window
-    read = []
-    original = readers.iter_run_frames
-
-    def counting(*args, **kwargs):
-        for pair in original(*args, **kwargs):
-            read.append(pair[0].timestep)
-            yield pair
-
-    monkeypatch.setattr(readers, "iter_run_frames", counting)
-    snapshot.analysed_snapshots(sheared_run, tiny_config["analysis"])
-    assert len(read) == last + 1
+@pytest.mark.parametrize("quantity", snapshot_data.QUANTITIES)
+def test_frames_kept_by_the_one_pass_are_the_frames_drawn(
+    drawn, sheared_run, tiny_config, tmp_path, quantity
+):
+    """The workflow draws a snapshot from the frames its analysis pass saved: the same atoms,
+    contacts and per-disk values, to the last digit, as a pass of the snapshot's own."""
+    results = runpass.analyze(sheared_run, tiny_config["analysis"])
+    paths = runpass.write_results(results, tmp_path)
+    saved = snapshot_data.load_snapshots(paths["snapshots"], quantity)
+    fresh = snapshot.analysed_snapshots(sheared_run, tiny_config["analysis"], quantity)
+    for a, b in zip(saved, fresh):
+        assert (a.frame, a.time, a.L_x, a.quantity, a.periodic_y) == (
+            b.frame,
+            b.time,
+            b.L_x,
+            b.quantity,
+            b.periodic_y,
+        )
+        np.testing.assert_array_equal(a.value, b.value)
+        for name in ("id", "type", "radius", "x", "y", "vx", "omegaz", "box"):
+            np.testing.assert_array_equal(getattr(a.atoms, name), getattr(b.atoms, name))
+        for name in ("id1", "id2", "dist", "fn", "fnx", "fty"):
+            np.testing.assert_array_equal(getattr(a.contacts, name), getattr(b.contacts, name))
 
 
 def _crossing(snap) -> np.ndarray:
@@ -168,7 +177,7 @@ def test_kinetic_colour_is_the_fluctuation_about_the_cell_mean_flow(
     fig, snaps = drawn
     meta = rundir.read_meta(sheared_run)
     cfg = {**tiny_config["analysis"]}
-    wins = tables.analysed_windows(meta, cfg)
+    wins = RunMeta.read(sheared_run).layout(cfg).analysed
     frames = {f: af for f, (af, _) in enumerate(readers.iter_run_frames(sheared_run))}
     for ax, snap, win in zip(fig.axes, snaps, (wins[0], wins[-1])):
         window = {f: frames[f] for f in win}
@@ -281,10 +290,9 @@ def test_an_unknown_quantity_is_refused(sheared_run):
 
 def test_animation_has_every_frame_of_the_complete_windows(sheared_run, tiny_config, tmp_path):
     cfg = tiny_config["analysis"]
-    meta = rundir.read_meta(sheared_run)
     path = tmp_path / "run.gif"
     n = snapshot.animate_run(sheared_run, path, cfg, dpi=40)
-    assert n == sum(len(w) for w in tables.all_windows(meta, cfg))
+    assert n == sum(len(w) for w in RunMeta.read(sheared_run).layout(cfg).windows)
     with Image.open(path) as gif:
         assert gif.n_frames == n
     assert not list(tmp_path.glob(".*"))  # no temporary file left
@@ -294,7 +302,7 @@ def test_the_workflow_draws_a_snapshot_of_every_steady_run(tiny_study):
     cfg = load_config(TINY_CONFIG)
     folder = tiny_study / "results" / cfg["study"] / "figures" / "snapshots"
     expected = {
-        f"{r.path.replace('/', '_')}_snapshot_{snapshot.DEFAULT_QUANTITY}.png"
+        f"{r.path.replace('/', '_')}_snapshot_{snapshot_data.DEFAULT_QUANTITY}.png"
         for r in study.plan(cfg).steady
     }
     assert expected and expected <= {p.name for p in folder.iterdir()}

@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import re
+import shutil
 
 import numpy as np
 import pytest
 from conftest import REPO_ROOT
 
-from analysis import budget, cells, estimates, mechanics, readers, rundir, stress, tables
-from simulation.lammps_runner import run_lammps
+from analysis import budget, cells, estimates, mechanics, readers, rundir, stress
+from analysis.runmeta import RunMeta
+from simulation.lammps_runner import included_templates, run_lammps
 
 SHEAR_TEMPLATE = REPO_ROOT / "lammps_inputs" / "in.shear.lmp"
 
@@ -110,7 +112,7 @@ def test_system_contact_virial_equals_lammps_compute_pressure(mechanics_run):
     meta = rundir.read_meta(mechanics_run)
     thermo = _thermo_rows(mechanics_run / "log.lammps")
     compared = 0
-    for af, cf in readers.iter_run_frames(mechanics_run, meta=meta):
+    for af, cf in readers.iter_run_frames(mechanics_run):
         if af.timestep not in thermo:
             continue
         row = thermo[af.timestep]
@@ -128,8 +130,8 @@ def test_system_contact_virial_equals_lammps_compute_pressure(mechanics_run):
 def _first_frame(run, analysis_settings):
     """The run's first frame: (meta, grid, atoms, mechanics, normalised height of every atom)."""
     meta = rundir.read_meta(run)
-    grid = tables.cell_grid(meta, analysis_settings)
-    af, cf = next(readers.iter_run_frames(run, meta=meta))
+    grid = RunMeta.read(run).layout(analysis_settings).grid
+    af, cf = next(readers.iter_run_frames(run))
     mech = mechanics.contact_mechanics(af, cf, float(meta["k_n"]))
     bottom, top = cells.wall_edges(af, float(meta["d_wall"]))
     return meta, grid, af, mech, (af.y - bottom) / (top - bottom)
@@ -183,7 +185,10 @@ DENSE_STEPS = 1500
 
 #: Significant digits of the dumped contact forces (the template's ``format float``).
 FORCE_DIGITS = int(
-    re.search(r"contacts format float %\.(\d+)g", SHEAR_TEMPLATE.read_text()).group(1)
+    re.search(
+        r"contacts format float %\.(\d+)g",
+        "".join(p.read_text() for p in [SHEAR_TEMPLATE, *included_templates(SHEAR_TEMPLATE)]),
+    ).group(1)
 )
 
 
@@ -199,6 +204,8 @@ def dense_run(mechanics_run, default_config, tmp_path_factory):
         "dump_modify    forces format float %.17g\n"
     )
     (out / "in.shear_forces.lmp").write_text(text.replace(marker, forces + marker))
+    for included in included_templates(SHEAR_TEMPLATE):
+        shutil.copy(included, out / included.name)
     meta = rundir.read_meta(mechanics_run)
     run_lammps(
         out / "in.shear_forces.lmp",

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import contacts, distributions, readers, rundir, tables
+from analysis import contacts, readers, rundir, runpass, stream, summary, tables
+from analysis.runmeta import RunMeta
 
 CELL_COLUMNS = [
     "window",
@@ -41,7 +44,7 @@ SYSTEM_ID = ["protocol", "nu", "v_wall", "seed", "strain", "n_windows"]
 
 @pytest.fixture(scope="module")
 def analysed(sheared_run, tiny_config):
-    return tables.analyze_run(sheared_run, tiny_config["analysis"])
+    return runpass.analyze_run(sheared_run, tiny_config["analysis"])
 
 
 def test_compressions_cross_checked_on_the_real_run(sheared_run):
@@ -69,7 +72,7 @@ def test_real_run_tables_are_sane(analysed, sheared_run, tiny_config):
     assert (cells_df["t_end"] > cells_df["t_start"]).all()
     row = system_df.iloc[0]
     assert set(SYSTEM_ID) <= set(system_df.columns)
-    for q in tables.SYSTEM_QUANTITIES:
+    for q in summary.SYSTEM_QUANTITIES:
         assert q + "_err" in system_df.columns
     assert 1.0 <= row["n_c"] <= 6.0
     assert row["T_k"] > 0 and row["E_e"] > 0 and row["T_e"] >= 0
@@ -81,7 +84,7 @@ def test_real_run_tables_are_sane(analysed, sheared_run, tiny_config):
 
 def test_system_timeseries_matches_system_row(analysed):
     cells_df, system_df = analysed
-    all_windows = tables.system_timeseries(cells_df)
+    all_windows = summary.system_timeseries(cells_df)
     # cells.csv keeps the transient windows (flagged); the system row averages the others
     assert all_windows["transient"].tolist() == [True] + [False] * (len(all_windows) - 1)
     ts = all_windows[~all_windows["transient"]]
@@ -100,16 +103,55 @@ def test_system_timeseries_matches_system_row(analysed):
 
 
 def test_mdanalysis_backend_gives_identical_tables(analysed, sheared_run, tiny_config):
-    cells_df, system_df = tables.analyze_run(
+    cells_df, system_df = runpass.analyze_run(
         sheared_run, tiny_config["analysis"], backend="mdanalysis"
     )
     pd.testing.assert_frame_equal(cells_df, analysed[0])
     pd.testing.assert_frame_equal(system_df, analysed[1])
 
 
-def test_distribution_means_equal_table_values(analysed, sheared_run, tiny_config):
+@pytest.fixture(scope="module")
+def one_pass(sheared_run, tiny_config):
+    """Every per-run result of the workflow's one pass, and how often each dump was opened."""
+    opened = []
+    original = readers.open_dump
+
+    def counting(path):
+        opened.append(Path(path).name)
+        return original(path)
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(readers, "open_dump", counting)
+        results = runpass.analyze(sheared_run, tiny_config["analysis"])
+    return results, opened
+
+
+def test_one_pass_reads_each_dump_once(one_pass):
+    _, opened = one_pass
+    assert sorted(opened) == sorted([rundir.ATOMS_DUMP, rundir.CONTACTS_DUMP])
+
+
+def test_one_pass_tables_equal_the_cell_table_alone(one_pass, analysed):
+    """The observers do not disturb each other: the cell table and system row of the full
+    pass are those of a pass with the cell table alone, to the last digit."""
+    results, _ = one_pass
+    pd.testing.assert_frame_equal(results.cells, analysed[0], check_exact=True)
+    pd.testing.assert_frame_equal(results.system, analysed[1], check_exact=True)
+
+
+def test_one_pass_writes_every_result_atomically(one_pass, tmp_path):
+    results, _ = one_pass
+    paths = runpass.write_results(results, tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(runpass.RESULT_FILES.values())
+    pd.testing.assert_frame_equal(
+        tables.read_table(paths["histograms"]), results.histograms, check_exact=True
+    )
+
+
+def test_distribution_means_equal_table_values(one_pass, analysed, sheared_run, tiny_config):
     """Mean fluctuating kinetic energy per disk is T_k (beta = 1/2); mean e_el is E_e."""
-    hist, mom = distributions.energy_distributions(sheared_run, tiny_config["analysis"], n_bins=20)
+    results, _ = one_pass
+    hist, mom = results.histograms, results.moments
     mom = mom.set_index("quantity")
     sys_row = analysed[1].iloc[0]
     assert mom.loc["e_kin", "mean"] == pytest.approx(sys_row["T_k"], rel=1e-9)
@@ -142,14 +184,47 @@ def test_write_read_round_trip_is_exact_and_atomic(analysed, tmp_path):
     assert [p.name for p in path.parent.iterdir()] == ["cells.csv"]
 
 
-def test_ramp_keeps_all_frames_and_cells_from_smallest_gap():
-    meta = {"protocol": "ramp", "n_frames": 12, "H": 20.0, "H_end": 12.2, "L_x": 10.0}
+def test_ramp_keeps_all_frames_and_cells_from_smallest_gap(sheared_run):
+    meta = RunMeta.read(sheared_run).replace(protocol="ramp", n_frames=12, H=20.0, H_end=12.2)
     cfg = {"cell_width": 2.0, "window_frames": 3, "transient_fraction": 0.25, "x_bins": 2}
-    assert tables.analysed_windows(meta, cfg)[0].start == 0
-    grid = tables.cell_grid(meta, cfg)
+    assert meta.layout(cfg).analysed[0].start == 0
+    grid = meta.layout(cfg).grid
     assert (grid.n_y, grid.n_x) == (6, 2)
-    steady = dict(meta, protocol="steady")
-    assert tables.analysed_windows(steady, cfg)[0].start == 3
+    steady = meta.replace(protocol="steady")
+    assert steady.layout(cfg).n_transient == 1
+    assert steady.layout(cfg).analysed[0].start == 3
+
+
+def test_run_meta_names_a_missing_key(sheared_run, tmp_path):
+    raw = rundir.read_meta(sheared_run)
+    del raw["k_n"]
+    with pytest.raises(ValueError, match=r"meta.json: no key 'k_n'"):
+        RunMeta.from_dict(raw, tmp_path)
+    with pytest.raises(ValueError, match="not a shear run"):
+        RunMeta.from_dict(dict(raw, protocol="prepare"), tmp_path)
+
+
+def test_run_pass_skips_transient_windows_unless_asked(sheared_run, tiny_config):
+    """An observer of the analysed windows alone gets exactly those (and no transient frame is
+    sampled when no observer wants one)."""
+
+    class Seen:
+        def __init__(self, transient):
+            self.transient, self.seen = transient, []
+
+        def observe(self, window):
+            self.seen.append(window.index)
+
+        def result(self):
+            return self.seen
+
+    layout = RunMeta.read(sheared_run).layout(tiny_config["analysis"])
+    every = list(range(len(layout.windows)))
+    assert stream.run_pass(layout, [Seen(False)]) == [every[layout.n_transient :]]
+    assert stream.run_pass(layout, [Seen(True), Seen(False)]) == [
+        every,
+        every[layout.n_transient :],
+    ]
 
 
 def test_written_tables_honour_the_umask(tmp_path):

@@ -6,7 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import energies, tables, thermo
+from analysis import energies, summary, thermo
+from analysis.runmeta import RunMeta
 
 
 def ideal_gas_run(T, rng, n_windows=4, n_cells=2, n_per_cell=20_000, n_frames=5):
@@ -43,8 +44,26 @@ def ideal_gas_run(T, rng, n_windows=4, n_cells=2, n_per_cell=20_000, n_frames=5)
                 }
             )
         )
-    meta = {"protocol": "sweep", "nu": 0.1, "v_wall": T, "seed": 1, "strain": 1.0}
-    return tables.system_summary(
+    meta = RunMeta.from_dict(
+        {
+            "protocol": "sweep",
+            "nu": 0.1,
+            "v_wall": T,
+            "seed": 1,
+            "strain": 1.0,
+            "n_flow": n_cells * n_per_cell,
+            "k_n": 1.0,
+            "dt": 1.0,
+            "L_x": 10.0,
+            "H": 10.0,
+            "d_wall": 1.0,
+            "sample_every": 1,
+            "n_frames": n_windows * n_frames,
+            "files": {"atoms": "atoms.dump.gz", "contacts": "contacts.dump.gz"},
+        },
+        "ideal_gas",
+    )
+    return summary.system_summary(
         pd.concat(rows, ignore_index=True), meta, {"window_frames": n_frames}
     )
 

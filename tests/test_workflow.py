@@ -75,7 +75,7 @@ def test_tiny_study_tables_are_sane(tiny_study):
 
 
 def test_every_run_has_the_mechanics_and_heat_columns(tiny_study):
-    from analysis import heat, tables
+    from analysis import heat, windows
 
     results = tiny_study / "results" / load_config(TINY_CONFIG)["study"]
     systems = sorted(results.glob("*/*/*/seed~*/system.csv"))
@@ -86,7 +86,7 @@ def test_every_run_has_the_mechanics_and_heat_columns(tiny_study):
             assert col in row.index, (path, col)
         assert row["P"] > 0 and row["D_rate"] > 0, path
         cells = pd.read_csv(path.parent / "cells.csv")
-        for col in (*tables.MECHANICS_COLUMNS, *heat.FLUX_COLUMNS):
+        for col in (*windows.MECHANICS_COLUMNS, *heat.FLUX_COLUMNS):
             assert col in cells, (path, col)
     heat_profiles = pd.read_csv(results / "tables" / "heat_profiles.csv")
     assert set(heat_profiles["nu"].round(2)) == set(load_config(TINY_CONFIG)["steady"]["nu"])

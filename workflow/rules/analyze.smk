@@ -1,4 +1,6 @@
-# Stage 3: per-run tables (cells x windows, and one row of system averages).
+# Stage 3: every per-run result from one pass over a run's dumps (analysis.runpass): the cells x
+# windows table, the system row, the energy histograms and moments, the velocity profile and
+# the frames a snapshot draws.
 # Stage 4: aggregate tables across runs (steady series, sweeps with fits and T_m, ramp profiles).
 
 
@@ -10,10 +12,14 @@ rule analyze:
     output:
         cells=f"{RESULTS}/{{run}}/cells.csv",
         system=f"{RESULTS}/{{run}}/system.csv",
+        histograms=f"{RESULTS}/{{run}}/energy_histograms.csv",
+        moments=f"{RESULTS}/{{run}}/energy_moments.csv",
+        profile=f"{RESULTS}/{{run}}/velocity_profile.csv",
+        snapshot=f"{RESULTS}/{{run}}/snapshot_frames.npz",
     wildcard_constraints:
         run=r"(steady|sweep|ramp)/[^/]+/[^/]+/seed~[0-9]+",
     params:
-        inputs=ANALYSIS_INPUTS,
+        inputs=analysis_inputs("analyze"),
     log:
         f"{RESULTS}/logs/analyze/{{run}}.log",
     threads: 1
@@ -39,7 +45,7 @@ rule aggregate_steady:
         timeseries=f"{RESULTS}/tables/steady_timeseries.csv",
         heat=f"{RESULTS}/tables/heat_profiles.csv",
     params:
-        inputs=ANALYSIS_INPUTS,
+        inputs=analysis_inputs("aggregate_steady"),
     log:
         f"{RESULTS}/logs/aggregate/steady.log",
     script:
@@ -54,7 +60,7 @@ rule aggregate_sweeps:
         sweep=f"{RESULTS}/tables/sweep.csv",
         fits=f"{RESULTS}/tables/sweep_fits.csv",
     params:
-        inputs=ANALYSIS_INPUTS,
+        inputs=analysis_inputs("aggregate_sweeps"),
     log:
         f"{RESULTS}/logs/aggregate/sweeps.log",
     script:
@@ -67,7 +73,7 @@ rule aggregate_ramp:
     output:
         profiles=f"{RESULTS}/tables/ramp_profiles.csv",
     params:
-        inputs=ANALYSIS_INPUTS,
+        inputs=analysis_inputs("aggregate_ramp"),
     log:
         f"{RESULTS}/logs/aggregate/ramp.log",
     script:
@@ -77,13 +83,13 @@ rule aggregate_ramp:
 rule energy_distributions:
     input:
         meta=[f"{RESULTS}/{r.path}/meta.json" for r in PLAN.steady],
-        atoms=[f"{RESULTS}/{r.path}/atoms.dump.gz" for r in PLAN.steady],
-        contacts=[f"{RESULTS}/{r.path}/contacts.dump.gz" for r in PLAN.steady],
+        histograms=run_tables(PLAN.steady, "energy_histograms"),
+        moments=run_tables(PLAN.steady, "energy_moments"),
     output:
         table=f"{RESULTS}/tables/energy_distributions.csv",
         moments=f"{RESULTS}/tables/energy_moments.csv",
     params:
-        inputs=ANALYSIS_INPUTS,
+        inputs=analysis_inputs("energy_distributions"),
     log:
         f"{RESULTS}/logs/aggregate/energy_distributions.log",
     script:

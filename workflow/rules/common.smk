@@ -1,6 +1,7 @@
 # Helpers shared by the rules: run lists, result paths, parameter look-ups, provenance digests.
 # Paths name their parameters: results/<study>/<protocol>/nu~<nu>/v~<v>/seed~<seed>/
 import json
+from pathlib import Path
 
 from simulation import cost, provenance, study
 
@@ -22,9 +23,16 @@ def job_priority(run_path):
 
 # An edit reruns what it affects (the `params` rerun trigger compares these digests with the
 # ones recorded with each job's outputs): a template or a config value a LAMMPS stage is run
-# with reruns that stage and everything after it; an edit of the analysis package or of the
-# analysis settings reruns the analysis, aggregates and figures, never LAMMPS.
-ANALYSIS_INPUTS = provenance.analysis_inputs(config)
+# with reruns that stage and everything after it; an edit of an analysis module reruns the
+# rules whose script uses it (directly or through other modules), and what depends on their
+# outputs, never LAMMPS; an analysis setting reruns every analysis rule.
+SCRIPTS_DIR = Path(workflow.basedir) / "workflow" / "scripts"
+
+
+def analysis_inputs(script):
+    """Digest of what the rule script `script` (file name without .py) computes with: the
+    analysis modules it uses and the analysis settings (simulation.provenance)."""
+    return provenance.analysis_inputs(config, SCRIPTS_DIR / f"{script}.py")
 
 
 wildcard_constraints:

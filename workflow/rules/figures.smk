@@ -15,7 +15,7 @@ rule figure:
     wildcard_constraints:
         name="|".join(study.FIGURES),
     params:
-        inputs=ANALYSIS_INPUTS,
+        inputs=analysis_inputs("figure"),
     log:
         f"{RESULTS}/logs/figures/{{name}}.log",
     script:

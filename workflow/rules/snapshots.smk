@@ -6,7 +6,7 @@
 # where <run> is the run's path with / replaced by _, e.g. steady_nu~0.86_v~1_seed~1.
 import re
 
-from analysis import snapshot as _snapshot
+from analysis import snapshot_data as _snapshot
 
 #: File-name stem of every run of the plan -> its run directory (relative to RESULTS).
 SNAPSHOT_RUNS = {r.path.replace("/", "_"): r.path for r in PLAN.steady + PLAN.sweeps + PLAN.ramps}
@@ -22,7 +22,13 @@ def snapshot_outputs():
 
 
 def snapshot_run_files(wildcards):
-    """meta.json and the two dumps of the run a snapshot file names."""
+    """meta.json and the frames the analysis pass kept of the run a snapshot file names."""
+    run = f"{RESULTS}/{SNAPSHOT_RUNS[wildcards.run_name]}"
+    return {"meta": f"{run}/meta.json", "frames": f"{run}/snapshot_frames.npz"}
+
+
+def animation_run_files(wildcards):
+    """meta.json and the two dumps of the run an animation file names (every frame is drawn)."""
     run = f"{RESULTS}/{SNAPSHOT_RUNS[wildcards.run_name]}"
     return {
         "meta": f"{run}/meta.json",
@@ -50,7 +56,7 @@ rule snapshot:
     wildcard_constraints:
         **SNAPSHOT_WILDCARDS,
     params:
-        inputs=ANALYSIS_INPUTS,
+        inputs=analysis_inputs("snapshot"),
     log:
         f"{RESULTS}/logs/snapshots/{{run_name}}_{{quantity}}.log",
     threads: 1
@@ -64,13 +70,13 @@ rule snapshot:
 rule animate:
     """An animated GIF of every frame of a run (not part of `all`: ask for the file)."""
     input:
-        unpack(snapshot_run_files),
+        unpack(animation_run_files),
     output:
         gif=f"{SNAPSHOT_DIR}/{{run_name}}_animation_{{quantity}}.gif",
     wildcard_constraints:
         **SNAPSHOT_WILDCARDS,
     params:
-        inputs=ANALYSIS_INPUTS,
+        inputs=analysis_inputs("animate"),
     log:
         f"{RESULTS}/logs/snapshots/{{run_name}}_animation_{{quantity}}.log",
     threads: 1

@@ -1,16 +1,16 @@
-"""Rule analyze: per-run tables (cells x windows; system row) from the dumps and meta.json."""
+"""Rule analyze: every per-run result (tables, distributions, profile, snapshot frames) from one
+pass over the run's dumps."""
 
 from pathlib import Path
 
-from analysis import tables
+from analysis import runpass
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)
 run_dir = Path(snakemake.input.meta).parent
-cells, system = tables.analyze_run(run_dir, snakemake.config["analysis"])
-tables.write_table(cells, snakemake.output.cells)
-tables.write_table(system, snakemake.output.system)
-row = system.iloc[0]
+results = runpass.analyze(run_dir, snakemake.config["analysis"])
+runpass.write_results(results)
+row = results.system.iloc[0]
 log.info(
     "%s: %d windows; T_k=%.4g T_e=%.4g E_e=%.4g U=%.4g",
     run_dir,

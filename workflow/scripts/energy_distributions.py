@@ -1,16 +1,14 @@
-"""Rule energy_distributions: per-particle energy histograms.
-
-Histograms of the kinetic and elastic energy of each particle in the steady runs.
-"""
+"""Rule energy_distributions: the steady runs' per-particle energy histograms and moments,
+gathered from their analysis passes."""
 
 from pathlib import Path
 
-from analysis import aggregate, tables
+from analysis import distributions, tables
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)
 run_dirs = [Path(p).parent for p in snakemake.input.meta]
-hist, moments = aggregate.energy_distribution_table(run_dirs, snakemake.config["analysis"])
+hist, moments = distributions.energy_distribution_table(run_dirs)
 tables.write_table(hist, snakemake.output.table)
 tables.write_table(moments, snakemake.output.moments)
 for _, row in moments.iterrows():

@@ -2,7 +2,7 @@
 
 import inspect
 
-from analysis import figures, tables
+from analysis import figure_files, figures, tables
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)
@@ -13,5 +13,5 @@ draw = getattr(figures, name)
 options = {"geometry": snakemake.config["geometry"]}
 kwargs = {k: v for k, v in options.items() if k in inspect.signature(draw).parameters}
 fig = draw(*frames, **kwargs)
-figures.save(fig, snakemake.output.png, snakemake.output.pdf)
+figure_files.save(fig, snakemake.output.png, snakemake.output.pdf)
 log.info("drew %s", name)

@@ -1,0 +1,241 @@
+"""A finished run's ``meta.json``, typed: read once, passed everywhere.
+
+:class:`RunMeta` holds the values the analysis needs with their units, parsed
+once from the file the simulation stages wrote last (:mod:`analysis.rundir`);
+:class:`RunLayout` adds what follows from the analysis settings (the cell grid,
+the windows and which of them are transient), computed once per run.  Every
+analysis function takes these instead of the raw dict, so a key is parsed in
+one place and a misspelt key is an ``AttributeError``, not a silent default.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+from types import MappingProxyType
+from typing import Mapping
+
+from . import cells, rundir
+from .settings import AnalysisSettings, resolve
+
+#: Protocols of a shear run (``meta["protocol"]``); a packing (``prepare``) has no dumps to
+#: analyse.
+SHEAR_PROTOCOLS = ("steady", "sweep", "ramp")
+
+
+@dataclass(frozen=True, eq=False)
+class RunMeta:
+    """The parameters of one finished shear or ramp run (its ``meta.json``).
+
+    Attributes
+    ----------
+    run_dir : Path
+        The run directory the file was read from.
+    protocol : str
+        ``steady``, ``sweep`` or ``ramp``.
+    geometry : str
+        ``walls`` or ``lees_edwards`` (:data:`analysis.cells.WALLS`, ``LEES_EDWARDS``).
+    nu : float
+        Volume fraction of the prepared packing.
+    seed : int
+        Seed of the packing.
+    n_flow : int
+        Number of flow disks.
+    k_n : float
+        Normal spring constant [m_d/tau^2].
+    dt : float
+        Time step [tau].
+    L_x : float
+        Periodic length along x [d_m].
+    H, H_end : float
+        Gap at the start and at the end of the run [d_m] (the box height ``L_y`` in the
+        Lees-Edwards geometry).
+    d_wall : float
+        Wall-disk diameter [d_m]; NaN in the Lees-Edwards geometry (no walls).
+    v_wall, vy_wall : float
+        Top-wall (Lees-Edwards: image) velocity along x and y [d_m/tau].
+    v_star : float
+        ``v_wall / (d_m sqrt(k_n/m_d))``; NaN if the run does not record it.
+    sample_every : int
+        Steps between frames of the dumps.
+    n_frames : int
+        Frames in each dump (step 0 included).
+    strain : float
+        Shear strain the run covered.
+    start : str
+        ``rest`` (from the packing) or ``ladder`` (from a faster run's final state).
+    strain_before : float
+        Shear the packing had seen before this run.
+    atoms_file, contacts_file : str
+        Dump names inside ``run_dir``.
+    raw : Mapping
+        The whole file, read-only (provenance: LAMMPS version, variables, ...).
+    """
+
+    run_dir: Path
+    protocol: str
+    geometry: str
+    nu: float
+    seed: int
+    n_flow: int
+    k_n: float
+    dt: float
+    L_x: float
+    H: float
+    H_end: float
+    d_wall: float
+    v_wall: float
+    vy_wall: float
+    v_star: float
+    sample_every: int
+    n_frames: int
+    strain: float
+    start: str
+    strain_before: float
+    atoms_file: str
+    contacts_file: str
+    raw: Mapping = field(repr=False)
+
+    @classmethod
+    def read(cls, run_dir: str | Path) -> "RunMeta":
+        """Read ``run_dir/meta.json`` (:func:`analysis.rundir.read_meta`).
+
+        Raises
+        ------
+        analysis.rundir.IncompleteRun
+            If the run has no ``meta.json``.
+        ValueError
+            If it is not a shear or ramp run, or a key the analysis needs is missing
+            (naming the file and the key).
+        """
+        return cls.from_dict(rundir.read_meta(run_dir), run_dir)
+
+    @classmethod
+    def from_dict(cls, meta: Mapping, run_dir: str | Path) -> "RunMeta":
+        """A :class:`RunMeta` from a ``meta.json`` already parsed (see :meth:`read`)."""
+        where = Path(run_dir) / rundir.META
+        try:
+            protocol = str(meta["protocol"])
+            if protocol not in SHEAR_PROTOCOLS:
+                raise ValueError(
+                    f"{where}: protocol {protocol!r} is not a shear run {SHEAR_PROTOCOLS}"
+                )
+            geometry = str(meta.get("geometry", cells.WALLS))
+            walls = geometry != cells.LEES_EDWARDS
+            return cls(
+                run_dir=Path(run_dir),
+                protocol=protocol,
+                geometry=geometry,
+                nu=float(meta["nu"]),
+                seed=int(meta["seed"]),
+                n_flow=int(meta["n_flow"]),
+                k_n=float(meta["k_n"]),
+                dt=float(meta["dt"]),
+                L_x=float(meta["L_x"]),
+                H=float(meta["H"]),
+                H_end=float(meta.get("H_end", meta["H"])),
+                d_wall=float(meta["d_wall"]) if walls else math.nan,
+                v_wall=float(meta["v_wall"]),
+                vy_wall=float(meta.get("vy_wall", 0.0)),
+                v_star=float(meta.get("v_star", math.nan)),
+                sample_every=int(meta["sample_every"]),
+                n_frames=int(meta["n_frames"]),
+                strain=float(meta["strain"]),
+                start=str(meta.get("start", "rest")),
+                strain_before=float(meta.get("strain_before", 0.0)),
+                atoms_file=str(meta["files"]["atoms"]),
+                contacts_file=str(meta["files"]["contacts"]),
+                raw=MappingProxyType(dict(meta)),
+            )
+        except KeyError as err:
+            raise ValueError(f"{where}: no key {err.args[0]!r}") from None
+
+    def replace(self, **changes) -> "RunMeta":
+        """A copy with some values changed (e.g. a run directory moved)."""
+        return dataclasses.replace(self, **changes)
+
+    @property
+    def is_lees_edwards(self) -> bool:
+        """Bulk shear in a periodic box rather than between walls."""
+        return self.geometry == cells.LEES_EDWARDS
+
+    @property
+    def H_min(self) -> float:
+        """Smallest gap of the run [d_m] (a ramp closes it): sets the number of strips."""
+        return min(self.H, self.H_end)
+
+    @property
+    def atoms_path(self) -> Path:
+        """The per-atom dump."""
+        return self.run_dir / self.atoms_file
+
+    @property
+    def contacts_path(self) -> Path:
+        """The per-contact dump."""
+        return self.run_dir / self.contacts_file
+
+    @property
+    def label(self) -> str:
+        """The run's parameters in a line: protocol, nu, v, seed."""
+        return f"{self.protocol} nu={self.nu:.3g} v={self.v_wall:g} seed={self.seed}"
+
+    def layout(self, settings: AnalysisSettings | dict | None = None) -> "RunLayout":
+        """Cells and windows of this run under ``settings`` (:class:`RunLayout`)."""
+        return RunLayout(self, resolve(settings))
+
+
+@dataclass(frozen=True, eq=False)
+class RunLayout:
+    """How a run is cut into cells and windows: a :class:`RunMeta` under the analysis settings.
+
+    Windows hold ``window_frames`` consecutive frames counted from the first frame of
+    the run (an incomplete trailing window is dropped).  The transient is the first
+    ``transient_fraction`` of the frames of a steady or sweep run; a window with any
+    frame in it is transient.  A ramp has no transient.
+    """
+
+    meta: RunMeta
+    settings: AnalysisSettings
+
+    @cached_property
+    def grid(self) -> cells.CellGrid:
+        """The run's cells: strips from the smallest gap of the run, ``x_bins`` along x."""
+        cfg = self.settings
+        return cells.CellGrid(
+            cells.n_strips(self.meta.H_min, cfg.cell_width), cfg.x_bins, self.meta.L_x
+        )
+
+    @cached_property
+    def windows(self) -> list[range]:
+        """Every complete window of frames, from the first frame of the run."""
+        return cells.windows(self.meta.n_frames, 0, self.settings.window_frames)
+
+    @cached_property
+    def n_transient(self) -> int:
+        """Leading windows that hold a frame of the transient (0 for a ramp).
+
+        Raises
+        ------
+        ValueError
+            If no complete window is left after the transient.
+        """
+        cfg, n_frames = self.settings, self.meta.n_frames
+        if self.meta.protocol == "ramp":
+            return 0
+        skip = cells.n_transient(n_frames, cfg.transient_fraction)
+        n_skip = -(-skip // cfg.window_frames)
+        if n_frames // cfg.window_frames <= n_skip:
+            raise ValueError(
+                f"{self.meta.run_dir}: {n_frames} frames with {skip} discarded leave no "
+                f"complete window of {cfg.window_frames} frames; lower "
+                "analysis.window_frames or transient_fraction"
+            )
+        return n_skip
+
+    @property
+    def analysed(self) -> list[range]:
+        """The windows analysed: the transient ones dropped."""
+        return self.windows[self.n_transient :]
