@@ -41,18 +41,35 @@ class LammpsError(RuntimeError):
 
 
 def included_templates(template: str | Path) -> list[Path]:
-    """Templates included as ``include ${template_dir}/<file>``, resolved next to ``template``."""
+    """Files included as ``include ${template_dir}/<file>``, nested includes too.
+
+    ``template_dir`` is one directory for the whole input, so every name resolves in
+    ``template``'s directory.  Depth first, in the order LAMMPS reaches them; a file
+    included twice is listed once.
+    """
     template = Path(template)
-    return [template.parent / name for name in _INCLUDE_RE.findall(template.read_text())]
+    found: list[Path] = []
+
+    def visit(path: Path) -> None:
+        for name in _INCLUDE_RE.findall(path.read_text()):
+            included = template.parent / name
+            if included not in found:
+                found.append(included)
+                visit(included)
+
+    visit(template)
+    return found
 
 
 def stage_inputs(template: str | Path, run_dir: str | Path) -> Path:
-    """Copy ``template`` and its included templates into ``run_dir/inputs``; return the copy."""
+    """Copy ``template`` and every file it includes into ``run_dir/inputs``; return the copy."""
     template = Path(template)
     dest = Path(run_dir) / "inputs"
-    dest.mkdir(parents=True, exist_ok=True)
     for src in [template, *included_templates(template)]:
-        with open(src, "rb") as fin, atomic_write(dest / src.name, "wb") as fout:
+        # keep the path under template_dir, which the include line names
+        target = dest / src.relative_to(template.parent)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        with open(src, "rb") as fin, atomic_write(target, "wb") as fout:
             shutil.copyfileobj(fin, fout)
     return dest / template.name
 
@@ -60,12 +77,12 @@ def stage_inputs(template: str | Path, run_dir: str | Path) -> Path:
 def template_variables(template: str | Path) -> list[str]:
     """Names of the ``index`` variables a template declares (its inputs).
 
-    Templates included as ``include ${template_dir}/<file>`` (resolved next to
-    ``template``) contribute their variables too.
+    The files it includes as ``include ${template_dir}/<file>`` (nested includes too,
+    :func:`included_templates`) contribute their variables too.
     """
     names = _VAR_RE.findall(Path(template).read_text())
     for included in included_templates(template):
-        names += [n for n in template_variables(included) if n not in names]
+        names += [n for n in _VAR_RE.findall(included.read_text()) if n not in names]
     return names
 
 

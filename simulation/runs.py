@@ -81,6 +81,16 @@ def _lammps_kwargs(cfg: dict, parallel: bool) -> dict:
 # --------------------------------------------------------------------------
 # prepare
 # --------------------------------------------------------------------------
+def _template_dir_variable(cfg: dict, template: str) -> dict:
+    """``template_dir`` for a template that declares it (for its includes), else nothing.
+
+    Passed like every declared variable; :func:`run_lammps` points it at the staged copies.
+    """
+    if "template_dir" in template_variables(template_dir(cfg) / template):
+        return {"template_dir": str(template_dir(cfg))}
+    return {}
+
+
 def prepare_variables(
     cfg: dict, nu: float, seed: int
 ) -> tuple[dict, params.ContactModel, params.Packing]:
@@ -116,6 +126,7 @@ def prepare_variables(
     }
     if cfg["geometry"] == LEES_EDWARDS:
         del variables["n_wall"]  # a periodic box: no wall rows
+    variables.update(_template_dir_variable(cfg, template_name(cfg, "prepare")))
     return variables, contact, pk
 
 
@@ -274,9 +285,7 @@ def shear_variables(
     if start_meta.get("geometry") == LEES_EDWARDS:
         # the affine profile the start state already carries (none at rest)
         variables["v_start"] = 0.0 if start_meta["protocol"] == "prepare" else start_meta["v_wall"]
-    if "template_dir" in template_variables(template_dir(cfg) / spec.template):
-        # declared by in.ramp.lmp for its include; run_lammps points it at the staged copies
-        variables["template_dir"] = str(template_dir(cfg))
+    variables.update(_template_dir_variable(cfg, spec.template))
     return variables, length, contact
 
 

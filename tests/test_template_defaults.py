@@ -34,8 +34,8 @@ TEMPLATES = (
     "in.le_shear.lmp",
     "in.le_ramp.lmp",
 )
-#: Variables that name files; their defaults are file names for a hand run, not physics.
-FILE_VARIABLES = {"restart_file", "snapshot_file", "summary_file"}
+#: Variables that name files or directories; their defaults are names for a hand run, not physics.
+FILE_VARIABLES = {"restart_file", "snapshot_file", "summary_file", "template_dir"}
 CONTACT_VARIABLES = ("k_n", "gamma_n", "mu", "dt", "skin")
 
 _VARIABLE_RE = re.compile(r"^\s*variable\s+(\S+)\s+index\s+(\S+)")
@@ -198,7 +198,12 @@ def test_contact_defaults_are_the_schemas(name):
 def test_ramp_takes_its_contact_model_from_the_included_shear_template(ramp_name, shear_name):
     own_text = (TEMPLATE_DIR / ramp_name).read_text()
     own = [m.group(1) for line in own_text.splitlines() if (m := _VARIABLE_RE.match(line))]
-    assert [p.name for p in included_templates(TEMPLATE_DIR / ramp_name)] == [shear_name]
+    # the shear template first, then the files it includes in turn
+    shear_path = TEMPLATE_DIR / shear_name
+    assert included_templates(TEMPLATE_DIR / ramp_name) == [
+        shear_path,
+        *included_templates(shear_path),
+    ]
     # the ramp sets only its protocol, before the include; the contact model is the shear's
     assert set(own) == {"vy_wall", "n_steps", "template_dir"}
     ramp = index_defaults(TEMPLATE_DIR / ramp_name)
