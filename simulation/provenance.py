@@ -102,12 +102,16 @@ def analysis_modules(script: str | Path) -> list[Path]:
         path, current = todo.pop()
         context = "" if current == "<script>" else current
         for dotted in _imported_modules(path, package, context):
-            if dotted in seen:
-                continue
-            module = _module_file(package_dir, dotted)
-            if module is not None:
-                seen[dotted] = module
-                todo.append((module, dotted))
+            # importing a.b.c runs the packages a and a.b first
+            parts = dotted.split(".")
+            for k in range(1, len(parts) + 1):
+                name = ".".join(parts[:k])
+                if name in seen:
+                    continue
+                module = _module_file(package_dir, name)
+                if module is not None:
+                    seen[name] = module
+                    todo.append((module, name))
     return sorted(set(seen.values()))
 
 

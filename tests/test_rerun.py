@@ -6,7 +6,10 @@ checks which jobs it plans, and why:
 
 - ``in.shear.lmp``  -> shear and ramp (the ramp includes it) and everything downstream;
 - ``in.prepare.lmp`` -> every job;
-- ``analysis/*.py``  -> the analysis, aggregates, energy distributions and figures, no LAMMPS;
+- ``analysis/*.py``  -> the rules whose script uses the module (its import closure) and what
+  depends on their outputs, no LAMMPS: a module of the one pass reruns the analysis of every
+  run and everything after it; ``figures.py`` the figures only; ``distributions.py`` the
+  distribution table and its figure; ``snapshot.py`` the snapshots;
 - a config value: an analysis setting -> the post-processing only; the contact model ->
   every job; one sweep's strain -> that sweep's runs and what depends on them;
 - touching a file, or undoing an edit, -> nothing.
@@ -271,23 +274,32 @@ def test_ramp_template_edit_reruns_only_the_ramp_chain(study):
 
 
 def test_analysis_edit_reruns_postprocessing_only(study):
+    """A module of the one pass (the energies) reruns the analysis of every run, by its own
+    digest, and everything downstream of it; no LAMMPS."""
     with edited(study, "analysis/energies.py"):
         out = study.dry_run()
         skipped = LAMMPS_RULES | CONFIG_RULES
         expected = {rule: n for rule, n in study.full.items() if rule not in skipped}
         assert planned(out) == expected
-        for rule in ("analyze", "energy_distributions"):
+        for reason in reasons_of(out, "analyze"):
+            assert PARAMS_CHANGED in reason, reason
+        for rule in POST_RULES - {"analyze"}:
             for reason in reasons_of(out, rule):
-                assert PARAMS_CHANGED in reason, (rule, reason)
+                assert PARAMS_CHANGED in reason or INPUT_UPDATED in reason, (rule, reason)
 
 
 @pytest.mark.parametrize(
-    "rules", [["aggregate_steady", "aggregate_sweeps", "aggregate_ramp"], ["figure"]]
+    "module, rules",
+    [
+        # the aggregates' scripts use the energies (through the system summary)
+        ("analysis/energies.py", ["aggregate_steady", "aggregate_sweeps", "aggregate_ramp"]),
+        ("analysis/figures.py", ["figure"]),
+    ],
 )
-def test_analysis_edit_reruns_each_postprocessing_rule_by_its_own_params(study, rules):
+def test_analysis_edit_reruns_each_postprocessing_rule_by_its_own_params(study, module, rules):
     # In the full dry run the aggregates and figures are planned because their inputs are
     # (re)made; allowing only these rules shows that their own ``inputs`` digest reruns them.
-    with edited(study, "analysis/energies.py"):
+    with edited(study, module):
         out = study.dry_run("--allowed-rules", *rules)
         counts = planned(out)
         for rule in rules:
@@ -295,6 +307,38 @@ def test_analysis_edit_reruns_each_postprocessing_rule_by_its_own_params(study, 
             for reason in reasons_of(out, rule):
                 assert PARAMS_CHANGED in reason, (rule, reason)
         assert set(counts) <= set(rules) | {"all"}, counts
+
+
+def _figures_reading(table: str) -> int:
+    """How many figure jobs read the aggregate table ``table``."""
+    from simulation import study as plan
+
+    return sum(table in inputs for inputs in plan.FIGURE_INPUTS.values())
+
+
+@pytest.mark.parametrize(
+    "module, expected",
+    [
+        # a figure module: the figures, nothing else (the snapshots are drawn by their own module)
+        ("analysis/figures.py", lambda full: {"figure": full["figure"], "all": 1}),
+        # the distributions across runs: that table and the figures drawn from it
+        (
+            "analysis/distributions.py",
+            lambda full: {
+                "energy_distributions": 1,
+                "figure": _figures_reading("energy_distributions"),
+                "all": 1,
+            },
+        ),
+        # the snapshot drawing: the snapshots only (their frames come from the analysis pass)
+        ("analysis/snapshot.py", lambda full: {"snapshot": full["snapshot"], "all": 1}),
+    ],
+)
+def test_module_edit_reruns_what_uses_it_only(study, module, expected):
+    """An edit reruns what it affects at the granularity of the rule."""
+    with edited(study, module):
+        out = study.dry_run()
+        assert planned(out) == expected(study.full), job_stats(out)
 
 
 def test_touching_files_plans_nothing(study):

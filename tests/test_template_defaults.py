@@ -228,12 +228,12 @@ def test_template_defaults_are_underdamped(name):
     assert 0.0 < gamma_n < 2.0 * math.sqrt(k_n / m_eff)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", TEMPLATES)
 def test_template_defaults_give_the_stated_restitution(tmp_path, name):
     """Two unit disks (m = 1, m_eff = 1/2) head-on at v_rel = 1, contact phase 1/2.
 
     Measured with LAMMPS 22Jul2025: e = 0.494989 for all three templates (-1.0%;
-@pytest.mark.slow
     the single-phase band at t_c/50 is -1.1% ... +1.9%, the phase mean is 0.5),
     equal to the velocity-Verlet recursion of simulation.params to 3e-15.
     """

@@ -1,0 +1,64 @@
+"""Which analysis modules each rule's digest covers (read from the imports, nothing run)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from conftest import REPO_ROOT
+
+from simulation import provenance
+
+SCRIPTS = REPO_ROOT / "workflow" / "scripts"
+
+
+def names(script: str) -> set[str]:
+    return {p.name for p in provenance.analysis_modules(SCRIPTS / f"{script}.py")}
+
+
+def test_the_analysis_pass_covers_its_observers_and_not_the_drawing():
+    used = names("analyze")
+    assert {"runpass.py", "stream.py", "windows.py", "summary.py", "histograms.py"} <= used
+    assert {"snapshot_data.py", "profiles.py", "readers.py", "__init__.py"} <= used
+    assert {"figures.py", "snapshot.py", "distributions.py", "claims.py"}.isdisjoint(used)
+
+
+def test_figures_and_snapshots_do_not_depend_on_each_other():
+    assert "snapshot.py" not in names("figure")
+    assert "figures.py" not in names("snapshot")
+    assert "figures.py" in names("figure") and "snapshot.py" in names("snapshot")
+
+
+def test_the_distribution_table_does_not_depend_on_the_pass():
+    used = names("energy_distributions")
+    assert "distributions.py" in used
+    assert {"stream.py", "histograms.py", "windows.py"}.isdisjoint(used)
+
+
+@pytest.mark.parametrize(
+    "source",
+    [
+        "from analysis import sub\n",
+        "from analysis.sub import helper\n",
+        "import analysis.sub.helper\n",
+    ],
+)
+def test_a_subpackage_is_followed(tmp_path, monkeypatch, source):
+    """A module in a subpackage of ``analysis`` is part of the digest of a script using it."""
+    package = tmp_path / "analysis"
+    (package / "sub").mkdir(parents=True)
+    (package / "__init__.py").write_text("")
+    (package / "sub" / "__init__.py").write_text("from . import helper\n")
+    (package / "sub" / "helper.py").write_text("from .. import base\n")
+    (package / "base.py").write_text("X = 1\n")
+    (package / "unused.py").write_text("Y = 2\n")
+    script = tmp_path / "script.py"
+    script.write_text(source)
+    monkeypatch.setattr(provenance.analysis, "__file__", str(package / "__init__.py"))
+    found = {str(p.relative_to(package)) for p in provenance.analysis_modules(script)}
+    assert found == {"__init__.py", "sub/__init__.py", str(Path("sub/helper.py")), "base.py"}
+    before = provenance.analysis_code_digest(script)
+    (package / "unused.py").write_text("Y = 4\n")
+    assert provenance.analysis_code_digest(script) == before
+    (package / "base.py").write_text("X = 3\n")
+    assert provenance.analysis_code_digest(script) != before
