@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from . import summary, thermo
+from . import shapes, summary, thermo
 from .studytables import NU_DECIMALS, StudyTables, nominal_nu
 
 
@@ -432,6 +432,48 @@ def lnv_law_test(study: StudyTables, nu: float = LNV_LAW_NU, n_slow: int = 5) ->
                 "difference/sigma": (fast[0] - slow[0]) / math.hypot(slow[1], fast[1]),
             }
         )
+    return pd.DataFrame(rows)
+
+
+#: Significance [standard errors] at which a shape counts as non-Gaussian.
+SHAPE_SIGMAS = 3.0
+
+
+def distribution_shapes(study: StudyTables) -> pd.DataFrame:
+    """Claim 10: are the distributions non-Gaussian?  The fitted shapes per run, and a verdict.
+
+    Per steady and sweep run (``distribution_shapes.csv``, block-bootstrap errors): the tail
+    exponents ``alpha`` of ``u'_x, u'_y`` (2 for a Gaussian), their flatness (3), the
+    force-tail decay rate ``beta`` (1 for an exponential) and the Gamma shape ``k_kin`` of
+    ``e_kin'`` (3/2 in equilibrium).  Verdict ``non-Gaussian`` when an exponent lies
+    below 2 or a flatness above 3 by more than :data:`SHAPE_SIGMAS` errors, ``Gaussian
+    within errors`` when all lie within, ``undetermined`` without errors.
+    """
+    sh = study.read("distribution_shapes")
+    if sh.empty:
+        return pd.DataFrame()
+    # a Gaussian's value and the side a non-Gaussian one lies on: flatter tails, larger flatness
+    gaussian = (("alpha", shapes.GAUSSIAN_ALPHA, 1), ("flatness", shapes.GAUSSIAN_FLATNESS, -1))
+    rows = []
+    for _, r in sh.sort_values(["protocol", "nu", "v_wall", "seed"]).iterrows():
+        row = {"protocol": r["protocol"], "nu": round(r["nu"], NU_DECIMALS)}
+        row |= {"v_wall": r["v_wall"], "seed": r["seed"]}
+        z = []
+        for q in shapes.VELOCITY_COMPONENTS:
+            for name, ref, sign in gaussian:
+                value, err = r.get(f"{name}_{q}", np.nan), r.get(f"{name}_{q}_err", np.nan)
+                row |= {f"{name}_{q}": value, f"{name}_{q}_err": err}
+                z.append(sign * (ref - value) / err if err > 0 else np.nan)
+        for name in ("beta_f", "k_kin"):
+            row |= {name: r.get(name, np.nan), f"{name}_err": r.get(f"{name}_err", np.nan)}
+        z = np.array(z, dtype=float)
+        if np.any(z > SHAPE_SIGMAS):
+            row["verdict"] = "non-Gaussian"
+        elif np.isfinite(z).all():
+            row["verdict"] = "Gaussian within errors"
+        else:
+            row["verdict"] = "undetermined"
+        rows.append(row)
     return pd.DataFrame(rows)
 
 

@@ -19,6 +19,7 @@ from . import runpass
 from .claims import (
     LNV_LAW_NU,
     crossover_nu,
+    distribution_shapes,
     du2_comparison,
     fits,
     heat_by_speed,
@@ -57,6 +58,7 @@ SECTIONS = (
     ("Does R_E predict E_e/T_k?", re_crossover),
     ("Heat flux: Fourier test and local balance (steady runs)", heat_table),
     ("Heat flux over the sweeps (steady runs, seed mean and error)", heat_by_speed),
+    ("Distribution shapes (claim 10): velocity and force tails, flatness", distribution_shapes),
 )
 
 

@@ -43,6 +43,10 @@ HISTOGRAMS_TABLE = "energy_histograms.csv"
 MOMENTS_TABLE = "energy_moments.csv"
 PROFILE_TABLE = "velocity_profile.csv"
 SNAPSHOT_DATA = "snapshot_frames.npz"
+#: ... the per-block histograms of the velocity fluctuations and contact forces, and the
+#: per-block power sums of those and of the energies (:mod:`analysis.fluctuations`).
+FLUCTUATION_HISTOGRAMS_TABLE = "fluctuation_histograms.csv"
+FLUCTUATION_MOMENTS_TABLE = "fluctuation_moments.csv"
 
 
 class IncompleteRun(FileNotFoundError):

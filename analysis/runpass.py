@@ -11,7 +11,10 @@ with the observers of every per-run result the workflow uses, and
   their moments (:class:`analysis.histograms.EnergyHistograms`);
 - ``velocity_profile.csv``: the mean flow per strip (:class:`analysis.profiles.VelocityProfile`);
 - ``snapshot_frames.npz``: the frames a snapshot draws
-  (:class:`analysis.snapshot_data.SnapshotFrames`).
+  (:class:`analysis.snapshot_data.SnapshotFrames`);
+- ``fluctuation_histograms.csv``, ``fluctuation_moments.csv``: per-block histograms of the
+  velocity fluctuations and contact forces, and power sums
+  (:class:`analysis.fluctuations.FluctuationHistograms`).
 
 A new per-run observable is one more observer here; the dumps are still read
 once.  :func:`analyze_run` is the same pass with the cell table alone (the two
@@ -29,6 +32,7 @@ from pathlib import Path
 import pandas as pd
 
 from . import rundir, stream
+from .fluctuations import FluctuationHistograms
 from .histograms import EnergyHistograms
 from .profiles import VelocityProfile
 from .runmeta import RunMeta
@@ -56,6 +60,8 @@ class RunResults:
     snapshots : dict
         The first and last analysed frame, both colour quantities
         (:meth:`analysis.snapshot_data.SnapshotFrames.result`).
+    fluctuation_histograms, fluctuation_moments : DataFrame
+        Per-block histograms of ``u', v', f_n`` and power sums over the analysed windows.
     """
 
     meta: RunMeta
@@ -65,6 +71,8 @@ class RunResults:
     moments: pd.DataFrame
     profile: pd.DataFrame
     snapshots: dict
+    fluctuation_histograms: pd.DataFrame
+    fluctuation_moments: pd.DataFrame
 
 
 def analyze(
@@ -92,10 +100,11 @@ def analyze(
         EnergyHistograms(layout),
         VelocityProfile(layout),
         SnapshotFrames(layout),
+        FluctuationHistograms(layout),
     ]
-    cells, (hist, moments), profile, snaps = stream.run_pass(layout, observers, backend)
+    cells, (hist, moments), profile, snaps, fluct = stream.run_pass(layout, observers, backend)
     system = system_summary(cells, layout.meta, layout.settings)
-    return RunResults(layout.meta, cells, system, hist, moments, profile, snaps)
+    return RunResults(layout.meta, cells, system, hist, moments, profile, snaps, *fluct)
 
 
 def analyze_run(
@@ -145,6 +154,8 @@ RESULT_FILES = {
     "moments": rundir.MOMENTS_TABLE,
     "profile": rundir.PROFILE_TABLE,
     "snapshots": rundir.SNAPSHOT_DATA,
+    "fluctuation_histograms": rundir.FLUCTUATION_HISTOGRAMS_TABLE,
+    "fluctuation_moments": rundir.FLUCTUATION_MOMENTS_TABLE,
 }
 
 

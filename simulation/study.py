@@ -17,6 +17,9 @@ FIGURE_INPUTS = {
     "fig3_tg_vs_u": ("sweep", "sweep_fits"),
     "fig4_temperatures": ("sweep",),
     "energy_distributions": ("energy_distributions",),
+    "velocity_distributions": ("velocity_distributions", "distribution_shapes"),
+    "scaled_energy_distributions": ("scaled_energy_distributions", "force_distributions"),
+    "force_distributions": ("force_distributions", "distribution_shapes"),
     "elastic_kinetic_ratio": ("steady_runs", "sweep_runs"),
     "rheology": ("steady_runs", "sweep_runs"),
     "heat_profiles": ("heat_profiles",),
@@ -33,6 +36,10 @@ TABLES = (
     "ramp_profiles",
     "energy_distributions",
     "energy_moments",
+    "velocity_distributions",
+    "scaled_energy_distributions",
+    "force_distributions",
+    "distribution_shapes",
 )
 
 

@@ -16,6 +16,8 @@ rule analyze:
         moments=f"{RESULTS}/{{run}}/energy_moments.csv",
         profile=f"{RESULTS}/{{run}}/velocity_profile.csv",
         snapshot=f"{RESULTS}/{{run}}/snapshot_frames.npz",
+        fluctuation_histograms=f"{RESULTS}/{{run}}/fluctuation_histograms.csv",
+        fluctuation_moments=f"{RESULTS}/{{run}}/fluctuation_moments.csv",
     wildcard_constraints:
         run=r"(steady|sweep|ramp)/[^/]+/[^/]+/seed~[0-9]+",
     params:
@@ -85,9 +87,19 @@ rule energy_distributions:
         meta=[f"{RESULTS}/{r.path}/meta.json" for r in PLAN.steady],
         histograms=run_tables(PLAN.steady, "energy_histograms"),
         moments=run_tables(PLAN.steady, "energy_moments"),
+        # the distribution shapes: every steady and sweep run
+        shape_meta=run_tables(PLAN.shear_runs, "meta"),
+        shape_histograms=run_tables(PLAN.shear_runs, "energy_histograms"),
+        shape_moments=run_tables(PLAN.shear_runs, "energy_moments"),
+        fluctuation_histograms=run_tables(PLAN.shear_runs, "fluctuation_histograms"),
+        fluctuation_moments=run_tables(PLAN.shear_runs, "fluctuation_moments"),
     output:
         table=f"{RESULTS}/tables/energy_distributions.csv",
         moments=f"{RESULTS}/tables/energy_moments.csv",
+        velocity=f"{RESULTS}/tables/velocity_distributions.csv",
+        energies=f"{RESULTS}/tables/scaled_energy_distributions.csv",
+        forces=f"{RESULTS}/tables/force_distributions.csv",
+        shapes=f"{RESULTS}/tables/distribution_shapes.csv",
     params:
         inputs=analysis_inputs("energy_distributions"),
     log:
