@@ -613,3 +613,62 @@ def heat_profiles(profiles: pd.DataFrame):
         top.legend(fontsize=6)
         bottom.legend(fontsize=6)
     return fig
+
+
+#: Markers of the candidate temperatures in :func:`effective_temperatures`.
+CANDIDATE_STYLE = {"T_k2": ("v", "T_k (translational)"), "T_g": ("s", "T_g"), "T_m": ("D", "T_m")}
+
+
+def effective_temperatures(eff: pd.DataFrame):
+    """The Einstein-relation temperature against the inertial number, beside T_k, T_g, T_m.
+
+    Left: per nu, ``T_E = D_y/mu_y`` of all coloured disks (filled circles where linear
+    response holds; open where the force amplitudes disagree; none where the mobility is
+    not resolved), of the light and heavy tracers (small markers), and the candidate
+    temperatures (open markers).  Right: ``T_E / (P d_m^2)`` and ``T_E / T_g``: what T_E
+    scales with.
+
+    Parameters
+    ----------
+    eff : DataFrame
+        :func:`analysis.effective.effective_temperatures`.
+    """
+    fig = Figure(figsize=(10.0, 4.2), layout="constrained")
+    left, right = fig.subplots(1, 2)
+    if eff.empty:
+        _empty(left, "response runs (config section response)")
+        _empty(right, "response runs (config section response)")
+        return fig
+    colours = dict(
+        zip(sorted(eff["nu"].unique()), matplotlib.colormaps["viridis"]([0.0, 0.45, 0.8, 0.95]))
+    )
+    for nu, grp in eff.groupby("nu"):
+        c = colours[nu]
+        both = grp[grp["species"] == "all"].sort_values("I")
+        ok = both["status"] == "ok"
+        left.errorbar(both["I"][ok], both["T_E"][ok], yerr=both["T_E_err"][ok], fmt="o", color=c,
+                      ms=6, capsize=2, label=f"T_E, ν = {nu:.3g}")  # fmt: skip
+        bad = both["status"] == "nonlinear"
+        left.plot(both["I"][bad], both["T_E"][bad], "o", mfc="none", color=c, ms=6)
+        for species, marker in (("light", "<"), ("heavy", ">")):
+            sp = grp[(grp["species"] == species) & (grp["status"] == "ok")].sort_values("I")
+            left.plot(sp["I"], sp["T_E"], marker, color=c, ms=4,
+                      label=f"T_E {species}" if nu == min(colours) else None)  # fmt: skip
+        for name, (marker, label) in CANDIDATE_STYLE.items():
+            left.plot(both["I"], both[name], marker + "--", mfc="none", color=c, ms=4, lw=0.6,
+                      label=label if nu == min(colours) else None)  # fmt: skip
+        right.plot(both["I"][ok], both["T_E_over_P"][ok], "o-", color=c, label=f"ν = {nu:.3g}")
+        right.plot(both["I"][ok], both["T_E_over_T_g"][ok], "s--", mfc="none", color=c)
+    resolved = eff["T_E_over_P"].where(eff["status"] == "ok")
+    for ax, values in ((left, eff[["T_E", *CANDIDATE_STYLE]]), (right, resolved)):
+        ax.set_xscale("log")
+        if np.any(np.asarray(values, dtype=float) > 0):  # log needs a positive value
+            ax.set_yscale("log")
+        ax.set_xlabel(r"inertial number $I = \dot\gamma d_m / \sqrt{P/\rho}$")
+    if not (eff["status"] == "ok").any():
+        right.text(0.5, 0.5, "no resolved T_E", ha="center", transform=right.transAxes)
+    left.set_ylabel("temperature [" + ENERGY_UNIT + "]")
+    right.set_ylabel(r"$T_E / (P d_m^2)$ (circles), $T_E / T_g$ (squares)")
+    left.legend(fontsize=6)
+    right.legend(fontsize=6)
+    return fig

@@ -49,6 +49,9 @@ import pandas as pd
 
 #: Columns the analysis needs from the per-atom dump (z, vz are ignored in 2D).
 ATOM_COLUMNS = ("id", "type", "radius", "mass", "x", "y", "vx", "vy", "omegaz")
+#: Per-atom columns of a colour-field run (the Einstein relation): the image flag along y and
+#: the colour; read where a dump has them (:attr:`AtomFrame.iy`, :attr:`AtomFrame.colour`).
+TRACER_COLUMNS = ("iy", "v_colour")
 #: Columns the analysis needs from the per-contact dump.
 CONTACT_COLUMNS = ("id1", "id2", "dist", "fn", "ft", "fnx", "fny", "ftx", "fty")
 #: Float columns of a contact frame (every column but the ids).
@@ -88,6 +91,11 @@ class AtomFrame:
     tilt : float
         Tilt factor ``xy`` of a triclinic box [d_m] (the Lees-Edwards shear: the periodic
         image above the box is shifted by ``tilt`` along x); 0 for an orthogonal box.
+    iy : ndarray of int64 or None
+        Image flag along y (the unwrapped height is ``y + iy L_y``), where the dump has it
+        (the colour-field runs, :data:`TRACER_COLUMNS`).
+    colour : ndarray of int64 or None
+        Colour of each atom in a colour-field run (+1, -1; 0 for none), where the dump has it.
     """
 
     timestep: int
@@ -102,6 +110,8 @@ class AtomFrame:
     vy: np.ndarray
     omegaz: np.ndarray
     tilt: float = 0.0
+    iy: np.ndarray | None = None
+    colour: np.ndarray | None = None
 
     @property
     def n_atoms(self) -> int:
@@ -179,8 +189,9 @@ def open_dump(path: str | Path):
     return open(path, "rb")
 
 
-def _column_index(path, timestep, header: str, item: str, needed) -> dict[str, int]:
-    """Positions of ``needed`` columns in an ``ITEM: ATOMS ...`` / ``ITEM: ENTRIES ...`` line."""
+def _column_index(path, timestep, header: str, item: str, needed, optional=()) -> dict[str, int]:
+    """Positions of ``needed`` columns (and of those of ``optional`` the dump has) in an
+    ``ITEM: ATOMS ...`` / ``ITEM: ENTRIES ...`` line."""
     words = header.split()
     if words[:2] != ["ITEM:", item]:
         raise DumpError(
@@ -192,7 +203,8 @@ def _column_index(path, timestep, header: str, item: str, needed) -> dict[str, i
         raise DumpError(
             f"{path}: timestep {timestep}: column(s) {missing} missing; the dump has {cols}"
         )
-    return {c: cols.index(c) for c in needed} | {"_n": len(cols)}
+    present = [c for c in optional if c in cols]
+    return {c: cols.index(c) for c in (*needed, *present)} | {"_n": len(cols)}
 
 
 #: Text parsed per call: pandas' C parser has a fixed cost per call, so rows of
@@ -281,7 +293,7 @@ def iter_complete_frames(path: str | Path) -> Iterator[tuple[int, bytes]]:
 
 
 def iter_dump_blocks(
-    path: str | Path, item: str, needed
+    path: str | Path, item: str, needed, optional=()
 ) -> Iterator[tuple[int, np.ndarray, dict, np.ndarray]]:
     """Yield ``(timestep, box, column_index, table)`` for each frame of a dump.
 
@@ -293,6 +305,8 @@ def iter_dump_blocks(
         ``"ATOMS"`` (dump custom) or ``"ENTRIES"`` (dump local).
     needed : sequence of str
         Column names that must be present.
+    optional : sequence of str
+        Column names taken where the dump has them.
 
     Yields
     ------
@@ -316,7 +330,7 @@ def iter_dump_blocks(
         return out
 
     for step, head, n_rows, body in iter_raw_frames(path):
-        box, cols = _frame_layout(path, step, head, item, needed)
+        box, cols = _frame_layout(path, step, head, item, needed, optional)
         if batch and cols != batch_cols:  # columns changed: parse what we have first
             yield from flush()
             batch_bytes = 0
@@ -345,7 +359,7 @@ def _frame_size(path, last, head) -> tuple[int, int]:
         raise DumpError(f"{where}: malformed frame header ({exc})") from None
 
 
-def _frame_layout(path, step, head, item, needed) -> tuple[np.ndarray, dict[str, int]]:
+def _frame_layout(path, step, head, item, needed, optional=()) -> tuple[np.ndarray, dict[str, int]]:
     """Box and column index of a frame of kind ``item`` from its header lines.
 
     The box is ``(3, 2)`` for an orthogonal box and ``(3, 3)`` (third column the tilt
@@ -362,7 +376,7 @@ def _frame_layout(path, step, head, item, needed) -> tuple[np.ndarray, dict[str,
         raise DumpError(f"{where}: malformed frame header (box bounds {box.tolist()})")
     if not head[2].startswith(b"ITEM: NUMBER OF " + item.encode()):
         raise DumpError(f"{where}: expected 'ITEM: NUMBER OF {item}', got {head[2].strip()!r}")
-    return box, _column_index(path, step, head[8].decode(), item, needed)
+    return box, _column_index(path, step, head[8].decode(), item, needed, optional)
 
 
 def box_and_tilt(bounds: np.ndarray) -> tuple[np.ndarray, float]:
@@ -395,6 +409,11 @@ def _atom_frame(path, step, box, cols, table, tilt: float = 0.0) -> AtomFrame:
     order = np.argsort(ids, kind="stable")
     if np.any(np.diff(ids[order]) == 0):
         raise DumpError(f"{path}: timestep {step}: duplicate atom ids")
+    tracer = {
+        name: table[order, cols[c]].astype(np.int64)
+        for name, c in zip(("iy", "colour"), TRACER_COLUMNS)
+        if c in cols
+    }
     return AtomFrame(
         timestep=step,
         box=box,
@@ -402,6 +421,7 @@ def _atom_frame(path, step, box, cols, table, tilt: float = 0.0) -> AtomFrame:
         type=get["type"][order].astype(np.int64),
         **{c: np.ascontiguousarray(get[c][order]) for c in ATOM_COLUMNS[2:]},
         tilt=tilt,
+        **tracer,
     )
 
 
@@ -427,7 +447,7 @@ def iter_atom_frames(path: str | Path, backend: str = "numpy") -> Iterator[AtomF
         Truncated or corrupt file, missing column, changing atom count.
     """
     if backend == "numpy":
-        for step, box, cols, table in iter_dump_blocks(path, "ATOMS", ATOM_COLUMNS):
+        for step, box, cols, table in iter_dump_blocks(path, "ATOMS", ATOM_COLUMNS, TRACER_COLUMNS):
             edges, tilt = box_and_tilt(box)
             yield _atom_frame(path, step, edges, cols, table, tilt)
     elif backend == "mdanalysis":

@@ -47,6 +47,8 @@ SNAPSHOT_DATA = "snapshot_frames.npz"
 #: per-block power sums of those and of the energies (:mod:`analysis.fluctuations`).
 FLUCTUATION_HISTOGRAMS_TABLE = "fluctuation_histograms.csv"
 FLUCTUATION_MOMENTS_TABLE = "fluctuation_moments.csv"
+#: ... and of a colour-field (response) run, its Einstein-relation estimates.
+EINSTEIN_TABLE = "einstein.csv"
 
 
 class IncompleteRun(FileNotFoundError):

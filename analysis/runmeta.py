@@ -23,7 +23,7 @@ from .settings import AnalysisSettings, resolve
 
 #: Protocols of a shear run (``meta["protocol"]``); a packing (``prepare``) has no dumps to
 #: analyse.
-SHEAR_PROTOCOLS = ("steady", "sweep", "ramp")
+SHEAR_PROTOCOLS = ("steady", "sweep", "ramp", "response")
 
 
 @dataclass(frozen=True, eq=False)
@@ -35,7 +35,8 @@ class RunMeta:
     run_dir : Path
         The run directory the file was read from.
     protocol : str
-        ``steady``, ``sweep`` or ``ramp``.
+        ``steady``, ``sweep``, ``ramp`` or ``response`` (a run continued with the colour
+        field of the Einstein relation).
     geometry : str
         ``walls`` or ``lees_edwards`` (:data:`analysis.cells.WALLS`, ``LEES_EDWARDS``).
     nu : float
@@ -71,6 +72,10 @@ class RunMeta:
         Shear the packing had seen before this run.
     atoms_file, contacts_file : str
         Dump names inside ``run_dir``.
+    response : Mapping or None
+        The colour field of a response run (``force`` [m_d d_m/tau^2],
+        ``force_per_pressure``, ``P_source`` [m_d/tau^2], ``heavy_fraction``,
+        ``heavy_mass_ratio``, ``max_lag_strain``, ``source``); None for any other run.
     raw : Mapping
         The whole file, read-only (provenance: LAMMPS version, variables, ...).
     """
@@ -97,6 +102,7 @@ class RunMeta:
     strain_before: float
     atoms_file: str
     contacts_file: str
+    response: Mapping | None = field(repr=False)
     raw: Mapping = field(repr=False)
 
     @classmethod
@@ -148,6 +154,7 @@ class RunMeta:
                 strain_before=float(meta.get("strain_before", 0.0)),
                 atoms_file=str(meta["files"]["atoms"]),
                 contacts_file=str(meta["files"]["contacts"]),
+                response=MappingProxyType(dict(meta["response"])) if "response" in meta else None,
                 raw=MappingProxyType(dict(meta)),
             )
         except KeyError as err:

@@ -14,7 +14,9 @@ with the observers of every per-run result the workflow uses, and
   (:class:`analysis.snapshot_data.SnapshotFrames`);
 - ``fluctuation_histograms.csv``, ``fluctuation_moments.csv``: per-block histograms of the
   velocity fluctuations and contact forces, and power sums
-  (:class:`analysis.fluctuations.FluctuationHistograms`).
+  (:class:`analysis.fluctuations.FluctuationHistograms`);
+- ``einstein.csv``, of a colour-field (response) run only: the Einstein-relation
+  temperature and the kinetic temperatures per species (:class:`analysis.tracers.TracerResponse`).
 
 A new per-run observable is one more observer here; the dumps are still read
 once.  :func:`analyze_run` is the same pass with the cell table alone (the two
@@ -40,6 +42,7 @@ from .settings import AnalysisSettings
 from .snapshot_data import SnapshotFrames, save_snapshots
 from .summary import system_summary
 from .tables import write_table
+from .tracers import TracerResponse
 from .windows import CellTable
 
 
@@ -62,6 +65,8 @@ class RunResults:
         (:meth:`analysis.snapshot_data.SnapshotFrames.result`).
     fluctuation_histograms, fluctuation_moments : DataFrame
         Per-block histograms of ``u', v', f_n`` and power sums over the analysed windows.
+    einstein : DataFrame or None
+        The Einstein-relation estimates of a response run (None for any other run).
     """
 
     meta: RunMeta
@@ -73,6 +78,7 @@ class RunResults:
     snapshots: dict
     fluctuation_histograms: pd.DataFrame
     fluctuation_moments: pd.DataFrame
+    einstein: pd.DataFrame | None = None
 
 
 def analyze(
@@ -102,9 +108,16 @@ def analyze(
         SnapshotFrames(layout),
         FluctuationHistograms(layout),
     ]
-    cells, (hist, moments), profile, snaps, fluct = stream.run_pass(layout, observers, backend)
+    if layout.meta.response is not None:
+        observers.append(TracerResponse(layout))
+    cells, (hist, moments), profile, snaps, fluct, *response = stream.run_pass(
+        layout, observers, backend
+    )
     system = system_summary(cells, layout.meta, layout.settings)
-    return RunResults(layout.meta, cells, system, hist, moments, profile, snaps, *fluct)
+    einstein = response[0] if response else None
+    return RunResults(
+        layout.meta, cells, system, hist, moments, profile, snaps, *fluct, einstein=einstein
+    )
 
 
 def analyze_run(
@@ -156,6 +169,7 @@ RESULT_FILES = {
     "snapshots": rundir.SNAPSHOT_DATA,
     "fluctuation_histograms": rundir.FLUCTUATION_HISTOGRAMS_TABLE,
     "fluctuation_moments": rundir.FLUCTUATION_MOMENTS_TABLE,
+    "einstein": rundir.EINSTEIN_TABLE,
 }
 
 
@@ -171,10 +185,15 @@ def write_results(results: RunResults, out_dir: str | Path | None = None) -> dic
     Returns
     -------
     dict
-        The path written for each result (keys of :data:`RESULT_FILES`).
+        The path written for each result (keys of :data:`RESULT_FILES`; ``einstein``
+        for a response run only).
     """
     out_dir = Path(results.meta.run_dir if out_dir is None else out_dir)
-    paths = {key: out_dir / name for key, name in RESULT_FILES.items()}
+    paths = {
+        key: out_dir / name
+        for key, name in RESULT_FILES.items()
+        if getattr(results, key) is not None  # einstein.csv: response runs only
+    }
     for key, path in paths.items():
         if key == "snapshots":
             save_snapshots(path, results.snapshots)

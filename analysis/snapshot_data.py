@@ -195,7 +195,12 @@ def save_snapshots(path: str | Path, frames: dict[str, dict[str, SnapshotFrame]]
     arrays = {}
     for which, by_quantity in frames.items():
         snap = by_quantity[DEFAULT_QUANTITY]
-        arrays |= {f"{which}.atoms.{k}": getattr(snap.atoms, k) for k in _ATOM_FIELDS}
+        # optional per-atom columns (a colour-field run's iy, colour) only where present
+        arrays |= {
+            f"{which}.atoms.{k}": getattr(snap.atoms, k)
+            for k in _ATOM_FIELDS
+            if getattr(snap.atoms, k) is not None
+        }
         arrays |= {f"{which}.contacts.{k}": getattr(snap.contacts, k) for k in _CONTACT_FIELDS}
         arrays |= {f"{which}.value.{q}": s.value for q, s in by_quantity.items()}
         arrays |= {
@@ -224,7 +229,9 @@ def load_snapshots(path: str | Path, quantity: str = DEFAULT_QUANTITY) -> list[S
             return kind(data[name][()])
 
         for which in DRAWN:
-            atoms = {k: data[f"{which}.atoms.{k}"] for k in _ATOM_FIELDS}
+            atoms = {
+                k: data[f"{which}.atoms.{k}"] for k in _ATOM_FIELDS if f"{which}.atoms.{k}" in data
+            }
             atoms["timestep"], atoms["tilt"] = int(atoms["timestep"]), float(atoms["tilt"])
             cont = {k: data[f"{which}.contacts.{k}"] for k in _CONTACT_FIELDS}
             cont["timestep"] = int(cont["timestep"])

@@ -32,6 +32,8 @@ TEMPLATES = {
         "prepare": "in.le_prepare.lmp",
         "shear": "in.le_shear.lmp",
         "ramp": "in.le_ramp.lmp",
+        # the Einstein-relation response: bulk shear with a colour field (section response)
+        "response": "in.le_response.lmp",
     },
 }
 #: Templates of the walls geometry (the default).
@@ -212,6 +214,22 @@ def _check_relations(cfg: dict, check_templates: bool) -> None:
         raise ConfigError(
             f"output.checkpoints: must be <= output.frames="
             f"{cfg['output']['frames']}, got {cfg['output']['checkpoints']}"
+        )
+    response = cfg["response"]
+    if response["enabled"] and cfg["geometry"] != LEES_EDWARDS:
+        raise ConfigError(
+            f"response.enabled: needs geometry: {LEES_EDWARDS} (a colour field along y pushes "
+            f"the disks into the walls), got geometry: {cfg['geometry']}"
+        )
+    if response["enabled"] and response["fit_from_strain"] >= response["max_lag_strain"]:
+        raise ConfigError(
+            f"response.fit_from_strain: must be < response.max_lag_strain="
+            f"{response['max_lag_strain']}, got {response['fit_from_strain']}"
+        )
+    if response["enabled"] and response["max_lag_strain"] >= response["strain"]:
+        raise ConfigError(
+            f"response.max_lag_strain: must be < response.strain={response['strain']}, "
+            f"got {response['max_lag_strain']}"
         )
     lm = cfg["lammps"]
     if lm["ranks"] > 1 and "{ranks}" not in lm["launcher"]:

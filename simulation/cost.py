@@ -168,7 +168,12 @@ def run_costs(cfg: dict) -> pd.DataFrame:
     contact = params.ContactModel.from_config(cfg["contact"])
     out = cfg["output"]
     rows = []
-    for run in study.plan(cfg).shear_runs:
+    plan = study.plan(cfg)
+    # a response run continues its source run: one more link of the source's chain, sampled
+    # at response.frames
+    runs = [(run, run.previous, out["frames"]) for run in plan.shear_runs]
+    runs += [(r, r.source, cfg["response"]["frames"]) for r in plan.responses]
+    for run, previous, frames in runs:
         H = params.packing(cfg["system"], run.nu).H_nominal
         length = params.run_length(
             contact,
@@ -176,12 +181,12 @@ def run_costs(cfg: dict) -> pd.DataFrame:
             H,
             run.strain,
             run.max_time,
-            out["frames"],
+            frames,
             out["min_sample_tc"],
-            run.min_time,
+            getattr(run, "min_time", 0.0),
         )
-        chain = run
-        while chain.previous is not None:
+        chain = previous or run
+        while getattr(chain, "previous", None) is not None:
             chain = chain.previous
         rows.append(
             {
@@ -189,9 +194,9 @@ def run_costs(cfg: dict) -> pd.DataFrame:
                 "nu": run.nu,
                 "v_wall": run.v_wall,
                 "seed": run.seed,
-                "start": run.start,
+                "start": "ladder" if previous is not None else "rest",
                 "chain": chain.path,
-                "previous": run.previous.path if run.previous else None,
+                "previous": previous.path if previous is not None else None,
                 "H": H,
                 "strain": length.strain,
                 "time": length.n_steps * contact.dt,

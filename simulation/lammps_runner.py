@@ -33,7 +33,8 @@ log = logging.getLogger(__name__)
 
 _VAR_RE = re.compile(r"^\s*variable\s+(\S+)\s+index\s", re.MULTILINE)
 _VERSION_RE = re.compile(r"^LAMMPS \((.+?)\)", re.MULTILINE)
-_INCLUDE_RE = re.compile(r"^\s*include\s+\$\{template_dir\}/(\S+)", re.MULTILINE)
+# an include of its own line, or one a template runs conditionally (`if ... then "include ..."`)
+_INCLUDE_RE = re.compile(r'^[\s"]*include\s+\$\{template_dir\}/([^\s"]+)', re.MULTILINE)
 
 
 class LammpsError(RuntimeError):

@@ -153,6 +153,18 @@ def shear_inputs(cfg: dict, run: study.ShearRun) -> str:
     )
 
 
+def response_inputs(cfg: dict, run: study.ResponseRun) -> str:
+    """What a response run depends on beyond its source run: templates (the colour field's
+    included), run spec, contact model, sampling and the response section."""
+    return _digest_of(
+        template_digest(cfg, template_name(cfg, "response")),
+        dataclasses.asdict(run),
+        cfg["contact"],
+        cfg["output"],
+        cfg["response"],
+    )
+
+
 def ramp_inputs(cfg: dict) -> str:
     """What the ramp depends on beyond its packing: templates, ramp section, contact, sampling."""
     return _digest_of(

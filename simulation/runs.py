@@ -22,14 +22,16 @@ LAMMPS is given), :func:`run_key` (what the run is, for resuming),
 from __future__ import annotations
 
 import hashlib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
+
+import pandas as pd
 
 from analysis import rundir
 from analysis.cells import LEES_EDWARDS, WALLS
 from analysis.rundir import ATOMS_DUMP, CONTACTS_DUMP, FINAL_RESTART, LOG, read_meta
 
-from . import checkpoints, params
+from . import checkpoints, params, study
 from .config import template_dir, template_name
 from .lammps_runner import included_templates, read_summary, run_lammps, template_variables
 
@@ -215,6 +217,10 @@ class ShearSpec:
         Volume fraction reached at the end by moving the top wall down (ramp); 0 = fixed gap.
     template : str
         Template file name in the config's template directory.
+    variables : dict
+        LAMMPS variables of the protocol beyond the shear's (the colour field's).
+    meta : dict
+        Entries of the run's meta.json beyond the shear's (the colour field's).
     """
 
     protocol: str
@@ -224,6 +230,8 @@ class ShearSpec:
     min_time: float = 0.0
     nu_end: float = 0.0
     template: str = "in.shear.lmp"
+    variables: dict = field(default_factory=dict)
+    meta: dict = field(default_factory=dict)
 
 
 def start_restart(start_meta: dict, start_dir: str | Path) -> Path:
@@ -285,7 +293,11 @@ def shear_variables(
     if start_meta.get("geometry") == LEES_EDWARDS:
         # the affine profile the start state already carries (none at rest)
         variables["v_start"] = 0.0 if start_meta["protocol"] == "prepare" else start_meta["v_wall"]
+    declared = template_variables(template_dir(cfg) / spec.template)
+    if "colour_field" in declared:  # the Lees-Edwards shear: no colour field unless asked for
+        variables["colour_field"] = 0
     variables.update(_template_dir_variable(cfg, spec.template))
+    variables.update(spec.variables)
     return variables, length, contact
 
 
@@ -444,6 +456,7 @@ def run_shear_spec(cfg: dict, spec: ShearSpec, start_dir: str | Path, run_dir: s
     meta = shear_meta(
         cfg, spec, start_meta, start_dir, contact, length, variables, segments, version, summary
     )
+    meta.update(spec.meta)
     rundir.write_json(run_dir / rundir.META, meta)
     return meta
 
@@ -502,3 +515,59 @@ def ramp(cfg: dict, packing_dir: str | Path, run_dir: str | Path) -> dict:
         template=template_name(cfg, "ramp"),
     )
     return run_shear_spec(cfg, spec, packing_dir, run_dir)
+
+
+def response(
+    cfg: dict, run: study.ResponseRun, source_dir: str | Path, run_dir: str | Path
+) -> dict:
+    """Continue a finished Lees-Edwards run with the colour field of the Einstein relation.
+
+    The force on a + disk is ``f = run.force_per_pressure * P * d_m``, ``P`` the pressure the
+    analysis measured in the source run (its ``system.csv``), so the amplitude follows the
+    state's own force scale; the run keeps the source's speed and samples
+    ``response.frames`` frames.  Returns the run's meta dict, with a ``response`` entry
+    (force, amplitude, source pressure, heavy tracers, longest lag and start of the fit
+    range in strain).
+
+    Raises
+    ------
+    ValueError
+        If the source run has no analysed pressure.
+    """
+    source_dir = Path(source_dir)
+    system = pd.read_csv(source_dir / rundir.SYSTEM_TABLE).iloc[0]
+    pressure = float(system["P"])
+    if not pressure > 0:
+        raise ValueError(f"{source_dir}: no positive pressure P in system.csv, got {pressure}")
+    rs = cfg["response"]
+    force = run.force_per_pressure * pressure * params.D_MEAN
+    colour = {
+        "colour_field": 1,
+        "colour_force": force,
+        "heavy_fraction": float(rs["heavy_fraction"]),
+        "heavy_mass_ratio": float(rs["heavy_mass_ratio"]),
+    }
+    info = {
+        "response": {
+            "force": force,
+            "force_per_pressure": run.force_per_pressure,
+            "P_source": pressure,
+            "source": str(source_dir),
+            "heavy_fraction": colour["heavy_fraction"],
+            "heavy_mass_ratio": colour["heavy_mass_ratio"],
+            "max_lag_strain": float(rs["max_lag_strain"]),
+            "fit_from_strain": float(rs["fit_from_strain"]),
+        }
+    }
+    spec = ShearSpec(
+        "response",
+        float(run.v_wall),
+        float(run.strain),
+        float(run.max_time),
+        template=template_name(cfg, "response"),
+        variables=colour,
+        meta=info,
+    )
+    # the displacement statistics need denser sampling than a steady run
+    sampled = {**cfg, "output": {**cfg["output"], "frames": int(rs["frames"])}}
+    return run_shear_spec(sampled, spec, source_dir, run_dir)

@@ -23,6 +23,7 @@ FIGURE_INPUTS = {
     "elastic_kinetic_ratio": ("steady_runs", "sweep_runs"),
     "rheology": ("steady_runs", "sweep_runs"),
     "heat_profiles": ("heat_profiles",),
+    "effective_temperatures": ("effective_temperatures",),
 }
 FIGURES = tuple(FIGURE_INPUTS)
 #: Aggregate tables (basename under results/<study>/tables/).
@@ -40,6 +41,8 @@ TABLES = (
     "scaled_energy_distributions",
     "force_distributions",
     "distribution_shapes",
+    "response_runs",
+    "effective_temperatures",
 )
 
 
@@ -97,12 +100,47 @@ class RampRun:
 
 
 @dataclass(frozen=True)
+class ResponseRun:
+    """A steady or sweep run continued with the colour field of the Einstein relation.
+
+    ``force_per_pressure`` is the amplitude f / (P d_m), P the pressure measured in
+    ``source``; the run keeps the source's speed.
+    """
+
+    source: ShearRun
+    force_per_pressure: float
+    strain: float
+    max_time: float
+
+    @property
+    def path(self) -> str:
+        s = self.source
+        return (
+            f"response/nu~{fmt(s.nu)}/v~{fmt(s.v_wall)}/f~{fmt(self.force_per_pressure)}"
+            f"/seed~{s.seed}"
+        )
+
+    @property
+    def nu(self) -> float:
+        return self.source.nu
+
+    @property
+    def v_wall(self) -> float:
+        return self.source.v_wall
+
+    @property
+    def seed(self) -> int:
+        return self.source.seed
+
+
+@dataclass(frozen=True)
 class Plan:
     """Every run of a study."""
 
     steady: tuple[ShearRun, ...]
     sweeps: tuple[ShearRun, ...]
     ramps: tuple[RampRun, ...]
+    responses: tuple[ResponseRun, ...] = ()
 
     @property
     def shear_runs(self) -> tuple[ShearRun, ...]:
@@ -133,6 +171,19 @@ class Plan:
                 return run
         raise KeyError(f"no {protocol} run at nu={nu}, v={v_wall}, seed={seed} in the config")
 
+    def find_response(self, nu: str, v_wall: str, force: str, seed: str) -> ResponseRun:
+        """The response run whose path fields (as strings) match.
+
+        Raises
+        ------
+        KeyError
+            If the config asks for no such run.
+        """
+        for run in self.responses:
+            if run.path == f"response/nu~{nu}/v~{v_wall}/f~{force}/seed~{seed}":
+                return run
+        raise KeyError(f"no response run at nu={nu}, v={v_wall}, f={force}, seed={seed}")
+
 
 def plan(cfg: dict) -> Plan:
     """The runs a validated config asks for."""
@@ -152,7 +203,19 @@ def plan(cfg: dict) -> Plan:
         if r["enabled"]
         else ()
     )
-    return Plan(steady, sweeps, ramps)
+    sources = steady if cfg["response"]["source"] == "steady" else sweeps
+    return Plan(steady, sweeps, ramps, response_runs(cfg, sources))
+
+
+def response_runs(cfg: dict, sources) -> tuple[ResponseRun, ...]:
+    """The colour-field continuations of ``sources``, one per force amplitude (none unless
+    ``response.enabled``)."""
+    rs = cfg["response"]
+    if not rs["enabled"]:
+        return ()
+    return tuple(
+        ResponseRun(src, f, rs["strain"], rs["max_time"]) for src in sources for f in rs["force"]
+    )
 
 
 def sweep_runs(sweep: dict, seed: int) -> list[ShearRun]:

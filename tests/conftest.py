@@ -38,6 +38,8 @@ LAMMPS_FIXTURES = frozenset(
         "le_ramp",  # test_lees_edwards.py
         "serial_and_mpi",  # test_mpi.py
         "dense_run",  # test_stress.py
+        "response_source",  # test_response.py
+        "response_run",  # test_response.py
     }
 )
 #: Programs a test not marked ``slow`` may not start (``lmp_serial``, ``lmp_mpi``... count as lmp).

@@ -197,3 +197,31 @@ def test_prepare_with_unreachable_nu_refused_before_lammps(tiny_config, tmp_path
     with pytest.raises(ValueError, match="nu"):
         runs.prepare(tiny_config, 0.92, 1, tmp_path / "run")
     assert not (tmp_path / "run" / "log.lammps").exists()
+
+
+@pytest.mark.parametrize(
+    "geometry, response, text",
+    [
+        ("walls", {"enabled": True}, "response.enabled: needs geometry: lees_edwards"),
+        (
+            "lees_edwards",
+            {"enabled": True, "strain": 2.0, "max_lag_strain": 2.0},
+            "response.max_lag_strain: must be < response.strain",
+        ),
+        (
+            "lees_edwards",
+            {"enabled": True, "fit_from_strain": 3.0},
+            "response.fit_from_strain: must be < response.max_lag_strain",
+        ),
+        ("lees_edwards", {"force": [0.05]}, "response.force"),
+    ],
+)
+def test_bad_response_block_refused(raw_tiny, geometry, response, text):
+    raw = dict(raw_tiny, geometry=geometry, response=response)
+    with pytest.raises(ConfigError, match=text):
+        config.validate(raw)
+
+
+def test_response_block_off_by_default(raw_tiny):
+    cfg = config.validate(dict(raw_tiny))
+    assert cfg["response"]["enabled"] is False

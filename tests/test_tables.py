@@ -142,7 +142,9 @@ def test_one_pass_tables_equal_the_cell_table_alone(one_pass, analysed):
 def test_one_pass_writes_every_result_atomically(one_pass, tmp_path):
     results, _ = one_pass
     paths = runpass.write_results(results, tmp_path)
-    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(runpass.RESULT_FILES.values())
+    # einstein.csv belongs to colour-field runs only
+    expected = {k: v for k, v in runpass.RESULT_FILES.items() if k != "einstein"}
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(expected.values())
     pd.testing.assert_frame_equal(
         tables.read_table(paths["histograms"]), results.histograms, check_exact=True
     )

@@ -165,8 +165,10 @@ def test_le_shear_defaults_are_the_schemas_protocol():
     assert float(defaults["v_wall"]) == config.section_defaults("steady")["v_wall"]
     assert float(defaults["v_start"]) == 0.0
     shear = index_defaults(TEMPLATE_DIR / "in.shear.lmp")
-    # the same run control and outputs as in.shear.lmp, and the start profile's speed
-    assert set(defaults) - {"v_start"} == set(shear)
+    # the same run control and outputs as in.shear.lmp, the start profile's speed, and the
+    # switch of the colour field (off: in.le_response.lmp turns it on)
+    assert set(defaults) - {"v_start", "colour_field"} == set(shear)
+    assert int(defaults["colour_field"]) == 0
     assert float(defaults["vy_wall"]) == 0.0
 
 

@@ -99,6 +99,7 @@ def test_digests_cover_nested_includes(tmp_path):
         "in.ramp.lmp",
         "in.le_shear.lmp",
         "in.le_ramp.lmp",
+        "in.le_response.lmp",
         "ramp key",
     }
     with open(templates / "contact_model.lmp", "a") as fh:

@@ -15,7 +15,7 @@ import pytest
 from conftest import LAMMPS_FIXTURES, TESTS_DIR, starts_slow_program
 
 #: What a fixture calls to run LAMMPS or Snakemake (``runs.<name>`` or a function of that name).
-RUNS_CALLS = {"prepare", "shear", "ramp"}
+RUNS_CALLS = {"prepare", "shear", "ramp", "response"}
 RUNNERS = {"run_lammps", "run_snakemake"}
 
 

@@ -37,6 +37,36 @@ def run_tables(runs, name):
     return [f"{RESULTS}/{r.path}/{name}.{ext}" for r in runs]
 
 
+rule analyze_response:
+    """The one pass over a response run: the same results, and its Einstein estimates."""
+    input:
+        meta=f"{RESULTS}/{{run}}/meta.json",
+        atoms=f"{RESULTS}/{{run}}/atoms.dump.gz",
+        contacts=f"{RESULTS}/{{run}}/contacts.dump.gz",
+    output:
+        cells=f"{RESULTS}/{{run}}/cells.csv",
+        system=f"{RESULTS}/{{run}}/system.csv",
+        histograms=f"{RESULTS}/{{run}}/energy_histograms.csv",
+        moments=f"{RESULTS}/{{run}}/energy_moments.csv",
+        profile=f"{RESULTS}/{{run}}/velocity_profile.csv",
+        snapshot=f"{RESULTS}/{{run}}/snapshot_frames.npz",
+        fluctuation_histograms=f"{RESULTS}/{{run}}/fluctuation_histograms.csv",
+        fluctuation_moments=f"{RESULTS}/{{run}}/fluctuation_moments.csv",
+        einstein=f"{RESULTS}/{{run}}/einstein.csv",
+    wildcard_constraints:
+        run=r"response/[^/]+/[^/]+/f~[^/]+/seed~[0-9]+",
+    params:
+        inputs=analysis_inputs("analyze"),
+    log:
+        f"{RESULTS}/logs/analyze/{{run}}.log",
+    threads: 1
+    resources:
+        runtime=60,
+        mem_mb=2000,
+    script:
+        "../scripts/analyze.py"
+
+
 rule aggregate_steady:
     input:
         system=run_tables(PLAN.steady, "system"),
@@ -106,3 +136,22 @@ rule energy_distributions:
         f"{RESULTS}/logs/aggregate/energy_distributions.log",
     script:
         "../scripts/energy_distributions.py"
+
+
+rule aggregate_response:
+    """The Einstein-relation temperatures of the response runs, against T_k, T_g and T_m."""
+    input:
+        meta=run_tables(PLAN.responses, "meta"),
+        einstein=run_tables(PLAN.responses, "einstein"),
+        system=run_tables(PLAN.responses, "system"),
+        sweep=f"{RESULTS}/tables/sweep.csv",
+    output:
+        runs=f"{RESULTS}/tables/response_runs.csv",
+        table=f"{RESULTS}/tables/effective_temperatures.csv",
+    params:
+        inputs=analysis_inputs("aggregate_response"),
+    log:
+        f"{RESULTS}/logs/aggregate/response.log",
+    script:
+        "../scripts/aggregate_response.py"
+

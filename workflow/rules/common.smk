@@ -40,6 +40,7 @@ wildcard_constraints:
     v=r"[0-9.e+-]+",
     seed=r"[0-9]+",
     protocol="steady|sweep",
+    f=r"[0-9.e+-]+",
 
 
 def lammps_threads():

@@ -75,3 +75,40 @@ rule ramp:
         **lammps_mpi_resources(),
     script:
         "../scripts/ramp.py"
+
+
+def response_source(wildcards):
+    """meta.json and system.csv of the run a response run continues (its force is a fraction
+    of that run's measured pressure)."""
+    run = PLAN.find_response(wildcards.nu, wildcards.v, wildcards.f, wildcards.seed)
+    return {
+        "start": f"{RESULTS}/{run.source.path}/meta.json",
+        "system": f"{RESULTS}/{run.source.path}/system.csv",
+    }
+
+
+rule response:
+    """A steady or sweep run continued with the colour field of the Einstein relation."""
+    input:
+        unpack(response_source),
+    output:
+        meta=f"{RESULTS}/response/nu~{{nu}}/v~{{v}}/f~{{f}}/seed~{{seed}}/meta.json",
+        atoms=f"{RESULTS}/response/nu~{{nu}}/v~{{v}}/f~{{f}}/seed~{{seed}}/atoms.dump.gz",
+        contacts=f"{RESULTS}/response/nu~{{nu}}/v~{{v}}/f~{{f}}/seed~{{seed}}/contacts.dump.gz",
+        final=f"{RESULTS}/response/nu~{{nu}}/v~{{v}}/f~{{f}}/seed~{{seed}}/final.restart",
+    params:
+        run=lambda w: PLAN.find_response(w.nu, w.v, w.f, w.seed),
+        inputs=lambda w: provenance.response_inputs(
+            config, PLAN.find_response(w.nu, w.v, w.f, w.seed)
+        ),
+    log:
+        f"{RESULTS}/logs/response/nu~{{nu}}_v~{{v}}_f~{{f}}_seed~{{seed}}.log",
+    priority: lambda w: job_priority(PLAN.find_response(w.nu, w.v, w.f, w.seed).path)
+    threads: lammps_threads()
+    resources:
+        runtime=240,
+        mem_mb=2000,
+        **lammps_mpi_resources(),
+    script:
+        "../scripts/response.py"
+

@@ -291,6 +291,81 @@ properties:
         description: Volume fractions at which profiles are drawn (each +/- nu_halfwidth).
       nu_halfwidth: {type: number, exclusiveMinimum: 0, default: 0.01}
 
+  response:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >
+      The Einstein-relation temperature T_E = D_y / mu_y (Lees-Edwards geometry only): each
+      chosen run is continued at its own speed with a colour field along the gradient
+      direction y (odd ids pulled by +f, even ids by -f, net force zero) and a heavy tracer
+      species, once per force amplitude; the mobility of the two colours and the spread of
+      the disks give mu_y and D_y.
+    properties:
+      enabled: {type: boolean, default: false}
+      source:
+        enum: [steady, sweep]
+        default: sweep
+        description: Which runs are continued with the colour field (every run of that protocol).
+      force:
+        type: array
+        minItems: 2
+        items: {type: number, exclusiveMinimum: 0, maximum: 0.5}
+        default: [0.02, 0.04]
+        description: >
+          Force amplitudes f / (P d_m), P the pressure measured in the continued run. The
+          first gives the reported T_E; the others check linear response (their mobilities
+          must agree with the first's within errors).
+      strain:
+        type: number
+        exclusiveMinimum: 0
+        default: 30.0
+        description: >
+          Strain per response run: D_y grows with the shear rate (D_y ~ 0.1-0.3 gamma_dot
+          d_m^2), so the strain for a given number of independent origins of max_lag_strain
+          is fixed whatever the rate, and the run's time grows as 1/gamma_dot.
+      max_time:
+        type: number
+        exclusiveMinimum: 0
+        default: 1000.0
+        description: Cap on the simulated time per response run [tau].
+      frames:
+        type: integer
+        minimum: 20
+        maximum: 100000
+        default: 400
+        description: Frames per response run (the displacements need dense sampling).
+      max_lag_strain:
+        type: number
+        exclusiveMinimum: 0
+        default: 2.0
+        description: >
+          Longest lag of the displacement statistics, in strain; time origins are this far
+          apart, so the analysed span holds (analysed strain) / max_lag_strain independent
+          origins.
+      fit_from_strain:
+        type: number
+        exclusiveMinimum: 0
+        default: 1.0
+        description: >
+          D_y and mu_y are the slopes of the mean-square displacement and of the response
+          over the lags from this strain to max_lag_strain (the long-time part: in a
+          sheared dense packing the displacement is ballistic, then caged or
+          superdiffusive, below a strain of order 1); the MSD's log-log slope over that
+          range is reported beside them (1 where the motion is diffusive).
+      heavy_fraction:
+        type: number
+        minimum: 0
+        maximum: 0.5
+        default: 0.1
+        description: Fraction of the flow disks made heavy (the second thermometer).
+      heavy_mass_ratio:
+        type: number
+        minimum: 1
+        maximum: 100
+        default: 4.0
+        description: Mass of a heavy disk over that of a disk of its size (same size).
+
   analysis:
     type: object
     additionalProperties: false

@@ -1,0 +1,76 @@
+"""The effective-temperature table from hand-made per-run estimates (no LAMMPS)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from analysis import effective
+
+
+def runs_table(mu_2f=2.0, D_2f=4.0, T_E=2.0) -> pd.DataFrame:
+    """Two seeds at f = 0.05 and 0.1 of one (nu, v): D = 4 +- 0.1, mu = 2 +- 0.1 at f."""
+    rows = []
+    for seed, shift in ((1, -0.1), (2, 0.1)):
+        for f, mu, D in ((0.05, 2.0, 4.0), (0.1, mu_2f, D_2f)):
+            rows.append(
+                {
+                    "species": "all",
+                    "force_per_pressure": f,
+                    "seed": seed,
+                    "nu": 0.86,
+                    "v_wall": 1.0,
+                    "D": D + shift,
+                    "D_err": 0.1,
+                    "mu": mu + shift,
+                    "mu_err": 0.1,
+                    "T_E": T_E + shift,
+                    "T_E_err": 0.1,
+                    "T_slope": T_E,
+                    "T_slope_err": 0.1,
+                    "T_ky": 0.5,
+                    "T_ky_err": 0.01,
+                    "T_k2": 0.4,
+                    "T_k2_err": 0.01,
+                    "P": 100.0,
+                    "T_g": 1.0,
+                    "T_k": 0.4,
+                    **{q: 1.0 for q in effective.SYSTEM_COLUMNS if q not in ("P", "T_g", "T_k")},
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+SWEEP = pd.DataFrame({"nu": [0.86], "v_wall": [1.0], "T_m": [4.0], "T_m_err": [0.5]})
+
+
+def test_seed_means_ratios_and_the_sweep_model_temperature():
+    (row,) = effective.effective_temperatures(runs_table(), SWEEP).to_dict("records")
+    assert row["status"] == "ok" and row["n_seeds"] == 2
+    assert row["T_E"] == pytest.approx(2.0)
+    # seeds 1.9 and 2.1: s = 0.2 / sqrt(2), error s / sqrt(2) = 0.1
+    assert row["T_E_err"] == pytest.approx(0.1)
+    assert row["T_m"] == 4.0
+    assert row["T_E_over_T_m"] == pytest.approx(0.5)
+    assert row["T_E_over_T_g"] == pytest.approx(2.0)
+    assert row["T_E_over_P"] == pytest.approx(0.02)
+    assert row["z_mu_at_0.1"] == pytest.approx(0.0)
+
+
+def test_a_mobility_that_changes_with_the_force_is_nonlinear():
+    (row,) = effective.effective_temperatures(runs_table(mu_2f=3.0), SWEEP).to_dict("records")
+    assert row["status"] == "nonlinear" and np.isnan(row["T_E_reported"])
+    assert row["T_E"] == pytest.approx(2.0)  # the estimate is kept, the verdict says why not
+
+
+def test_a_diffusion_that_grows_with_the_force_is_nonlinear():
+    (row,) = effective.effective_temperatures(runs_table(D_2f=6.0), SWEEP).to_dict("records")
+    assert row["status"] == "nonlinear"
+
+
+def test_an_unresolved_mobility_gives_no_temperature():
+    (row,) = effective.effective_temperatures(runs_table(T_E=np.nan), pd.DataFrame()).to_dict(
+        "records"
+    )
+    assert row["status"] == "unresolved" and np.isnan(row["T_m"])

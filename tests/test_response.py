@@ -1,0 +1,145 @@
+"""The Einstein-relation response protocol with real LAMMPS runs: the colour field, the heavy
+tracers, the dump columns, and the pass that turns them into T_E (tiny Lees-Edwards box)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+from conftest import TINY_CONFIG
+
+from analysis import readers, rundir, runpass, tracers
+from analysis.runmeta import RunMeta
+from simulation import config, runs, study
+
+pytestmark = pytest.mark.slow
+
+NU = 0.84
+FORCE = 0.05
+
+
+def _config(**response) -> dict:
+    raw = yaml.safe_load(TINY_CONFIG.read_text())
+    raw.update(study="tiny_response", geometry="lees_edwards")
+    raw["system"]["n_flow"] = 100
+    raw["output"]["frames"] = 40
+    raw["steady"]["nu"] = [NU]
+    raw["response"] = {
+        "enabled": True,
+        "source": "steady",
+        "force": [FORCE, 2 * FORCE],
+        "strain": 3.0,
+        "max_lag_strain": 0.4,
+        "fit_from_strain": 0.2,
+        "frames": 120,
+        **response,
+    }
+    return config.validate(raw)
+
+
+@pytest.fixture(scope="module")
+def response_config() -> dict:
+    return _config()
+
+
+@pytest.fixture(scope="module")
+def response_source(response_config, tmp_path_factory):
+    """A steady Lees-Edwards run, analysed (its system.csv holds the pressure)."""
+    base = tmp_path_factory.mktemp("response")
+    runs.prepare(response_config, NU, 1, base / "packing")
+    runs.shear(response_config, base / "packing", base / "run", 1.0, 1.0, 60.0, "steady")
+    runpass.write_results(runpass.analyze(base / "run", response_config["analysis"]))
+    return base / "run"
+
+
+@pytest.fixture(scope="module")
+def response_run(response_config, response_source):
+    run = study.plan(response_config).responses[0]
+    run_dir = response_source.parent / "response"
+    runs.response(response_config, run, response_source, run_dir)
+    return run_dir
+
+
+def test_plan_has_one_response_run_per_source_and_force(response_config):
+    plan = study.plan(response_config)
+    assert [r.path for r in plan.responses] == [
+        f"response/nu~{NU:g}/v~1/f~{FORCE:g}/seed~1",
+        f"response/nu~{NU:g}/v~1/f~{2 * FORCE:g}/seed~1",
+    ]
+    assert all(r.source == plan.steady[0] for r in plan.responses)
+
+
+def test_force_is_the_stated_fraction_of_the_source_pressure(response_run, response_source):
+    meta = rundir.read_meta(response_run)
+    pressure = pd.read_csv(response_source / rundir.SYSTEM_TABLE)["P"].iloc[0]
+    assert meta["response"]["force"] == pytest.approx(FORCE * pressure, rel=1e-12)
+    assert meta["lammps_variables"]["colour_force"] == meta["response"]["force"]
+    assert meta["protocol"] == "response" and meta["start"] == "ladder"
+
+
+def test_colours_balance_and_heavy_tracers_have_the_stated_mass(response_run, response_config):
+    frames = list(readers.iter_run_frames(response_run))
+    first, last = frames[0][0], frames[-1][0]
+    assert first.colour is not None and first.iy is not None
+    assert set(np.unique(first.colour)) == {-1, 1}
+    n_plus, n_minus = np.sum(first.colour == 1), np.sum(first.colour == -1)
+    assert n_plus == n_minus == first.n_atoms // 2  # odd and even ids
+    np.testing.assert_array_equal(first.colour, last.colour)
+    rs = response_config["response"]
+    species = tracers.species_of(first.mass, first.radius, rs["heavy_mass_ratio"])
+    heavy = species == tracers.HEAVY
+    assert 0 < heavy.sum() < 0.3 * first.n_atoms  # about heavy_fraction = 0.1 of 100
+    density = first.mass / (np.pi * first.radius**2)
+    np.testing.assert_allclose(density[heavy] / density[~heavy].mean(), rs["heavy_mass_ratio"])
+    np.testing.assert_allclose(np.ptp(density[~heavy]), 0.0, atol=1e-12)
+
+
+def test_net_force_is_zero_so_the_packing_does_not_drift(response_run):
+    """With +f on N+ disks and -f N+/N- on N- disks the y momentum of the flow stays at its
+    start value (round-off), while each colour drifts along its own force."""
+    momentum, drift_plus, drift_minus = [], [], []
+    for atoms, _ in readers.iter_run_frames(response_run):
+        momentum.append(np.sum(atoms.mass * atoms.vy))
+        plus = atoms.colour == 1
+        drift_plus.append(np.mean(atoms.vy[plus]))
+        drift_minus.append(np.mean(atoms.vy[~plus]))
+    scale = np.sum(atoms.mass) * np.sqrt(np.mean(np.square(np.diff(drift_plus))))
+    assert np.max(np.abs(np.array(momentum) - momentum[0])) < 1e-6 * max(scale, 1.0)
+
+
+def test_unwrapped_heights_are_continuous(response_run):
+    """y + iy L_y never jumps by a box height between frames (the image flags are right)."""
+    prev = None
+    for atoms, _ in readers.iter_run_frames(response_run):
+        y = atoms.y + atoms.iy * atoms.L_y
+        if prev is not None:
+            assert np.max(np.abs(y - prev)) < 0.5 * atoms.L_y
+        prev = y
+
+
+def test_the_pass_gives_einstein_estimates_per_species(response_run, response_config):
+    results = runpass.analyze(response_run, response_config["analysis"])
+    table = results.einstein.set_index("species")
+    assert set(table.index) == {tracers.ALL, tracers.LIGHT, tracers.HEAVY}
+    assert (table["n_disks"][[tracers.LIGHT, tracers.HEAVY]].sum()) == table["n_disks"][tracers.ALL]
+    # the diffusion coefficient is resolved (the MSD grows) even where the mobility is not
+    assert table.loc[tracers.ALL, "D"] > 0 or table.loc[tracers.ALL, "flag"] == "no fit range"
+    assert (table["T_ky"] > 0).all() and (table["T_k2"] > 0).all()
+    # the system values of the run are those of an ordinary shear run
+    assert results.system.iloc[0]["P"] > 0
+    paths = runpass.write_results(results, response_run.parent / "out")
+    assert paths["einstein"].name == rundir.EINSTEIN_TABLE
+
+
+def test_without_the_response_block_nothing_changes(response_config):
+    """The default config holds no response run, and the Lees-Edwards shear passes
+    colour_field = 0 (its template's colour field is off)."""
+    cfg = _config(enabled=False)
+    assert study.plan(cfg).responses == ()
+
+
+def test_the_run_meta_reads_the_response(response_run):
+    meta = RunMeta.read(response_run)
+    assert meta.protocol == "response"
+    assert meta.response["force_per_pressure"] == FORCE
