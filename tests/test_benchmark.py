@@ -1,15 +1,19 @@
-"""The benchmark's own machinery: LAMMPS log parsing, the scaling model, publishing blocks."""
+"""The benchmark's own machinery: LAMMPS log parsing, the scaling model, the analysis timing,
+publishing blocks."""
 
 from __future__ import annotations
 
 import importlib.util
+import json
 import sys
 
 import pytest
-from conftest import REPO_ROOT
+from conftest import REPO_ROOT, TINY_CONFIG
 
 sys.path.insert(0, str(REPO_ROOT / "benchmarks"))
 parallel = pytest.importorskip("parallel")
+measure = pytest.importorskip("measure")
+publish = pytest.importorskip("publish")
 
 
 def _benchmark():
@@ -87,18 +91,17 @@ def test_interleaved_rounds_rotate_and_pair_the_ratios():
 
 
 def test_publish_replaces_only_its_block(tmp_path):
-    bench = _benchmark()
     doc = tmp_path / "perf.md"
     doc.write_text(
         "# notes\n<!-- begin generated: parallel -->\nold\n<!-- end generated: parallel -->\nkept\n"
     )
-    bench.publish(doc, {"parallel": ["new 1", "new 2"]})
+    publish.publish(doc, {"parallel": ["new 1", "new 2"]})
     assert doc.read_text() == (
         "# notes\n<!-- begin generated: parallel -->\nnew 1\nnew 2\n"
         "<!-- end generated: parallel -->\nkept\n"
     )
     with pytest.raises(SystemExit, match="analysis"):
-        bench.publish(doc, {"analysis": ["x"]})
+        publish.publish(doc, {"analysis": ["x"]})
 
 
 def test_a_busy_machine_is_not_published(tmp_path, monkeypatch, capsys):
@@ -109,7 +112,7 @@ def test_a_busy_machine_is_not_published(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(bench.tempfile, "tempdir", str(tmp_path))  # its scratch runs
     monkeypatch.setattr(bench.os, "getloadavg", lambda: (3.0, 2.0, 1.0))
     fake = {"cores1_s": 2.0, "cores2_s": 1.0, "speedup": 2.0}
-    monkeypatch.setattr(bench, "snakemake_cores", lambda work: fake)
+    monkeypatch.setattr(bench.measure, "snakemake_cores", lambda work: fake)
     bench.main(["--sections", "scheduling", "--out", str(doc)])
     out = capsys.readouterr().out
     assert "WARNING" in out and "not published" in out
@@ -118,3 +121,71 @@ def test_a_busy_machine_is_not_published(tmp_path, monkeypatch, capsys):
     bench.main(["--sections", "scheduling", "--out", str(doc)])
     text = doc.read_text()
     assert "speedup 2.00" in text and "load average 0.10 before" in text
+    assert "busy" not in text
+
+
+def test_a_busy_machine_published_on_request_says_so(tmp_path, monkeypatch):
+    """With --max-load raised above the load, the block is written and its header says busy."""
+    bench = _benchmark()
+    doc = tmp_path / "perf.md"
+    doc.write_text("<!-- begin generated: scheduling -->\n<!-- end generated: scheduling -->\n")
+    monkeypatch.setattr(bench.tempfile, "tempdir", str(tmp_path))
+    monkeypatch.setattr(bench.os, "getloadavg", lambda: (1.5, 1.0, 1.0))
+    fake = {"cores1_s": 2.0, "cores2_s": 1.0, "speedup": 2.0}
+    monkeypatch.setattr(bench.measure, "snakemake_cores", lambda work: fake)
+    bench.main(["--sections", "scheduling", "--max-load", "2", "--out", str(doc)])
+    text = doc.read_text()
+    assert "speedup 2.00" in text
+    assert f"The machine was busy (1-min load average above {bench.MAX_LOAD}" in text
+
+
+def test_loop_seconds_add_every_run_of_the_log(tmp_path):
+    (tmp_path / "log.lammps").write_text(
+        "Loop time of 1e-06 on 1 procs for 0 steps with 232 atoms\n"
+        "Loop time of 8.5 on 1 procs for 4545 steps with 232 atoms\n"
+    )
+    assert measure.loop_seconds(tmp_path) == pytest.approx(8.5 + 1e-6)
+
+
+def _comparison(before: bool) -> dict:
+    after = {"seconds": 1.0, "steps": {"analyze": 0.6, "snapshot": 0.4}}
+    after.update(atom_passes=1, contact_passes=1, frames_read=101, share=0.01)
+    row = {"config": "paper.yaml", "protocol": "steady", "n_flow": 2000, "nu": 0.86}
+    row.update(v_wall=1.0, seed=1, frames=101, loop_s=100.0, after=after)
+    if before:
+        row["before"] = {**after, "seconds": 3.0, "atom_passes": 3, "contact_passes": 3}
+        row.update(speedup=3.0, speedup_all=[2.5, 3.0, 3.5])
+    return {"workflow": [row], "baseline": "abc1234", "repeats": 3}
+
+
+def test_the_analysis_block_compares_with_the_baseline():
+    lines = publish.report_workflow(_comparison(before=True))
+    table = [line for line in lines if line.startswith("| `config/paper.yaml`")]
+    assert table == [
+        "| `config/paper.yaml` steady, 2000 disks, nu = 0.86, v = 1, seed 1 | 101 | 100.0 | 3.00 "
+        "| 1.00 | 3.00x (2.50-3.50) | 3 (101 frames) | 1 (101 frames) | 1.0 % | 1.0 % |"
+    ]
+    assert "`abc1234`" in lines[0] and "median of 3 interleaved rounds" in lines[0]
+    alone = publish.report_workflow(_comparison(before=False))
+    assert "before" not in alone[2] and "abc1234" not in alone[0]
+
+
+def test_the_workflow_analysis_reads_each_dump_once(sheared_run, tmp_path, monkeypatch):
+    """The timed child of the analysis section: one pass over each dump, every result written
+    into a copy of the run (the run itself is left as it was)."""
+    files = sorted(p.name for p in sheared_run.iterdir())
+    monkeypatch.setattr(measure, "study_config", lambda run_dir: str(TINY_CONFIG))
+    (row,) = measure.compare_analysis(tmp_path, [sheared_run], None, 1)
+    after = row["after"]
+    assert (after["atom_passes"], after["contact_passes"]) == (1, 1)
+    assert after["frames_read"] == row["frames"] and "before" not in row
+    assert after["share"] == pytest.approx(after["seconds"] / measure.loop_seconds(sheared_run))
+    assert sorted(p.name for p in sheared_run.iterdir()) == files
+    assert (tmp_path / "out_0_after" / "snapshot.png").stat().st_size > 0
+
+
+def test_a_workflow_run_names_its_config_by_its_study(sheared_run, tmp_path):
+    meta = json.loads((sheared_run / "meta.json").read_text())
+    meta["packing"] = "results/paper/prepare/nu~0.86/seed~1"
+    (tmp_path / "meta.json").write_text(json.dumps(meta))
+    assert measure.study_config(tmp_path) == "paper.yaml"
