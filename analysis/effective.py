@@ -10,11 +10,13 @@ the one pass, :mod:`analysis.tracers`) and the study's sweep table (``T_m``):
     ``E_e``), with the run's heat-flux Fourier shares.
 :func:`effective_temperatures`
     One row per ``nu``, ``v_wall`` and selection: the seed means (errors ``s/sqrt(n)``
-    over seeds; a single seed keeps its block error) at the smallest force amplitude,
+    over seeds; a single seed keeps its block error) at the reference amplitude (the
+    smallest whose mobility is resolved),
     the linear-response check against each larger amplitude (``mu`` and ``D`` at ``f``
     and at the larger one agree within :data:`analysis.einstein.LINEAR_SIGMA` standard
     errors: a field that drives the disks apart raises ``D`` along it before it bends
-    ``mu``; otherwise ``status`` is ``nonlinear`` and ``T_E_reported`` is NaN), the sweep's ``T_m``
+    ``mu``; otherwise ``status`` is ``nonlinear`` and ``T_E_reported`` is NaN; ``unchecked``
+    where no other amplitude resolves the mobility, ``unresolved`` where none does), the sweep's ``T_m``
     at that ``nu`` and ``v_wall`` where the study has one, and the ratios of ``T_E`` to
     each candidate temperature and to the pressure scale ``P d_m^2``.
 
@@ -94,21 +96,31 @@ def effective_temperatures(runs: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFr
     keys = [runs["nu"].round(6), runs["v_wall"], runs["species"]]
     for (nu, v, species), grp in runs.groupby(keys, sort=True):
         forces = sorted(grp["force_per_pressure"].unique())
-        ref = grp[grp["force_per_pressure"] == forces[0]]
+        at = {f: grp[grp["force_per_pressure"] == f] for f in forces}
+        # the reference: the smallest amplitude whose mobility is resolved (else the smallest)
+        resolved = [f for f in forces if np.isfinite(_seed_mean(at[f], "T_E")[0])]
+        reference = resolved[0] if resolved else forces[0]
+        ref = at[reference]
         row = {"nu": nu, "v_wall": v, "species": species, "n_seeds": int(ref["seed"].nunique())}
-        row["force_per_pressure"] = forces[0]
+        row["force_per_pressure"] = reference
         for q in SEED_MEANS:
             row[q], row[f"{q}_err"] = _seed_mean(ref, q)
-        row["status"] = "ok" if np.isfinite(row["T_E"]) else "unresolved"
-        for f in forces[1:]:
-            at_f = grp[grp["force_per_pressure"] == f]
+        row["status"] = "unchecked" if resolved else "unresolved"
+        for f in forces:
+            if f == reference:
+                continue
+            mu_f, mu_f_err = _seed_mean(at[f], "mu")
+            checked = abs(mu_f) >= einstein.RESOLVE_SIGMA * mu_f_err  # a resolved comparison
             for q in ("mu", "D"):
-                value, err = _seed_mean(at_f, q)
+                value, err = _seed_mean(at[f], q)
                 agrees, z = einstein.linear_response(row[q], row[f"{q}_err"], value, err)
                 row[f"{q}_at_{f:g}"], row[f"{q}_at_{f:g}_err"] = value, err
                 row[f"z_{q}_at_{f:g}"] = z
-                if row["status"] == "ok" and not agrees:
-                    row["status"] = "nonlinear"
+                if resolved and checked:
+                    if not agrees:
+                        row["status"] = "nonlinear"
+                    elif row["status"] == "unchecked":
+                        row["status"] = "ok"
         row["T_m"] = row["T_m_err"] = np.nan
         if not sweep.empty and "T_m" in sweep:
             at = sweep[np.isclose(sweep["nu"], nu) & np.isclose(sweep["v_wall"], v)]

@@ -69,6 +69,17 @@ def test_a_diffusion_that_grows_with_the_force_is_nonlinear():
     assert row["status"] == "nonlinear"
 
 
+def test_the_reference_is_the_smallest_resolved_amplitude():
+    runs = runs_table()
+    small = runs["force_per_pressure"] == 0.05
+    runs.loc[small, "T_E"] = np.nan  # the mobility at f is not resolved, at 2f it is
+    runs.loc[small, "mu"] = [-1.0, 5.0]  # seed mean 2 +- 3
+    (row,) = effective.effective_temperatures(runs, SWEEP).to_dict("records")
+    assert row["force_per_pressure"] == 0.1
+    assert row["status"] == "unchecked"  # no resolved second amplitude to compare with
+    assert np.isnan(row["T_E_reported"])
+
+
 def test_an_unresolved_mobility_gives_no_temperature():
     (row,) = effective.effective_temperatures(runs_table(T_E=np.nan), pd.DataFrame()).to_dict(
         "records"

@@ -57,6 +57,7 @@ POST_RULES = {
     "aggregate_sweeps",
     "aggregate_ramp",
     "energy_distributions",
+    "aggregate_response",
     "figure",
     "snapshot",
 }
@@ -309,11 +310,22 @@ def test_analysis_edit_reruns_each_postprocessing_rule_by_its_own_params(study, 
         assert set(counts) <= set(rules) | {"all"}, counts
 
 
-def _figures_reading(table: str) -> int:
-    """How many figure jobs read the aggregate table ``table``."""
+#: The study tables the energy_distributions rule writes.
+DISTRIBUTION_TABLES = (
+    "energy_distributions",
+    "energy_moments",
+    "velocity_distributions",
+    "scaled_energy_distributions",
+    "force_distributions",
+    "distribution_shapes",
+)
+
+
+def _figures_reading(tables) -> int:
+    """How many figure jobs read one of the aggregate ``tables``."""
     from simulation import study as plan
 
-    return sum(table in inputs for inputs in plan.FIGURE_INPUTS.values())
+    return sum(bool(set(tables) & set(inputs)) for inputs in plan.FIGURE_INPUTS.values())
 
 
 @pytest.mark.parametrize(
@@ -326,7 +338,7 @@ def _figures_reading(table: str) -> int:
             "analysis/distributions.py",
             lambda full: {
                 "energy_distributions": 1,
-                "figure": _figures_reading("energy_distributions"),
+                "figure": _figures_reading(DISTRIBUTION_TABLES),
                 "all": 1,
             },
         ),
