@@ -15,10 +15,11 @@ the one pass, :mod:`analysis.tracers`) and the study's sweep table (``T_m``):
     the linear-response check against each larger amplitude (``mu`` and ``D`` at ``f``
     and at the larger one agree within :data:`analysis.einstein.LINEAR_SIGMA` standard
     errors: a field that drives the disks apart raises ``D`` along it before it bends
-    ``mu``; otherwise ``status`` is ``nonlinear`` and ``T_E_reported`` is NaN; ``unchecked``
-    where no other amplitude resolves the mobility, ``unresolved`` where none does), the sweep's ``T_m``
-    at that ``nu`` and ``v_wall`` where the study has one, and the ratios of ``T_E`` to
-    each candidate temperature and to the pressure scale ``P d_m^2``.
+    ``mu``; otherwise ``status`` is ``nonlinear`` and ``T_E_reported`` is NaN;
+    ``unchecked`` where no other amplitude resolves the mobility, ``unresolved`` where none
+    does), the sweep's ``T_m`` at that ``nu`` and ``v_wall`` where the study has one, and
+    the ratios of ``T_E`` to each candidate temperature and to the pressure scale
+    ``P d_m^2``.
 
 Units: temperatures [m_d (d_m/tau)^2], ``P`` [m_d/tau^2], ``d_m = 1``.
 """
