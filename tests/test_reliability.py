@@ -176,10 +176,10 @@ def _study_config(path: Path, templates: Path | None = None, **overrides) -> Pat
 
 
 def _edit_template(templates: Path, old: str, new: str) -> None:
-    path = templates / "in.shear.lmp"
+    """Make one edit in the copy's in.shear.lmp (on its original text: one edit at a time)."""
     text = (REPO_ROOT / "lammps_inputs" / "in.shear.lmp").read_text()
     assert text.count(old) == 1
-    path.write_text(text.replace(old, new))
+    (templates / "in.shear.lmp").write_text(text.replace(old, new))
 
 
 def test_lammps_errors_fail_the_rule_with_lammps_error_line(tmp_path):
@@ -202,7 +202,10 @@ def test_lammps_errors_fail_the_rule_with_lammps_error_line(tmp_path):
     assert (work / RUN / "log.lammps").exists()
 
     # (b) a 50x time step: disks are shot through the fixed y boundary
-    _edit_template(templates, "timestep       ${dt}", "timestep       $(50*v_dt)")
+    # (set after the contact model the shear template includes, which sets the step: the
+    # prepare template includes it too, and its packing must stay intact)
+    include = "include        ${template_dir}/contact_model.lmp"
+    _edit_template(templates, include, include + "\ntimestep       $(50*v_dt)")
     proc = run_snakemake(work, "--configfile", str(cfgfile), "--cores", "1", target, check=False)
     out = proc.stdout + proc.stderr
     assert proc.returncode != 0
