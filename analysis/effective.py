@@ -12,14 +12,15 @@ the one pass, :mod:`analysis.tracers`) and the study's sweep table (``T_m``):
     One row per ``nu``, ``v_wall`` and selection: the seed means (errors ``s/sqrt(n)``
     over seeds; a single seed keeps its block error) at the reference amplitude (the
     smallest whose mobility is resolved),
-    the linear-response check against each larger amplitude (``mu`` and ``D`` at ``f``
-    and at the larger one agree within :data:`analysis.einstein.LINEAR_SIGMA` standard
-    errors: a field that drives the disks apart raises ``D`` along it before it bends
-    ``mu``; otherwise ``status`` is ``nonlinear`` and ``T_E_reported`` is NaN;
-    ``unchecked`` where no other amplitude resolves the mobility, ``unresolved`` where none
-    does), the sweep's ``T_m`` at that ``nu`` and ``v_wall`` where the study has one, and
-    the ratios of ``T_E`` to each candidate temperature and to the pressure scale
-    ``P d_m^2``.
+    the linear-response check against each other amplitude: ``status`` is ``ok`` where
+    ``mu`` and ``D`` agree within :data:`analysis.einstein.LINEAR_SIGMA` standard errors,
+    ``nonlinear`` (no ``T_E_reported``) where ``mu`` does not, and ``D extrapolated``
+    where ``mu`` agrees but ``D`` grows with the field (the two colours driven through
+    each other spread along it): ``T_E_reported`` is then ``T_E_0 = D_0 / mu`` with the
+    zero-field ``D_0`` of :func:`zero_field`; ``unchecked`` where no other amplitude
+    resolves the mobility, ``unresolved`` where none does; the sweep's ``T_m`` at that
+    ``nu`` and ``v_wall`` where the study has one, and the ratios of ``T_E_reported`` to
+    each candidate temperature and to the pressure scale ``P d_m^2``.
 
 Units: temperatures [m_d (d_m/tau)^2], ``P`` [m_d/tau^2], ``d_m = 1``.
 """
@@ -107,30 +108,63 @@ def effective_temperatures(runs: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFr
         for q in SEED_MEANS:
             row[q], row[f"{q}_err"] = _seed_mean(ref, q)
         row["status"] = "unchecked" if resolved else "unresolved"
+        row["D_0"] = row["D_0_err"] = np.nan
+        D_grows = False
         for f in forces:
             if f == reference:
                 continue
             mu_f, mu_f_err = _seed_mean(at[f], "mu")
             checked = abs(mu_f) >= einstein.RESOLVE_SIGMA * mu_f_err  # a resolved comparison
+            agree = {}
             for q in ("mu", "D"):
                 value, err = _seed_mean(at[f], q)
-                agrees, z = einstein.linear_response(row[q], row[f"{q}_err"], value, err)
+                agree[q], z = einstein.linear_response(row[q], row[f"{q}_err"], value, err)
                 row[f"{q}_at_{f:g}"], row[f"{q}_at_{f:g}_err"] = value, err
                 row[f"z_{q}_at_{f:g}"] = z
-                if resolved and checked:
-                    if not agrees:
-                        row["status"] = "nonlinear"
-                    elif row["status"] == "unchecked":
-                        row["status"] = "ok"
+            if resolved and checked:
+                if not agree["mu"]:
+                    row["status"] = "nonlinear"
+                elif row["status"] == "unchecked":
+                    row["status"] = "ok"
+                if not agree["D"] and np.isnan(row["D_0"]):
+                    D_grows = True
+                    pair = sorted(
+                        [(reference, row["D"], row["D_err"]), (f, *_seed_mean(at[f], "D"))]
+                    )
+                    row["D_0"], row["D_0_err"] = zero_field(*pair[0], *pair[1])
+        if row["status"] == "ok" and D_grows:
+            row["status"] = "D extrapolated"
+        row["T_E_0"] = row["D_0"] / row["mu"]
+        row["T_E_0_err"] = abs(row["T_E_0"]) * np.hypot(
+            row["D_0_err"] / row["D_0"], row["mu_err"] / row["mu"]
+        )
         row["T_m"] = row["T_m_err"] = np.nan
         if not sweep.empty and "T_m" in sweep:
             at = sweep[np.isclose(sweep["nu"], nu) & np.isclose(sweep["v_wall"], v)]
             if len(at):
                 row["T_m"], row["T_m_err"] = float(at["T_m"].iloc[0]), float(at["T_m_err"].iloc[0])
-        T_E = row["T_E"] if row["status"] == "ok" else np.nan
-        row["T_E_reported"] = T_E
+        # linear response: the reference's T_E; a D raised by the field: its zero-field value
+        T_E, T_E_err = {
+            "ok": (row["T_E"], row["T_E_err"]),
+            "D extrapolated": (row["T_E_0"], row["T_E_0_err"]),
+        }.get(row["status"], (np.nan, np.nan))
+        row["T_E_reported"], row["T_E_reported_err"] = T_E, T_E_err
         for name in CANDIDATES:
             row[f"T_E_over_{name}"] = T_E / row[name] if row[name] else np.nan
         row["T_E_over_P"] = T_E / row["P"] if row["P"] else np.nan
         out.append(row)
     return pd.DataFrame(out)
+
+
+def zero_field(f_1, D_1, err_1, f_2, D_2, err_2) -> tuple[float, float]:
+    """``D`` at zero field from two amplitudes ``f_1 < f_2``, its leading correction even in
+    ``f`` (the response to ``+f`` and ``-f`` is the same): ``D(f) = D_0 + a f^2``.
+
+    Returns
+    -------
+    (D_0, error) : tuple of float
+        ``(f_2^2 D_1 - f_1^2 D_2) / (f_2^2 - f_1^2)`` and its propagated error.
+    """
+    w_1, w_2 = f_2**2, f_1**2
+    span = w_1 - w_2
+    return (w_1 * D_1 - w_2 * D_2) / span, float(np.hypot(w_1 * err_1, w_2 * err_2) / span)

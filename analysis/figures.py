@@ -622,10 +622,11 @@ CANDIDATE_STYLE = {"T_k2": ("v", "T_k (translational)"), "T_g": ("s", "T_g"), "T
 def effective_temperatures(eff: pd.DataFrame):
     """The Einstein-relation temperature against the inertial number, beside T_k, T_g, T_m.
 
-    Left: per nu, ``T_E = D_y/mu_y`` of all coloured disks (filled circles where linear
-    response holds; open where the force amplitudes disagree; none where the mobility is
-    not resolved), of the light and heavy tracers (small markers), and the candidate
-    temperatures (open markers).  Right: ``T_E / (P d_m^2)`` and ``T_E / T_g``: what T_E
+    Left: per nu, the reported ``T_E`` of all coloured disks (filled circles: linear
+    response, or ``D`` extrapolated to zero field; open circles: the estimate at the
+    reference amplitude where the check failed or could not be made; none where the
+    mobility is not resolved), of the light and heavy tracers (small markers), and the
+    candidate temperatures (open markers).  Right: ``T_E / (P d_m^2)`` and ``T_E / T_g``: what T_E
     scales with.
 
     Parameters
@@ -645,27 +646,28 @@ def effective_temperatures(eff: pd.DataFrame):
     for nu, grp in eff.groupby("nu"):
         c = colours[nu]
         both = grp[grp["species"] == "all"].sort_values("I")
-        ok = both["status"] == "ok"
-        left.errorbar(both["I"][ok], both["T_E"][ok], yerr=both["T_E_err"][ok], fmt="o", color=c,
-                      ms=6, capsize=2, label=f"T_E, ν = {nu:.3g}")  # fmt: skip
-        bad = both["status"] == "nonlinear"
-        left.plot(both["I"][bad], both["T_E"][bad], "o", mfc="none", color=c, ms=6)
+        ok = both["T_E_reported"].notna()
+        left.errorbar(both["I"][ok], both["T_E_reported"][ok], yerr=both["T_E_reported_err"][ok],
+                      fmt="o", color=c, ms=6, capsize=2, label=f"T_E, ν = {nu:.3g}")  # fmt: skip
+        bad = both["T_E_reported"].isna() & both["T_E"].notna()
+        left.errorbar(both["I"][bad], both["T_E"][bad], yerr=both["T_E_err"][bad], fmt="o",
+                      mfc="none", color=c, ms=6, capsize=2)  # fmt: skip
         for species, marker in (("light", "<"), ("heavy", ">")):
-            sp = grp[(grp["species"] == species) & (grp["status"] == "ok")].sort_values("I")
-            left.plot(sp["I"], sp["T_E"], marker, color=c, ms=4,
+            sp = grp[(grp["species"] == species) & grp["T_E_reported"].notna()].sort_values("I")
+            left.plot(sp["I"], sp["T_E_reported"], marker, color=c, ms=4,
                       label=f"T_E {species}" if nu == min(colours) else None)  # fmt: skip
         for name, (marker, label) in CANDIDATE_STYLE.items():
             left.plot(both["I"], both[name], marker + "--", mfc="none", color=c, ms=4, lw=0.6,
                       label=label if nu == min(colours) else None)  # fmt: skip
         right.plot(both["I"][ok], both["T_E_over_P"][ok], "o-", color=c, label=f"ν = {nu:.3g}")
         right.plot(both["I"][ok], both["T_E_over_T_g"][ok], "s--", mfc="none", color=c)
-    resolved = eff["T_E_over_P"].where(eff["status"] == "ok")
+    resolved = eff["T_E_over_P"]
     for ax, values in ((left, eff[["T_E", *CANDIDATE_STYLE]]), (right, resolved)):
         ax.set_xscale("log")
         if np.any(np.asarray(values, dtype=float) > 0):  # log needs a positive value
             ax.set_yscale("log")
         ax.set_xlabel(r"inertial number $I = \dot\gamma d_m / \sqrt{P/\rho}$")
-    if not (eff["status"] == "ok").any():
+    if not eff["T_E_reported"].notna().any():
         right.text(0.5, 0.5, "no resolved T_E", ha="center", transform=right.transAxes)
     left.set_ylabel("temperature [" + ENERGY_UNIT + "]")
     right.set_ylabel(r"$T_E / (P d_m^2)$ (circles), $T_E / T_g$ (squares)")

@@ -64,9 +64,19 @@ def test_a_mobility_that_changes_with_the_force_is_nonlinear():
     assert row["T_E"] == pytest.approx(2.0)  # the estimate is kept, the verdict says why not
 
 
-def test_a_diffusion_that_grows_with_the_force_is_nonlinear():
+def test_a_diffusion_that_grows_with_the_force_is_extrapolated_to_zero_field():
     (row,) = effective.effective_temperatures(runs_table(D_2f=6.0), SWEEP).to_dict("records")
-    assert row["status"] == "nonlinear"
+    assert row["status"] == "D extrapolated"
+    # D(f) = D_0 + a f^2 through (0.05, 4) and (0.1, 6): a = 800/3, D_0 = 4 - 2/3
+    assert row["D_0"] == pytest.approx(10.0 / 3.0)
+    assert row["T_E_reported"] == pytest.approx(row["D_0"] / 2.0)
+    # errors: (0.01 * 0.1, 0.0025 * 0.1) over 0.0075, the seed errors 0.1 at both amplitudes
+    assert row["D_0_err"] == pytest.approx(np.hypot(0.01 * 0.1, 0.0025 * 0.1) / 0.0075)
+
+
+def test_zero_field_extrapolation_of_a_quadratic_is_exact():
+    D_0, _ = effective.zero_field(0.05, 1.0 + 3.0 * 0.05**2, 0.0, 0.2, 1.0 + 3.0 * 0.2**2, 0.0)
+    assert D_0 == pytest.approx(1.0)
 
 
 def test_the_reference_is_the_smallest_resolved_amplitude():
