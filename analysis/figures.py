@@ -623,11 +623,12 @@ def effective_temperatures(eff: pd.DataFrame):
     """The Einstein-relation temperature against the inertial number, beside T_k, T_g, T_m.
 
     Left: per nu, the reported ``T_E`` of all coloured disks (filled circles: linear
-    response, or ``D`` extrapolated to zero field; open circles: the estimate at the
-    reference amplitude where the check failed or could not be made; none where the
-    mobility is not resolved), of the light and heavy tracers (small markers), and the
-    candidate temperatures (open markers).  Right: ``T_E / (P d_m^2)`` and ``T_E / T_g``: what T_E
-    scales with.
+    response, or ``D`` extrapolated to zero field), ``T_E`` at the reference amplitude
+    (open circles: an upper bound where ``D`` grows with the field), the reported ``T_E`` of
+    the light and heavy tracers (small markers), and the candidate temperatures (open
+    markers, dashed).  Right: ``T_E / (P d_m^2)`` (circles, as on the left) and
+    ``T_E / T_g`` at the reference amplitude (squares): what T_E scales with.  Values that
+    are not positive (an extrapolation lost in its error) are not drawn on the log axes.
 
     Parameters
     ----------
@@ -640,34 +641,35 @@ def effective_temperatures(eff: pd.DataFrame):
         _empty(left, "response runs (config section response)")
         _empty(right, "response runs (config section response)")
         return fig
-    colours = dict(
-        zip(sorted(eff["nu"].unique()), matplotlib.colormaps["viridis"]([0.0, 0.45, 0.8, 0.95]))
-    )
+    nus = sorted(eff["nu"].unique())
+    colours = dict(zip(nus, matplotlib.colormaps["viridis"](np.linspace(0.0, 0.85, len(nus)))))
+    first = nus[0]
     for nu, grp in eff.groupby("nu"):
         c = colours[nu]
         both = grp[grp["species"] == "all"].sort_values("I")
-        ok = both["T_E_reported"].notna()
+        ok = both["T_E_reported"] > 0
         left.errorbar(both["I"][ok], both["T_E_reported"][ok], yerr=both["T_E_reported_err"][ok],
                       fmt="o", color=c, ms=6, capsize=2, label=f"T_E, ν = {nu:.3g}")  # fmt: skip
-        bad = both["T_E_reported"].isna() & both["T_E"].notna()
-        left.errorbar(both["I"][bad], both["T_E"][bad], yerr=both["T_E_err"][bad], fmt="o",
-                      mfc="none", color=c, ms=6, capsize=2)  # fmt: skip
+        ref = both["T_E"] > 0
+        left.errorbar(both["I"][ref], both["T_E"][ref], yerr=both["T_E_err"][ref], fmt="o",
+                      mfc="none", color=c, ms=7, capsize=2,
+                      label="T_E at the reference f" if nu == first else None)  # fmt: skip
         for species, marker in (("light", "<"), ("heavy", ">")):
-            sp = grp[(grp["species"] == species) & grp["T_E_reported"].notna()].sort_values("I")
+            sp = grp[(grp["species"] == species) & (grp["T_E_reported"] > 0)].sort_values("I")
             left.plot(sp["I"], sp["T_E_reported"], marker, color=c, ms=4,
-                      label=f"T_E {species}" if nu == min(colours) else None)  # fmt: skip
+                      label=f"T_E {species}" if nu == first else None)  # fmt: skip
         for name, (marker, label) in CANDIDATE_STYLE.items():
             left.plot(both["I"], both[name], marker + "--", mfc="none", color=c, ms=4, lw=0.6,
-                      label=label if nu == min(colours) else None)  # fmt: skip
+                      label=label if nu == first else None)  # fmt: skip
         right.plot(both["I"][ok], both["T_E_over_P"][ok], "o-", color=c, label=f"ν = {nu:.3g}")
-        right.plot(both["I"][ok], both["T_E_over_T_g"][ok], "s--", mfc="none", color=c)
-    resolved = eff["T_E_over_P"]
-    for ax, values in ((left, eff[["T_E", *CANDIDATE_STYLE]]), (right, resolved)):
+        right.plot(both["I"][ref], both["T_E"][ref] / both["P"][ref], "o", mfc="none", color=c)
+        right.plot(both["I"][ref], both["T_E"][ref] / both["T_g"][ref], "s--", mfc="none", color=c)
+    for ax, values in ((left, eff[["T_E", *CANDIDATE_STYLE]]), (right, eff["T_E"] / eff["P"])):
         ax.set_xscale("log")
         if np.any(np.asarray(values, dtype=float) > 0):  # log needs a positive value
             ax.set_yscale("log")
         ax.set_xlabel(r"inertial number $I = \dot\gamma d_m / \sqrt{P/\rho}$")
-    if not eff["T_E_reported"].notna().any():
+    if not (eff["T_E"] > 0).any():
         right.text(0.5, 0.5, "no resolved T_E", ha="center", transform=right.transAxes)
     left.set_ylabel("temperature [" + ENERGY_UNIT + "]")
     right.set_ylabel(r"$T_E / (P d_m^2)$ (circles), $T_E / T_g$ (squares)")
