@@ -3,12 +3,23 @@
 It reads dumps and ``meta.json`` only; it starts no process, parses no YAML and reads no
 schema (run control is the sibling package :mod:`simulation`).
 
-Modules: ``rundir`` (the run-directory contract, the atomic writer), ``settings`` (analysis
-settings and defaults), ``readers``, ``contacts``, ``cells``, ``energies``, ``mechanics``
-(contact forces, relative velocities, dissipated power), ``stress`` (stress tensor, wall
-loads, contact virial), ``budget`` (energy budget), ``heat`` (flux of fluctuation energy),
-``tables`` (per-run analysis), ``stationarity`` (steady-state test), ``thermo`` (sweep fits,
-c_v, T_m), ``distributions``, ``estimates``, ``aggregate``, ``figures``, ``profiles``
-(strip profiles from the dumps), ``snapshot`` (packing and force-chain pictures),
-``reproduction``.
+Modules, by job:
+
+- a run's files: ``rundir`` (the run-directory contract, the atomic writer), ``runmeta``
+  (``RunMeta``, a run's meta.json typed; ``RunLayout``, its cells and windows), ``settings``
+  (analysis settings and defaults), ``readers`` (dump parsing), ``tables`` (the CSV format);
+- per frame: ``contacts``, ``cells``, ``energies``, ``mechanics`` (contact forces, relative
+  velocities, dissipated power), ``stress`` (stress tensor, wall loads, contact virial),
+  ``budget`` (energy budget), ``heat`` (flux of fluctuation energy);
+- the one pass over a run: ``stream`` (frames, windows, ``run_pass`` and its observers),
+  ``windows`` (the cell-window table), ``summary`` (the system row), ``histograms`` (energy
+  histograms), ``fluctuations`` (velocity and force histograms), ``profiles`` (velocity
+  profile, gap profiles), ``snapshot_data`` (the frames a snapshot draws), ``tracers`` (the
+  Einstein-relation displacements), ``runpass`` (every observer: the workflow's analysis of
+  a run);
+- a study: ``stationarity`` (steady-state test), ``thermo`` (sweep fits, c_v, T_m),
+  ``estimates`` (R_E), ``aggregate``, ``distributions``, ``shapes`` (distribution shapes),
+  ``einstein`` (Einstein-relation estimators), ``effective`` (T_E against T_k, T_g, T_m),
+  ``studytables``, ``claims``, ``reproduction``;
+- pictures: ``figures``, ``figure_files``, ``snapshot`` (packing and force-chain pictures).
 """

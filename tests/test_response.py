@@ -97,15 +97,17 @@ def test_colours_balance_and_heavy_tracers_have_the_stated_mass(response_run, re
 
 def test_net_force_is_zero_so_the_packing_does_not_drift(response_run):
     """With +f on N+ disks and -f N+/N- on N- disks the y momentum of the flow stays at its
-    start value (round-off), while each colour drifts along its own force."""
-    momentum, drift_plus, drift_minus = [], [], []
+    start value: its change over the run is round-off, a million times below the f t one
+    unbalanced disk would inject, while the two colours drift apart."""
+    meta = rundir.read_meta(response_run)
+    one_disk = meta["response"]["force"] * meta["time"]  # [m_d d_m/tau]
+    momentum, drift = [], []
     for atoms, _ in readers.iter_run_frames(response_run):
         momentum.append(np.sum(atoms.mass * atoms.vy))
         plus = atoms.colour == 1
-        drift_plus.append(np.mean(atoms.vy[plus]))
-        drift_minus.append(np.mean(atoms.vy[~plus]))
-    scale = np.sum(atoms.mass) * np.sqrt(np.mean(np.square(np.diff(drift_plus))))
-    assert np.max(np.abs(np.array(momentum) - momentum[0])) < 1e-6 * max(scale, 1.0)
+        drift.append(np.mean(atoms.vy[plus]) - np.mean(atoms.vy[~plus]))
+    assert np.max(np.abs(np.array(momentum) - momentum[0])) < 1e-6 * one_disk
+    assert np.mean(drift) > 0  # the + colour moves along +y relative to the - colour
 
 
 def test_unwrapped_heights_are_continuous(response_run):
@@ -132,9 +134,9 @@ def test_the_pass_gives_einstein_estimates_per_species(response_run, response_co
     assert paths["einstein"].name == rundir.EINSTEIN_TABLE
 
 
-def test_without_the_response_block_nothing_changes(response_config):
-    """The default config holds no response run, and the Lees-Edwards shear passes
-    colour_field = 0 (its template's colour field is off)."""
+def test_without_the_response_block_the_plan_has_no_response_run(response_config):
+    """(The Lees-Edwards shear then passes colour_field = 0: tests/test_template_defaults.py;
+    its dumps are unchanged: docs/analysis.md.)"""
     cfg = _config(enabled=False)
     assert study.plan(cfg).responses == ()
 
