@@ -183,10 +183,10 @@ def run_costs(cfg: dict) -> pd.DataFrame:
             run.max_time,
             frames,
             out["min_sample_tc"],
-            getattr(run, "min_time", 0.0),
+            run.min_time,
         )
-        chain = previous or run
-        while getattr(chain, "previous", None) is not None:
+        chain = previous or run  # a shear run: its ladder's first rung is the chain's name
+        while chain.previous is not None:
             chain = chain.previous
         rows.append(
             {

@@ -113,6 +113,11 @@ class ResponseRun:
     max_time: float
 
     @property
+    def min_time(self) -> float:
+        """No floor on the time: a response run's length is set by its strain (and cap)."""
+        return 0.0
+
+    @property
     def path(self) -> str:
         s = self.source
         return (

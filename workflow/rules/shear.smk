@@ -79,11 +79,15 @@ rule ramp:
 
 def response_source(wildcards):
     """meta.json and system.csv of the run a response run continues (its force is a fraction
-    of that run's measured pressure)."""
+    of that run's measured pressure).
+
+    The system table is `ancient`: it must exist before the run, but a re-analysis of the
+    source (a newer system.csv) does not rerun LAMMPS; the force a response run used, and
+    the pressure it was taken from, are in its own meta.json."""
     run = PLAN.find_response(wildcards.nu, wildcards.v, wildcards.f, wildcards.seed)
     return {
         "start": f"{RESULTS}/{run.source.path}/meta.json",
-        "system": f"{RESULTS}/{run.source.path}/system.csv",
+        "system": ancient(f"{RESULTS}/{run.source.path}/system.csv"),
     }
 
 
