@@ -31,7 +31,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .energies import cell_mean_flow, comoving_velocities, kinetic_energy
+from .energies import cell_mean_flow, kinetic_energy
 from .readers import TYPE_FLOW
 
 #: Per-cell flux columns of the cells table.
@@ -99,16 +99,14 @@ def contact_point_fluctuations(frame, n_y: int, Vx, Vy, Omega) -> tuple[np.ndarr
     return end(mech.i, s_i, mech.flow_i, -1.0), end(mech.j, s_j, mech.flow_j, 1.0)
 
 
-def window_fluxes(buf, cat: dict, grid, k_n: float) -> dict[str, np.ndarray]:
+def window_fluxes(window, k_n: float) -> dict[str, np.ndarray]:
     """:data:`FLUX_COLUMNS` of every cell, time-averaged over a window's frames.
 
     Parameters
     ----------
-    buf : list of analysis.stream.FrameSamples
-        The window's frames.
-    cat : dict
-        :func:`analysis.stream.window_samples` of ``buf``.
-    grid : analysis.cells.CellGrid
+    window : analysis.stream.Window
+        The window: its frames, flat samples, cell grid and co-moving velocities (shared
+        with the other observables of the window).
     k_n : float
         Normal spring constant [m_d/tau^2].
 
@@ -117,10 +115,11 @@ def window_fluxes(buf, cat: dict, grid, k_n: float) -> dict[str, np.ndarray]:
     dict of ndarray, shape (n_cells,)
         Fluxes [m_d/tau^3 = energy per time per length].
     """
+    buf, cat, grid = window.frames, window.samples, window.layout.grid
     cell, n_cells = cat["cell"], grid.n_cells
     args = (cell, cat["mass"], cat["radius"], cat["vx"], cat["vy"], cat["omegaz"])
     strip_flow = cell_mean_flow(cell // grid.n_x, *args[1:], n_cells=grid.n_y)
-    u, vy_prime, w = comoving_velocities(*args, n_cells=n_cells)
+    u, vy_prime, w = window.comoving
     e_kin = kinetic_energy(cat["mass"], cat["radius"], u, vy_prime, w)
     inv_area = 1.0 / np.array([f.cell_area for f in buf])[cat["frame"]]
     n_t = len(buf)

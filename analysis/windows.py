@@ -133,7 +133,7 @@ def window_rows(window: Window, k_n: float, beta: float, v_wall: float) -> dict:
         "y_hi": y_hi[strip],
         **stats,
         **window_mechanics(window, v_wall),
-        **heat.window_fluxes(buf, cat, grid, k_n),
+        **heat.window_fluxes(window, k_n),
         **whole,
     }
 

@@ -113,7 +113,7 @@ def test_hand_built_contact_gives_the_hand_computed_collisional_flux(tmp_path):
     (window,) = list(stream.iter_windows(layout))
     grid = layout.grid
     assert grid.n_cells == 1
-    q = heat.window_fluxes(window.frames, window.samples, grid, 1000.0)
+    q = heat.window_fluxes(window, 1000.0)
     # one strip: mean flow V = (0.75, 0), mean spin 1 (equal inertia); n = (0, 1), z x n = (-1, 0)
     # u'_i = (0.25, 0) - 0.5 * (2 - 1) * (-1, 0) = (0.75, 0)
     # u'_j = (-0.25, 0) + 0.5 * (0 - 1) * (-1, 0) = (0.25, 0)
