@@ -25,9 +25,7 @@ import hashlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import pandas as pd
-
-from analysis import rundir
+from analysis import rundir, tables
 from analysis.cells import LEES_EDWARDS, WALLS
 from analysis.rundir import ATOMS_DUMP, CONTACTS_DUMP, FINAL_RESTART, LOG, read_meta
 
@@ -535,7 +533,7 @@ def response(
         If the source run has no analysed pressure.
     """
     source_dir = Path(source_dir)
-    system = pd.read_csv(source_dir / rundir.SYSTEM_TABLE).iloc[0]
+    system = tables.read_table(source_dir / rundir.SYSTEM_TABLE).iloc[0]
     pressure = float(system["P"])
     if not pressure > 0:
         raise ValueError(f"{source_dir}: no positive pressure P in system.csv, got {pressure}")

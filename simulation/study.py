@@ -185,7 +185,8 @@ class Plan:
             If the config asks for no such run.
         """
         for run in self.responses:
-            if run.path == f"response/nu~{nu}/v~{v_wall}/f~{force}/seed~{seed}":
+            fields = (fmt(run.nu), fmt(run.v_wall), fmt(run.force_per_pressure), run.seed)
+            if fields == (nu, v_wall, force, int(seed)):
                 return run
         raise KeyError(f"no response run at nu={nu}, v={v_wall}, f={force}, seed={seed}")
 
