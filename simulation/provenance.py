@@ -33,12 +33,17 @@ from .config import template_dir, template_name
 from .lammps_runner import included_templates
 
 
-def digest(paths) -> str:
-    """SHA-256 over the names and contents of ``paths`` (in the order given)."""
+def digest(paths, root: str | Path | None = None) -> str:
+    """SHA-256 over the names and contents of ``paths`` (in the order given).
+
+    A file's name is its path relative to ``root`` if given (so that files of the same name
+    in different directories are told apart), else its base name.
+    """
     h = hashlib.sha256()
     for path in paths:
         path = Path(path)
-        h.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+        name = str(path.relative_to(root)) if root is not None else path.name
+        h.update(name.encode() + b"\0" + path.read_bytes() + b"\0")
     return h.hexdigest()
 
 
@@ -117,14 +122,8 @@ def analysis_modules(script: str | Path) -> list[Path]:
 
 def analysis_code_digest(script: str | Path) -> str:
     """Digest of the ``analysis`` modules ``script`` uses (:func:`analysis_modules`)."""
-    package_dir = Path(analysis.__file__).parent
-    modules = analysis_modules(script)
-    # names relative to the package, so that a subpackage's module of the same file name
-    # as another module is told apart
-    h = hashlib.sha256()
-    for path in modules:
-        h.update(str(path.relative_to(package_dir)).encode() + b"\0" + path.read_bytes() + b"\0")
-    return h.hexdigest()
+    # names relative to the package: a subpackage's module is told from a namesake
+    return digest(analysis_modules(script), root=Path(analysis.__file__).parent)
 
 
 def _digest_of(*parts) -> str:
