@@ -3,24 +3,12 @@
 The picture a photoelastic experiment gives: every disk drawn with its own
 radius (wall disks grey), every contact of the frame drawn as a segment between
 the two centres whose width is proportional to its normal force ``fn``, and the
-flow disks coloured by a per-disk energy on a log scale.  Two quantities
-(:data:`QUANTITIES`), both in ``m_d (d_m/tau)^2``:
-
-``kinetic`` (the default)
-    The fluctuating kinetic energy about the local mean flow,
-    ``e_kin' = m (u'^2 + v'^2)/2 + (m r^2/2) omega'^2/2``, the primes being
-    deviations from the mass-weighted mean velocity (inertia-weighted mean
-    spin) of the disk's cell over the analysis window that holds the frame:
-    the per-disk summand of ``T_k`` (``beta = 1/2``), as in
-    :mod:`analysis.histograms`.  It is the default because the segments
-    already show the contact forces (``e_el`` of a disk is about
-    ``sum fn^2 / (2 k_n)``, so an elastic colour would repeat them), while the
-    kinetic colour shows the other half of the paper's story, where the
-    packing is agitated.
-``elastic``
-    ``e_el = (k_n/2) sum_c x_c^2`` over the disk's contacts in the frame, the
-    per-disk summand of ``E_e``.  Disks without a contact have 0 and are drawn
-    white.
+flow disks coloured by a per-disk energy on a log scale: one of the two quantities of
+:mod:`analysis.snapshot_data` (:data:`QUANTITIES`), ``kinetic`` (``e_kin'``, the default)
+or ``elastic`` (``e_el``; disks without a contact have 0 and are drawn white).  The kinetic
+colour is the default because the segments already show the contact forces (``e_el`` of a
+disk is about ``sum fn^2 / (2 k_n)``, so an elastic colour would repeat them), while the
+kinetic colour shows the other half of the paper's story, where the packing is agitated.
 
 Periodic images: the box is periodic in x, so a contact whose partners lie on
 either side of the boundary is drawn with the minimum image, as two half
