@@ -184,11 +184,6 @@ class RunMeta:
         """The per-contact dump."""
         return self.run_dir / self.contacts_file
 
-    @property
-    def label(self) -> str:
-        """The run's parameters in a line: protocol, nu, v, seed."""
-        return f"{self.protocol} nu={self.nu:.3g} v={self.v_wall:g} seed={self.seed}"
-
     def layout(self, settings: AnalysisSettings | dict | None = None) -> "RunLayout":
         """Cells and windows of this run under ``settings`` (:class:`RunLayout`)."""
         return RunLayout(self, resolve(settings))

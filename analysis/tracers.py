@@ -139,13 +139,13 @@ class TracerResponse:
         species = np.tile(self._species.astype(str), n_frames)
         groups = np.unique(np.char.add(species, colour.astype(str)), return_inverse=True)[1]
         v = einstein.group_fluctuations(v, mass, groups)
-        out = {}
-        for name, sel in [(ALL, slice(None))] + [(s, species == s) for s in (LIGHT, HEAVY)]:
-            m = mass[sel]
-            if m.size == 0:
-                continue
-            out[f"T_ky_{name}"] = float(np.mean(m * v[sel] ** 2))
-            out[f"T_k2_{name}"] = float(0.5 * np.mean(m * (u[sel] ** 2 + v[sel] ** 2)))
+        out = {
+            f"T_ky_{ALL}": einstein.kinetic_temperature_y(mass, v),
+            f"T_k2_{ALL}": einstein.translational_temperature(mass, u, v),
+        }
+        out |= {f"T_ky_{s}": t for s, t in einstein.kinetic_temperature_y(mass, v, species).items()}
+        by_species = einstein.translational_temperature(mass, u, v, species)
+        out |= {f"T_k2_{s}": t for s, t in by_species.items()}
         return out
 
     def result(self) -> pd.DataFrame:
