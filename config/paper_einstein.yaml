@@ -5,14 +5,14 @@
 # the mass (the zeroth-law check).  A study of its own:
 #   snakemake --cores 2 --configfile config/paper_einstein.yaml
 # Cost model (python -m simulation.cost config/paper_einstein.yaml, 1.2e7 atom-steps/s):
-# 88 core-minutes, at least 44 min on 2 cores, for this one seed at v = 40, 10, 3; each
-# further seed costs the same again, and a v = 1 rung (I ~ 1e-3 at nu = 0.86) about 180
+# 88 core-minutes per seed at v = 40, 10, 3, so 264 core-minutes for the three seeds (at
+# least 132 min on 2 cores); a v = 1 rung (I ~ 1e-3 at nu = 0.86) would cost about 190
 # core-minutes more per seed: the strain a response run needs is fixed (D_y ~ gamma_dot
 # d_m^2), so its time grows as 1/v.
 # Keys, units, ranges and defaults: workflow/schemas/config.schema.yaml
 study: paper_einstein
 geometry: lees_edwards
-seeds: [1]
+seeds: [1, 2, 3]
 system:
   n_flow: 2000
   wall_length: 50.0

@@ -29,6 +29,7 @@ import pytest
 import yaml
 from conftest import REPO_ROOT, TINY_CONFIG
 
+from analysis import tables
 from simulation import study
 from simulation.config import load_config
 
@@ -160,7 +161,8 @@ def test_tiny_study_on_slurm_gives_the_local_tables(slurm_study, tiny_study):
     assert set(on_slurm) == set(local)
     assert len(on_slurm) > len(study.TABLES)  # run tables too
     for name, path in on_slurm.items():
-        a, b = pd.read_csv(path), pd.read_csv(local[name])
+        # read_table: the tables of a disabled stage (no response runs) are empty files
+        a, b = tables.read_table(path), tables.read_table(local[name])
         pd.testing.assert_frame_equal(a, b, check_exact=True, obj=name)
 
 
