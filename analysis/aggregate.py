@@ -14,6 +14,7 @@ import pandas as pd
 
 from . import heat, summary, tables, thermo
 from .runmeta import RunMeta
+from .settings import DU2_DEFINITIONS
 
 #: Quantities averaged into the ramp's y-profiles.
 PROFILE_QUANTITIES = ("E_e", "E_e_mean", "T_k", "T_e", "T_g", "n_c")
@@ -49,13 +50,21 @@ def steady_timeseries(cells_paths) -> pd.DataFrame:
 
 
 def sweeps(system_paths, settings=None) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
-    """Sweep tables: (all run rows, one row per nu and v with c_v and T_m, one fit row per nu)."""
+    """Sweep tables: (all run rows, one row per nu and v with c_v and T_m, one fit row per nu).
+
+    The per-speed table has ``T_m`` of the configured δU² definition and ``T_m_<d>`` of
+    every definition ``d`` (:func:`analysis.thermo.model_temperature_by_du2`).
+    """
     rows = concat_tables(system_paths)
     if rows.empty:
         return rows, pd.DataFrame(), pd.DataFrame()
     per_v, fits = [], []
+    every_du2 = all(f"dU2_{d}" in rows for d in DU2_DEFINITIONS)  # tables of older runs lack them
     for _, grp in rows.groupby(rows["nu"].round(6)):
         sw, summary = thermo.sweep_from_settings(grp, settings)
+        if every_du2:
+            by_du2 = thermo.model_temperature_by_du2(grp, settings)
+            sw = sw.merge(by_du2, on="v_wall", how="left", validate="one_to_one")
         per_v.append(sw)
         fits.append(summary)
     return rows, pd.concat(per_v, ignore_index=True), thermo.fit_summary_frame(fits)

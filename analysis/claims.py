@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from . import shapes, summary, thermo
+from .settings import DU2_DEFINITIONS
 from .studytables import NU_DECIMALS, StudyTables, nominal_nu
 
 
@@ -310,10 +311,6 @@ def steady_state_strain(study: StudyTables) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-#: dU2 definitions compared in :func:`du2_comparison` (columns dU2_<def>, U_<def> of the rows).
-DU2_DEFINITIONS = ("lab", "comoving", "system")
-
-
 def du2_comparison(study: StudyTables, steady_only: bool = True) -> pd.DataFrame:
     """T_m against T_k and T_g for every dU2 definition and both T_m forms, per nu.
 
@@ -326,12 +323,7 @@ def du2_comparison(study: StudyTables, steady_only: bool = True) -> pd.DataFrame
         return pd.DataFrame()
     for nu, grp in runs.groupby(nominal_nu(runs)):
         for du2 in DU2_DEFINITIONS:
-            pick = grp.assign(
-                dU2=grp[f"dU2_{du2}"],
-                dU2_err=grp[f"dU2_{du2}_err"],
-                U_cv=grp[f"U_{du2}"],
-                U_cv_err=grp[f"U_{du2}_err"],
-            )
+            pick = thermo.with_du2(grp, du2)
             for form in thermo.TM_FORMS:
                 sw, _ = thermo.sweep_table(pick, tm_form=form, steady_only=steady_only)
                 sw = sw[sw["steady"]] if steady_only else sw

@@ -18,9 +18,10 @@ the one pass, :mod:`analysis.tracers`) and the study's sweep table (``T_m``):
     where ``mu`` agrees but ``D`` grows with the field (the two colours driven through
     each other spread along it): ``T_E_reported`` is then ``T_E_0 = D_0 / mu`` with the
     zero-field ``D_0`` of :func:`zero_field`; ``unchecked`` where no other amplitude
-    resolves the mobility, ``unresolved`` where none does; the sweep's ``T_m`` at that
-    ``nu`` and ``v_wall`` where the study has one, and the ratios of ``T_E_reported`` to
-    each candidate temperature and to the pressure scale ``P d_m^2``.
+    resolves the mobility, ``unresolved`` where none does; the sweep's ``T_m`` (and
+    ``T_m_<d>`` of each δU² definition ``d``) at that ``nu`` and ``v_wall`` where the
+    study has one, and the ratios of ``T_E_reported`` to each candidate temperature and to
+    the pressure scale ``P d_m^2``.
 
 Units: temperatures [m_d (d_m/tau)^2], ``P`` [m_d/tau^2], ``d_m = 1``.
 """
@@ -34,6 +35,7 @@ import pandas as pd
 
 from . import einstein, rundir
 from .runmeta import RunMeta
+from .settings import DU2_DEFINITIONS
 from .tables import read_table
 
 #: System values of the response run copied beside its estimates.
@@ -52,7 +54,9 @@ SYSTEM_COLUMNS = (
 #: Estimates averaged over seeds in :func:`effective_temperatures`.
 SEED_MEANS = ("D", "mu", "T_E", "T_slope", "T_ky", "T_k2", *SYSTEM_COLUMNS)
 #: Candidate temperatures T_E is compared with (ratio columns ``T_E_over_<name>``).
-CANDIDATES = ("T_k2", "T_ky", "T_k", "T_g", "T_m")
+#: ``T_m`` is the configured δU² definition's, ``T_m_<d>`` each definition's.
+MODEL_TEMPERATURES = ("T_m", *(f"T_m_{d}" for d in DU2_DEFINITIONS))
+CANDIDATES = ("T_k2", "T_ky", "T_k", "T_g", *MODEL_TEMPERATURES)
 
 
 def response_runs(run_dirs) -> pd.DataFrame:
@@ -90,7 +94,8 @@ def effective_temperatures(runs: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFr
     runs : DataFrame
         :func:`response_runs`.
     sweep : DataFrame
-        The study's sweep table (``nu, v_wall, T_m, T_m_err``); may be empty.
+        The study's sweep table (``nu, v_wall`` and :data:`MODEL_TEMPERATURES` with
+        ``_err``); may be empty.
     """
     if runs.empty:
         return pd.DataFrame()
@@ -138,11 +143,12 @@ def effective_temperatures(runs: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFr
         row["T_E_0_err"] = abs(row["T_E_0"]) * np.hypot(
             row["D_0_err"] / row["D_0"], row["mu_err"] / row["mu"]
         )
-        row["T_m"] = row["T_m_err"] = np.nan
-        if not sweep.empty and "T_m" in sweep:
-            at = sweep[np.isclose(sweep["nu"], nu) & np.isclose(sweep["v_wall"], v)]
-            if len(at):
-                row["T_m"], row["T_m_err"] = float(at["T_m"].iloc[0]), float(at["T_m_err"].iloc[0])
+        here = np.isclose(sweep["nu"], nu) & np.isclose(sweep["v_wall"], v) if len(sweep) else []
+        at = sweep[here] if len(sweep) else sweep
+        for name in MODEL_TEMPERATURES:
+            found = len(at) > 0 and name in at
+            row[name] = float(at[name].iloc[0]) if found else np.nan
+            row[f"{name}_err"] = float(at[f"{name}_err"].iloc[0]) if found else np.nan
         # linear response: the reference's T_E; a D raised by the field: its zero-field value
         T_E, T_E_err = {
             "ok": (row["T_E"], row["T_E_err"]),

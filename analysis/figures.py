@@ -616,7 +616,13 @@ def heat_profiles(profiles: pd.DataFrame):
 
 
 #: Markers of the candidate temperatures in :func:`effective_temperatures`.
-CANDIDATE_STYLE = {"T_k2": ("v", "T_k (translational)"), "T_g": ("s", "T_g"), "T_m": ("D", "T_m")}
+CANDIDATE_STYLE = {
+    "T_k2": ("v", "T_k (translational)"),
+    "T_g": ("s", "T_g"),
+    "T_m_comoving": ("D", "T_m (comoving δU²)"),
+    "T_m_lab": ("d", "T_m (lab δU²)"),
+    "T_m_system": ("P", "T_m (system δU²)"),
+}
 
 
 def effective_temperatures(eff: pd.DataFrame):
@@ -625,22 +631,26 @@ def effective_temperatures(eff: pd.DataFrame):
     Left: per nu, the reported ``T_E`` of all coloured disks (filled circles: linear
     response, or ``D`` extrapolated to zero field), ``T_E`` at the reference amplitude
     (open circles: an upper bound where ``D`` grows with the field), the reported ``T_E`` of
-    the light and heavy tracers (small markers), and the candidate temperatures (open
-    markers, dashed).  Right: ``T_E / (P d_m^2)`` (circles, as on the left) and
-    ``T_E / T_g`` at the reference amplitude (squares): what T_E scales with.  Values that
-    are not positive (an extrapolation lost in its error) are not drawn on the log axes.
+    the light and heavy tracers (small markers), and the candidate temperatures
+    (:data:`CANDIDATE_STYLE`: open markers, dashed; ``T_m`` of each δU² definition).
+    Middle: ``T_E / (P d_m^2)`` (circles, as on the left) and ``T_E / T_g`` at the
+    reference amplitude (squares): what T_E scales with.  Right: the heat flux's Fourier
+    verdict, the share of strips where ``q_y`` runs down the gradient of ``T_g`` (filled)
+    and of ``T_k`` (open); 0.5 is a coin toss.  Values that are not positive (an
+    extrapolation lost in its error) are not drawn on the log axes.
 
     Parameters
     ----------
     eff : DataFrame
         :func:`analysis.effective.effective_temperatures`.
     """
-    fig = Figure(figsize=(10.0, 4.2), layout="constrained")
-    left, right = fig.subplots(1, 2)
+    fig = Figure(figsize=(14.0, 4.2), layout="constrained")
+    left, right, fourier = fig.subplots(1, 3)
     if eff.empty:
-        _empty(left, "response runs (config section response)")
-        _empty(right, "response runs (config section response)")
+        for ax in (left, right, fourier):
+            _empty(ax, "response runs (config section response)")
         return fig
+    candidates = {q: style for q, style in CANDIDATE_STYLE.items() if q in eff}
     nus = sorted(eff["nu"].unique())
     colours = dict(zip(nus, matplotlib.colormaps["viridis"](np.linspace(0.0, 0.85, len(nus)))))
     first = nus[0]
@@ -658,13 +668,21 @@ def effective_temperatures(eff: pd.DataFrame):
             sp = grp[(grp["species"] == species) & (grp["T_E_reported"] > 0)].sort_values("I")
             left.plot(sp["I"], sp["T_E_reported"], marker, color=c, ms=4,
                       label=f"T_E {species}" if nu == first else None)  # fmt: skip
-        for name, (marker, label) in CANDIDATE_STYLE.items():
+        for name, (marker, label) in candidates.items():
             left.plot(both["I"], both[name], marker + "--", mfc="none", color=c, ms=4, lw=0.6,
                       label=label if nu == first else None)  # fmt: skip
         right.plot(both["I"][ok], both["T_E_over_P"][ok], "o-", color=c, label=f"ν = {nu:.3g}")
         right.plot(both["I"][ref], both["T_E"][ref] / both["P"][ref], "o", mfc="none", color=c)
         right.plot(both["I"][ref], both["T_E"][ref] / both["T_g"][ref], "s--", mfc="none", color=c)
-    for ax, values in ((left, eff[["T_E", *CANDIDATE_STYLE]]), (right, eff["T_E"] / eff["P"])):
+        fourier.plot(both["I"], both["fourier_share_T_g"], "o-", color=c, label=f"ν = {nu:.3g}")
+        fourier.plot(both["I"], both["fourier_share_T_k"], "o--", mfc="none", color=c)
+    fourier.axhline(0.5, color="0.6", lw=0.8)
+    fourier.set_ylim(0.0, 1.0)
+    fourier.set_xscale("log")
+    fourier.set_xlabel(r"inertial number $I$")
+    fourier.set_ylabel(r"strips with $q_y$ down $\nabla T_g$ (filled), $\nabla T_k$ (open)")
+    fourier.legend(fontsize=6)
+    for ax, values in ((left, eff[["T_E", *candidates]]), (right, eff["T_E"] / eff["P"])):
         ax.set_xscale("log")
         if np.any(np.asarray(values, dtype=float) > 0):  # log needs a positive value
             ax.set_yscale("log")

@@ -51,7 +51,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .settings import TM_FORMS, AnalysisSettings, resolve
+from .settings import DU2_DEFINITIONS, TM_FORMS, AnalysisSettings, resolve
 from .summary import block_average
 
 #: Columns carried from the system rows into the sweep table (with ``_err``).
@@ -514,6 +514,48 @@ def sweep_from_settings(
         slow_fraction=cfg.slow_fraction,
         steady_only=cfg.steady_only,
     )
+
+
+def with_du2(system_rows: pd.DataFrame, du2: str) -> pd.DataFrame:
+    """The system rows with ``dU2`` and ``U_cv`` (and errors) taken from definition ``du2``.
+
+    The rows carry every definition (``dU2_<du2>``, ``U_<du2>``); ``dU2`` and ``U_cv`` are
+    the configured one, so this re-picks them without re-analysing a run.
+    """
+    return system_rows.assign(
+        dU2=system_rows[f"dU2_{du2}"],
+        dU2_err=system_rows[f"dU2_{du2}_err"],
+        U_cv=system_rows[f"U_{du2}"],
+        U_cv_err=system_rows[f"U_{du2}_err"],
+    )
+
+
+def model_temperature_by_du2(
+    system_rows: pd.DataFrame, settings: AnalysisSettings | dict | None = None
+) -> pd.DataFrame:
+    """``T_m`` of one sweep for every δU² definition, each with its own U for c_v.
+
+    Parameters
+    ----------
+    system_rows : DataFrame
+        System rows of one nu, as for :func:`sweep_table`, with ``dU2_<d>, U_<d>`` (and
+        ``_err``) for every ``d`` in :data:`analysis.settings.DU2_DEFINITIONS`.
+    settings : AnalysisSettings or dict, optional
+        As for :func:`sweep_from_settings` (its ``du2`` is ignored: all are computed).
+
+    Returns
+    -------
+    DataFrame
+        One row per ``v_wall``: ``T_m_<d>, T_m_<d>_err`` for each definition ``d``.
+    """
+    out = None
+    for du2 in DU2_DEFINITIONS:
+        sw, _ = sweep_from_settings(with_du2(system_rows, du2), settings)
+        cols = sw[["v_wall", "T_m", "T_m_err"]].rename(
+            columns={"T_m": f"T_m_{du2}", "T_m_err": f"T_m_{du2}_err"}
+        )
+        out = cols if out is None else out.merge(cols, on="v_wall", validate="one_to_one")
+    return out
 
 
 def fit_summary_frame(summaries) -> pd.DataFrame:

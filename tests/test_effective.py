@@ -42,7 +42,10 @@ def runs_table(mu_2f=2.0, D_2f=4.0, T_E=2.0) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-SWEEP = pd.DataFrame({"nu": [0.86], "v_wall": [1.0], "T_m": [4.0], "T_m_err": [0.5]})
+SWEEP = pd.DataFrame(
+    {"nu": [0.86], "v_wall": [1.0], "T_m": [4.0], "T_m_err": [0.5], "T_m_lab": [8.0]}
+    | {"T_m_lab_err": [1.0], "T_m_system": [1.0], "T_m_system_err": [0.2]}
+)
 
 
 def test_seed_means_ratios_and_the_sweep_model_temperature():
@@ -53,6 +56,10 @@ def test_seed_means_ratios_and_the_sweep_model_temperature():
     assert row["T_E_err"] == pytest.approx(0.1)
     assert row["T_m"] == 4.0
     assert row["T_E_over_T_m"] == pytest.approx(0.5)
+    # every dU2 definition's T_m; one the sweep table lacks stays NaN
+    assert row["T_E_over_T_m_lab"] == pytest.approx(0.25) and row["T_m_lab_err"] == 1.0
+    assert row["T_E_over_T_m_system"] == pytest.approx(2.0)
+    assert np.isnan(row["T_m_comoving"]) and np.isnan(row["T_E_over_T_m_comoving"])
     assert row["T_E_over_T_g"] == pytest.approx(2.0)
     assert row["T_E_over_P"] == pytest.approx(0.02)
     assert row["z_mu_at_0.1"] == pytest.approx(0.0)

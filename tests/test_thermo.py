@@ -263,3 +263,23 @@ def test_chi2_survival_hand_values():
     assert chi2_survival(3.841458820694124, 1) == pytest.approx(0.05, rel=1e-9)
     assert chi2_survival(7.814727903251178, 3) == pytest.approx(0.05, rel=1e-9)
     assert chi2_survival(0.0, 4) == pytest.approx(1.0)
+
+
+def test_model_temperature_for_every_du2_definition():
+    """Each definition's T_m uses its own dU2 and its own U for c_v: with U = T_g^2 every
+    c_v is 2 T_g, so T_m = sqrt(dU2 / (2 T_g)) for the sqrt_ratio form, by hand."""
+    v = np.array([0.1, 1.0, 10.0])
+    T_g = np.array([1.0, 2.0, 4.0])
+    rows = _rows(v, T_g**2, T_g)
+    scale = {"comoving": 1.0, "lab": 4.0, "system": 9.0}
+    for du2, k in scale.items():
+        rows[f"dU2_{du2}"], rows[f"dU2_{du2}_err"] = k * T_g, 0.01 * k * T_g
+        rows[f"U_{du2}"], rows[f"U_{du2}_err"] = T_g**2, 0.01 * T_g**2
+    by_du2 = thermo.model_temperature_by_du2(rows, {"tm_form": "sqrt_ratio"})
+    assert list(by_du2["v_wall"]) == list(v)
+    for du2, k in scale.items():
+        np.testing.assert_allclose(by_du2[f"T_m_{du2}"], np.sqrt(k * T_g / (2 * T_g)), rtol=1e-9)
+        assert np.all(by_du2[f"T_m_{du2}_err"] > 0)
+    # the configured definition's T_m is the same number as the sweep table's
+    sweep, _ = thermo.sweep_table(thermo.with_du2(rows, "lab"))
+    np.testing.assert_allclose(sweep["T_m"], by_du2["T_m_lab"], rtol=0, atol=0)
