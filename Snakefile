@@ -4,6 +4,8 @@ from snakemake.utils import min_version
 
 min_version("9.0")
 
+from snakemake.exceptions import WorkflowError
+
 from simulation.config import validate
 
 # The quick study is the default. A study given with --configfile is used *alone*: Snakemake
@@ -26,6 +28,16 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/snapshots.smk"
 
 report: "workflow/report/workflow.rst"
+
+
+onstart:
+    # What the whole study costs by the cost model (simulation.cost), before a job runs: a user
+    # sees what a config asks for before waiting on it. A cluster executor has no core count.
+    try:
+        _cores = workflow.cores
+    except WorkflowError:
+        _cores = None
+    print(f"cost model, whole study: {cost.estimate_text(cost.run_costs(config), cores=_cores)}")
 
 
 rule all:

@@ -228,6 +228,30 @@ def summary(costs: pd.DataFrame, rate: float | Throughput = DEFAULT_RATE, cores:
     }
 
 
+def estimate_text(
+    costs: pd.DataFrame,
+    rate: float | Throughput = DEFAULT_RATE,
+    cores: int | None = 2,
+    rate_text: str | None = None,
+) -> str:
+    """One line with the :func:`summary` of ``costs`` (:func:`run_costs` of a config): the
+    core-minutes, the longest chain and the wall time on ``cores`` cores.
+
+    The workflow prints it when a study starts (``cores`` None, as under a cluster
+    executor: no wall time); ``rate_text`` names the rate (default: ``rate`` in
+    atom-steps/s).
+    """
+    s = summary(costs, rate, cores or 1)
+    if rate_text is None:
+        rate_text = f"{rate:.3g} atom-steps/s" if isinstance(rate, float | int) else "its rates"
+    wall = f"; at least {s['wall_estimate_s'] / 60:.1f} min on {cores} cores" if cores else ""
+    return (
+        f"{s['runs']} shear runs, {s['core_seconds'] / 60:.1f} core-minutes at "
+        f"{rate_text}; longest chain {s.get('longest_chain', '-')}: "
+        f"{s['longest_chain_s'] / 60:.1f} min{wall} (shear runs only)"
+    )
+
+
 def chain_seconds(costs: pd.DataFrame, rate: float | Throughput) -> pd.Series:
     """Seconds of each run and of the longest chain of runs that wait for it, by path.
 
@@ -363,13 +387,7 @@ def main(argv=None) -> None:
             f"{(model / measured['loop_s'] - 1).abs().max():.0%})"
         )
     rate_text = "the calibrated rates" if args.calibrate else f"{args.rate:.3g} atom-steps/s"
-    s = summary(costs, throughput, args.cores)
-    print(
-        f"\n{s['runs']} shear runs, {s['core_seconds'] / 60:.1f} core-minutes at "
-        f"{rate_text}; longest chain {s.get('longest_chain', '-')}: "
-        f"{s['longest_chain_s'] / 60:.1f} min; at least {s['wall_estimate_s'] / 60:.1f} min "
-        f"on {args.cores} cores (shear runs only)"
-    )
+    print("\n" + estimate_text(costs, throughput, args.cores, rate_text))
     serial = makespan(costs, throughput, args.cores)
     print(f"greedy schedule, serial runs: {serial / 60:.1f} min on {args.cores} cores")
     if args.mpi_speedup:

@@ -164,6 +164,10 @@ def ramp_run(tiny_config, tmp_path_factory) -> Path:
     return base / "run"
 
 
+#: What Snakemake printed for the tiny study, kept in its working directory.
+TINY_STUDY_OUTPUT = "snakemake_output.txt"
+
+
 def run_snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
     """Run this project's Snakefile in ``workdir`` (results go there).
 
@@ -197,5 +201,6 @@ def run_snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.C
 def tiny_study(tmp_path_factory) -> Path:
     """The tiny config run end to end by Snakemake (--cores 2) in a scratch working directory."""
     workdir = tmp_path_factory.mktemp("tiny_study")
-    run_snakemake(workdir, "--cores", "2", "--configfile", str(TINY_CONFIG))
+    proc = run_snakemake(workdir, "--cores", "2", "--configfile", str(TINY_CONFIG))
+    (workdir / TINY_STUDY_OUTPUT).write_text(proc.stdout + proc.stderr)
     return workdir

@@ -52,6 +52,11 @@ BAD = [
     ("contact.e_n", 0.0, "contact.e_n", "minimum"),
     ("contact.e_n", 1.5, "contact.e_n", "maximum of 1"),
     ("contact.mu", -0.1, "contact.mu", "minimum of 0"),
+    ("contact.mu", 1e9, "contact.mu", "maximum of 10"),  # no granular study means these
+    ("system.n_flow", 10**9, "system.n_flow", "maximum of 10000000"),
+    ("contact.k_n", 1e15, "contact.k_n", "maximum of 1000000000000"),
+    ("system.wall_length", 1e9, "system.wall_length", "maximum of 100000"),
+    ("system.initial_temperature", 1e9, "system.initial_temperature", "maximum"),
     ("contact.k_n", 0.0, "contact.k_n", "minimum"),
     ("contact.k_n", "2.0e5", "contact.k_n", "2.0e+5"),  # YAML 1.1 reads 2.0e5 as text
     ("contact.dt_per_tc", 0.2, "contact.dt_per_tc", "maximum of 0.1"),

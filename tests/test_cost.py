@@ -6,7 +6,7 @@ import re
 
 import pandas as pd
 import pytest
-from conftest import TINY_CONFIG, run_snakemake
+from conftest import TINY_CONFIG, TINY_STUDY_OUTPUT, run_snakemake
 
 from analysis import rundir
 from simulation import cost, params, study
@@ -161,3 +161,19 @@ def test_the_workflow_gives_its_lammps_jobs_these_priorities(tmp_path):
     assert shown.keys() == expected.keys()
     for path, value in expected.items():
         assert shown[path] == pytest.approx(value, rel=1e-3)
+
+
+def test_the_workflow_prints_the_cost_model_when_a_study_starts(tiny_study):
+    """Before the first job: the whole study's core-minutes, longest chain and wall time on
+    the --cores given, the same line as the cost model of the config."""
+    printed = (tiny_study / TINY_STUDY_OUTPUT).read_text()
+    line = cost.estimate_text(cost.run_costs(load_config(TINY_CONFIG)), cores=2)
+    assert f"cost model, whole study: {line}" in printed, printed[:3000]
+    assert printed.index("cost model") < printed.index("rule ")  # before any job
+
+
+def test_the_estimate_without_a_core_count_gives_no_wall_time():
+    costs = cost.run_costs(load_config(TINY_CONFIG))
+    with_cores, without = cost.estimate_text(costs, cores=2), cost.estimate_text(costs, cores=None)
+    assert "on 2 cores" in with_cores and "cores" not in without
+    assert re.search(r"\d+ shear runs, [\d.]+ core-minutes", without)

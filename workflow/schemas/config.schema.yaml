@@ -70,11 +70,15 @@ properties:
       n_flow:
         type: integer
         minimum: 1
+        maximum: 10000000
         default: 300
-        description: Number of flow disks.
+        description: >
+          Number of flow disks (at most 1e7: far beyond what a 2D granular study runs; the
+          cost model, python -m simulation.cost, gives the price of a size first).
       wall_length:
         type: number
         minimum: 4
+        maximum: 100000
         default: 20.0
         description: Length of each wall = periodic length L_x [d_m]; the paper uses 50.
       size_distribution:
@@ -102,6 +106,7 @@ properties:
       initial_temperature:
         type: number
         exclusiveMinimum: 0
+        maximum: 1.0e+6
         default: 1.0
         description: Temperature of the random initial velocities [m_d (d_m/tau)^2].
 
@@ -113,8 +118,11 @@ properties:
       k_n:
         type: number
         exclusiveMinimum: 0
+        maximum: 1.0e+12
         default: 2.0e+5
-        description: Normal spring constant [m_d/tau^2].
+        description: >
+          Normal spring constant [m_d/tau^2] (at most 1e12; the time step shrinks as
+          1/sqrt(k_n), so each factor 100 costs 10x the steps).
       e_n:
         type: number
         exclusiveMinimum: 0
@@ -124,8 +132,11 @@ properties:
       mu:
         type: number
         minimum: 0
+        maximum: 10
         default: 0.5
-        description: Coulomb friction coefficient (the paper does not give it).
+        description: >
+          Coulomb friction coefficient (the paper does not give it); at most 10, which already
+          behaves as no sliding at all (measured grains have 0.1-1).
       dt_per_tc:
         type: number
         exclusiveMinimum: 0
