@@ -283,10 +283,45 @@ def stationarity_table(study: StudyTables) -> pd.DataFrame:
         "drift_U_t",
         "drift_T_g",
         "drift_T_g_t",
+        "detectable_drift",
         "strain_to_steady",
     ]
     out = runs[[c for c in cols if c in runs]].assign(nu=nominal_nu(runs))
     return out.sort_values(["nu", "v_wall", "seed"], ascending=[True, False, True])
+
+
+#: Largest detectable drift (3 sigma, relative over the analysed span) a steady run may have
+#: and still count as a tested steady state: a weaker test calls a run "steady" that is only
+#: too noisy to tell.
+POWER_LIMIT = 0.2
+
+
+def stationarity_power(study: StudyTables) -> pd.DataFrame:
+    """The power of the stationarity test: per nu, how many runs called steady could hide a
+    drift larger than :data:`POWER_LIMIT` (``detectable_drift``, the largest over the tested
+    quantities of 3 times the drift's standard error), and which speeds they are."""
+    st = stationarity_table(study)
+    if st.empty or "detectable_drift" not in st:
+        return pd.DataFrame()
+    rows = []
+    for nu, grp in st.groupby("nu"):
+        steady = grp[grp["steady"]]
+        weak = steady[~(steady["detectable_drift"] <= POWER_LIMIT)]  # NaN: untested, weak too
+        rows.append(
+            {
+                "nu": nu,
+                "runs": len(grp),
+                "steady runs": len(steady),
+                f"steady, detectable drift > {POWER_LIMIT:g}": len(weak),
+                "median detectable drift": float(grp["detectable_drift"].median()),
+                "largest": float(grp["detectable_drift"].max()),
+                "weak at v (seed)": ", ".join(
+                    f"{v:g} ({s})" for v, s in zip(weak["v_wall"], weak["seed"], strict=True)
+                )
+                or "-",
+            }
+        )
+    return pd.DataFrame(rows)
 
 
 def steady_state_strain(study: StudyTables) -> pd.DataFrame:

@@ -360,7 +360,11 @@ def stationarity(
         ``steady`` (bool), ``n_windows_tested`` (int, the most windows any quantity's
         test used), and for each quantity ``q``: ``drift_{q}`` (relative drift over
         the analysed span), ``drift_{q}_err`` and ``drift_{q}_t`` (floats, NaN when
-        the test is undefined).
+        the test is undefined), ``drift_{q}_detectable`` (the power: the smallest
+        relative drift the test flags, ``sigma * drift_{q}_err``), and
+        ``detectable_drift``, the largest of those over the tested quantities (the
+        weakest test: a drift that size in that quantity would pass unseen; NaN when
+        nothing is tested).
 
     Raises
     ------
@@ -390,6 +394,9 @@ def stationarity(
         out[f"drift_{q}"] = float(r.drift)
         out[f"drift_{q}_err"] = float(r.drift_err)
         out[f"drift_{q}_t"] = float(r.t)
+        out[f"drift_{q}_detectable"] = float(sigma * r.drift_err)
+    detectable = [sigma * r.drift_err for r in tested if not math.isnan(r.drift_err)]
+    out["detectable_drift"] = float(max(detectable)) if detectable else math.nan
     return out
 
 

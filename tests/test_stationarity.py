@@ -258,6 +258,9 @@ def test_linear_drift_flagged():
     assert out["drift_U"] == pytest.approx(0.30, abs=0.01)
     assert out["drift_U_t"] > 3.0
     assert 0 < out["drift_U_err"] < 0.01
+    # 20 windows with 0.2 % noise on U: a drift of 3 sigma = under 3 % would have been seen
+    assert out["drift_U_detectable"] == pytest.approx(3 * out["drift_U_err"])
+    assert out["drift_U_detectable"] < 0.03
     for q in ("T_g", "E_e", "T_k"):
         assert abs(out[f"drift_{q}"]) < 0.02
 
@@ -289,14 +292,18 @@ def test_small_significant_drift_is_steady_within_the_tolerance():
 def test_stationarity_keys_and_values():
     df = stationary_frame(1, quantities=DEFAULT_QUANTITIES)
     out = stationarity(df)
-    expected = {"steady", "n_windows_tested"} | {
-        f"drift_{q}{s}" for q in DEFAULT_QUANTITIES for s in ("", "_err", "_t")
+    expected = {"steady", "n_windows_tested", "detectable_drift"} | {
+        f"drift_{q}{s}" for q in DEFAULT_QUANTITIES for s in ("", "_err", "_t", "_detectable")
     }
     assert set(out) == expected
     assert isinstance(out["steady"], bool)
     assert out["n_windows_tested"] == 40
     r = drift_test(df["strain"], df["E_e"])
     assert out["drift_E_e"] == r.drift and out["drift_E_e_t"] == r.t
+    # the power: 3 sigma of each drift; the run's the weakest of them
+    assert out["drift_E_e_detectable"] == pytest.approx(3.0 * r.drift_err)
+    assert out["detectable_drift"] == max(out[f"drift_{q}_detectable"] for q in DEFAULT_QUANTITIES)
+    assert stationarity(df, sigma=2.0)["drift_E_e_detectable"] == pytest.approx(2.0 * r.drift_err)
     # a dict of arrays gives the same answer as the DataFrame
     assert stationarity({k: df[k].to_numpy() for k in df}) == out
 

@@ -58,3 +58,22 @@ def test_missing_tables_are_empty_and_the_report_still_renders(study_dir):
     text = reproduction.report(study_dir)
     assert "| 0.86 | 1 | 4 | 0.5 | 1.5 |" in text
     assert "## Power-law and ln v fits\n\n(no data)\n" in text
+
+
+def test_the_power_of_the_stationarity_test_names_the_weak_steady_runs(tmp_path):
+    """Steady runs whose test could hide a drift over POWER_LIMIT are counted and named;
+    an unsteady run is not "weak" (it failed the test), an untested one (NaN) is."""
+    (tmp_path / "tables").mkdir()
+    runs = _runs("sweep", [0.8] * 4).assign(
+        v_wall=[10.0, 1.0, 0.1, 0.01],
+        steady=[True, True, False, True],
+        detectable_drift=[0.05, 0.5, 0.9, float("nan")],
+    )
+    tables.write_table(runs, tmp_path / "tables/sweep_runs.csv")
+    (row,) = claims.stationarity_power(StudyTables(tmp_path)).to_dict("records")
+    assert row["runs"] == 4 and row["steady runs"] == 3
+    assert row[f"steady, detectable drift > {claims.POWER_LIMIT:g}"] == 2
+    assert row["weak at v (seed)"] == "1 (2), 0.01 (4)"
+    assert row["median detectable drift"] == pytest.approx(0.5)
+    assert row["largest"] == pytest.approx(0.9)
+    assert claims.stationarity_power in [claim for _, claim in reproduction.SECTIONS]
