@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import energies, estimates, heat, stationarity
+from . import band, energies, estimates, heat, stationarity
 from . import stress as stress_
 from .runmeta import RunMeta
 from .settings import AnalysisSettings, resolve
@@ -42,8 +42,9 @@ CELL_QUANTITIES = (
 WINDOW_QUANTITIES = energies.SYSTEM_STAT_KEYS
 #: Per-area cell quantities: the system value of a window is their mean over cells.
 AREA_QUANTITIES = ("sigma_xx", "sigma_yy", "sigma_xy", "sigma_yx", "Gamma")
-#: System values derived per window from the system stress (and, for ``R_E``, the wall speed).
-DERIVED_QUANTITIES = ("P", "mu_eff", "I", "R_E")
+#: System values derived per window: from the system stress (and, for ``R_E``, the wall
+#: speed), and the width of the sheared band from the velocity profile (:mod:`analysis.band`).
+DERIVED_QUANTITIES = ("P", "mu_eff", "I", "R_E", "band_width")
 SYSTEM_QUANTITIES = CELL_QUANTITIES + WINDOW_QUANTITIES + ("U_cv", "dU2")
 
 
@@ -73,7 +74,8 @@ def system_timeseries(cells_df: pd.DataFrame) -> pd.DataFrame:
     -------
     DataFrame
         One row per window: ``window, t_start, t_end, strain, nu, H``,
-        ``n_particles`` (total), and :data:`SYSTEM_QUANTITIES`.
+        ``n_particles`` (total), and :data:`SYSTEM_QUANTITIES`; with the mechanics
+        columns also ``P, mu_eff, I`` and, with ``vx_mean``, ``band_width`` [d_m].
     """
     window_cols = [
         c
@@ -91,6 +93,8 @@ def system_timeseries(cells_df: pd.DataFrame) -> pd.DataFrame:
         ts["P"] = stress_.pressure(ts["sigma_xx"], ts["sigma_yy"])
         ts["mu_eff"] = stress_.effective_friction(ts["sigma_xy"], ts["sigma_yy"])
         ts["I"] = stress_.inertial_number(ts["gamma_dot_wall"], ts["P"], ts["rho_grain"])
+    if {"vx_mean", "v_wall"} <= set(cells_df):
+        ts["band_width"] = band.band_width_by_window(cells_df)
     return ts.reset_index()
 
 
