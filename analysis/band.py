@@ -73,7 +73,7 @@ def band_width_by_window(cells_df: pd.DataFrame, fraction: float = BAND_FRACTION
     Returns
     -------
     Series
-        Band width [d_m] indexed by ``window``.
+        Band width [d_m] indexed by ``window``; NaN in a window with ``v_wall <= 0``.
     """
     df = cells_df[["window", "cell", "y_lo", "y_hi", "H", "v_wall", "n_particles", "vx_mean"]]
     w = df["n_particles"].where(np.isfinite(df["vx_mean"]), 0.0)
@@ -87,6 +87,8 @@ def band_width_by_window(cells_df: pd.DataFrame, fraction: float = BAND_FRACTION
     v_wall = df.groupby("window")["v_wall"].first()
     widths = {
         win: band_width(grp["y"], grp["vx"], grp["H"].iloc[0], v_wall[win], fraction)
+        if v_wall[win] > 0
+        else np.nan  # no moving boundary (a packing at rest): no band
         for win, grp in strips.groupby(level="window")
     }
     return pd.Series(widths, name="band_width").rename_axis("window")

@@ -60,3 +60,5 @@ def test_each_window_averages_its_x_bins_by_their_disks():
     assert widths[0] == pytest.approx(0.9 * H)
     # half the speed everywhere: 0.1 v_wall at y = 4 (v = 0.5 y / 20)
     assert widths[1] == pytest.approx(H - 4.0)
+    at_rest = band.band_width_by_window(pd.DataFrame(rows).assign(v_wall=0.0))
+    assert at_rest.isna().all()  # no moving boundary, no band
