@@ -462,7 +462,7 @@ def force_distributions(forces: pd.DataFrame, shapes: pd.DataFrame):
     return fig
 
 
-def _runs_of(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame) -> pd.DataFrame:
+def runs_of(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame) -> pd.DataFrame:
     """Steady and sweep run rows in one table (``protocol`` tells them apart)."""
     frames = [df for df in (steady_runs, sweep_runs) if not df.empty and "P" in df]
     return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
@@ -509,7 +509,7 @@ def elastic_kinetic_ratio(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame):
     steady_runs, sweep_runs : DataFrame
         System rows with ``R_E, E_e, T_k, nu, protocol, steady`` and ``*_err``.
     """
-    runs = _runs_of(steady_runs, sweep_runs)
+    runs = runs_of(steady_runs, sweep_runs)
     fig = Figure(figsize=(6.8, 4.2), layout="constrained")
     ax = fig.subplots()
     if runs.empty:
@@ -542,7 +542,7 @@ def rheology(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame):
     steady_runs, sweep_runs : DataFrame
         System rows with ``I, mu_eff, nu_measured, T_g, P, nu, protocol, steady``.
     """
-    runs = _runs_of(steady_runs, sweep_runs)
+    runs = runs_of(steady_runs, sweep_runs)
     fig = Figure(figsize=(14, 3.9), layout="constrained")
     axes = fig.subplots(1, 3)
     if runs.empty:
@@ -561,6 +561,94 @@ def rheology(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame):
         ax.set_xscale("log")
         ax.set_xlabel(r"inertial number $I$")
     fig.legend(*axes[0].get_legend_handles_labels(), fontsize=7, loc="outside right upper")
+    return fig
+
+
+#: The panels of :func:`inertial_number_scaling`: (label, numerator, denominator or None, log).
+SCALING_PANELS = (
+    (r"$U / (P d_m^2)$", "U", "P", True),
+    (r"$T_g / (P d_m^2)$", "T_g", "P", True),
+    (r"$T_k / (P d_m^2)$", "T_k", "P", True),
+    (r"$\mu_{eff}$", "mu_eff", None, False),
+    (r"$E_e / T_k$", "E_e", "T_k", True),
+)
+#: Markers of the systems (geometry and size) in :func:`inertial_number_scaling`, in order.
+SYSTEM_MARKERS = ("o", "s", "^", "D", "v", "P")
+
+
+def _system_label(runs: pd.DataFrame) -> pd.Series:
+    """``<geometry>, <n_flow> disks`` per run (older tables without the columns: one system)."""
+    if not {"geometry", "n_flow"} <= set(runs):
+        return pd.Series("this study", index=runs.index)
+    geometry = runs["geometry"].map({WALLS: "walls", LEES_EDWARDS: "Lees-Edwards"})
+    disks = runs["n_flow"].astype(int).astype(str)
+    return geometry.fillna(runs["geometry"]) + ", " + disks + " disks"
+
+
+def _ratio_with_error(runs: pd.DataFrame, num: str, den: str | None):
+    """``num / den`` per run and its error (relative errors in quadrature)."""
+    if den is None:
+        return runs[num], runs.get(f"{num}_err")
+    ratio = runs[num] / runs[den]
+    rel = np.hypot(runs[f"{num}_err"] / runs[num], runs[f"{den}_err"] / runs[den])
+    return ratio, ratio.abs() * rel
+
+
+def inertial_number_scaling(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame, others=None):
+    """Energies, temperatures and friction against the inertial number, per system.
+
+    ``U, T_g, T_k`` scaled by the pressure scale ``P d_m^2``, ``mu_eff`` and ``E_e/T_k``
+    against ``I = gamma_dot d_m / sqrt(P / rho)``, one point per run: colour by nu,
+    marker by system (geometry and number of disks: a study may hold both geometries,
+    and ``others`` adds the runs of other studies, e.g. another size), steady runs filled,
+    unsteady open.  At equal ``I``, not equal wall speed, the systems can be compared: the
+    shear rate of a gap scales as ``v/H``.
+
+    Parameters
+    ----------
+    steady_runs, sweep_runs : DataFrame
+        System rows with ``I, P, U, T_g, T_k, E_e, mu_eff`` (and ``_err``), ``nu``,
+        ``steady`` and, to tell systems apart, ``geometry, n_flow``.
+    others : sequence of DataFrame, optional
+        Run rows of further studies (as :func:`runs_of` gives them).
+    """
+    runs = runs_of(steady_runs, sweep_runs)
+    extra = [df for df in (others or ()) if not df.empty and "P" in df]
+    runs = pd.concat([runs, *extra], ignore_index=True) if extra else runs
+    fig = Figure(figsize=(13.0, 7.2), layout="constrained")
+    axes = fig.subplots(2, 3).ravel()
+    if runs.empty:
+        for ax in axes:
+            _empty(ax, "runs with stress columns")
+        return fig
+    system = _system_label(runs)
+    markers = dict(zip(sorted(system.unique()), SYSTEM_MARKERS * 2))
+    nus = sorted(nominal_nu(runs).unique())
+    colours = dict(zip(nus, matplotlib.colormaps["viridis"](np.linspace(0.0, 0.85, len(nus)))))
+    for ax, (label, num, den, log) in zip(axes, SCALING_PANELS):
+        y, yerr = _ratio_with_error(runs, num, den)
+        for (nu, name), grp in runs.groupby([nominal_nu(runs), system]):
+            sel = grp.index
+            _errorbar_by_steadiness(
+                ax,
+                grp["I"].to_numpy(),
+                y[sel].to_numpy(),
+                grp["I_err"].to_numpy() if "I_err" in grp else None,
+                None if yerr is None else yerr[sel].to_numpy(),
+                _steady_mask(grp),
+                markers[name],
+                f"ν={nu:.3g}, {name}",
+                color=colours[nu],
+                ms=4,
+                capsize=2,
+            )
+        ax.set_xscale("log")
+        if log and (y > 0).any():
+            ax.set_yscale("log")
+        ax.set_xlabel(r"inertial number $I = \dot\gamma d_m / \sqrt{P/\rho}$")
+        ax.set_ylabel(label)
+    axes[-1].axis("off")
+    axes[-1].legend(*axes[0].get_legend_handles_labels(), fontsize=7, loc="center")
     return fig
 
 

@@ -125,7 +125,8 @@ def system_summary(
     Returns
     -------
     DataFrame
-        One row: ``protocol, nu`` (meta, the prepared packing's), ``nu_measured``
+        One row: ``protocol, geometry`` (``walls`` or ``lees_edwards``), ``n_flow``
+        (flow disks), ``nu`` (meta, the prepared packing's), ``nu_measured``
         (mean over analysed windows), ``v_wall, v_star, seed, strain`` (whole
         run), ``start`` (``rest`` or ``ladder``), ``strain_before`` (shear the
         packing had seen before this run), ``strain_analysed`` (covered by the
@@ -144,6 +145,8 @@ def system_summary(
     H_mean = float(ts["H"].mean())
     row = {
         "protocol": meta.protocol,
+        "geometry": meta.geometry,
+        "n_flow": meta.n_flow,
         "nu": meta.nu,
         "nu_measured": float(ts["nu"].mean()),
         "v_wall": meta.v_wall,

@@ -22,6 +22,7 @@ FIGURE_INPUTS = {
     "force_distributions": ("force_distributions", "distribution_shapes"),
     "elastic_kinetic_ratio": ("steady_runs", "sweep_runs"),
     "rheology": ("steady_runs", "sweep_runs"),
+    "inertial_number_scaling": ("steady_runs", "sweep_runs"),
     "heat_profiles": ("heat_profiles",),
     "effective_temperatures": ("effective_temperatures",),
 }
