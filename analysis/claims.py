@@ -298,8 +298,8 @@ POWER_LIMIT = 0.2
 
 def stationarity_power(study: StudyTables) -> pd.DataFrame:
     """The power of the stationarity test: per nu, how many runs called steady could hide a
-    drift larger than :data:`POWER_LIMIT` (``detectable_drift``, the largest over the tested
-    quantities of 3 times the drift's standard error), and which speeds they are."""
+    drift larger than :data:`POWER_LIMIT` in U or T_g (``detectable_drift``: 3 times the
+    drift's standard error, the larger of the two), and which speeds they are."""
     st = stationarity_table(study)
     if st.empty or "detectable_drift" not in st:
         return pd.DataFrame()

@@ -36,6 +36,10 @@ import numpy as np
 #: Default quantities tested by :func:`stationarity`.
 DEFAULT_QUANTITIES = ("U", "T_g", "E_e", "T_k")
 
+#: Quantities whose detectable drift is the run's power (``detectable_drift``): the
+#: paper's fits (U against T_g, c_v and T_m) use these two; E_e and T_k keep their own.
+POWER_QUANTITIES = ("U", "T_g")
+
 #: Fewest points for which a slope *and* its error are defined (n - 2 >= 1 dof).
 MIN_POINTS = 3
 
@@ -362,9 +366,9 @@ def stationarity(
         the analysed span), ``drift_{q}_err`` and ``drift_{q}_t`` (floats, NaN when
         the test is undefined), ``drift_{q}_detectable`` (the power: the smallest
         relative drift the test flags, ``sigma * drift_{q}_err``), and
-        ``detectable_drift``, the largest of those over the tested quantities (the
-        weakest test: a drift that size in that quantity would pass unseen; NaN when
-        nothing is tested).
+        ``detectable_drift``, the largest of those over the tested
+        :data:`POWER_QUANTITIES` (a drift that size in U or T_g would pass unseen;
+        NaN when neither is tested).
 
     Raises
     ------
@@ -395,7 +399,11 @@ def stationarity(
         out[f"drift_{q}_err"] = float(r.drift_err)
         out[f"drift_{q}_t"] = float(r.t)
         out[f"drift_{q}_detectable"] = float(sigma * r.drift_err)
-    detectable = [sigma * r.drift_err for r in tested if not math.isnan(r.drift_err)]
+    detectable = [
+        sigma * r.drift_err
+        for q, r in results.items()
+        if q in POWER_QUANTITIES and not math.isnan(r.drift_err)
+    ]
     out["detectable_drift"] = float(max(detectable)) if detectable else math.nan
     return out
 

@@ -302,7 +302,7 @@ def test_stationarity_keys_and_values():
     assert out["drift_E_e"] == r.drift and out["drift_E_e_t"] == r.t
     # the power: 3 sigma of each drift; the run's the weakest of them
     assert out["drift_E_e_detectable"] == pytest.approx(3.0 * r.drift_err)
-    assert out["detectable_drift"] == max(out[f"drift_{q}_detectable"] for q in DEFAULT_QUANTITIES)
+    assert out["detectable_drift"] == max(out[f"drift_{q}_detectable"] for q in ("U", "T_g"))
     assert stationarity(df, sigma=2.0)["drift_E_e_detectable"] == pytest.approx(2.0 * r.drift_err)
     # a dict of arrays gives the same answer as the DataFrame
     assert stationarity({k: df[k].to_numpy() for k in df}) == out
