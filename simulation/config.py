@@ -129,11 +129,27 @@ def analysis_settings(cfg: dict) -> AnalysisSettings:
     return resolve(cfg["analysis"])
 
 
-def load_config(path: str | Path, check_templates: bool = True) -> dict:
-    """Read a YAML config file and :func:`validate` it."""
-    with open(path) as fh:
-        raw = yaml.safe_load(fh) or {}
+def load_config(path: str | Path, *overlays: str | Path, check_templates: bool = True) -> dict:
+    """Read a YAML config file (and overlays laid over it) and :func:`validate` it.
+
+    Overlays merge as ``snakemake --configfile base.yaml overlay.yaml`` merges them: a
+    mapping key by key, recursively, any other value (a list included) replaced whole.
+    """
+    raw: dict = {}
+    for file in (path, *overlays):
+        with open(file) as fh:
+            _lay_over(raw, yaml.safe_load(fh) or {})
     return validate(raw, check_templates)
+
+
+def _lay_over(base: dict, overlay: dict) -> dict:
+    """``overlay`` merged into ``base`` in place (nested mappings key by key)."""
+    for key, value in overlay.items():
+        if isinstance(value, dict) and isinstance(base.get(key), dict):
+            _lay_over(base[key], value)
+        else:
+            base[key] = value
+    return base
 
 
 def _all_nu(cfg: dict) -> list[tuple[str, float]]:

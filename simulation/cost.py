@@ -349,7 +349,11 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    ap.add_argument("config", help="study config (YAML)")
+    ap.add_argument(
+        "config",
+        nargs="+",
+        help="study config (YAML), and overlays laid over it as --configfile lays them",
+    )
     ap.add_argument(
         "--rate", type=float, default=DEFAULT_RATE, help="LAMMPS throughput per core [atom-steps/s]"
     )
@@ -369,7 +373,7 @@ def main(argv=None) -> None:
         "also print the wall time with every run on 2 ranks",
     )
     args = ap.parse_args(argv)
-    costs = run_costs(load_config(args.config))
+    costs = run_costs(load_config(*args.config))
     with pd.option_context("display.width", 200, "display.max_rows", 500):
         print(costs.drop(columns=["chain", "previous"]).to_string(index=False, float_format="%.4g"))
     throughput = Throughput.uniform(args.rate)

@@ -230,3 +230,19 @@ def test_bad_response_block_refused(raw_tiny, geometry, response, text):
 def test_response_block_off_by_default(raw_tiny):
     cfg = config.validate(dict(raw_tiny))
     assert cfg["response"]["enabled"] is False
+
+
+def test_overlays_merge_as_snakemake_lays_configfiles_over_each_other():
+    """load_config(base, overlay) is the config the workflow runs with --configfile base
+    overlay: mappings merged key by key, lists replaced whole."""
+    from snakemake.utils import update_config
+
+    base, overlay = REPO_ROOT / "config" / "paper.yaml", REPO_ROOT / "config" / "paper_bulk.yaml"
+    merged = config.load_config(base, overlay)
+    raw = yaml.safe_load(base.read_text())
+    update_config(raw, yaml.safe_load(overlay.read_text()))
+    assert merged == config.validate(raw)
+    assert merged["study"] == "paper_bulk" and merged["geometry"] == "lees_edwards"
+    assert merged["system"]["n_flow"] == 2000  # from the base
+    assert merged["steady"]["nu"] == [] and merged["steady"]["strain"] == 3.0  # one key replaced
+    assert [sw["nu"] for sw in merged["sweeps"]] == [0.80, 0.86]

@@ -16,10 +16,22 @@ from simulation.config import load_config
 pytestmark = pytest.mark.slow
 
 
-@pytest.mark.parametrize("configfile", ["config/config.yaml", "config/paper.yaml"])
-def test_dry_run_plans_every_figure(configfile, tmp_path):
-    proc = _snakemake(tmp_path, "-n", "--cores", "2", "--configfile", str(REPO_ROOT / configfile))
-    cfg = load_config(REPO_ROOT / configfile)
+@pytest.mark.parametrize(
+    "configfiles",
+    [
+        ("config/config.yaml",),
+        ("config/paper.yaml",),
+        # the paper-scale companions, laid over the paper config
+        ("config/paper.yaml", "config/paper_bulk.yaml"),
+        ("config/paper.yaml", "config/paper_band.yaml"),
+        ("config/paper.yaml", "config/paper_plateau.yaml"),
+    ],
+    ids=lambda files: "+".join(f.removeprefix("config/") for f in files),
+)
+def test_dry_run_plans_every_figure(configfiles, tmp_path):
+    paths = [REPO_ROOT / f for f in configfiles]
+    proc = _snakemake(tmp_path, "-n", "--cores", "2", "--configfile", *map(str, paths))
+    cfg = load_config(*paths)
     plan = study.plan(cfg)
     out = proc.stdout + proc.stderr
     n_runs = len(plan.shear_runs) + len(plan.ramps)
