@@ -52,19 +52,25 @@ def steady_timeseries(cells_paths) -> pd.DataFrame:
 def sweeps(system_paths, settings=None) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
     """Sweep tables: (all run rows, one row per nu and v with c_v and T_m, one fit row per nu).
 
-    The per-speed table has ``T_m`` of the configured δU² definition and ``T_m_<d>`` of
-    every definition ``d`` (:func:`analysis.thermo.model_temperature_by_du2`).
+    One sweep per ``nu`` and ``geometry`` (a column of both tables where the system rows
+    have it).  The per-speed table has ``T_m`` of the configured δU² definition and
+    ``T_m_<d>`` of every definition ``d`` (:func:`analysis.thermo.model_temperature_by_du2`).
     """
     rows = concat_tables(system_paths)
     if rows.empty:
         return rows, pd.DataFrame(), pd.DataFrame()
     per_v, fits = [], []
     every_du2 = all(f"dU2_{d}" in rows for d in DU2_DEFINITIONS)  # tables of older runs lack them
-    for _, grp in rows.groupby(rows["nu"].round(6)):
+    # one sweep per nu and geometry: a study may hold walls and Lees-Edwards sweeps side by side
+    keys = [rows["nu"].round(6)] + ([rows["geometry"]] if "geometry" in rows else [])
+    for _, grp in rows.groupby(keys):
         sw, summary = thermo.sweep_from_settings(grp, settings)
         if every_du2:
             by_du2 = thermo.model_temperature_by_du2(grp, settings)
             sw = sw.merge(by_du2, on="v_wall", how="left", validate="one_to_one")
+        if "geometry" in grp:
+            sw.insert(1, "geometry", grp["geometry"].iloc[0])
+            summary = {"geometry": grp["geometry"].iloc[0], **summary}
         per_v.append(sw)
         fits.append(summary)
     return rows, pd.concat(per_v, ignore_index=True), thermo.fit_summary_frame(fits)

@@ -73,6 +73,7 @@ def response_runs(run_dirs) -> pd.DataFrame:
         est = read_table(run_dir / rundir.EINSTEIN_TABLE)
         system = read_table(run_dir / rundir.SYSTEM_TABLE).iloc[0]
         labels = {"nu": meta.nu, "v_wall": meta.v_wall, "seed": meta.seed}
+        labels["geometry"] = meta.geometry
         for q in SYSTEM_COLUMNS:
             labels[q] = float(system[q]) if q in system else np.nan
         labels["strain_analysed"] = float(system["strain_analysed"])
@@ -144,6 +145,8 @@ def effective_temperatures(runs: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFr
             row["D_0_err"] / row["D_0"], row["mu_err"] / row["mu"]
         )
         here = np.isclose(sweep["nu"], nu) & np.isclose(sweep["v_wall"], v) if len(sweep) else []
+        if len(sweep) and "geometry" in sweep and "geometry" in grp:
+            here = here & (sweep["geometry"] == grp["geometry"].iloc[0])  # the runs' geometry
         at = sweep[here] if len(sweep) else sweep
         for name in MODEL_TEMPERATURES:
             found = len(at) > 0 and name in at

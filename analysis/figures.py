@@ -14,6 +14,8 @@ and a figure nobody holds is freed like any other object.
 
 from __future__ import annotations
 
+import itertools
+
 import matplotlib
 import numpy as np
 import pandas as pd
@@ -68,6 +70,27 @@ def _empty(ax, what: str) -> None:
     ax.text(0.5, 0.5, f"no {what} in this study", ha="center", va="center", transform=ax.transAxes)
 
 
+#: Names of the geometries in titles and legends.
+GEOMETRY_NAMES = {WALLS: "walls", LEES_EDWARDS: "Lees-Edwards"}
+
+
+def _panel_key(df: pd.DataFrame) -> pd.Series:
+    """The panel of each row of a sweep table: ``ν = <nu>``, and its geometry where the table
+    holds more than one (a study with walls and Lees-Edwards sweeps side by side)."""
+    key = nominal_nu(df).map(lambda nu: f"ν = {nu:.3g}")
+    if "geometry" in df and df["geometry"].nunique() > 1:
+        key = key + ", " + df["geometry"].map(lambda g: GEOMETRY_NAMES.get(g, g))
+    return key
+
+
+def _panel_keys(df: pd.DataFrame) -> list[str]:
+    """The panels of :func:`_panel_key`, by nu, then geometry."""
+    if df.empty:
+        return []
+    order = pd.DataFrame({"nu": nominal_nu(df), "key": _panel_key(df)}).drop_duplicates()
+    return order.sort_values(["nu", "key"])["key"].tolist()
+
+
 def _panels_per_nu(df: pd.DataFrame, what: str, width: float, height: float, sharey: bool = False):
     """One panel per volume fraction in ``df['nu']``: (figure, axes, sorted nu values).
 
@@ -79,6 +102,16 @@ def _panels_per_nu(df: pd.DataFrame, what: str, width: float, height: float, sha
     if not nus:
         _empty(axes[0][0], what)
     return fig, axes[0], nus
+
+
+def _panels_per_key(df: pd.DataFrame, what: str, width: float, height: float):
+    """One panel per :func:`_panel_keys` of a sweep table: (figure, axes, keys)."""
+    keys = _panel_keys(df)
+    fig = Figure(figsize=(width * max(1, len(keys)), height))
+    axes = fig.subplots(1, max(1, len(keys)), squeeze=False)
+    if not keys:
+        _empty(axes[0][0], what)
+    return fig, axes[0], keys
 
 
 def fig1_profiles(profiles: pd.DataFrame, geometry: str = WALLS):
@@ -170,11 +203,11 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
         One row per nu: ``nu, a, a_err, C`` (power law) and ``A, B, C_prime, D, v_slow_max``
         (``U = A + B ln v``, ``T_g = C_prime + D ln v`` for the slow speeds).
     """
-    fig, axes, nus = _panels_per_nu(sweep, "speed sweeps", 4.2, 3.8)
-    if not nus:
+    fig, axes, keys = _panels_per_key(sweep, "speed sweeps", 4.2, 3.8)
+    if not keys:
         return fig
-    for ax, nu in zip(axes, nus):
-        grp = sweep[nominal_nu(sweep) == nu].sort_values("v_wall")
+    for ax, key in zip(axes, keys):
+        grp = sweep[_panel_key(sweep) == key].sort_values("v_wall")
         _errorbar_by_steadiness(
             ax,
             grp["U"].to_numpy(),
@@ -186,7 +219,7 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
             "data",
             ms=4,
         )
-        fit = fits[nominal_nu(fits) == nu]
+        fit = fits[_panel_key(fits) == key] if not fits.empty else fits
         if not fit.empty and np.isfinite(fit.iloc[0]["a"]):
             f = fit.iloc[0]
             t_g = np.geomspace(grp["T_g"].min(), grp["T_g"].max(), 50)
@@ -200,12 +233,12 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
         ax.set_yscale("log")
         ax.set_xlabel(r"$U$ [" + ENERGY_UNIT + "]")
         ax.set_ylabel(r"$T_g$ [" + ENERGY_UNIT + "]")
-        ax.set_title(f"ν = {nu:.3g}")
+        ax.set_title(key)
         ax.legend(fontsize=7, loc="upper left")
-    # inset: U and T_g against ln v for slow shearing at the densest nu
-    nu = nus[-1]
-    grp = sweep[nominal_nu(sweep) == nu].sort_values("v_wall")
-    fit = fits[nominal_nu(fits) == nu]
+    # inset: U and T_g against ln v for slow shearing at the densest nu (its last panel)
+    key = keys[-1]
+    grp = sweep[_panel_key(sweep) == key].sort_values("v_wall")
+    fit = fits[_panel_key(fits) == key] if not fits.empty else fits
     if not fit.empty and np.isfinite(fit.iloc[0]["v_slow_max"]):
         f = fit.iloc[0]
         grp = grp[grp["v_wall"] <= f["v_slow_max"]]
@@ -231,11 +264,11 @@ def fig4_temperatures(sweep: pd.DataFrame):
     sweep : DataFrame
         Columns ``nu, v_wall, T_g, T_k, T_m, E_kin, E_e_mean`` and ``*_err``.
     """
-    fig, axes, nus = _panels_per_nu(sweep, "speed sweeps", 4.2, 3.8)
-    if not nus:
+    fig, axes, keys = _panels_per_key(sweep, "speed sweeps", 4.2, 3.8)
+    if not keys:
         return fig
-    for ax, nu in zip(axes, nus):
-        grp = sweep[nominal_nu(sweep) == nu].sort_values("v_wall")
+    for ax, key in zip(axes, keys):
+        grp = sweep[_panel_key(sweep) == key].sort_values("v_wall")
         steady = _steady_mask(grp)
         for col, marker, label in (
             ("T_g", "o", r"$T_g$"),
@@ -258,7 +291,7 @@ def fig4_temperatures(sweep: pd.DataFrame):
         ax.set_yscale("log")
         ax.set_xlabel(r"wall speed $v$ [$d_m/\tau$]")
         ax.set_ylabel("temperature [" + ENERGY_UNIT + "]")
-        ax.set_title(f"ν = {nu:.3g}")
+        ax.set_title(key)
         ax.legend(fontsize=7, loc="upper left")
         ins = ax.inset_axes([0.62, 0.1, 0.35, 0.3])
         ins.loglog(grp["v_wall"], grp["E_kin"], "o-", ms=3, label=r"$E_{kin}$")
@@ -473,14 +506,20 @@ PROTOCOL_MARKERS = {"steady": "s", "sweep": "o"}
 
 
 def _scatter_runs(ax, runs: pd.DataFrame, x: str, y, yerr=None, xerr=None) -> None:
-    """One point per run, coloured by nu, marked by protocol; unsteady runs open."""
+    """One point per run, coloured by nu, marked by protocol; unsteady runs open.  In a study
+    with both geometries the Lees-Edwards runs have a thicker marker edge and their label."""
     colours = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
     nus = sorted(nominal_nu(runs).unique())
+    mixed = "geometry" in runs and runs["geometry"].nunique() > 1
+    geometry = runs["geometry"] if mixed else pd.Series("", index=runs.index)
     for k, nu in enumerate(nus):
-        for protocol, marker in PROTOCOL_MARKERS.items():
-            sel = (nominal_nu(runs) == nu) & (runs["protocol"] == protocol)
+        for (protocol, marker), geo in itertools.product(
+            PROTOCOL_MARKERS.items(), sorted(geometry.unique())
+        ):
+            sel = (nominal_nu(runs) == nu) & (runs["protocol"] == protocol) & (geometry == geo)
             if not sel.any():
                 continue
+            where = f", {GEOMETRY_NAMES.get(geo, geo)}" if mixed else ""
             grp = runs[sel]
             _errorbar_by_steadiness(
                 ax,
@@ -490,10 +529,11 @@ def _scatter_runs(ax, runs: pd.DataFrame, x: str, y, yerr=None, xerr=None) -> No
                 None if yerr is None else yerr[sel].to_numpy(),
                 _steady_mask(grp),
                 marker,
-                f"ν={nu:.3g} {protocol}",
+                f"ν={nu:.3g} {protocol}{where}",
                 color=colours[k % len(colours)],
                 ms=4,
                 capsize=2,
+                **({"mew": 1.5} if geo == LEES_EDWARDS and mixed else {}),
             )
 
 
@@ -580,7 +620,7 @@ def _system_label(runs: pd.DataFrame) -> pd.Series:
     """``<geometry>, <n_flow> disks`` per run (older tables without the columns: one system)."""
     if not {"geometry", "n_flow"} <= set(runs):
         return pd.Series("this study", index=runs.index)
-    geometry = runs["geometry"].map({WALLS: "walls", LEES_EDWARDS: "Lees-Edwards"})
+    geometry = runs["geometry"].map(GEOMETRY_NAMES)
     disks = runs["n_flow"].astype(int).astype(str)
     return geometry.fillna(runs["geometry"]) + ", " + disks + " disks"
 

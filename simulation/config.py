@@ -232,11 +232,22 @@ def _check_relations(cfg: dict, check_templates: bool) -> None:
             f"{cfg['output']['frames']}, got {cfg['output']['checkpoints']}"
         )
     response = cfg["response"]
-    if response["enabled"] and cfg["geometry"] != LEES_EDWARDS:
-        raise ConfigError(
-            f"response.enabled: needs geometry: {LEES_EDWARDS} (a colour field along y pushes "
-            f"the disks into the walls), got geometry: {cfg['geometry']}"
+    if response["enabled"]:
+        # the runs a response run continues, each in its own geometry (the study's by default)
+        sources = (
+            [("steady.geometry", cfg["steady"])]
+            if response["source"] == "steady"
+            else [(f"sweeps.{i}.geometry", sw) for i, sw in enumerate(cfg["sweeps"])]
         )
+        for key, section in sources:
+            geometry = section.get("geometry") or cfg["geometry"]
+            if geometry != LEES_EDWARDS:
+                where = key if "geometry" in section else "geometry"
+                raise ConfigError(
+                    f"response.enabled: needs geometry: {LEES_EDWARDS} for the runs it "
+                    f"continues (a colour field along y pushes the disks into the walls), "
+                    f"got {where}: {geometry}"
+                )
     if response["enabled"] and response["fit_from_strain"] >= response["max_lag_strain"]:
         raise ConfigError(
             f"response.fit_from_strain: must be < response.max_lag_strain="
@@ -254,7 +265,10 @@ def _check_relations(cfg: dict, check_templates: bool) -> None:
         )
     if check_templates:
         tdir = template_dir(cfg)
-        for name in TEMPLATES[cfg["geometry"]].values():
+        used = {cfg["geometry"]} | {
+            s["geometry"] for s in (cfg["steady"], *cfg["sweeps"], cfg["ramp"]) if "geometry" in s
+        }
+        for name in (n for g in sorted(used) for n in TEMPLATES[g].values()):
             if not (tdir / name).is_file():
                 raise ConfigError(f"lammps.templates: {tdir / name} does not exist")
 

@@ -302,7 +302,7 @@ def job_priorities(cfg: dict) -> dict[str, float]:
         )
         out[run.path] = length.n_steps * n_flow / PRIORITY_UNIT
     starts = [(r.start_path, r.path) for r in plan.shear_runs if r.previous is None]
-    starts += [(study.packing_path(r.nu_start, r.seed), r.path) for r in plan.ramps]
+    starts += [(r.start_path, r.path) for r in plan.ramps]
     for packing, run_path in starts:
         out[packing] = max(out.get(packing, 0.0), out[run_path])
     return out

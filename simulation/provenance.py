@@ -141,12 +141,27 @@ def prepare_inputs(cfg: dict, nu: float, seed: int) -> str:
     return _digest_of(template_digest(cfg, template_name(cfg, "prepare")), variables)
 
 
+def _run_spec(run) -> dict:
+    """A run's fields (the ladder above it nested) for its digest; a ``geometry`` of None
+    (the study's) is left out at every level, so that the runs of a study that sets no
+    per-protocol geometry keep the digests they had before runs had a geometry."""
+
+    def strip(node):
+        if isinstance(node, dict):
+            return {
+                k: strip(v) for k, v in node.items() if not (k == "geometry" and v is None)
+            }
+        return node
+
+    return strip(dataclasses.asdict(run))
+
+
 def shear_inputs(cfg: dict, run: study.ShearRun) -> str:
     """What a shear run depends on beyond its start state: template, run spec (with the whole
-    ladder above it), contact model and sampling."""
+    ladder above it), contact model and sampling (``cfg``: the run's, :func:`study.run_config`)."""
     return _digest_of(
         template_digest(cfg, template_name(cfg, "shear")),
-        dataclasses.asdict(run),
+        _run_spec(run),
         cfg["contact"],
         cfg["output"],
     )
@@ -157,7 +172,7 @@ def response_inputs(cfg: dict, run: study.ResponseRun) -> str:
     included), run spec, contact model, sampling and the response section."""
     return _digest_of(
         template_digest(cfg, template_name(cfg, "response")),
-        dataclasses.asdict(run),
+        _run_spec(run),
         cfg["contact"],
         cfg["output"],
         cfg["response"],

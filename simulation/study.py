@@ -3,6 +3,14 @@
 Kept free of Snakemake so it can be tested and used from notebooks; the rules in
 ``workflow/rules`` only turn these lists into paths.  Paths name their
 parameters, e.g. ``steady/nu~0.86/v~1/seed~1``.
+
+**Geometry per protocol.**  The study's ``geometry`` is the default of every run; a steady
+block, a sweep or the ramp may set its own (``geometry`` in its config section), so one study
+holds walls and Lees-Edwards runs side by side.  A run in a geometry other than the study's
+has it in its directory, ``<protocol>-<geometry>`` (e.g. ``sweep-lees_edwards/nu~0.86/...``,
+its packing ``prepare-lees_edwards/...``); a run in the study's geometry keeps the plain
+directory (and ``geometry`` None here), so a study that sets no per-protocol geometry has the
+paths and run digests it always had.
 """
 
 from __future__ import annotations
@@ -68,10 +76,18 @@ class ShearRun:
     max_time: float
     min_time: float = 0.0
     previous: "ShearRun | None" = None
+    #: The run's geometry where it is not the study's (module docstring), else None.
+    geometry: str | None = None
+
+    @property
+    def directory(self) -> str:
+        """The protocol's directory: ``steady``, ``sweep`` or, in the other geometry,
+        ``<protocol>-<geometry>``."""
+        return geometry_directory(self.protocol, self.geometry)
 
     @property
     def path(self) -> str:
-        return f"{self.protocol}/nu~{fmt(self.nu)}/v~{fmt(self.v_wall)}/seed~{self.seed}"
+        return f"{self.directory}/nu~{fmt(self.nu)}/v~{fmt(self.v_wall)}/seed~{self.seed}"
 
     @property
     def start(self) -> str:
@@ -81,7 +97,9 @@ class ShearRun:
     @property
     def start_path(self) -> str:
         """Relative directory of the start state: the packing or the previous run."""
-        return packing_path(self.nu, self.seed) if self.previous is None else self.previous.path
+        if self.previous is None:
+            return packing_path(self.nu, self.seed, self.geometry)
+        return self.previous.path
 
 
 @dataclass(frozen=True)
@@ -92,12 +110,19 @@ class RampRun:
     nu_end: float
     v_wall: float
     seed: int
+    geometry: str | None = None
 
     @property
     def path(self) -> str:
         return (
-            f"ramp/nu~{fmt(self.nu_start)}-{fmt(self.nu_end)}/v~{fmt(self.v_wall)}/seed~{self.seed}"
+            f"{geometry_directory('ramp', self.geometry)}/nu~{fmt(self.nu_start)}-"
+            f"{fmt(self.nu_end)}/v~{fmt(self.v_wall)}/seed~{self.seed}"
         )
+
+    @property
+    def start_path(self) -> str:
+        """Relative directory of the packing the ramp starts from."""
+        return packing_path(self.nu_start, self.seed, self.geometry)
 
 
 @dataclass(frozen=True)
@@ -122,8 +147,8 @@ class ResponseRun:
     def path(self) -> str:
         s = self.source
         return (
-            f"response/nu~{fmt(s.nu)}/v~{fmt(s.v_wall)}/f~{fmt(self.force_per_pressure)}"
-            f"/seed~{s.seed}"
+            f"{geometry_directory('response', s.geometry)}/nu~{fmt(s.nu)}/v~{fmt(s.v_wall)}"
+            f"/f~{fmt(self.force_per_pressure)}/seed~{s.seed}"
         )
 
     @property
@@ -152,15 +177,17 @@ class Plan:
     def shear_runs(self) -> tuple[ShearRun, ...]:
         return self.steady + self.sweeps
 
-    def packings(self) -> list[tuple[float, int]]:
-        """(nu, seed) of every packing any run starts from, in order, no repeats."""
-        wanted = [(r.nu, r.seed) for r in self.shear_runs] + [
-            (r.nu_start, r.seed) for r in self.ramps
+    def packings(self) -> list[tuple[float, int, str | None]]:
+        """(nu, seed, geometry) of every packing any run starts from, in order, no repeats
+        (geometry None: the study's)."""
+        wanted = [(r.nu, r.seed, r.geometry) for r in self.shear_runs] + [
+            (r.nu_start, r.seed, r.geometry) for r in self.ramps
         ]
         return list(dict.fromkeys(wanted))
 
-    def find_shear(self, protocol: str, nu: str, v_wall: str, seed: str) -> ShearRun:
-        """The run whose path fields (as strings, e.g. from wildcards) match.
+    def find_shear(self, directory: str, nu: str, v_wall: str, seed: str) -> ShearRun:
+        """The run whose path fields (as strings, e.g. from wildcards) match; ``directory``
+        is the protocol's (``sweep``, ``sweep-lees_edwards``, ...).
 
         Raises
         ------
@@ -168,16 +195,18 @@ class Plan:
             If the config asks for no such run.
         """
         for run in self.shear_runs:
-            if (run.protocol, fmt(run.nu), fmt(run.v_wall), run.seed) == (
-                protocol,
+            if (run.directory, fmt(run.nu), fmt(run.v_wall), run.seed) == (
+                directory,
                 nu,
                 v_wall,
                 int(seed),
             ):
                 return run
-        raise KeyError(f"no {protocol} run at nu={nu}, v={v_wall}, seed={seed} in the config")
+        raise KeyError(f"no {directory} run at nu={nu}, v={v_wall}, seed={seed} in the config")
 
-    def find_response(self, nu: str, v_wall: str, force: str, seed: str) -> ResponseRun:
+    def find_response(
+        self, nu: str, v_wall: str, force: str, seed: str, directory: str = "response"
+    ) -> ResponseRun:
         """The response run whose path fields (as strings) match.
 
         Raises
@@ -187,9 +216,57 @@ class Plan:
         """
         for run in self.responses:
             fields = (fmt(run.nu), fmt(run.v_wall), fmt(run.force_per_pressure), run.seed)
-            if fields == (nu, v_wall, force, int(seed)):
+            here = geometry_directory("response", run.source.geometry)
+            if fields == (nu, v_wall, force, int(seed)) and here == directory:
                 return run
-        raise KeyError(f"no response run at nu={nu}, v={v_wall}, f={force}, seed={seed}")
+        raise KeyError(
+            f"no {directory} run at nu={nu}, v={v_wall}, f={force}, seed={seed} in the config"
+        )
+
+    def find_ramp(self, directory: str, seed: str) -> RampRun:
+        """The ramp in ``directory`` (``ramp`` or ``ramp-<geometry>``) for ``seed``."""
+        for run in self.ramps:
+            if geometry_directory("ramp", run.geometry) == directory and run.seed == int(seed):
+                return run
+        raise KeyError(f"no {directory} run for seed={seed} in the config")
+
+
+def own_geometry(cfg: dict, section: dict) -> str | None:
+    """The geometry a config section (steady, a sweep, the ramp) sets, None where it is the
+    study's (unset, or set to the study's own)."""
+    geometry = section.get("geometry")
+    return None if geometry in (None, cfg["geometry"]) else geometry
+
+
+def geometry_directory(protocol: str, geometry: str | None) -> str:
+    """The directory of a protocol's runs: ``protocol``, or ``protocol-geometry`` for a
+    geometry other than the study's (``geometry`` None: the study's)."""
+    return protocol if geometry is None else f"{protocol}-{geometry}"
+
+
+def directory_geometry(directory: str) -> str | None:
+    """The geometry a protocol's directory names (:func:`geometry_directory`), None for the
+    study's own."""
+    _, _, geometry = directory.partition("-")
+    return geometry or None
+
+
+def run_geometry(cfg: dict, run) -> str:
+    """The geometry a run (shear, ramp or response run) is made in."""
+    own = run.source.geometry if isinstance(run, ResponseRun) else run.geometry
+    return own or cfg["geometry"]
+
+
+def run_config(cfg: dict, geometry: str | None) -> dict:
+    """The config a run in ``geometry`` (None: the study's) is made with: the study's, with
+    ``geometry`` replaced (templates, packing and meta follow from it)."""
+    return cfg if geometry is None else {**cfg, "geometry": geometry}
+
+
+def geometries(cfg: dict) -> set[str]:
+    """Every geometry the study's runs use."""
+    sections = [cfg["steady"], *cfg["sweeps"], cfg["ramp"]]
+    return {cfg["geometry"]} | {g for s in sections if (g := own_geometry(cfg, s)) is not None}
 
 
 def plan(cfg: dict) -> Plan:
@@ -197,16 +274,31 @@ def plan(cfg: dict) -> Plan:
     seeds = cfg["seeds"]
     st = cfg["steady"]
     steady = tuple(
-        ShearRun("steady", nu, st["v_wall"], s, st["strain"], st["max_time"], st["min_time"])
+        ShearRun(
+            "steady",
+            nu,
+            st["v_wall"],
+            s,
+            st["strain"],
+            st["max_time"],
+            st["min_time"],
+            geometry=own_geometry(cfg, st),
+        )
         for nu in st["nu"]
         for s in seeds
     )
     sweeps = tuple(
-        run for sw in cfg["sweeps"] for s in sw.get("seeds", seeds) for run in sweep_runs(sw, s)
+        run
+        for sw in cfg["sweeps"]
+        for s in sw.get("seeds", seeds)
+        for run in sweep_runs(sw, s, own_geometry(cfg, sw))
     )
     r = cfg["ramp"]
     ramps = (
-        tuple(RampRun(r["nu_start"], r["nu_end"], r["v_wall"], s) for s in seeds)
+        tuple(
+            RampRun(r["nu_start"], r["nu_end"], r["v_wall"], s, own_geometry(cfg, r))
+            for s in seeds
+        )
         if r["enabled"]
         else ()
     )
@@ -225,7 +317,7 @@ def response_runs(cfg: dict, sources) -> tuple[ResponseRun, ...]:
     )
 
 
-def sweep_runs(sweep: dict, seed: int) -> list[ShearRun]:
+def sweep_runs(sweep: dict, seed: int, geometry: str | None = None) -> list[ShearRun]:
     """The runs of one sweep (config section ``sweeps[i]``) for one seed, fastest first.
 
     With ``start: ladder`` the fastest speed starts from the packing at rest and
@@ -245,11 +337,13 @@ def sweep_runs(sweep: dict, seed: int) -> list[ShearRun]:
                 sweep["max_time"],
                 sweep["min_time"],
                 previous,
+                geometry,
             )
         )
     return runs
 
 
-def packing_path(nu: float, seed: int) -> str:
-    """Relative directory of the packing at ``nu`` and ``seed``."""
-    return f"prepare/nu~{fmt(nu)}/seed~{seed}"
+def packing_path(nu: float, seed: int, geometry: str | None = None) -> str:
+    """Relative directory of the packing at ``nu`` and ``seed`` (in ``geometry``, None: the
+    study's)."""
+    return f"{geometry_directory('prepare', geometry)}/nu~{fmt(nu)}/seed~{seed}"

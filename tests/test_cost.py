@@ -128,7 +128,7 @@ def test_job_priorities_put_the_longest_chain_first(default_config):
     priorities = cost.job_priorities(default_config)
     costs = cost.run_costs(default_config)
     plan = study.plan(default_config)
-    packings = {study.packing_path(nu, seed) for nu, seed in plan.packings()}
+    packings = {study.packing_path(*packing) for packing in plan.packings()}
     assert set(priorities) == set(costs["path"]) | {r.path for r in plan.ramps} | packings
     for row in costs.dropna(subset=["previous"]).itertuples():
         assert priorities[row.previous] > priorities[row.path]

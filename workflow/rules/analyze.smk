@@ -19,7 +19,7 @@ rule analyze:
         fluctuation_histograms=f"{RESULTS}/{{run}}/fluctuation_histograms.csv",
         fluctuation_moments=f"{RESULTS}/{{run}}/fluctuation_moments.csv",
     wildcard_constraints:
-        run=r"(steady|sweep|ramp)/[^/]+/[^/]+/seed~[0-9]+",
+        run=rf"(steady|sweep|ramp){OTHER_GEOMETRY}/[^/]+/[^/]+/seed~[0-9]+",
     params:
         inputs=analysis_inputs("analyze"),
     log:
@@ -54,7 +54,7 @@ rule analyze_response:
         fluctuation_moments=f"{RESULTS}/{{run}}/fluctuation_moments.csv",
         einstein=f"{RESULTS}/{{run}}/einstein.csv",
     wildcard_constraints:
-        run=r"response/[^/]+/[^/]+/f~[^/]+/seed~[0-9]+",
+        run=rf"response{OTHER_GEOMETRY}/[^/]+/[^/]+/f~[^/]+/seed~[0-9]+",
     params:
         inputs=analysis_inputs("analyze"),
     log:

@@ -35,11 +35,22 @@ def analysis_inputs(script):
     return provenance.analysis_inputs(config, SCRIPTS_DIR / f"{script}.py")
 
 
+# A run in a geometry other than the study's has it in its protocol's directory
+# (sweep-lees_edwards, prepare-walls, ...: simulation.study, "Geometry per protocol").
+from analysis.cells import LEES_EDWARDS, WALLS
+
+OTHER_GEOMETRY = rf"(-({WALLS}|{LEES_EDWARDS}))?"
+directory_geometry = study.directory_geometry
+
+
 wildcard_constraints:
     nu=r"[0-9.]+",
     v=r"[0-9.e+-]+",
     seed=r"[0-9]+",
-    protocol="steady|sweep",
+    protocol=rf"(steady|sweep){OTHER_GEOMETRY}",
+    packing=rf"prepare{OTHER_GEOMETRY}",
+    ramp=rf"ramp{OTHER_GEOMETRY}",
+    response=rf"response{OTHER_GEOMETRY}",
     f=r"[0-9.e+-]+",
 
 

@@ -3,13 +3,15 @@
 
 rule prepare:
     output:
-        meta=f"{RESULTS}/prepare/nu~{{nu}}/seed~{{seed}}/meta.json",
-        restart=f"{RESULTS}/prepare/nu~{{nu}}/seed~{{seed}}/prepared.restart",
+        meta=f"{RESULTS}/{{packing}}/nu~{{nu}}/seed~{{seed}}/meta.json",
+        restart=f"{RESULTS}/{{packing}}/nu~{{nu}}/seed~{{seed}}/prepared.restart",
     params:
-        inputs=lambda w: provenance.prepare_inputs(config, float(w.nu), int(w.seed)),
+        inputs=lambda w: provenance.prepare_inputs(
+            study.run_config(config, directory_geometry(w.packing)), float(w.nu), int(w.seed)
+        ),
     log:
-        f"{RESULTS}/logs/prepare/nu~{{nu}}_seed~{{seed}}.log",
-    priority: lambda w: job_priority(study.packing_path(float(w.nu), int(w.seed)))
+        f"{RESULTS}/logs/{{packing}}/nu~{{nu}}_seed~{{seed}}.log",
+    priority: lambda w: job_priority(f"{w.packing}/nu~{w.nu}/seed~{w.seed}")
     threads: 1
     resources:
         runtime=60,

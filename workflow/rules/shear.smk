@@ -42,7 +42,8 @@ rule shear:
     params:
         run=lambda w: PLAN.find_shear(w.protocol, w.nu, w.v, w.seed),
         inputs=lambda w: provenance.shear_inputs(
-            config, PLAN.find_shear(w.protocol, w.nu, w.v, w.seed)
+            study.run_config(config, directory_geometry(w.protocol)),
+            PLAN.find_shear(w.protocol, w.nu, w.v, w.seed),
         ),
     log:
         f"{RESULTS}/logs/{{protocol}}/nu~{{nu}}_v~{{v}}_seed~{{seed}}.log",
@@ -58,16 +59,21 @@ rule shear:
 
 rule ramp:
     input:
-        packing=f"{RESULTS}/prepare/nu~{{nu_start}}/seed~{{seed}}/meta.json",
+        packing=lambda w: f"{RESULTS}/{PLAN.find_ramp(w.ramp, w.seed).start_path}/meta.json",
     output:
-        meta=f"{RESULTS}/ramp/nu~{{nu_start}}-{{nu_end}}/v~{{v}}/seed~{{seed}}/meta.json",
-        atoms=f"{RESULTS}/ramp/nu~{{nu_start}}-{{nu_end}}/v~{{v}}/seed~{{seed}}/atoms.dump.gz",
-        contacts=f"{RESULTS}/ramp/nu~{{nu_start}}-{{nu_end}}/v~{{v}}/seed~{{seed}}/contacts.dump.gz",
+        meta=f"{RESULTS}/{{ramp}}/nu~{{nu_start}}-{{nu_end}}/v~{{v}}/seed~{{seed}}/meta.json",
+        atoms=f"{RESULTS}/{{ramp}}/nu~{{nu_start}}-{{nu_end}}/v~{{v}}/seed~{{seed}}/atoms.dump.gz",
+        contacts=f"{RESULTS}/{{ramp}}/nu~{{nu_start}}-{{nu_end}}/v~{{v}}/seed~{{seed}}/contacts.dump.gz",
     params:
-        inputs=provenance.ramp_inputs(config),
+        # a RampRun, like the ShearRun and ResponseRun of the other rules: Snakemake records no
+        # params it cannot represent, so these pass the run to the script without being inputs
+        run=lambda w: PLAN.find_ramp(w.ramp, w.seed),
+        inputs=lambda w: provenance.ramp_inputs(
+            study.run_config(config, directory_geometry(w.ramp))
+        ),
     log:
-        f"{RESULTS}/logs/ramp/nu~{{nu_start}}-{{nu_end}}_v~{{v}}_seed~{{seed}}.log",
-    priority: lambda w: job_priority(f"ramp/nu~{w.nu_start}-{w.nu_end}/v~{w.v}/seed~{w.seed}")
+        f"{RESULTS}/logs/{{ramp}}/nu~{{nu_start}}-{{nu_end}}_v~{{v}}_seed~{{seed}}.log",
+    priority: lambda w: job_priority(PLAN.find_ramp(w.ramp, w.seed).path)
     threads: lammps_threads()
     resources:
         runtime=240,
@@ -84,7 +90,9 @@ def response_source(wildcards):
     The system table is `ancient`: it must exist before the run, but a re-analysis of the
     source (a newer system.csv) does not rerun LAMMPS; the force a response run used, and
     the pressure it was taken from, are in its own meta.json."""
-    run = PLAN.find_response(wildcards.nu, wildcards.v, wildcards.f, wildcards.seed)
+    run = PLAN.find_response(
+        wildcards.nu, wildcards.v, wildcards.f, wildcards.seed, wildcards.response
+    )
     return {
         "start": f"{RESULTS}/{run.source.path}/meta.json",
         "system": ancient(f"{RESULTS}/{run.source.path}/system.csv"),
@@ -96,18 +104,19 @@ rule response:
     input:
         unpack(response_source),
     output:
-        meta=f"{RESULTS}/response/nu~{{nu}}/v~{{v}}/f~{{f}}/seed~{{seed}}/meta.json",
-        atoms=f"{RESULTS}/response/nu~{{nu}}/v~{{v}}/f~{{f}}/seed~{{seed}}/atoms.dump.gz",
-        contacts=f"{RESULTS}/response/nu~{{nu}}/v~{{v}}/f~{{f}}/seed~{{seed}}/contacts.dump.gz",
-        final=f"{RESULTS}/response/nu~{{nu}}/v~{{v}}/f~{{f}}/seed~{{seed}}/final.restart",
+        meta=f"{RESULTS}/{{response}}/nu~{{nu}}/v~{{v}}/f~{{f}}/seed~{{seed}}/meta.json",
+        atoms=f"{RESULTS}/{{response}}/nu~{{nu}}/v~{{v}}/f~{{f}}/seed~{{seed}}/atoms.dump.gz",
+        contacts=f"{RESULTS}/{{response}}/nu~{{nu}}/v~{{v}}/f~{{f}}/seed~{{seed}}/contacts.dump.gz",
+        final=f"{RESULTS}/{{response}}/nu~{{nu}}/v~{{v}}/f~{{f}}/seed~{{seed}}/final.restart",
     params:
-        run=lambda w: PLAN.find_response(w.nu, w.v, w.f, w.seed),
+        run=lambda w: PLAN.find_response(w.nu, w.v, w.f, w.seed, w.response),
         inputs=lambda w: provenance.response_inputs(
-            config, PLAN.find_response(w.nu, w.v, w.f, w.seed)
+            study.run_config(config, directory_geometry(w.response)),
+            PLAN.find_response(w.nu, w.v, w.f, w.seed, w.response),
         ),
     log:
-        f"{RESULTS}/logs/response/nu~{{nu}}_v~{{v}}_f~{{f}}_seed~{{seed}}.log",
-    priority: lambda w: job_priority(PLAN.find_response(w.nu, w.v, w.f, w.seed).path)
+        f"{RESULTS}/logs/{{response}}/nu~{{nu}}_v~{{v}}_f~{{f}}_seed~{{seed}}.log",
+    priority: lambda w: job_priority(PLAN.find_response(w.nu, w.v, w.f, w.seed, w.response).path)
     threads: lammps_threads()
     resources:
         runtime=240,

@@ -207,6 +207,11 @@ properties:
     default: {}
     description: Long shearing at fixed nu (paper Fig. 2).
     properties:
+      geometry:
+        enum: [walls, lees_edwards]
+        description: >
+          The geometry of the steady runs (default: the study's geometry). Runs in a geometry
+          other than the study's have it in their directory (<protocol>-<geometry>).
       nu:
         type: array
         items: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.92}
@@ -270,6 +275,11 @@ properties:
           description: >
             Seeds of this sweep (default: the study's seeds), e.g. more seeds for the
             sweeps than for the steady runs.
+        geometry:
+          enum: [walls, lees_edwards]
+          description: >
+            The geometry of this sweep's runs (default: the study's geometry). Runs in a geometry
+            other than the study's have it in their directory (<protocol>-<geometry>).
         start:
           enum: [rest, ladder]
           default: rest
@@ -285,6 +295,11 @@ properties:
     default: {}
     description: Shear while compressing slowly from nu_start to nu_end (paper Fig. 1).
     properties:
+      geometry:
+        enum: [walls, lees_edwards]
+        description: >
+          The geometry of the ramp (default: the study's geometry). Runs in a geometry
+          other than the study's have it in their directory (<protocol>-<geometry>).
       enabled: {type: boolean, default: true}
       nu_start: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.92, default: 0.65}
       nu_end: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.92, default: 0.88}

@@ -2,14 +2,16 @@
 
 from pathlib import Path
 
-from simulation import runs
+from simulation import runs, study
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)
 w = snakemake.wildcards
 run_dir = Path(snakemake.output.meta).parent
 try:
-    meta = runs.prepare(snakemake.config, float(w.nu), int(w.seed), run_dir)
+    # the config of the packing's geometry: the study's, or the one its directory names
+    cfg = study.run_config(snakemake.config, study.directory_geometry(w.packing))
+    meta = runs.prepare(cfg, float(w.nu), int(w.seed), run_dir)
 except Exception as exc:
     log.error("%s", exc)
     raise

@@ -2,14 +2,15 @@
 
 from pathlib import Path
 
-from simulation import runs
+from simulation import runs, study
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)
 run_dir = Path(snakemake.output.meta).parent
 packing_dir = Path(snakemake.input.packing).parent
 try:
-    meta = runs.ramp(snakemake.config, packing_dir, run_dir)
+    cfg = study.run_config(snakemake.config, snakemake.params.run.geometry)
+    meta = runs.ramp(cfg, packing_dir, run_dir)
 except Exception as exc:
     log.error("%s", exc)
     raise

@@ -3,14 +3,14 @@
 
 from pathlib import Path
 
-from simulation import runs
+from simulation import runs, study
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)
 run = snakemake.params.run
 try:
     meta = runs.response(
-        snakemake.config,
+        study.run_config(snakemake.config, run.source.geometry),
         run,
         Path(snakemake.input.start).parent,
         Path(snakemake.output.meta).parent,

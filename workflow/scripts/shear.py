@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from simulation import runs
+from simulation import runs, study
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)
@@ -11,7 +11,7 @@ run_dir = Path(snakemake.output.meta).parent
 start_dir = Path(snakemake.input.start).parent
 try:
     meta = runs.shear(
-        snakemake.config,
+        study.run_config(snakemake.config, run.geometry),
         start_dir,
         run_dir,
         run.v_wall,
