@@ -397,6 +397,33 @@ def overlap(
     return out
 
 
+#: Quantities :func:`run_agreement` compares.
+AGREEMENT_QUANTITIES = ("T_k", "T_e", "T_g", "E_e", "P", "mu_eff")
+
+
+def run_agreement(
+    study: StudyTables, other: StudyTables, quantities=AGREEMENT_QUANTITIES
+) -> pd.DataFrame:
+    """Two studies run by run (the sweep runs at the same nu, speed and seed, e.g. the same
+    runs at two time steps): the ratio ``study / other`` of each quantity and the
+    difference in standard errors, ``z = (a - b) / sqrt(a_err^2 + b_err^2)`` (block errors
+    of each run); ``|z| < 2`` is agreement within errors."""
+    a, b = study.sweep_runs, other.sweep_runs
+    if a.empty or b.empty:
+        return pd.DataFrame()
+    key = ["nu", "v_wall", "seed"]
+    merged = a.assign(nu=nominal_nu(a)).merge(
+        b.assign(nu=nominal_nu(b)), on=key, suffixes=("", "_other")
+    )
+    out = merged[key].copy()
+    for q in quantities:
+        if q in merged and f"{q}_other" in merged:
+            va, vb = merged[q], merged[f"{q}_other"]
+            out[f"{q} ratio"] = va / vb
+            out[f"{q} z"] = (va - vb) / np.hypot(merged[f"{q}_err"], merged[f"{q}_err_other"])
+    return out.sort_values(key).reset_index(drop=True)
+
+
 def chi2_survival(chi2: float, dof: int) -> float:
     """P(X >= chi2) for a chi-squared variable with ``dof`` (integer >= 1) degrees of freedom."""
     x = 0.5 * chi2

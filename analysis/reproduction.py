@@ -30,6 +30,7 @@ from .claims import (
     mechanics_table,
     overlap,
     re_crossover,
+    run_agreement,
     stationarity_power,
     stationarity_table,
     steady_ratios,
@@ -160,5 +161,7 @@ def report(results: Path, compare=()) -> str:
             parts += [
                 f"## Shared sweep points: {study.name} / {other.name}\n",
                 markdown_table(overlap(study, other)),
+                f"## The same runs: {study.name} / {other.name} (ratio, z in standard errors)\n",
+                markdown_table(run_agreement(study, other)),
             ]
     return "\n".join(parts)

@@ -77,3 +77,18 @@ def test_the_power_of_the_stationarity_test_names_the_weak_steady_runs(tmp_path)
     assert row["median detectable drift"] == pytest.approx(0.5)
     assert row["largest"] == pytest.approx(0.9)
     assert claims.stationarity_power in [claim for _, claim in reproduction.SECTIONS]
+
+
+def test_run_agreement_compares_the_same_runs_in_standard_errors(tmp_path):
+    """Run by run: T_k 2.0 +- 0.1 against 1.7 +- 0.2 is a ratio 2/1.7 and z = 0.3/sqrt(0.05);
+    a run only one study has is left out."""
+    dirs = []
+    for name, T_k, err, seeds in (("a", 2.0, 0.1, [1, 2]), ("b", 1.7, 0.2, [1])):
+        (tmp_path / name / "tables").mkdir(parents=True)
+        runs = _runs("sweep", [0.86] * len(seeds)).assign(seed=seeds, T_k=T_k, T_k_err=err)
+        tables.write_table(runs, tmp_path / name / "tables/sweep_runs.csv")
+        dirs.append(StudyTables(tmp_path / name))
+    (row,) = claims.run_agreement(*dirs, quantities=("T_k",)).to_dict("records")
+    assert (row["nu"], row["v_wall"], row["seed"]) == (0.86, 1.0, 1)
+    assert row["T_k ratio"] == pytest.approx(2.0 / 1.7)
+    assert row["T_k z"] == pytest.approx(0.3 / 0.05**0.5)
