@@ -179,6 +179,42 @@ def fig2_timeseries(series: pd.DataFrame):
     return fig
 
 
+def band_width(series: pd.DataFrame):
+    """The width of the sheared band against strain, per steady run, with U beside it.
+
+    Top: ``band_width / H`` (:mod:`analysis.band`: the depth below the moving wall where
+    the mean flow falls to 10 % of the wall speed; 0.9 is a uniform shear across the gap).
+    Bottom: ``U`` [energy per particle] of the same windows, to see whether the energy
+    settles with the band.  One line per nu and seed; transient windows included.
+
+    Parameters
+    ----------
+    series : DataFrame
+        ``steady_timeseries.csv``: ``nu, seed, strain, H, band_width, U`` per window.
+    """
+    fig = Figure(figsize=(6.4, 6.0), layout="constrained")
+    top, bottom = fig.subplots(2, 1, sharex=True)
+    if series.empty or "band_width" not in series:
+        _empty(top, "steady runs with a velocity profile")
+        return fig
+    nus = sorted(nominal_nu(series).unique())
+    colours = dict(zip(nus, matplotlib.colormaps["viridis"](np.linspace(0.0, 0.85, len(nus)))))
+    for (nu, seed), grp in series.groupby([nominal_nu(series), "seed"]):
+        grp = grp.sort_values("strain")
+        label = f"ν = {nu:.3g}, seed {seed}"
+        top.plot(
+            grp["strain"], grp["band_width"] / grp["H"], "o-", ms=3, color=colours[nu], label=label
+        )
+        bottom.semilogy(grp["strain"], grp["U"], "o-", ms=3, color=colours[nu])
+    top.axhline(0.9, color="0.6", lw=0.8, ls=":")
+    top.set_ylim(0.0, 1.05)
+    top.set_ylabel(r"band width / $H$")
+    top.legend(fontsize=7)
+    bottom.set_xlabel(r"strain $\gamma = v t / H$")
+    bottom.set_ylabel(r"$U$ [" + ENERGY_UNIT + "]")
+    return fig
+
+
 def _col(df: pd.DataFrame, name: str):
     """A column as an array, or None if the table lacks it."""
     return df[name].to_numpy() if name in df else None

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 FIGURE_INPUTS = {
     "fig1_profiles": ("ramp_profiles",),
     "fig2_timeseries": ("steady_timeseries",),
+    "band_width": ("steady_timeseries",),
     "fig3_tg_vs_u": ("sweep", "sweep_fits"),
     "fig4_temperatures": ("sweep",),
     "energy_distributions": ("energy_distributions",),
