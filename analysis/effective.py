@@ -17,7 +17,10 @@ the one pass, :mod:`analysis.tracers`) and the study's sweep table (``T_m``):
     ``nonlinear`` (no ``T_E_reported``) where ``mu`` does not, and ``D extrapolated``
     where ``mu`` agrees but ``D`` grows with the field (the two colours driven through
     each other spread along it): ``T_E_reported`` is then ``T_E_0 = D_0 / mu`` with the
-    zero-field ``D_0`` of :func:`zero_field`; ``unchecked`` where no other amplitude
+    zero-field ``D_0`` of :func:`zero_field`; where the study has a field-free continuation
+    (amplitude 0), ``D_0`` is its measured ``D`` instead, and the status ``ok`` (the
+    reference's ``D`` agrees with it) or ``D field-free`` (``T_E_0`` with the field-free
+    ``D``); ``unchecked`` where no other amplitude
     resolves the mobility, ``unresolved`` where none does; the sweep's ``T_m`` (and
     ``T_m_<d>`` of each δU² definition ``d``) at that ``nu`` and ``v_wall`` where the
     study has one, and the ratios of ``T_E_reported`` to each candidate temperature and to
@@ -103,8 +106,10 @@ def effective_temperatures(runs: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFr
     out = []
     keys = [runs["nu"].round(6), runs["v_wall"], runs["species"]]
     for (nu, v, species), grp in runs.groupby(keys, sort=True):
-        forces = sorted(grp["force_per_pressure"].unique())
-        at = {f: grp[grp["force_per_pressure"] == f] for f in forces}
+        everything = sorted(grp["force_per_pressure"].unique())
+        at = {f: grp[grp["force_per_pressure"] == f] for f in everything}
+        field_free = at.pop(0.0, None)  # a continuation without field: the unperturbed D
+        forces = [f for f in everything if f > 0]
         # the reference: the smallest amplitude whose mobility is resolved (else the smallest)
         resolved = [f for f in forces if np.isfinite(_seed_mean(at[f], "T_E")[0])]
         reference = resolved[0] if resolved else forces[0]
@@ -140,6 +145,13 @@ def effective_temperatures(runs: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFr
                     row["D_0"], row["D_0_err"] = zero_field(*pair[0], *pair[1])
         if row["status"] == "ok" and D_grows:
             row["status"] = "D extrapolated"
+        if field_free is not None:
+            # the field-free D is the unperturbed one the Einstein relation pairs with mu
+            row["D_0"], row["D_0_err"] = _seed_mean(field_free, "D")
+            agree, z = einstein.linear_response(row["D"], row["D_err"], row["D_0"], row["D_0_err"])
+            row["z_D_at_0"] = z
+            if row["status"] in ("ok", "D extrapolated"):
+                row["status"] = "ok" if agree else "D field-free"
         row["T_E_0"] = row["D_0"] / row["mu"]
         row["T_E_0_err"] = abs(row["T_E_0"]) * np.hypot(
             row["D_0_err"] / row["D_0"], row["mu_err"] / row["mu"]
@@ -156,6 +168,7 @@ def effective_temperatures(runs: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFr
         T_E, T_E_err = {
             "ok": (row["T_E"], row["T_E_err"]),
             "D extrapolated": (row["T_E_0"], row["T_E_0_err"]),
+            "D field-free": (row["T_E_0"], row["T_E_0_err"]),
         }.get(row["status"], (np.nan, np.nan))
         row["T_E_reported"], row["T_E_reported_err"] = T_E, T_E_err
         for name in CANDIDATES:

@@ -691,7 +691,8 @@ def einstein_estimate(
     blocks : DisplacementBlocks
         From :meth:`DisplacementAccumulator.results`.
     force : float
-        Magnitude ``f`` of the colour force [m_d d_m/tau^2].
+        Magnitude ``f`` of the colour force [m_d d_m/tau^2]; 0 for a field-free run, whose
+        estimate has ``D`` only (``mu`` and the temperatures NaN, flag ``field-free``).
     species : optional
         Restrict to the coloured disks of this species (default: all coloured disks).
     t_range : (float, float), optional
@@ -708,7 +709,8 @@ def einstein_estimate(
     """
     lag = blocks.lag_time
     msd = blocks.msd(species=species)
-    chi = blocks.chi(force, species=species)
+    field_free = force == 0.0  # a continuation without field: D only
+    chi = blocks.chi(force if not field_free else 1.0, species=species)
     if t_range is None:
         pooled = blocks.pooled().msd(species=species)[0]
         t_range = fit_range(lag, pooled, slope_tol, t_max, min_points, span)
@@ -728,6 +730,9 @@ def einstein_estimate(
     flag = ""
     if blocks.n_blocks < 2:
         flag = "too few blocks"
+    if field_free:  # no field, no mobility: the unperturbed diffusion alone
+        mu = mu_err = nan
+        flag = flag or "field-free"
     resolved = bool(abs(mu) >= resolve_sigma * mu_err) if not flag else False
     if not flag and not resolved:
         flag = "mobility not resolved"

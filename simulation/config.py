@@ -248,6 +248,14 @@ def _check_relations(cfg: dict, check_templates: bool) -> None:
                     f"continues (a colour field along y pushes the disks into the walls), "
                     f"got {where}: {geometry}"
                 )
+    positive = [f for f in response["force"] if f > 0]
+    if response["enabled"] and len(positive) < 2:
+        raise ConfigError(
+            f"response.force: needs at least two positive amplitudes (the linear-response "
+            f"check), got {response['force']}"
+        )
+    if response["enabled"] and len(set(response["force"])) < len(response["force"]):
+        raise ConfigError(f"response.force: amplitudes must differ, got {response['force']}")
     if response["enabled"] and response["fit_from_strain"] >= response["max_lag_strain"]:
         raise ConfigError(
             f"response.fit_from_strain: must be < response.max_lag_strain="

@@ -215,6 +215,16 @@ def test_prepare_with_unreachable_nu_refused_before_lammps(tiny_config, tmp_path
         ),
         (
             "lees_edwards",
+            {"enabled": True, "force": [0.0, 0.05]},
+            "response.force: needs at least two positive amplitudes",
+        ),
+        (
+            "lees_edwards",
+            {"enabled": True, "force": [0.05, 0.05, 0.1]},
+            "response.force: amplitudes must differ",
+        ),
+        (
+            "lees_edwards",
             {"enabled": True, "fit_from_strain": 3.0},
             "response.fit_from_strain: must be < response.max_lag_strain",
         ),

@@ -102,3 +102,28 @@ def test_an_unresolved_mobility_gives_no_temperature():
         "records"
     )
     assert row["status"] == "unresolved" and np.isnan(row["T_m"])
+
+
+def _with_field_free(runs: pd.DataFrame, D: float) -> pd.DataFrame:
+    """The runs plus a field-free continuation (f = 0) of each seed with D +- 0.1, no mu."""
+    free = runs[runs["force_per_pressure"] == 0.05].assign(
+        force_per_pressure=0.0, mu=np.nan, mu_err=np.nan, T_E=np.nan, T_E_err=np.nan
+    )
+    free["D"] = D + np.array([-0.1, 0.1])
+    return pd.concat([runs, free], ignore_index=True)
+
+
+def test_a_field_free_run_gives_the_zero_field_diffusion():
+    """D(f = 0) measured replaces the extrapolation: D grows with the field (4 -> 6), the
+    field-free D is 3, so T_E = 3 / mu(0.05) = 1.5 with the status naming it."""
+    runs = _with_field_free(runs_table(D_2f=6.0), D=3.0)
+    (row,) = effective.effective_temperatures(runs, SWEEP).to_dict("records")
+    assert row["force_per_pressure"] == 0.05  # the field-free run is never the reference
+    assert row["status"] == "D field-free"
+    assert row["D_0"] == pytest.approx(3.0) and row["D_0_err"] == pytest.approx(0.1)
+    assert row["T_E_reported"] == pytest.approx(1.5)
+    assert row["z_D_at_0"] == pytest.approx((3.0 - 4.0) / np.hypot(0.1, 0.1))  # as z_D_at_<f>
+    # a field-free D equal to the reference's: linear response all through, T_E = D/mu
+    same = _with_field_free(runs_table(), D=4.0)
+    (row,) = effective.effective_temperatures(same, SWEEP).to_dict("records")
+    assert row["status"] == "ok" and row["T_E_reported"] == pytest.approx(2.0)

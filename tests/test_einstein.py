@@ -227,6 +227,16 @@ def test_unresolved_mobility_gives_nan_with_a_flag():
     assert math.isnan(weak.T_E) and math.isnan(weak.T_slope) and math.isfinite(weak.D)
 
 
+def test_a_field_free_run_gives_the_unperturbed_diffusion_alone():
+    """f = 0: D of each species within 4 sigma of the truth, no mobility, no temperature."""
+    blocks = brownian_run(3, force=0.0).results()
+    for species, mu_true in MOBILITY.items():
+        est = einstein.einstein_estimate(blocks, 0.0, species)
+        assert est.flag == "field-free" and not est.mobility_resolved
+        assert math.isnan(est.mu) and math.isnan(est.T_E) and math.isnan(est.T_slope)
+        assert abs(est.D - T_BROWNIAN * mu_true) < 4.0 * est.D_err, (species, est.D, est.D_err)
+
+
 def test_linear_response_and_seed_combination():
     agrees, z = einstein.linear_response(1.0, 0.02, 1.03, 0.02)
     assert agrees and z == pytest.approx(0.03 / math.hypot(0.02, 0.02))

@@ -336,12 +336,14 @@ properties:
       force:
         type: array
         minItems: 2
-        items: {type: number, exclusiveMinimum: 0, maximum: 0.5}
+        items: {type: number, minimum: 0, maximum: 0.5}
         default: [0.02, 0.04]
         description: >
-          Force amplitudes f / (P d_m), P the pressure measured in the continued run. The
-          first gives the reported T_E; the others check linear response (their mobilities
-          must agree with the first's within errors).
+          Force amplitudes f / (P d_m), P the pressure measured in the continued run, at
+          least two of them positive. The smallest resolved one gives the reported T_E;
+          the others check linear response (their mobilities must agree with its within
+          errors). An amplitude 0 adds a field-free continuation: the unperturbed D_y,
+          which then replaces the zero-field extrapolation of D.
       strain:
         type: number
         exclusiveMinimum: 0
