@@ -19,7 +19,7 @@ import yaml
 from analysis.cells import LEES_EDWARDS, WALLS
 from analysis.settings import AnalysisSettings, resolve
 
-from . import params
+from . import params, study
 
 #: Project root: run control belongs to this workflow and reads its schema and templates.
 REPO_ROOT = Path(__file__).resolve().parent.parent
@@ -273,10 +273,7 @@ def _check_relations(cfg: dict, check_templates: bool) -> None:
         )
     if check_templates:
         tdir = template_dir(cfg)
-        used = {cfg["geometry"]} | {
-            s["geometry"] for s in (cfg["steady"], *cfg["sweeps"], cfg["ramp"]) if "geometry" in s
-        }
-        for name in (n for g in sorted(used) for n in TEMPLATES[g].values()):
+        for name in (n for g in sorted(study.geometries(cfg)) for n in TEMPLATES[g].values()):
             if not (tdir / name).is_file():
                 raise ConfigError(f"lammps.templates: {tdir / name} does not exist")
 

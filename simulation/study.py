@@ -252,12 +252,6 @@ def directory_geometry(directory: str) -> str | None:
     return geometry or None
 
 
-def run_geometry(cfg: dict, run) -> str:
-    """The geometry a run (shear, ramp or response run) is made in."""
-    own = run.source.geometry if isinstance(run, ResponseRun) else run.geometry
-    return own or cfg["geometry"]
-
-
 def run_config(cfg: dict, geometry: str | None) -> dict:
     """The config a run in ``geometry`` (None: the study's) is made with: the study's, with
     ``geometry`` replaced (templates, packing and meta follow from it)."""

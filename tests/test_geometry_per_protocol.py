@@ -45,8 +45,6 @@ def test_a_run_in_the_other_geometry_names_it_in_its_directory(raw):
     )
     assert plan.sweeps[3].start_path == bulk.path  # the ladder stays in its geometry
     assert plan.packings() == [(0.86, 1, None), (0.86, 1, "lees_edwards")]
-    assert study.run_geometry(cfg, bulk) == "lees_edwards"
-    assert study.run_geometry(cfg, plan.sweeps[0]) == "walls"
     assert study.run_config(cfg, bulk.geometry)["geometry"] == "lees_edwards"
     assert study.run_config(cfg, None) is cfg
     assert study.directory_geometry("sweep-lees_edwards") == "lees_edwards"
