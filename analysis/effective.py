@@ -10,7 +10,8 @@ the one pass, :mod:`analysis.tracers`) and the study's sweep table (``T_m``):
     ``E_e``), with the run's heat-flux Fourier shares.
 :func:`effective_temperatures`
     One row per ``nu``, ``v_wall`` and selection: the seed means (errors ``s/sqrt(n)``
-    over seeds; a single seed keeps its block error) at the reference amplitude (the
+    over seeds with the seeds' own errors as a floor, :func:`analysis.einstein.combine_seeds`;
+    a single seed keeps its block error) at the reference amplitude (the
     smallest whose mobility is resolved),
     the linear-response check against each other amplitude: ``status`` is ``ok`` where
     ``mu`` and ``D`` agree within :data:`analysis.einstein.LINEAR_SIGMA` standard errors,

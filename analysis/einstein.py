@@ -773,13 +773,17 @@ def combine_seeds(values, errors=None) -> tuple[float, float]:
     values : array_like, shape (n,)
         One estimate per seed (any units); NaNs (unresolved seeds) are left out.
     errors : array_like, shape (n,), optional
-        Their own errors; used only for a single seed, whose error they are.
+        Their own (block) errors: a single seed's error, and the floor of the error of
+        several.
 
     Returns
     -------
     (mean, error) : tuple of float
         Mean over the seeds and ``s / sqrt(n)`` with the sample standard deviation
-        ``s`` (``ddof = 1``); NaN if no seed is finite.
+        ``s`` (``ddof = 1``), or, where larger, the error the seeds' own errors give the
+        mean, ``sqrt(sum err_i^2) / n``: with two or three seeds ``s`` is itself uncertain
+        by 50-70 % and can come out far below the scatter each run shows; NaN if no seed
+        is finite.
     """
     values = np.asarray(values, dtype=float)
     ok = np.isfinite(values)
@@ -787,10 +791,13 @@ def combine_seeds(values, errors=None) -> tuple[float, float]:
     if n == 0:
         return math.nan, math.nan
     mean = float(values[ok].mean())
+    own = None if errors is None else np.asarray(errors, dtype=float)[ok]
     if n == 1:
-        err = math.nan if errors is None else float(np.asarray(errors, dtype=float)[ok][0])
-        return mean, err
-    return mean, float(values[ok].std(ddof=1) / math.sqrt(n))
+        return mean, math.nan if own is None else float(own[0])
+    err = float(values[ok].std(ddof=1) / math.sqrt(n))
+    if own is not None and np.all(np.isfinite(own)):
+        err = max(err, float(np.sqrt(np.sum(own**2)) / n))
+    return mean, err
 
 
 def linear_response(mu_1, err_1, mu_2, err_2, sigma: float = LINEAR_SIGMA) -> tuple[bool, float]:

@@ -245,6 +245,10 @@ def test_linear_response_and_seed_combination():
     mean, err = einstein.combine_seeds([1.0, 2.0, np.nan, 3.0])
     assert mean == 2.0 and err == pytest.approx(1.0 / math.sqrt(3.0))
     assert einstein.combine_seeds([1.5], [0.1]) == (1.5, 0.1)
+    # two seeds that happen to agree: their own errors set the floor, sqrt(0.3^2+0.4^2)/2
+    assert einstein.combine_seeds([2.0, 2.0], [0.3, 0.4]) == (2.0, 0.25)
+    # seeds that scatter more than their errors say: the scatter
+    assert einstein.combine_seeds([1.0, 3.0], [0.1, 0.1])[1] == pytest.approx(1.0)
 
 
 def test_kinetic_temperatures_per_species():
