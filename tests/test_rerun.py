@@ -378,6 +378,16 @@ def overlay(study: Study, text: str):
     assert NOTHING in study.dry_run(), "removing the overlay still plans jobs"
 
 
+def test_lines_shifted_in_the_rules_plan_nothing(study):
+    """Comment lines added to common.smk (included before every stage's rules) shift the
+    lines of the rules after it. Snakemake's own `code` trigger would read that as changed
+    code of every script rule and rerun all of LAMMPS; the default profile leaves that
+    trigger out, and the digests (params) see no change."""
+    with edited(study, "workflow/rules/common.smk", "\n# a comment\n# and another\n\n"):
+        out = study.dry_run()
+        assert NOTHING in out, job_stats(out)
+
+
 def test_analysis_setting_edit_reruns_postprocessing_only(study):
     with overlay(study, "analysis:\n  cell_width: 1.0\n") as args:
         out = study.dry_run(*args)

@@ -5,3 +5,9 @@
 printshellcmds: true
 rerun-incomplete: true
 show-failed-logs: true
+# Reruns follow the inputs and the project's own provenance digests (`params`: templates,
+# config values, run specs, the analysis code each rule uses; workflow/rules/common.smk).
+# Snakemake's `code` trigger is left out: for a script rule it compares source lines found
+# through line maps, and an edit that only shifts the lines of an included .smk file reads as
+# changed code and would rerun every LAMMPS run of every finished study.
+rerun-triggers: [mtime, params, input, software-env]
