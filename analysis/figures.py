@@ -653,12 +653,15 @@ SYSTEM_MARKERS = ("o", "s", "^", "D", "v", "P")
 
 
 def _system_label(runs: pd.DataFrame) -> pd.Series:
-    """``<geometry>, <n_flow> disks`` per run (older tables without the columns: one system)."""
-    if not {"geometry", "n_flow"} <= set(runs):
-        return pd.Series("this study", index=runs.index)
-    geometry = runs["geometry"].map(GEOMETRY_NAMES)
-    disks = runs["n_flow"].astype(int).astype(str)
-    return geometry.fillna(runs["geometry"]) + ", " + disks + " disks"
+    """``<geometry>, <n_flow> disks`` per run; ``this study`` for rows without the columns
+    (tables of runs analysed before the system rows had them)."""
+    labels = pd.Series("this study", index=runs.index)
+    if {"geometry", "n_flow"} <= set(runs):
+        known = runs["geometry"].notna() & runs["n_flow"].notna()
+        geometry = runs.loc[known, "geometry"].map(lambda g: GEOMETRY_NAMES.get(g, g))
+        disks = runs.loc[known, "n_flow"].astype(int).astype(str)
+        labels[known] = geometry + ", " + disks + " disks"
+    return labels
 
 
 def _ratio_with_error(runs: pd.DataFrame, num: str, den: str | None):

@@ -72,5 +72,10 @@ def test_the_inertial_number_scaling_tells_the_studies_systems_apart(tmp_path):
     points = [bars.lines[0] for bars in fig.axes[0].containers]  # the data line of each errorbar
     drawn = sorted(y for line in points for y in line.get_ydata())
     assert drawn == [0.1, 0.1, 0.2, 0.2]  # U / P of each run, both studies
+    # rows of runs analysed before the columns existed are drawn as "this study"
+    old = figures.runs_of(pd.DataFrame(), tables.read_table(walls / "tables/sweep_runs.csv"))
+    old.loc[0, ["geometry", "n_flow"]] = [None, float("nan")]
+    fig = figures.inertial_number_scaling(pd.DataFrame(), old)
+    assert "ν=0.86, this study" in fig.axes[0].get_legend_handles_labels()[1]
     with pytest.raises(FileNotFoundError, match="no tables"):
         across.inertial_number_scaling([tmp_path / "missing"])
