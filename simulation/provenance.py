@@ -148,9 +148,7 @@ def _run_spec(run) -> dict:
 
     def strip(node):
         if isinstance(node, dict):
-            return {
-                k: strip(v) for k, v in node.items() if not (k == "geometry" and v is None)
-            }
+            return {k: strip(v) for k, v in node.items() if not (k == "geometry" and v is None)}
         return node
 
     return strip(dataclasses.asdict(run))

@@ -291,8 +291,7 @@ def plan(cfg: dict) -> Plan:
     r = cfg["ramp"]
     ramps = (
         tuple(
-            RampRun(r["nu_start"], r["nu_end"], r["v_wall"], s, own_geometry(cfg, r))
-            for s in seeds
+            RampRun(r["nu_start"], r["nu_end"], r["v_wall"], s, own_geometry(cfg, r)) for s in seeds
         )
         if r["enabled"]
         else ()
