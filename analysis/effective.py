@@ -157,14 +157,11 @@ def effective_temperatures(runs: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFr
         row["T_E_0_err"] = abs(row["T_E_0"]) * np.hypot(
             row["D_0_err"] / row["D_0"], row["mu_err"] / row["mu"]
         )
-        here = np.isclose(sweep["nu"], nu) & np.isclose(sweep["v_wall"], v) if len(sweep) else []
-        if len(sweep) and "geometry" in sweep and "geometry" in grp:
-            here = here & (sweep["geometry"] == grp["geometry"].iloc[0])  # the runs' geometry
-        at = sweep[here] if len(sweep) else sweep
+        point = _sweep_point(sweep, nu, v, grp["geometry"].iloc[0] if "geometry" in grp else None)
         for name in MODEL_TEMPERATURES:
-            found = len(at) > 0 and name in at
-            row[name] = float(at[name].iloc[0]) if found else np.nan
-            row[f"{name}_err"] = float(at[f"{name}_err"].iloc[0]) if found else np.nan
+            found = point is not None and name in point
+            row[name] = float(point[name]) if found else np.nan
+            row[f"{name}_err"] = float(point[f"{name}_err"]) if found else np.nan
         # linear response: the reference's T_E; a D raised by the field: its zero-field value
         T_E, T_E_err = {
             "ok": (row["T_E"], row["T_E_err"]),
@@ -177,6 +174,17 @@ def effective_temperatures(runs: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFr
         row["T_E_over_P"] = T_E / row["P"] if row["P"] else np.nan
         out.append(row)
     return pd.DataFrame(out)
+
+
+def _sweep_point(sweep: pd.DataFrame, nu: float, v_wall: float, geometry=None):
+    """The sweep table's row at ``nu`` and ``v_wall`` (and the runs' geometry, where both
+    tables have one), or None."""
+    if sweep.empty:
+        return None
+    here = np.isclose(sweep["nu"], nu) & np.isclose(sweep["v_wall"], v_wall)
+    if geometry is not None and "geometry" in sweep:
+        here &= sweep["geometry"] == geometry
+    return sweep[here].iloc[0] if here.any() else None
 
 
 def zero_field(f_1, D_1, err_1, f_2, D_2, err_2) -> tuple[float, float]:
