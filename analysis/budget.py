@@ -1,8 +1,8 @@
 """Energy budget of a frame: power of the walls, dissipation, mechanical energy.
 
 For the flow disks, with ``E = E_kin + E_el`` (kinetic energy, translation and
-rotation, in the lab frame, plus the normal springs' energy ``k_n x^2/2`` of
-every contact, wall contacts included),
+rotation, in the lab frame, plus the normal springs' energy of every contact, wall
+contacts included: ``k_n x^2/2``, or ``(2/5) K x^(5/2)`` with Hertz contacts),
 
 ``dE/dt = P_in - D``
 
@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import contact_law
 from .energies import kinetic_energy
 from .mechanics import ContactMechanics, force_on_flow
 from .readers import TYPE_FLOW, TYPE_TOP, AtomFrame
@@ -30,7 +31,7 @@ from .readers import TYPE_FLOW, TYPE_TOP, AtomFrame
 BUDGET_KEYS = ("P_in", "P_in_top", "D_rate", "D_rate_normal", "D_rate_friction", "E_total")
 
 
-def _budget(p_in, p_in_top, mech: ContactMechanics, e_kin, k_n: float) -> dict[str, float]:
+def _budget(p_in, p_in_top, mech: ContactMechanics, e_kin, law) -> dict[str, float]:
     """:data:`BUDGET_KEYS` from the power input, the contacts and the disks' kinetic energies."""
     d_normal = float(mech.power_normal.sum())
     d_friction = float(mech.power_friction.sum())
@@ -40,11 +41,11 @@ def _budget(p_in, p_in_top, mech: ContactMechanics, e_kin, k_n: float) -> dict[s
         "D_rate": d_normal + d_friction,
         "D_rate_normal": d_normal,
         "D_rate_friction": d_friction,
-        "E_total": float(e_kin.sum() + 0.5 * k_n * np.sum(mech.x * mech.x)),
+        "E_total": float(e_kin.sum() + contact_law.as_law(law).total_energy(mech.x, mech.pair)),
     }
 
 
-def frame_budget(atoms: AtomFrame, mech: ContactMechanics, k_n: float) -> dict[str, float]:
+def frame_budget(atoms: AtomFrame, mech: ContactMechanics, law) -> dict[str, float]:
     """Wall power, dissipation rate and mechanical energy of the flow in one frame.
 
     Parameters
@@ -52,8 +53,9 @@ def frame_budget(atoms: AtomFrame, mech: ContactMechanics, k_n: float) -> dict[s
     atoms : AtomFrame
     mech : ContactMechanics
         Of the same frame.
-    k_n : float
-        Normal spring constant [m_d/tau^2].
+    law : ContactLaw or float
+        The contact law (:mod:`analysis.contact_law`; a float is the ``k_n`` [m_d/tau^2] of
+        linear springs).
 
     Returns
     -------
@@ -70,13 +72,13 @@ def frame_budget(atoms: AtomFrame, mech: ContactMechanics, k_n: float) -> dict[s
         atoms.mass[flow], atoms.radius[flow], atoms.vx[flow], atoms.vy[flow], atoms.omegaz[flow]
     )
     p_in_top = float(power[atoms.type[wall_row] == TYPE_TOP].sum())
-    return _budget(float(power.sum()), p_in_top, mech, e_kin, k_n)
+    return _budget(float(power.sum()), p_in_top, mech, e_kin, law)
 
 
 def frame_budget_lees_edwards(
     atoms: AtomFrame,
     mech: ContactMechanics,
-    k_n: float,
+    law,
     gamma_dot: float,
     strain_rate_y: float = 0.0,
 ) -> dict[str, float]:
@@ -97,8 +99,9 @@ def frame_budget_lees_edwards(
     mech : ContactMechanics
         Of the same frame, with the Lees-Edwards images
         (:func:`analysis.mechanics.contact_mechanics` with ``images``).
-    k_n : float
-        Normal spring constant [m_d/tau^2].
+    law : ContactLaw or float
+        The contact law (:mod:`analysis.contact_law`; a float is the ``k_n`` [m_d/tau^2] of
+        linear springs).
     gamma_dot : float
         Shear rate of the deformation [1/tau].
     strain_rate_y : float
@@ -116,7 +119,7 @@ def frame_budget_lees_edwards(
     e_kin = kinetic_energy(m, atoms.radius[flow], c_x, c_y, atoms.omegaz[flow])
     w_xy = float(np.sum(m * c_x * c_y) + mech.force[:, 0] @ mech.d[:, 1])
     w_yy = float(np.sum(m * c_y * c_y) + mech.force[:, 1] @ mech.d[:, 1])
-    return _budget(-(gamma_dot * w_xy + strain_rate_y * w_yy), np.nan, mech, e_kin, k_n)
+    return _budget(-(gamma_dot * w_xy + strain_rate_y * w_yy), np.nan, mech, e_kin, law)
 
 
 def cell_dissipation(mech: ContactMechanics, atom_cell: np.ndarray, n_cells: int) -> np.ndarray:

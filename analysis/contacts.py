@@ -48,24 +48,34 @@ class ContactInstances:
         Row index (into the atom frame) of the flow disk the instance belongs to.
     x : ndarray of float64
         Compression of the collision [d_m].
+    pair : ndarray of float64 or None
+        The contact law's pair factor of the collision (``K`` for Hertz,
+        :mod:`analysis.contact_law`); None for linear springs or without a law.
     """
 
     owner: np.ndarray
     x: np.ndarray
+    pair: np.ndarray | None = None
 
 
-def contact_instances(atoms: AtomFrame, contacts: ContactFrame) -> ContactInstances:
+def contact_instances(atoms: AtomFrame, contacts: ContactFrame, law=None) -> ContactInstances:
     """Every (flow disk, collision) pair of a frame.
 
     A flow-flow contact gives two instances (one per disk, same ``x``), a
     flow-wall contact one (the flow disk's).  Wall-wall pairs, should any be
-    present, give none.
+    present, give none.  With a contact ``law`` (:mod:`analysis.contact_law`) the
+    instances carry its pair factor.
     """
     i, j = contact_atom_index(atoms, contacts)
     x = atoms.radius[i] + atoms.radius[j] - contacts.dist
     fi = atoms.type[i] == TYPE_FLOW
     fj = atoms.type[j] == TYPE_FLOW
-    return ContactInstances(owner=np.concatenate([i[fi], j[fj]]), x=np.concatenate([x[fi], x[fj]]))
+    pair = None if law is None else law.pair_factor(atoms.radius[i], atoms.radius[j])
+    return ContactInstances(
+        owner=np.concatenate([i[fi], j[fj]]),
+        x=np.concatenate([x[fi], x[fj]]),
+        pair=None if pair is None else np.concatenate([pair[fi], pair[fj]]),
+    )
 
 
 def contact_counts(atoms: AtomFrame, contacts: ContactFrame) -> np.ndarray:

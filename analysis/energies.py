@@ -17,7 +17,8 @@ Per-sample energies (one value per flow disk and frame):
     deviations from the cell-window mean as in ``T_k`` below
     (:func:`comoving_velocities`).
 ``e_el = (k_n/2) sum_c x_c^2``
-    Over the disk's collisions in that frame (:func:`sample_elastic_energy`).
+    Over the disk's collisions in that frame (:func:`sample_elastic_energy`); with Hertz
+    contacts ``(2/5) sum_c K_c x_c^(5/2)`` (:mod:`analysis.contact_law`).
 
 For cell ``l`` with ``N = sum_k n_l`` samples and ``N_c`` contact instances,
 :func:`cell_window_stats` gives:
@@ -42,6 +43,11 @@ For cell ``l`` with ``N = sum_k n_l`` samples and ``N_c`` contact instances,
 ``T_e`` (eq. 4)
     ``(k_n/2) n_c <(x - <x_l>)^2>``, computed from the deviations (two-pass,
     no cancellation), so ``T_e = E_e - E_e_mean`` holds to rounding only.
+Hertz contacts (``F = K x^(3/2)``, ``K`` per pair)
+    ``E_e_mean = (2/5) n_c <K> <x_l>^(5/2)``, the energy of every collision at the mean
+    compression, and ``T_e = E_e - E_e_mean``, which for small fluctuations is
+    ``(1/2) (3/2) <K> <x_l>^(1/2) n_c <(x - <x_l>)^2>``: eq. 4 with the contact's
+    stiffness at the mean load.  For linear springs both reduce to the lines above.
 ``T_g``
     ``T_k + T_e``.
 ``E_kin``
@@ -73,6 +79,8 @@ particle-weighted mean of the cells' ``dU2_comoving``.
 from __future__ import annotations
 
 import numpy as np
+
+from . import contact_law
 
 #: Output columns of :func:`cell_window_stats`, in table order.
 STAT_COLUMNS = (
@@ -110,12 +118,14 @@ def kinetic_energy(mass, radius, vx, vy, omegaz) -> np.ndarray:
 
 
 def elastic_energy(sum_x2, k_n: float) -> np.ndarray:
-    """Per-particle elastic energy ``(k_n/2) sum_c x_c^2`` [m_d (d_m/tau)^2] (eq. 2's summand)."""
+    """Per-particle elastic energy ``(k_n/2) sum_c x_c^2`` [m_d (d_m/tau)^2] of linear springs
+    (eq. 2's summand)."""
     return 0.5 * k_n * np.asarray(sum_x2, dtype=float)
 
 
-def sample_elastic_energy(inst_sample, inst_x, n_samples: int, k_n: float) -> np.ndarray:
-    """Elastic energy ``e_el = (k_n/2) sum_c x_c^2`` of every sample [m_d (d_m/tau)^2].
+def sample_elastic_energy(inst_sample, inst_x, n_samples: int, law, inst_pair=None) -> np.ndarray:
+    """Elastic energy ``e_el`` of every sample: the energies of its collisions
+    (``(k_n/2) sum_c x_c^2`` for linear springs) [m_d (d_m/tau)^2].
 
     Parameters
     ----------
@@ -125,18 +135,21 @@ def sample_elastic_energy(inst_sample, inst_x, n_samples: int, k_n: float) -> np
         Compression of each instance [d_m].
     n_samples : int
         Number of samples; samples without contacts get 0.
-    k_n : float
-        Normal spring constant [m_d/tau^2].
+    law : ContactLaw or float
+        The contact law (:mod:`analysis.contact_law`); a float is the ``k_n`` [m_d/tau^2]
+        of linear springs.
+    inst_pair : ndarray, shape (n_instances,), optional
+        The law's pair factor of each instance (``K`` for Hertz); None for linear springs.
 
     Returns
     -------
     ndarray, shape (n_samples,)
     """
-    inst_x = np.asarray(inst_x, dtype=float)
-    sum_x2 = np.bincount(
-        np.asarray(inst_sample, dtype=np.int64), weights=inst_x * inst_x, minlength=n_samples
-    )
-    return elastic_energy(sum_x2, k_n)
+    law = contact_law.as_law(law)
+    return law.energy_sums(
+        np.asarray(inst_sample, dtype=np.int64), np.asarray(inst_x, dtype=float), inst_pair,
+        n_samples,
+    )  # fmt: skip
 
 
 def _weighted_mean(cell, n_cells, weight, value):
@@ -241,7 +254,8 @@ def cell_window_stats(
     *,
     n_frames: int,
     n_cells: int,
-    k_n: float,
+    law,
+    inst_pair=None,
     beta: float = BETA_DISK,
 ) -> dict[str, np.ndarray]:
     """Energies and temperatures of every cell in one time window.
@@ -265,8 +279,11 @@ def cell_window_stats(
         ``N_t``, frames in the window (``n_particles = N / N_t``).
     n_cells : int
         Number of cells.
-    k_n : float
-        Normal spring constant [m_d/tau^2].
+    law : ContactLaw or float
+        The contact law (:mod:`analysis.contact_law`); a float is the ``k_n`` [m_d/tau^2]
+        of linear springs.
+    inst_pair : ndarray, shape (n_instances,), optional
+        The law's pair factor of each instance (``K`` for Hertz); None for linear springs.
     beta : float
         Rotational weight in ``T_k``; 1/2 for uniform disks.  The energies
         ``e_kin`` and ``e_kin'`` always use the disk inertia ``m r^2/2``.
@@ -280,6 +297,7 @@ def cell_window_stats(
         ``dU2*`` [m_d^2 (d_m/tau)^4].  Empty cells are NaN; cells without
         contacts have ``x_mean`` NaN and zero elastic terms.
     """
+    law = contact_law.as_law(law)
     cell = np.asarray(cell, dtype=np.int64)
     mass = np.asarray(mass, dtype=float)
     inst_sample = np.asarray(inst_sample, dtype=np.int64)
@@ -293,7 +311,7 @@ def cell_window_stats(
     )
     e_kin = kinetic_energy(mass, radius, vx, vy, omegaz)
     e_kin_c = kinetic_energy(mass, radius, u, v, w)
-    e_el = sample_elastic_energy(inst_sample, inst_x, n_s, k_n)
+    e_el = sample_elastic_energy(inst_sample, inst_x, n_s, law, inst_pair)
     inst_cell = cell[inst_sample]
     n_inst = np.bincount(inst_cell, minlength=n_cells).astype(float)
     ones = np.ones(n_s)
@@ -308,22 +326,34 @@ def cell_window_stats(
 
     with np.errstate(invalid="ignore", divide="ignore"):
         x_mean = np.bincount(inst_cell, weights=inst_x, minlength=n_cells) / n_inst
-        t_e = _weighted_deviation_sq(inst_cell, n_cells, np.ones(len(inst_x)), inst_x)
         out = {
             "n_particles": N / n_frames,
             "n_c": n_inst * inv_N,
             "x_mean": x_mean,
             "T_k": 0.5 * kin2 * inv_N,
             "E_e": cell_mean(e_el),
-            "T_e": 0.5 * k_n * t_e * inv_N,
             "E_kin": cell_mean(e_kin),
             "E_kin_comoving": cell_mean(e_kin_c),
             "dU2_lab": cell_var(e_kin + e_el),
             "dU2_comoving": cell_var(e_kin_c + e_el),
         }
     # no contacts -> no elastic energy (0, not NaN); empty cell -> NaN like the rest
-    e_mean = np.where(n_inst > 0, 0.5 * k_n * out["n_c"] * np.nan_to_num(x_mean) ** 2, 0.0)
-    out["E_e_mean"] = np.where(N > 0, e_mean, np.nan)
+    if law.name == "hooke":
+        k_n = law.k_n
+        with np.errstate(invalid="ignore", divide="ignore"):
+            t_e = _weighted_deviation_sq(inst_cell, n_cells, np.ones(len(inst_x)), inst_x)
+            out["T_e"] = 0.5 * k_n * t_e * inv_N
+        e_mean = np.where(n_inst > 0, 0.5 * k_n * out["n_c"] * np.nan_to_num(x_mean) ** 2, 0.0)
+        out["E_e_mean"] = np.where(N > 0, e_mean, np.nan)
+    else:
+        # the energy of every collision at its cell's mean compression, with the cell's mean
+        # pair factor; T_e is what the spread of the compressions adds to it
+        with np.errstate(invalid="ignore", divide="ignore"):
+            pair_mean = np.bincount(inst_cell, weights=inst_pair, minlength=n_cells) / n_inst
+        per_collision = law.energy(np.nan_to_num(x_mean), np.nan_to_num(pair_mean))
+        e_mean = np.where(n_inst > 0, out["n_c"] * per_collision, 0.0)
+        out["E_e_mean"] = np.where(N > 0, e_mean, np.nan)
+        out["T_e"] = out["E_e"] - out["E_e_mean"]
     out["T_g"] = out["T_k"] + out["T_e"]
     out["U"] = out["E_kin"] + out["E_e_mean"]
     out["U_lab"] = out["E_kin"] + out["E_e"]
@@ -344,7 +374,8 @@ def system_window_stats(
     *,
     n_frames: int,
     n_cells: int,
-    k_n: float,
+    law,
+    inst_pair=None,
 ) -> dict[str, float]:
     """Whole-system energy and its fluctuation over the frames of one window.
 
@@ -369,8 +400,8 @@ def system_window_stats(
         ``N_t``, frames in the window; a frame without samples counts with ``E = 0``.
     n_cells : int
         Number of cells.
-    k_n : float
-        Normal spring constant [m_d/tau^2].
+    law, inst_pair
+        As in :func:`cell_window_stats`.
 
     Returns
     -------
@@ -396,7 +427,7 @@ def system_window_stats(
         return {"U_system": float("nan"), "dU2_system": float("nan")}
     energy = comoving_kinetic_energy(
         cell, mass, radius, vx, vy, omegaz, n_cells=n_cells
-    ) + sample_elastic_energy(inst_sample, inst_x, n_s, k_n)
+    ) + sample_elastic_energy(inst_sample, inst_x, n_s, law, inst_pair)
     total = np.bincount(frame, weights=energy, minlength=n_frames)  # E(t)
     n_mean = n_s / n_frames
     dev = total - total.mean()

@@ -73,3 +73,31 @@ def elastic_kinetic_ratio_linear(P, k_n, m, v, d: float = 1.0, C: float = 1.0):
     P, v = np.asarray(P, dtype=float), np.asarray(v, dtype=float)
     out = C * (P * d) ** 2 / (k_n * m * v * v)
     return out if out.ndim else float(out)
+
+
+def elastic_kinetic_ratio_of_run(P, rho, v, meta, d: float = 1.0):
+    """``R_E`` of a run with its own contact law, for the steady runs' tables.
+
+    Hertz contacts: the paper's :func:`elastic_kinetic_ratio` with the run's Young's modulus,
+    in 2D with ``P/(E_y d)`` for the strain ``(P/E_y)`` (a 2D pressure is a force per length);
+    linear springs: :func:`elastic_kinetic_ratio_linear`.  ``C = 1`` in both.
+
+    Parameters
+    ----------
+    P : array_like
+        Pressure [m_d/tau^2 in 2D].
+    rho : array_like
+        Areal density of the grains [m_d/d_m^2].
+    v : float
+        Typical speed [d_m/tau] (the wall speed).
+    meta : analysis.runmeta.RunMeta
+        The run (its contact law; ``youngs_modulus`` for Hertz).
+    d : float
+        Disk diameter [d_m].
+    """
+    if meta.contact.name == "hertz":
+        return elastic_kinetic_ratio(
+            np.asarray(P, dtype=float) / d, float(meta.raw["youngs_modulus"]), rho, v
+        )
+    mass = rho * (np.pi / 4.0 * d * d)  # a disk of diameter d
+    return elastic_kinetic_ratio_linear(P, meta.contact.k_n, mass, v, d)

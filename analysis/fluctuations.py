@@ -72,7 +72,7 @@ class FluctuationHistograms:
     transient = False
 
     def __init__(self, layout: RunLayout, n_blocks: int = N_BLOCKS):
-        self.k_n = layout.meta.k_n
+        self.law = layout.meta.contact
         self.first = layout.n_transient
         self.n_analysed = len(layout.analysed)
         self.n_blocks = max(1, min(n_blocks, self.n_analysed))
@@ -95,7 +95,7 @@ class FluctuationHistograms:
 
     def observe(self, window: Window) -> None:
         block = (window.index - self.first) * self.n_blocks // self.n_analysed
-        e = window_energies(window, self.k_n)
+        e = window_energies(window, self.law)
         values = {"u": e["u"], "v": e["v"], "f_n": window_forces(window)}
         values |= {"e_kin": e["e_kin"], "e_el": e["e_el"]}
         for name in SUMMED:

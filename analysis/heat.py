@@ -8,7 +8,7 @@ primes the deviations from the cell-window mean flow as in ``T_k``
     Kinetic energy carried by the disks' fluctuating motion; ``e'`` is the
     co-moving kinetic energy, rotation included.
 ``q_y_pot = (1/A) sum_i e_pot,i v'_iy``
-    Spring energy carried along: each flow-flow contact's ``k_n x^2/2`` is
+    Spring energy carried along: each flow-flow contact's energy (``k_n x^2/2``) is
     shared equally by its disks, a wall contact's belongs to its flow disk.
 ``q_y_coll = (1/A) sum_c [F_c . (u'_i + u'_j)/2] d_c,y l_c``
     Work passed from disk to disk through the contacts: ``F_c`` the full
@@ -31,6 +31,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from . import contact_law
 from .energies import cell_mean_flow, kinetic_energy
 from .readers import TYPE_FLOW
 
@@ -54,7 +55,9 @@ def mean_flow_at(s, n_y: int, strip_mean) -> np.ndarray:
     return np.interp(s, centres, strip_mean)
 
 
-def contact_point_fluctuations(frame, n_y: int, Vx, Vy, Omega) -> tuple[np.ndarray, np.ndarray]:
+def contact_point_fluctuations(
+    frame, n_y: int, Vx, Vy, Omega, law=None
+) -> tuple[np.ndarray, np.ndarray]:
     """Fluctuating velocities of both contact points of every contact of a frame.
 
     The mean flow is the strip profile interpolated to each disk's centre
@@ -69,6 +72,9 @@ def contact_point_fluctuations(frame, n_y: int, Vx, Vy, Omega) -> tuple[np.ndarr
         Number of strips.
     Vx, Vy, Omega : ndarray, shape (n_y,)
         The window's mean flow per strip.
+    law : ContactLaw, optional
+        The run's contact law, for the lever arm ``a`` of its pair style
+        (:meth:`analysis.contact_law.ContactLaw.lever`); None: the radius (gran/hooke).
 
     Returns
     -------
@@ -93,13 +99,14 @@ def contact_point_fluctuations(frame, n_y: int, Vx, Vy, Omega) -> tuple[np.ndarr
             )
         )
         spin = atoms.omegaz[rows] - mean_flow_at(s_end, n_y, Omega)
-        spin = np.where(flow, spin, 0.0) * atoms.radius[rows]
+        arm = atoms.radius[rows] if law is None else law.lever(atoms.radius[rows], mech.x)
+        spin = np.where(flow, spin, 0.0) * arm
         return v + sign * spin[:, None] * z_cross_n
 
     return end(mech.i, s_i, mech.flow_i, -1.0), end(mech.j, s_j, mech.flow_j, 1.0)
 
 
-def window_fluxes(window, k_n: float) -> dict[str, np.ndarray]:
+def window_fluxes(window, law) -> dict[str, np.ndarray]:
     """:data:`FLUX_COLUMNS` of every cell, time-averaged over a window's frames.
 
     Parameters
@@ -107,14 +114,16 @@ def window_fluxes(window, k_n: float) -> dict[str, np.ndarray]:
     window : analysis.stream.Window
         The window: its frames, flat samples, cell grid and co-moving velocities (shared
         with the other observables of the window).
-    k_n : float
-        Normal spring constant [m_d/tau^2].
+    law : ContactLaw or float
+        The contact law (:mod:`analysis.contact_law`; a float is the ``k_n`` [m_d/tau^2] of
+        linear springs).
 
     Returns
     -------
     dict of ndarray, shape (n_cells,)
         Fluxes [m_d/tau^3 = energy per time per length].
     """
+    law = contact_law.as_law(law)
     buf, cat, grid = window.frames, window.samples, window.layout.grid
     cell, n_cells = cat["cell"], grid.n_cells
     args = (cell, cat["mass"], cat["radius"], cat["vx"], cat["vy"], cat["omegaz"])
@@ -132,7 +141,7 @@ def window_fluxes(window, k_n: float) -> dict[str, np.ndarray]:
     for f in buf:
         mech = f.mech
         n_flow = len(f.cell)
-        share = np.where(mech.flow_i & mech.flow_j, 0.5, 1.0) * 0.5 * k_n * mech.x**2
+        share = np.where(mech.flow_i & mech.flow_j, 0.5, 1.0) * law.energy(mech.x, mech.pair)
         n_atoms = f.atoms.n_atoms
         e_pot = np.bincount(mech.i, weights=share * mech.flow_i, minlength=n_atoms)
         e_pot += np.bincount(mech.j, weights=share * mech.flow_j, minlength=n_atoms)
@@ -140,7 +149,7 @@ def window_fluxes(window, k_n: float) -> dict[str, np.ndarray]:
         vy_f = vy_prime[offset : offset + n_flow]
         q_pot += np.bincount(f.cell, weights=e_pot[flow] * vy_f, minlength=n_cells) / f.cell_area
         offset += n_flow
-        u_i, u_j = contact_point_fluctuations(f, grid.n_y, *strip_flow)
+        u_i, u_j = contact_point_fluctuations(f, grid.n_y, *strip_flow, law=law)
         transfer = 0.5 * np.einsum("ij,ij->i", mech.force, u_i + u_j) * mech.d[:, 1]
         contact, pcell, frac = f.pieces
         q_coll += np.bincount(pcell, weights=transfer[contact] * frac, minlength=n_cells) / (

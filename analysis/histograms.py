@@ -152,14 +152,17 @@ class StreamingHistogram:
         )
 
 
-def window_energies(window: Window, k_n: float) -> dict[str, np.ndarray]:
-    """Per-sample ``e_kin``, ``e_el``, ``u'``, ``v'`` of one window."""
+def window_energies(window: Window, law) -> dict[str, np.ndarray]:
+    """Per-sample ``e_kin``, ``e_el``, ``u'``, ``v'`` of one window (``law`` the run's contact
+    law, :mod:`analysis.contact_law`)."""
     cat = window.samples
     m, r = cat["mass"], cat["radius"]
     du, dv, dw = window.comoving
     return {
         "e_kin": energies.kinetic_energy(m, r, du, dv, dw),
-        "e_el": energies.sample_elastic_energy(cat["inst_sample"], cat["inst_x"], len(m), k_n),
+        "e_el": energies.sample_elastic_energy(
+            cat["inst_sample"], cat["inst_x"], len(m), law, cat["inst_pair"]
+        ),
         "u": du,
         "v": dv,
     }
@@ -203,14 +206,14 @@ class EnergyHistograms:
         el_edges=None,
         decades: tuple[float, float] = DECADES,
     ):
-        self.k_n = layout.meta.k_n
+        self.law = layout.meta.contact
         self.n_bins, self.log, self.decades = n_bins, log, decades
         self.edges = {"e_kin": kin_edges, "e_el": el_edges}
         self.hists: dict[str, StreamingHistogram] = {}
         self.vel = {"u": Moments(), "v": Moments()}
 
     def observe(self, window: Window) -> None:
-        e = window_energies(window, self.k_n)
+        e = window_energies(window, self.law)
         if not self.hists:
             for name, edges in self.edges.items():
                 if edges is None:

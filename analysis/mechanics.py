@@ -11,18 +11,20 @@ For a contact between atoms ``i`` (the dump's ``id1``) and ``j`` (``id2``):
 ``F``
     The full contact force on ``i`` due to ``j``, ``(fnx + ftx, fny + fty)``
     [m_d d_m / tau^2]; the force on ``j`` is ``-F``.  Its normal part is
-    ``fn n`` with ``fn = k_n x - gamma_n m_eff v_n`` (gran/hooke), its
-    tangential part ``F_t = (ftx, fty)``.
+    ``fn n`` with ``fn = F_el(x) - eta_n v_n`` (``F_el = k_n x`` for gran/hooke, ``K x^(3/2)``
+    for Hertz, :mod:`analysis.contact_law`), its tangential part ``F_t = (ftx, fty)``.
 ``v_n = (v_i - v_j) . n``
     Normal relative velocity [d_m/tau], positive when the disks separate.
 ``du``
     Velocity of ``i``'s contact point relative to ``j``'s, rotation included
-    [d_m/tau]: ``v_i - v_j - (a_i w_i + a_j w_j) (z x n)`` with ``a`` the
-    radii (the lever arm gran/hooke uses) and ``w`` the spins about z.
+    [d_m/tau]: ``v_i - v_j - (a_i w_i + a_j w_j) (z x n)`` with ``a`` the lever arms at
+    which LAMMPS applies the tangential force (the radii for gran/hooke, ``r - x/2`` for
+    pair granular, :meth:`analysis.contact_law.ContactLaw.lever`) and ``w`` the spins
+    about z.
 
 Power (rates of energy per contact, [m_d d_m^2 / tau^3]):
 
-``power_normal = (k_n x - fn) v_n = gamma_n m_eff v_n^2``
+``power_normal = (F_el(x) - fn) v_n = eta_n v_n^2``
     Dissipated by the normal dashpot (>= 0).
 ``power_friction = -F_t . du``
     Taken out of the motion by the tangential force: friction and tangential
@@ -30,7 +32,8 @@ Power (rates of energy per contact, [m_d d_m^2 / tau^3]):
     (bounded, so its mean vanishes in a steady state; the dump does not hold
     the spring's stretch, so it cannot be separated).
 
-``F . du = -d(k_n x^2/2)/dt - power_normal - power_friction`` for each contact
+``F . du = -d(e_el)/dt - power_normal - power_friction`` for each contact (``e_el`` the
+normal spring's energy, ``k_n x^2/2`` or ``(2/5) K x^(5/2)``)
 (``F . du`` is the work rate of the pair's forces on the two disks' motion, and
 ``v_n = -dx/dt``).
 """
@@ -41,6 +44,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import contact_law
 from .readers import TYPE_FLOW, AtomFrame, ContactFrame, contact_atom_index
 
 
@@ -69,6 +73,9 @@ class ContactMechanics:
     power_normal, power_friction : ndarray
         Dissipation by the normal dashpot, and the tangential force's power
         taken out of the motion (see the module notes) [m_d d_m^2/tau^3].
+    pair : ndarray or None
+        The contact law's pair factor of each contact (``K`` for Hertz; None for linear
+        springs, :mod:`analysis.contact_law`).
     """
 
     i: np.ndarray
@@ -83,6 +90,7 @@ class ContactMechanics:
     du: np.ndarray
     power_normal: np.ndarray
     power_friction: np.ndarray
+    pair: np.ndarray | None = None
 
     @property
     def n_contacts(self) -> int:
@@ -178,7 +186,7 @@ def forces_images(
 def contact_mechanics(
     atoms: AtomFrame,
     contacts: ContactFrame,
-    k_n: float,
+    law,
     images: LeesEdwardsImages | None = None,
 ) -> ContactMechanics:
     """Branch, force, relative velocity and power of every contact of a frame.
@@ -188,8 +196,9 @@ def contact_mechanics(
     atoms, contacts : AtomFrame, ContactFrame
         The same timestep; the contact frame must carry the force vectors
         (``fnx fny ftx fty``).
-    k_n : float
-        Normal spring constant [m_d/tau^2] (the run's ``meta['k_n']``).
+    law : ContactLaw or float
+        The run's contact law (:mod:`analysis.contact_law`; a float is the ``k_n``
+        [m_d/tau^2] of linear springs).
     images : LeesEdwardsImages, optional
         Lees-Edwards geometry: branches and relative velocities go to the nearest image in
         y (:func:`forces_images`).  None (walls): y is not periodic.
@@ -198,6 +207,7 @@ def contact_mechanics(
     -------
     ContactMechanics
     """
+    law = contact_law.as_law(law)
     i, j = contact_atom_index(atoms, contacts)
     dx, dy = atoms.x[i] - atoms.x[j], atoms.y[i] - atoms.y[j]
     dvx, dvy = atoms.vx[i] - atoms.vx[j], atoms.vy[i] - atoms.vy[j]
@@ -208,10 +218,14 @@ def contact_mechanics(
     n = d / dist[:, None]
     z_cross_n = np.column_stack((-n[:, 1], n[:, 0]))
     dv = np.column_stack((dvx, dvy))
-    lever = atoms.radius[i] * atoms.omegaz[i] + atoms.radius[j] * atoms.omegaz[j]
-    du = dv - lever[:, None] * z_cross_n
     v_n = np.einsum("ij,ij->i", dv, n)
     x = atoms.radius[i] + atoms.radius[j] - dist
+    pair = law.pair_factor(atoms.radius[i], atoms.radius[j])
+    lever = (
+        law.lever(atoms.radius[i], x) * atoms.omegaz[i]
+        + law.lever(atoms.radius[j], x) * atoms.omegaz[j]
+    )
+    du = dv - lever[:, None] * z_cross_n
     force_t = np.column_stack((contacts.ftx, contacts.fty))
     force = np.column_stack((contacts.fnx, contacts.fny)) + force_t
     return ContactMechanics(
@@ -225,8 +239,9 @@ def contact_mechanics(
         x=x,
         v_n=v_n,
         du=du,
-        power_normal=(k_n * x - contacts.fn) * v_n,
+        power_normal=(law.force(x, pair) - contacts.fn) * v_n,
         power_friction=-np.einsum("ij,ij->i", force_t, du),
+        pair=pair,
     )
 
 

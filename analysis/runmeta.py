@@ -18,7 +18,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Mapping
 
-from . import cells, rundir
+from . import cells, contact_law, rundir
 from .settings import AnalysisSettings, resolve
 
 #: Protocols of a shear run (``meta["protocol"]``); a packing (``prepare``) has no dumps to
@@ -45,8 +45,9 @@ class RunMeta:
         Seed of the packing.
     n_flow : int
         Number of flow disks.
-    k_n : float
-        Normal spring constant [m_d/tau^2].
+    contact : ContactLaw
+        The elastic part of the contact law (``contact_law``: linear springs with ``k_n``
+        [m_d/tau^2], or Hertz with ``E_eff``; :mod:`analysis.contact_law`).
     dt : float
         Time step [tau].
     L_x : float
@@ -59,7 +60,8 @@ class RunMeta:
     v_wall, vy_wall : float
         Top-wall (Lees-Edwards: image) velocity along x and y [d_m/tau].
     v_star : float
-        ``v_wall / (d_m sqrt(k_n/m_d))``; NaN if the run does not record it.
+        ``v_wall`` over the law's speed unit (``d_m sqrt(k_n/m_d)`` for linear springs);
+        NaN if the run does not record it.
     sample_every : int
         Steps between frames of the dumps.
     n_frames : int
@@ -86,7 +88,7 @@ class RunMeta:
     nu: float
     seed: int
     n_flow: int
-    k_n: float
+    contact: contact_law.ContactLaw
     dt: float
     L_x: float
     H: float
@@ -138,7 +140,7 @@ class RunMeta:
                 nu=float(meta["nu"]),
                 seed=int(meta["seed"]),
                 n_flow=int(meta["n_flow"]),
-                k_n=float(meta["k_n"]),
+                contact=contact_law.from_meta(meta),
                 dt=float(meta["dt"]),
                 L_x=float(meta["L_x"]),
                 H=float(meta["H"]),

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import contacts, energies, readers, rundir
+from . import contact_law, contacts, energies, readers, rundir
 from .runmeta import RunLayout, RunMeta
 from .stream import Window, run_pass
 
@@ -83,9 +83,10 @@ def check_quantity(quantity: str) -> None:
 
 
 def elastic_energy_per_disk(
-    atoms: readers.AtomFrame, contact_frame: readers.ContactFrame, k_n: float
+    atoms: readers.AtomFrame, contact_frame: readers.ContactFrame, law
 ) -> np.ndarray:
-    """``e_el = (k_n/2) sum_c x_c^2`` of every flow disk over its contacts [m_d (d_m/tau)^2].
+    """``e_el`` of every flow disk, the energies of its contacts (``(k_n/2) sum_c x_c^2`` for
+    linear springs; ``law`` as in :mod:`analysis.contact_law`) [m_d (d_m/tau)^2].
 
     A flow-flow contact counts for both disks, a flow-wall contact for the flow
     disk (:func:`analysis.contacts.contact_instances`).
@@ -95,8 +96,9 @@ def elastic_energy_per_disk(
     ndarray, shape (n_atoms,)
         Indexed like ``atoms``; 0 for flow disks without contacts, NaN for walls.
     """
-    inst = contacts.contact_instances(atoms, contact_frame)
-    e = energies.sample_elastic_energy(inst.owner, inst.x, atoms.n_atoms, k_n)
+    law = contact_law.as_law(law)
+    inst = contacts.contact_instances(atoms, contact_frame, law)
+    e = energies.sample_elastic_energy(inst.owner, inst.x, atoms.n_atoms, law, inst.pair)
     return np.where(atoms.type == readers.TYPE_FLOW, e, np.nan)
 
 
@@ -140,7 +142,7 @@ def window_snapshots(window: Window, quantity: str = DEFAULT_QUANTITY) -> list[S
         values = kinetic_fluctuation_per_disk(window)
     else:
         values = [
-            elastic_energy_per_disk(f.atoms, f.contact_frame, meta.k_n) for f in window.frames
+            elastic_energy_per_disk(f.atoms, f.contact_frame, meta.contact) for f in window.frames
         ]
     return [
         SnapshotFrame(

@@ -68,6 +68,8 @@ class FrameSamples:
         Flow-disk index (into the arrays above) of each collision instance.
     inst_x : ndarray
         Compression of each instance [d_m].
+    inst_pair : ndarray or None
+        The contact law's pair factor of each instance (None for linear springs).
     cell_area : float
         Area of every cell in this frame [d_m^2].
     atoms : AtomFrame
@@ -105,9 +107,10 @@ class FrameSamples:
         self.vx = atoms.vx[flow]
         self.vy = atoms.vy[flow]
         self.omegaz = atoms.omegaz[flow]
-        inst = contacts.contact_instances(atoms, contact_frame)
+        inst = contacts.contact_instances(atoms, contact_frame, meta.contact)
         self.inst_owner = flow_index[inst.owner]
         self.inst_x = inst.x
+        self.inst_pair = inst.pair
         self.cell_area = meta.L_x * H / grid.n_cells
 
     @cached_property
@@ -149,16 +152,16 @@ def frame_mechanics(
     the periodic boundary, no wall loads (NaN) and the power of the deformation
     (:func:`analysis.budget.frame_budget_lees_edwards`).
     """
-    k_n = meta.k_n
+    law = meta.contact
     if not meta.is_lees_edwards:
-        mech = mechanics.contact_mechanics(af, cf, k_n)
+        mech = mechanics.contact_mechanics(af, cf, law)
         pieces = stress_.branch_pieces(mech, s, af.x, grid)
-        return mech, pieces, stress_.wall_loads(af, mech) | budget.frame_budget(af, mech, k_n)
+        return mech, pieces, stress_.wall_loads(af, mech) | budget.frame_budget(af, mech, law)
     images = mechanics.forces_images(af, cf, meta.v_wall, meta.vy_wall, meta.dt)
-    mech = mechanics.contact_mechanics(af, cf, k_n, images)
+    mech = mechanics.contact_mechanics(af, cf, law, images)
     pieces = stress_.branch_pieces(mech, s, af.x, grid, lees_edwards=(af.L_y, images.tilt))
     frame_values = stress_.no_wall_loads() | budget.frame_budget_lees_edwards(
-        af, mech, k_n, meta.v_wall / af.L_y, meta.vy_wall / af.L_y
+        af, mech, law, meta.v_wall / af.L_y, meta.vy_wall / af.L_y
     )
     return mech, pieces, frame_values
 
@@ -191,13 +194,16 @@ SAMPLE_ARRAYS = ("cell", "mass", "radius", "vx", "vy", "omegaz")
 
 def window_samples(buf: Sequence[FrameSamples]) -> dict[str, np.ndarray]:
     """One window's frames as flat arrays: :data:`SAMPLE_ARRAYS`, ``frame`` (index in the
-    window of each sample), ``inst_sample`` (sample of each contact instance), ``inst_x``."""
+    window of each sample), ``inst_sample`` (sample of each contact instance), ``inst_x``
+    and ``inst_pair`` (None for linear springs)."""
     sizes = [len(f.cell) for f in buf]
     offsets = np.cumsum([0] + sizes[:-1])
     out = {name: np.concatenate([getattr(f, name) for f in buf]) for name in SAMPLE_ARRAYS}
     out["frame"] = np.repeat(np.arange(len(buf)), sizes)
     out["inst_sample"] = np.concatenate([f.inst_owner + o for f, o in zip(buf, offsets)])
     out["inst_x"] = np.concatenate([f.inst_x for f in buf])
+    pairs = [f.inst_pair for f in buf]
+    out["inst_pair"] = None if any(p is None for p in pairs) else np.concatenate(pairs)
     return out
 
 

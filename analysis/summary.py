@@ -170,11 +170,8 @@ def system_summary(
     )
     if "P" in ts:
         ts = ts.assign(
-            R_E=estimates.elastic_kinetic_ratio_linear(
-                ts["P"],
-                meta.k_n,
-                ts["rho_grain"] * MEAN_DISK_AREA,
-                meta.v_wall,
+            R_E=estimates.elastic_kinetic_ratio_of_run(
+                ts["P"], ts["rho_grain"], meta.v_wall, meta, D_MEAN
             )
         )
     mech = [*WINDOW_MECHANICS, *AREA_QUANTITIES, *DERIVED_QUANTITIES]
@@ -190,9 +187,9 @@ def system_summary(
     return pd.DataFrame([row])
 
 
-#: Area of the mean disk (diameter d_m = 1) [d_m^2]: with the grain density it gives the
-#: mean disk's mass, the ``m`` of R_E.
-MEAN_DISK_AREA = np.pi / 4.0
+#: Diameter of the mean disk, the length unit [d_m]: with the grain density it gives the mean
+#: disk's mass, the ``m`` of R_E.
+D_MEAN = 1.0
 
 
 def energy_closure(ts: pd.DataFrame) -> dict[str, float]:

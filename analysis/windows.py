@@ -104,15 +104,16 @@ def window_mechanics(window: Window, v_wall: float) -> dict:
     return per_cell | whole
 
 
-def window_rows(window: Window, k_n: float, beta: float, v_wall: float) -> dict:
+def window_rows(window: Window, law, beta: float, v_wall: float) -> dict:
     """Cell rows of one window (columns of :func:`analysis.runpass.analyze_run`'s cells table)."""
     buf, cat, grid = window.frames, window.samples, window.layout.grid
     args = [cat[name] for name in (*stream.SAMPLE_ARRAYS, "inst_sample", "inst_x")]
+    laws = {"law": law, "inst_pair": cat["inst_pair"]}
     stats = energies.cell_window_stats(
-        *args, n_frames=len(buf), n_cells=grid.n_cells, k_n=k_n, beta=beta
+        *args, n_frames=len(buf), n_cells=grid.n_cells, beta=beta, **laws
     )
     whole = energies.system_window_stats(
-        cat["frame"], *args, n_frames=len(buf), n_cells=grid.n_cells, k_n=k_n
+        cat["frame"], *args, n_frames=len(buf), n_cells=grid.n_cells, **laws
     )
     H = window.H
     strip, x_bin = grid.strip_and_bin(np.arange(grid.n_cells))
@@ -133,7 +134,7 @@ def window_rows(window: Window, k_n: float, beta: float, v_wall: float) -> dict:
         "y_hi": y_hi[strip],
         **stats,
         **window_mechanics(window, v_wall),
-        **heat.window_fluxes(window, k_n),
+        **heat.window_fluxes(window, law),
         **whole,
     }
 
@@ -158,7 +159,7 @@ class CellTable:
 
     def observe(self, window: Window) -> None:
         meta = self.layout.meta
-        rows = window_rows(window, meta.k_n, self.layout.settings.beta, meta.v_wall)
+        rows = window_rows(window, meta.contact, self.layout.settings.beta, meta.v_wall)
         self._rows.append(pd.DataFrame(rows))
 
     def result(self) -> pd.DataFrame:

@@ -308,7 +308,7 @@ def dump_heavy_run(work: Path, n_flow: int, wall_length: float, frames: int) -> 
     """A run with many frames (one per contact time) for the analysis throughput."""
     cfg = bench_cfg(n_flow, wall_length, frames=frames)
     cfg["output"]["min_sample_tc"] = 1.0
-    contact = params.ContactModel.from_config(cfg["contact"])
+    contact = config.contact_model(cfg)
     every = -(-contact.t_c // contact.dt)
     pack = work / f"pack_{n_flow}"
     if not (pack / rundir.META).exists():
@@ -384,7 +384,7 @@ def paper_packing(work: Path, packing: str | None) -> tuple[dict, Path]:
 
 def paper_sampling(cfg: dict, packing: Path, max_time: float) -> dict:
     """``cfg`` with the frames that give a ``max_time`` run the paper's steady-run sampling."""
-    contact = params.ContactModel.from_config(cfg["contact"])
+    contact = config.contact_model(cfg)
     st, out = cfg["steady"], cfg["output"]
     steady = params.run_length(
         contact,

@@ -34,7 +34,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from analysis import rundir
-from simulation import params, runs
+from simulation import config, runs
 from simulation.config import REPO_ROOT
 from simulation.lammps_runner import resolve_executable
 from simulation.progress import LOOP_RE
@@ -161,7 +161,7 @@ def write_bare(
     work: Path, cfg: dict, packing: Path, n_steps: int, before: str = "", after: str = ""
 ) -> Path:
     """The bare input on ``packing`` (a prepared run directory) in ``work``; its path."""
-    contact = params.ContactModel.from_config(cfg["contact"])
+    contact = config.contact_model(cfg)
     work.mkdir(parents=True, exist_ok=True)
     path = work / "in.bare.lmp"
     path.write_text(

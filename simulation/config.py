@@ -183,10 +183,28 @@ def _wall_speeds(cfg: dict) -> list[tuple[str, float]]:
     return speeds
 
 
+def impact_speed(cfg: dict) -> float:
+    """Largest relative impact speed of two disks in the study [d_m/tau].
+
+    The fastest wall (a flow disk hit by a wall disk moving at that speed), or three times
+    the rms relative speed ``sqrt(4 T/m_d)`` of two disks at the initial temperature of the
+    preparation, whichever is larger.  It sets the Hertz time step, whose contact time
+    shrinks as ``v^(-1/5)``.
+    """
+    thermal = 3.0 * (4.0 * cfg["system"]["initial_temperature"] / params.M_MEAN) ** 0.5
+    return max([v for _, v in _wall_speeds(cfg)] + [thermal])
+
+
+def contact_model(cfg: dict):
+    """The study's contact law (:func:`simulation.params.contact_model`): linear springs, or
+    Hertz-Mindlin with the time step of the study's :func:`impact_speed`."""
+    return params.contact_model(cfg["contact"], impact_speed(cfg))
+
+
 def _check_relations(cfg: dict, check_templates: bool) -> None:
     system = cfg["system"]
     try:
-        contact = params.ContactModel.from_config(cfg["contact"])
+        contact = contact_model(cfg)
     except ValueError as exc:
         raise ConfigError(f"contact: {exc}") from None
     skin = cfg["contact"]["skin"]

@@ -28,7 +28,7 @@ import pandas as pd
 
 from analysis import rundir
 
-from . import params, study
+from . import config, params, study
 from .config import load_config
 from .progress import LOOP_RE
 
@@ -165,7 +165,7 @@ def run_costs(cfg: dict) -> pd.DataFrame:
     The gap is the nominal one of the packing (``params.packing``), which the
     prepared packing matches to within the drawn disk sizes.
     """
-    contact = params.ContactModel.from_config(cfg["contact"])
+    contact = config.contact_model(cfg)
     out = cfg["output"]
     rows = []
     plan = study.plan(cfg)
@@ -287,7 +287,7 @@ def job_priorities(cfg: dict) -> dict[str, float]:
     out = {}
     if not costs.empty:
         out = (chain_seconds(costs, 1.0) / PRIORITY_UNIT).to_dict()
-    contact = params.ContactModel.from_config(cfg["contact"])
+    contact = config.contact_model(cfg)
     n_flow, ramp, output = cfg["system"]["n_flow"], cfg["ramp"], cfg["output"]
     for run in plan.ramps:
         H = params.packing(cfg["system"], run.nu_start).H_nominal

@@ -35,28 +35,51 @@ _VAR_RE = re.compile(r"^\s*variable\s+(\S+)\s+index\s", re.MULTILINE)
 _VERSION_RE = re.compile(r"^LAMMPS \((.+?)\)", re.MULTILINE)
 # an include of its own line, or one a template runs conditionally (`if ... then "include ..."`)
 _INCLUDE_RE = re.compile(r'^[\s"]*include\s+\$\{template_dir\}/([^\s"]+)', re.MULTILINE)
+# a variable in an included file's name (contact_law_${contact_law}.lmp)
+_VARIABLE_RE = re.compile(r"\$\{(\w+)\}")
 
 
 class LammpsError(RuntimeError):
     """A LAMMPS run failed; ``str()`` holds LAMMPS's error line and the log path."""
 
 
-def included_templates(template: str | Path) -> list[Path]:
+def included_templates(template: str | Path, choices: dict | None = None) -> list[Path]:
     """Files included as ``include ${template_dir}/<file>``, nested includes too.
 
     ``template_dir`` is one directory for the whole input, so every name resolves in
-    ``template``'s directory.  Depth first, in the order LAMMPS reaches them; a file
+    ``template``'s directory.  A name with a variable in it (``contact_law_${contact_law}.lmp``)
+    is the file that ``choices`` (variable name to value) names; without a value in
+    ``choices`` it stands for every file it can name (``contact_law_*.lmp``, in name order),
+    which is what a run stages and what its digest covers: a run's ``inputs/`` hold every
+    alternative a variable can choose.  Depth first, in the order LAMMPS reaches them; a file
     included twice is listed once.
+
+    Raises
+    ------
+    FileNotFoundError
+        If a variable file name matches no file.
     """
     template = Path(template)
+    choices = choices or {}
     found: list[Path] = []
+
+    def resolve(path: Path, name: str) -> list[Path]:
+        name = _VARIABLE_RE.sub(
+            lambda m: str(choices[m.group(1)]) if m.group(1) in choices else m.group(0), name
+        )
+        if "${" not in name:
+            return [template.parent / name]
+        candidates = sorted(template.parent.glob(_VARIABLE_RE.sub("*", name)))
+        if not candidates:
+            raise FileNotFoundError(f"{path}: no file matches include {name}")
+        return candidates
 
     def visit(path: Path) -> None:
         for name in _INCLUDE_RE.findall(path.read_text()):
-            included = template.parent / name
-            if included not in found:
-                found.append(included)
-                visit(included)
+            for included in resolve(path, name):
+                if included not in found:
+                    found.append(included)
+                    visit(included)
 
     visit(template)
     return found
@@ -75,14 +98,15 @@ def stage_inputs(template: str | Path, run_dir: str | Path) -> Path:
     return dest / template.name
 
 
-def template_variables(template: str | Path) -> list[str]:
+def template_variables(template: str | Path, choices: dict | None = None) -> list[str]:
     """Names of the ``index`` variables a template declares (its inputs).
 
     The files it includes as ``include ${template_dir}/<file>`` (nested includes too,
-    :func:`included_templates`) contribute their variables too.
+    :func:`included_templates`, with ``choices`` resolving variable file names) contribute
+    their variables too.
     """
     names = _VAR_RE.findall(Path(template).read_text())
-    for included in included_templates(template):
+    for included in included_templates(template, choices):
         names += [n for n in _VAR_RE.findall(included.read_text()) if n not in names]
     return names
 

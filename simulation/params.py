@@ -192,10 +192,36 @@ class ContactModel:
         """Tangential damping [1/tau], ``gamma_n / 2`` as in the paper."""
         return 0.5 * self.gamma_n
 
+    law = "hooke"
+
     @property
     def v_star_unit(self) -> float:
         """Speed unit ``d_m sqrt(k_n / m_d)`` for the dimensionless speed ``v*``."""
         return D_MEAN * math.sqrt(self.k_n / M_MEAN)
+
+    def lammps_variables(self) -> dict:
+        """The ``-var`` values of the contact law (``contact_law_hooke.lmp``)."""
+        return {
+            "contact_law": self.law,
+            "k_n": self.k_n,
+            "gamma_n": self.gamma_n,
+            "mu": self.mu,
+            "dt": self.dt,
+        }
+
+    def meta(self) -> dict:
+        """What a run's ``meta.json`` records of the law (the analysis reads it back)."""
+        return {
+            "contact_law": self.law,
+            "k_n": self.k_n,
+            "gamma_n": self.gamma_n,
+            "gamma_t": self.gamma_t,
+            "mu": self.mu,
+            "e_n": self.e_n,
+            "dt": self.dt,
+            "t_c": self.t_c,
+            "v_star_unit": self.v_star_unit,
+        }
 
     @classmethod
     def from_config(cls, contact: dict) -> "ContactModel":
@@ -218,6 +244,173 @@ class ContactModel:
         else:
             gamma = gamma0
         return cls(k_n=k_n, e_n=e_n, mu=mu, gamma_n=gamma, t_c=t_c, dt=dt)
+
+
+#: Contact laws of ``contact.model``: linear springs (``gran/hooke``) or Hertz-Mindlin
+#: (``pair_style granular``, ``hertz/material`` with ``mindlin``).
+CONTACT_LAWS = ("hooke", "hertz")
+#: Effective radius of the mean pair (two disks of diameter d_m) [d_m].
+R_EFF_MEAN = D_MEAN / 4.0
+#: Tangential damping of either law as a fraction of the normal damping (gamma_t = gamma_n/2,
+#: the paper's ratio; LAMMPS ``pair_style granular``'s ``x_gamma_t``).
+TANGENTIAL_DAMPING_RATIO = 0.5
+
+
+def effective_modulus(youngs_modulus: float, poisson: float) -> float:
+    """Contact modulus ``E* = E / (2 (1 - nu^2))`` of two bodies of one material [m_d/(tau^2 d_m)].
+
+    LAMMPS's ``hertz/material`` mixes ``1/E* = (1 - nu_i^2)/E_i + (1 - nu_j^2)/E_j``.
+    """
+    return youngs_modulus / (2.0 * (1.0 - poisson * poisson))
+
+
+def hertz_prefactor(e_eff: float, r_eff: float) -> float:
+    """``K`` of the Hertz law ``F = K x^(3/2)``: ``K = (4/3) E* sqrt(R_eff)``
+    [m_d/(tau^2 d_m^(1/2))]."""
+    return 4.0 / 3.0 * e_eff * math.sqrt(r_eff)
+
+
+#: ``t_c = HERTZ_TC_FACTOR x_max / v`` for an elastic Hertz collision:
+#: ``2 int_0^1 du / sqrt(1 - u^(5/2)) = (4/5) B(2/5, 1/2)`` (about 2.943).
+HERTZ_TC_FACTOR = 0.8 * math.gamma(0.4) * math.gamma(0.5) / math.gamma(0.9)
+
+
+def hertz_max_overlap(prefactor: float, m_eff: float, v_impact: float) -> float:
+    """Largest overlap of an elastic head-on Hertz collision [d_m]:
+    ``x_max = (5 m_eff v^2 / (4 K))^(2/5)`` (kinetic energy = ``(2/5) K x_max^(5/2)``)."""
+    return (5.0 * m_eff * v_impact * v_impact / (4.0 * prefactor)) ** 0.4
+
+
+def hertz_contact_time(prefactor: float, m_eff: float, v_impact: float) -> float:
+    """Duration of an elastic head-on Hertz collision at impact speed ``v_impact`` [tau].
+
+    ``t_c = 2.943 x_max / v``; it falls as ``v^(-1/5)``, so the fastest collision of a study
+    sets its time step.  Damping lengthens a collision, so this is the shortest one.
+    """
+    if v_impact <= 0:
+        raise ValueError(f"impact speed must be > 0, got {v_impact}")
+    return HERTZ_TC_FACTOR * hertz_max_overlap(prefactor, m_eff, v_impact) / v_impact
+
+
+@dataclass(frozen=True)
+class HertzContact:
+    """Derived constants of the Hertz-Mindlin contact law (``pair_style granular``).
+
+    Normal force ``F_n = K x^(3/2) - eta_n v_n`` with ``K = (4/3) E* sqrt(R_eff)``; the
+    damping ``eta_n`` is LAMMPS's ``coeff_restitution`` form, proportional to
+    ``sqrt(m_eff dF/dx)``,
+    which gives a restitution independent of the impact speed; tangential Mindlin spring
+    ``k_t a`` with ``k_t = 8 G*`` and ``a = sqrt(R_eff x)``, capped at ``mu F_n``, damped with
+    ``TANGENTIAL_DAMPING_RATIO`` of the normal damping (docs/physics.md).
+
+    Attributes
+    ----------
+    youngs_modulus : float
+        Young's modulus of the disks [m_d/(tau^2 d_m)].
+    poisson : float
+        Poisson's ratio.
+    e_n : float
+        Normal restitution (the same at every impact speed).
+    mu : float
+        Coulomb friction coefficient.
+    impact_speed : float
+        Largest relative impact speed of the study [d_m/tau]: sets ``t_c``.
+    t_c : float
+        Elastic contact time of the mean pair at ``impact_speed`` [tau].
+    dt : float
+        Integration time step [tau].
+    """
+
+    youngs_modulus: float
+    poisson: float
+    e_n: float
+    mu: float
+    impact_speed: float
+    t_c: float
+    dt: float
+
+    law = "hertz"
+
+    @property
+    def e_eff(self) -> float:
+        """Contact modulus ``E*`` of two disks [m_d/(tau^2 d_m)]."""
+        return effective_modulus(self.youngs_modulus, self.poisson)
+
+    @property
+    def v_star_unit(self) -> float:
+        """Speed unit ``d_m sqrt(E* d_m / m_d)`` for the dimensionless speed ``v*``."""
+        return D_MEAN * math.sqrt(self.e_eff * D_MEAN / M_MEAN)
+
+    def lammps_variables(self) -> dict:
+        """The ``-var`` values of the contact law (``contact_law_hertz.lmp``)."""
+        return {
+            "contact_law": self.law,
+            "youngs_modulus": self.youngs_modulus,
+            "poisson": self.poisson,
+            "e_n": self.e_n,
+            "mu": self.mu,
+            "tangential_damping": TANGENTIAL_DAMPING_RATIO,
+            "dt": self.dt,
+        }
+
+    def meta(self) -> dict:
+        """What a run's ``meta.json`` records of the law (the analysis reads it back)."""
+        return {
+            "contact_law": self.law,
+            "youngs_modulus": self.youngs_modulus,
+            "poisson": self.poisson,
+            "E_eff": self.e_eff,
+            "mu": self.mu,
+            "e_n": self.e_n,
+            "impact_speed": self.impact_speed,
+            "dt": self.dt,
+            "t_c": self.t_c,
+            "v_star_unit": self.v_star_unit,
+        }
+
+    @classmethod
+    def from_config(cls, contact: dict, impact_speed: float) -> "HertzContact":
+        """Build from the ``contact`` section and the study's largest impact speed [d_m/tau].
+
+        The time step is ``dt_per_tc`` times the elastic contact time of the mean pair at
+        ``impact_speed``.
+        """
+        e_y, poisson = float(contact["youngs_modulus"]), float(contact["poisson"])
+        e_n, mu = float(contact["e_n"]), float(contact["mu"])
+        if e_y <= 0:
+            raise ValueError(f"contact.youngs_modulus must be > 0, got {e_y}")
+        if not -1.0 < poisson < 0.5:
+            raise ValueError(f"contact.poisson must lie in (-1, 0.5), got {poisson}")
+        if mu < 0:
+            raise ValueError(f"contact.mu must be >= 0, got {mu}")
+        _check_restitution(e_n)
+        k = hertz_prefactor(effective_modulus(e_y, poisson), R_EFF_MEAN)
+        t_c = hertz_contact_time(k, M_EFF_MEAN, impact_speed)
+        dt = float(contact["dt_per_tc"]) * t_c
+        return cls(e_y, poisson, e_n, mu, float(impact_speed), t_c, dt)
+
+
+#: Keys of the ``contact`` section that only the other law reads.
+_OTHER_LAW_KEYS = {"hooke": ("youngs_modulus", "poisson"), "hertz": ("k_n", "damping_correction")}
+
+
+def law_section(contact: dict) -> dict:
+    """The ``contact`` section without the keys only the other law reads: what a run of this
+    law depends on (so that a Hertz default never reruns a linear-spring study)."""
+    drop = _OTHER_LAW_KEYS[contact.get("model", "hooke")]
+    return {k: v for k, v in contact.items() if k not in drop}
+
+
+def contact_model(contact: dict, impact_speed: float):
+    """The contact law of a ``contact`` config section: :class:`ContactModel` (``hooke``,
+    the default) or :class:`HertzContact` (``hertz``, whose time step needs the study's
+    largest impact speed [d_m/tau])."""
+    law = contact.get("model", "hooke")
+    if law == "hooke":
+        return ContactModel.from_config(contact)
+    if law == "hertz":
+        return HertzContact.from_config(contact, impact_speed)
+    raise ValueError(f"contact.model must be one of {CONTACT_LAWS}, got {law!r}")
 
 
 # --------------------------------------------------------------------------

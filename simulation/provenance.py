@@ -28,7 +28,7 @@ from pathlib import Path
 
 import analysis
 
-from . import runs, study
+from . import params, runs, study
 from .config import template_dir, template_name
 from .lammps_runner import included_templates
 
@@ -160,7 +160,7 @@ def shear_inputs(cfg: dict, run: study.ShearRun) -> str:
     return _digest_of(
         template_digest(cfg, template_name(cfg, "shear")),
         _run_spec(run),
-        cfg["contact"],
+        params.law_section(cfg["contact"]),
         cfg["output"],
     )
 
@@ -171,7 +171,7 @@ def response_inputs(cfg: dict, run: study.ResponseRun) -> str:
     return _digest_of(
         template_digest(cfg, template_name(cfg, "response")),
         _run_spec(run),
-        cfg["contact"],
+        params.law_section(cfg["contact"]),
         cfg["output"],
         cfg["response"],
     )
@@ -180,7 +180,10 @@ def response_inputs(cfg: dict, run: study.ResponseRun) -> str:
 def ramp_inputs(cfg: dict) -> str:
     """What the ramp depends on beyond its packing: templates, ramp section, contact, sampling."""
     return _digest_of(
-        template_digest(cfg, template_name(cfg, "ramp")), cfg["ramp"], cfg["contact"], cfg["output"]
+        template_digest(cfg, template_name(cfg, "ramp")),
+        cfg["ramp"],
+        params.law_section(cfg["contact"]),
+        cfg["output"],
     )
 
 

@@ -30,7 +30,7 @@ from analysis.cells import LEES_EDWARDS, WALLS
 from analysis.rundir import ATOMS_DUMP, CONTACTS_DUMP, FINAL_RESTART, LOG, read_meta
 
 from . import checkpoints, params, study
-from .config import template_dir, template_name
+from .config import contact_model, template_dir, template_name
 from .lammps_runner import included_templates, read_summary, run_lammps, template_variables
 
 SUMMARY = "summary.txt"
@@ -44,27 +44,9 @@ def _sha256(path: str | Path) -> str:
     return digest.hexdigest()
 
 
-def _contact_meta(contact: params.ContactModel) -> dict:
-    return {
-        "k_n": contact.k_n,
-        "gamma_n": contact.gamma_n,
-        "gamma_t": contact.gamma_t,
-        "mu": contact.mu,
-        "e_n": contact.e_n,
-        "dt": contact.dt,
-        "t_c": contact.t_c,
-        "v_star_unit": contact.v_star_unit,
-    }
-
-
-def _contact_vars(contact: params.ContactModel, skin: float) -> dict:
-    return {
-        "k_n": contact.k_n,
-        "gamma_n": contact.gamma_n,
-        "mu": contact.mu,
-        "dt": contact.dt,
-        "skin": float(skin),
-    }
+def _contact_vars(contact, skin: float) -> dict:
+    """LAMMPS variables of the contact law (:meth:`ContactModel.lammps_variables`) and skin."""
+    return {**contact.lammps_variables(), "skin": float(skin)}
 
 
 def _lammps_kwargs(cfg: dict, parallel: bool) -> dict:
@@ -96,7 +78,7 @@ def prepare_variables(
 ) -> tuple[dict, params.ContactModel, params.Packing]:
     """LAMMPS variables of ``in.prepare.lmp`` for one packing."""
     system = cfg["system"]
-    contact = params.ContactModel.from_config(cfg["contact"])
+    contact = contact_model(cfg)
     pk = params.packing(system, nu)
     d_small, d_large = params.bidisperse_diameters(system["bidisperse_ratio"])
     relax_steps = int(round(cfg["prepare"]["relax_time"] / contact.dt))
@@ -159,7 +141,7 @@ def prepare(cfg: dict, nu: float, seed: int, run_dir: str | Path) -> dict:
         )
     meta = {
         "protocol": "prepare",
-        **_contact_meta(contact),
+        **contact.meta(),
         "n_flow": pk.n_flow,
         **_geometry_meta(cfg, pk, summary),
         "L_x": pk.L_x,
@@ -251,7 +233,7 @@ def shear_variables(
 
     The dump names and ``resume_file`` are left to :func:`start_or_resume`.
     """
-    contact = params.ContactModel.from_config(cfg["contact"])
+    contact = contact_model(cfg)
     out = cfg["output"]
     length = params.run_length(
         contact,
@@ -384,7 +366,7 @@ def shear_meta(
     from_rest = start_meta["protocol"] == "prepare"
     return {
         "protocol": spec.protocol,
-        **_contact_meta(contact),
+        **contact.meta(),
         **{k: start_meta[k] for k in _INHERITED},
         "nu_end": summary["nu_final"],
         "H_end": summary["H_final"],

@@ -1,7 +1,8 @@
 """Helpers for tiny hand-written LAMMPS scripts in the physics tests.
 
 Each test builds a few disks with the project's contact model (the same
-``pair_style gran/hooke k_n NULL gamma_n NULL mu 1``, ``fix nve/sphere disc``,
+``pair_style gran/hooke k_n NULL gamma_n NULL mu 1``, or the Hertz-Mindlin law of
+``contact_law_hertz.lmp``, ``fix nve/sphere disc``,
 ``fix enforce2d`` and ``set density/disc 4/pi`` as the templates), runs the
 real ``lmp`` through :func:`simulation.lammps_runner.run_lammps` and reads plain
 text dumps with numpy.  Units: lj, d_m = 1, m(d_m) = 1.
@@ -65,6 +66,9 @@ class Snippet:
         Add gran/hooke's ``limit_damping`` keyword (clamps tensile normal force).
     triclinic : bool
         Make the box triclinic (tilt 0), as fix deform needs for a shear (``extra``).
+    law_lines : list of str, optional
+        Commands that set the contact law instead of gran/hooke (then ``k_n`` and
+        ``gamma_n`` are unused), e.g. :func:`hertz_law_lines`.
     """
 
     disks: list[Disk]
@@ -78,6 +82,7 @@ class Snippet:
     extra: list[str] = field(default_factory=list)
     limit_damping: bool = False
     triclinic: bool = False
+    law_lines: list[str] | None = None
 
     def script(self) -> str:
         """The LAMMPS input text."""
@@ -104,10 +109,15 @@ class Snippet:
         frozen = [str(i) for i, disk in enumerate(self.disks, start=1) if disk.frozen]
         moving = [str(i) for i, disk in enumerate(self.disks, start=1) if not disk.frozen]
         limit = " limit_damping" if self.limit_damping else ""
+        if self.law_lines is None:
+            lines += [
+                f"pair_style gran/hooke {_f(self.k_n)} NULL {_f(self.gamma_n)} NULL "
+                f"{_f(self.mu)} 1{limit}",
+                "pair_coeff * *",
+            ]
+        else:
+            lines += self.law_lines
         lines += [
-            f"pair_style gran/hooke {_f(self.k_n)} NULL {_f(self.gamma_n)} NULL "
-            f"{_f(self.mu)} 1{limit}",
-            "pair_coeff * *",
             "neighbor 0.3 bin",
             "neigh_modify delay 0 every 1 check yes",
             f"timestep {_f(self.dt)}",
@@ -147,6 +157,16 @@ class Snippet:
         template.write_text(self.script())
         run_lammps(template, {}, run_dir)
         return run_dir
+
+
+def hertz_law_lines(contact, template_dir: str | Path) -> list[str]:
+    """The project's Hertz-Mindlin law (``contact_law_hertz.lmp`` of ``template_dir``) with the
+    values of ``contact`` (:class:`simulation.params.HertzContact`), for :class:`Snippet`."""
+    values = contact.lammps_variables()
+    names = ("youngs_modulus", "poisson", "e_n", "mu", "tangential_damping")
+    return [f"variable {n} index {_f(values[n])}" for n in names] + [
+        f"include {Path(template_dir).resolve() / 'contact_law_hertz.lmp'}"
+    ]
 
 
 #: Columns of Snippet's contacts.dump.

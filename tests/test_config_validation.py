@@ -124,7 +124,10 @@ def test_non_mapping_refused():
 def test_good_configs_pass_and_fill_defaults(raw_tiny):
     cfg = config.validate(raw_tiny)
     assert cfg["contact"] == {
+        "model": "hooke",
         "k_n": 2.0e5,
+        "youngs_modulus": 1.0e7,
+        "poisson": 0.3,
         "e_n": 0.5,
         "mu": 0.5,
         "dt_per_tc": 0.02,

@@ -20,7 +20,7 @@ def stats(cell, m, r, vx, vy, w, inst_sample, inst_x, n_frames, n_cells, k_n=2.0
         inst_x,
         n_frames=n_frames,
         n_cells=n_cells,
-        k_n=k_n,
+        law=k_n,
         beta=beta,
     )
 
@@ -216,12 +216,12 @@ def _independent_frames(rng, n_frames, temps, flows, per_cell, k_n):
         inst_x=inst_x,
         n_frames=n_frames,
         n_cells=n_cells,
-        k_n=k_n,
+        law=k_n,
     )
 
 
 def _cells_of(d):
-    kw = {k: d[k] for k in ("n_frames", "n_cells", "k_n")}
+    kw = {k: d[k] for k in ("n_frames", "n_cells", "law")}
     return energies.cell_window_stats(
         d["cell"],
         d["mass"],
@@ -261,7 +261,7 @@ def test_independent_frames_system_variance_equals_per_particle_variance():
     # the test discriminates: pooling the cells, or the lab frame, would be far outside tolerance
     e_c = energies.comoving_kinetic_energy(
         d["cell"], d["mass"], d["radius"], d["vx"], d["vy"], d["omegaz"], n_cells=2
-    ) + energies.sample_elastic_energy(d["inst_sample"], d["inst_x"], d["cell"].size, d["k_n"])
+    ) + energies.sample_elastic_energy(d["inst_sample"], d["inst_x"], d["cell"].size, d["law"])
     assert abs(np.var(e_c) - expected) > 8 * se
     assert abs(float(np.sum(n_p * s["dU2_lab"]) / np.sum(n_p)) - expected) > 8 * se
     # correlated particles: every disk twice in each frame doubles Var_t E(t) / N, exactly,
@@ -285,7 +285,7 @@ def test_system_window_stats_hand_computed():
     omega = np.array([4.0, 0.0, 0.0, 0.0])
     inst_sample, inst_x = np.array([0, 3, 3]), np.array([0.1, 0.1, 0.2])
     args = (cell, np.ones(4), np.full(4, 0.5), vx, np.zeros(4), omega, inst_sample, inst_x)
-    kw = dict(n_cells=2, k_n=200.0)
+    kw = dict(n_cells=2, law=200.0)
     # cell 0: mean vx 2, mean omega 2 -> e_kin' = 1/2 (1)^2 + (1/8)(2)^2/2 = 0.5 + 0.25 = 0.75 each
     # cell 1: mean vx 3 -> e_kin' = 1/2 (3)^2 = 4.5 each
     # e_el = 100 * sum x^2: s0 1.0, s3 100 * (0.01 + 0.04) = 5.0

@@ -310,7 +310,7 @@ def test_lees_edwards_minimum_image_by_hand():
     np.testing.assert_allclose(mech21.d[0], [0.1, -0.3], atol=1e-12)
     assert mech21.v_n[0] == pytest.approx(mech.v_n[0], abs=1e-12)
     # walls (no image speed): y is not periodic, the branch spans the box
-    walls = mechanics.contact_mechanics(af, _contact(1, 2), k_n=1.0)
+    walls = mechanics.contact_mechanics(af, _contact(1, 2), law=1.0)
     assert walls.d[0, 1] == pytest.approx(-7.7)
 
 

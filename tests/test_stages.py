@@ -244,7 +244,9 @@ def test_meta_json_records_the_run(tiny_config, prepared_packing, sheared_run, r
 
 def test_prepare_passes_exactly_the_template_variables(tiny_config):
     variables, _, _ = runs.prepare_variables(tiny_config, 0.82, 1)
-    declared = template_variables(config.template_dir(tiny_config) / "in.prepare.lmp")
+    declared = template_variables(
+        config.template_dir(tiny_config) / "in.prepare.lmp", {"contact_law": "hooke"}
+    )
     assert set(variables) == set(declared)
 
 
@@ -255,7 +257,9 @@ def test_shear_and_ramp_pass_exactly_the_template_variables(
     request, tiny_config, fixture, template
 ):
     meta = rundir.read_meta(request.getfixturevalue(fixture))
-    declared = template_variables(config.template_dir(tiny_config) / template)
+    declared = template_variables(
+        config.template_dir(tiny_config) / template, {"contact_law": meta["contact_law"]}
+    )
     assert set(meta["lammps_variables"]) == set(declared)
 
 

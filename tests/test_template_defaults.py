@@ -42,14 +42,18 @@ _VARIABLE_RE = re.compile(r"^\s*variable\s+(\S+)\s+index\s+(\S+)")
 _INCLUDE_RE = re.compile(r"^\s*include\s+\$\{template_dir\}/(\S+)")
 
 
-def _index_lines(template: Path) -> list[tuple[str, str, str]]:
-    """``(name, value, line)`` of every index variable, includes expanded in place."""
-    found = []
+def _index_lines(template: Path, known: dict | None = None) -> list[tuple[str, str, str]]:
+    """``(name, value, line)`` of every index variable, includes expanded in place; a
+    variable in an included file's name takes the value defined before it (``known``, the
+    first definition), as LAMMPS does."""
+    found, known = [], {} if known is None else known
     for line in template.read_text().splitlines():
         if match := _VARIABLE_RE.match(line):
             found.append((match.group(1), match.group(2), line))
+            known.setdefault(match.group(1), match.group(2))
         elif match := _INCLUDE_RE.match(line):
-            found += _index_lines(template.parent / match.group(1))
+            name = re.sub(r"\$\{(\w+)\}", lambda m: known[m.group(1)], match.group(1))
+            found += _index_lines(template.parent / name, known)
     return found
 
 
@@ -84,7 +88,9 @@ def _schema_contact() -> tuple[params.ContactModel, float]:
 # ---------------------------------------------------------------------------
 def test_parser_finds_every_template_variable():
     for name in TEMPLATES:
-        assert list(index_defaults(TEMPLATE_DIR / name)) == template_variables(TEMPLATE_DIR / name)
+        defaults = index_defaults(TEMPLATE_DIR / name)
+        law = {"contact_law": defaults["contact_law"]}
+        assert list(defaults) == template_variables(TEMPLATE_DIR / name, law)
 
 
 @pytest.mark.slow

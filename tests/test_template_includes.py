@@ -41,14 +41,28 @@ def test_every_template_declares_template_dir_for_a_run_from_the_project_root():
 
 def test_included_files_hold_no_defaults():
     """The defaults (with their units) stay at the top of the templates; an included file
-    only says, in its header, which of them it expects."""
+    only says, in its header, which of them it expects.  A contact-law file
+    (``contact_law_<law>.lmp``, chosen by ``contact_law``) is the exception: it declares the
+    variables only its law reads, each with a comment, so that a law is one file."""
     included = _included_files()
-    assert {p.name for p in included} >= {"contact_model.lmp", "shear_dumps.lmp"}
+    assert {p.name for p in included} >= {
+        "contact_model.lmp",
+        "contact_law_hooke.lmp",
+        "contact_law_hertz.lmp",
+        "shear_dumps.lmp",
+    }
     for path in included:
         text = path.read_text()
-        assert _INDEX_RE.findall(text) == [], path.name
         assert text.startswith(f"# {'-' * 75}\n# {path.name} -- "), path.name
-        assert "# Expects" in text, path.name
+        if path.name.startswith("contact_law_"):
+            lines = [ln for ln in text.splitlines() if _INDEX_RE.match(ln)]
+            assert lines and all("#" in ln for ln in lines), path.name
+        elif path.name == "contact_model.lmp":
+            assert _INDEX_RE.findall(text) == [("contact_law", "hooke")]
+            assert "# Expects" in text
+        else:
+            assert _INDEX_RE.findall(text) == [], path.name
+            assert "# Expects" in text, path.name
 
 
 def test_included_templates_follows_nested_includes(tmp_path):
@@ -57,9 +71,18 @@ def test_included_templates_follows_nested_includes(tmp_path):
         shear,
         *(
             TEMPLATE_DIR / n
-            for n in ("start_or_resume.lmp", "contact_model.lmp", "shear_dumps.lmp")
+            for n in (
+                "start_or_resume.lmp",
+                "contact_model.lmp",
+                "contact_law_hertz.lmp",  # a variable file name: every file it can name
+                "contact_law_hooke.lmp",
+                "shear_dumps.lmp",
+            )
         ),
     ]
+    assert TEMPLATE_DIR / "contact_law_hertz.lmp" not in included_templates(
+        TEMPLATE_DIR / "in.ramp.lmp", {"contact_law": "hooke"}
+    )
     # an include in a subdirectory that includes again (once listed, however often included)
     (tmp_path / "sub").mkdir()
     (tmp_path / "in.top.lmp").write_text("include ${template_dir}/b.lmp\n")

@@ -28,7 +28,7 @@ def ideal_gas_run(T, rng, n_windows=4, n_cells=2, n_per_cell=20_000, n_frames=5)
             np.array([]),
             n_frames=n_frames,
             n_cells=n_cells,
-            k_n=1.0,
+            law=1.0,
         )
         rows.append(
             pd.DataFrame(

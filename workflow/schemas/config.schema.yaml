@@ -115,14 +115,37 @@ properties:
     additionalProperties: false
     default: {}
     properties:
+      model:
+        enum: [hooke, hertz]
+        default: hooke
+        description: >
+          Contact law. hooke: linear spring-dashpot (gran/hooke, the paper's; k_n, e_n, mu).
+          hertz: Hertz normal force with a Mindlin tangential spring (pair_style granular
+          hertz/material, mindlin, coeff_restitution damping; youngs_modulus, poisson, e_n,
+          mu), its
+          time step from the contact time at the study's largest impact speed.
       k_n:
         type: number
         exclusiveMinimum: 0
         maximum: 1.0e+12
         default: 2.0e+5
         description: >
-          Normal spring constant [m_d/tau^2] (at most 1e12; the time step shrinks as
+          hooke: normal spring constant [m_d/tau^2] (at most 1e12; the time step shrinks as
           1/sqrt(k_n), so each factor 100 costs 10x the steps).
+      youngs_modulus:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1.0e+14
+        default: 1.0e+7
+        description: >
+          hertz: Young's modulus of the disks [m_d/(tau^2 d_m)]; the contact modulus is
+          E* = E / (2 (1 - poisson^2)).
+      poisson:
+        type: number
+        exclusiveMinimum: -1
+        exclusiveMaximum: 0.5
+        default: 0.3
+        description: "hertz: Poisson's ratio of the disks (sets the Mindlin stiffness too)."
       e_n:
         type: number
         exclusiveMinimum: 0
@@ -142,14 +165,16 @@ properties:
         exclusiveMinimum: 0
         maximum: 0.1
         default: 0.02
-        description: Time step as a fraction of the binary contact time t_c.
+        description: >
+          Time step as a fraction of the binary contact time t_c (hertz: the elastic contact
+          time of the mean pair at the study's largest impact speed).
       damping_correction:
         enum: [discrete, none]
         default: discrete
         description: >
-          discrete: gamma_n chosen so that LAMMPS's velocity-Verlet restitution,
+          hooke: discrete: gamma_n chosen so that LAMMPS's velocity-Verlet restitution,
           averaged over contact phases, equals e_n at the chosen dt;
-          none: the continuous-time formula.
+          none: the continuous-time formula. hertz: not used (LAMMPS sets the damping for e_n).
       skin:
         type: number
         exclusiveMinimum: 0

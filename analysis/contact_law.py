@@ -1,0 +1,160 @@
+"""The elastic part of a run's contact law: force and stored energy of a compression.
+
+No granular pair style of LAMMPS returns an energy, so the elastic energy is rebuilt from
+the compressions ``x = r_i + r_j - dist`` [d_m] of the contact dump and the radii of the
+pair.  Two laws (``meta.json``'s ``contact_law``, :mod:`simulation.params`):
+
+:class:`LinearSpring` (``hooke``)
+    ``F = k_n x``, energy ``k_n x^2 / 2 = F x / 2`` per contact.
+:class:`HertzSpring` (``hertz``)
+    ``F = K x^(3/2)`` with ``K = (4/3) E* sqrt(R_eff)``, ``R_eff = r_i r_j / (r_i + r_j)``,
+    energy ``(2/5) K x^(5/2) = (2/5) F x`` per contact.  A small fluctuation about a loaded
+    compression ``x0`` is harmonic with the stiffness ``dF/dx = (3/2) K x0^(1/2)``.
+
+Every law gives, per contact, a *pair factor* (the part of the stiffness set by the pair's
+radii: none for linear springs, ``K`` for Hertz), so that energies and forces are
+functions of ``x`` and that factor only.  Forces in ``m_d d_m/tau^2``, energies in
+``m_d (d_m/tau)^2``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Mapping, Protocol
+
+import numpy as np
+
+
+class ContactLaw(Protocol):
+    """What the analysis needs of a contact law (see the module docstring)."""
+
+    #: ``hooke`` or ``hertz`` (``meta.json``'s ``contact_law``).
+    name: str
+
+    def pair_factor(self, r_i, r_j) -> np.ndarray | None:
+        """Per-contact stiffness factor from the radii [d_m], or None if it is one constant."""
+
+    def force(self, x, pair) -> np.ndarray:
+        """Elastic normal force of compressions ``x`` [d_m] with their pair factors."""
+
+    def energy(self, x, pair) -> np.ndarray:
+        """Elastic energy stored in each contact."""
+
+    def energy_sums(self, owner, x, pair, n: int) -> np.ndarray:
+        """Sum over each owner ``0..n-1`` of the energy of its contacts (``np.bincount``)."""
+
+    def total_energy(self, x, pair) -> float:
+        """Energy stored in all the contacts."""
+
+    def lever(self, radius, x) -> np.ndarray:
+        """Arm [d_m] at which LAMMPS's pair style applies the tangential force to a disk of
+        ``radius`` in a contact of compression ``x``: its torque is ``lever n x F_t``."""
+
+
+@dataclass(frozen=True)
+class LinearSpring:
+    """``F = k_n x`` (LAMMPS ``gran/hooke``); ``k_n`` [m_d/tau^2]."""
+
+    k_n: float
+    name = "hooke"
+
+    def pair_factor(self, r_i, r_j) -> None:
+        """Linear springs have one stiffness for every pair."""
+        return None
+
+    def force(self, x, pair=None) -> np.ndarray:
+        """``k_n x``."""
+        return self.k_n * np.asarray(x, dtype=float)
+
+    def energy(self, x, pair=None) -> np.ndarray:
+        """``k_n x^2 / 2``."""
+        x = np.asarray(x, dtype=float)
+        return 0.5 * self.k_n * (x * x)
+
+    def energy_sums(self, owner, x, pair, n: int) -> np.ndarray:
+        """``(k_n/2) sum x^2`` per owner (the spring constant outside the sum)."""
+        x = np.asarray(x, dtype=float)
+        return 0.5 * self.k_n * np.bincount(owner, weights=x * x, minlength=n)
+
+    def total_energy(self, x, pair=None) -> float:
+        """``(k_n/2) sum x^2``."""
+        x = np.asarray(x, dtype=float)
+        return 0.5 * self.k_n * np.sum(x * x)
+
+    def lever(self, radius, x) -> np.ndarray:
+        """gran/hooke applies the tangential force at the disk's radius."""
+        return np.asarray(radius, dtype=float)
+
+
+@dataclass(frozen=True)
+class HertzSpring:
+    """``F = K x^(3/2)``, ``K = (4/3) E* sqrt(R_eff)`` (LAMMPS ``hertz/material``).
+
+    Attributes
+    ----------
+    e_eff : float
+        Contact modulus ``E* = E / (2 (1 - nu^2))`` of two bodies of the disks' material
+        [m_d/(tau^2 d_m)]; the frozen wall disks are of the same material.
+    """
+
+    e_eff: float
+    name = "hertz"
+
+    def pair_factor(self, r_i, r_j) -> np.ndarray:
+        """``K = (4/3) E* sqrt(r_i r_j / (r_i + r_j))`` of each pair."""
+        r_i, r_j = np.asarray(r_i, dtype=float), np.asarray(r_j, dtype=float)
+        return 4.0 / 3.0 * self.e_eff * np.sqrt(r_i * r_j / (r_i + r_j))
+
+    def force(self, x, pair) -> np.ndarray:
+        """``K x^(3/2)``."""
+        x = np.asarray(x, dtype=float)
+        return pair * x * np.sqrt(x)
+
+    def energy(self, x, pair) -> np.ndarray:
+        """``(2/5) K x^(5/2)``."""
+        x = np.asarray(x, dtype=float)
+        return 0.4 * pair * x * x * np.sqrt(x)
+
+    def energy_sums(self, owner, x, pair, n: int) -> np.ndarray:
+        """``(2/5) sum K x^(5/2)`` per owner."""
+        return np.bincount(owner, weights=self.energy(x, pair), minlength=n)
+
+    def total_energy(self, x, pair) -> float:
+        """``(2/5) sum K x^(5/2)``."""
+        return np.sum(self.energy(x, pair))
+
+    def lever(self, radius, x) -> np.ndarray:
+        """pair granular applies it at the centre of the overlap, ``r - x/2``."""
+        return np.asarray(radius, dtype=float) - 0.5 * np.asarray(x, dtype=float)
+
+
+def from_meta(meta: Mapping) -> ContactLaw:
+    """The law of a run's ``meta.json`` (``contact_law``; runs recorded before the key
+    existed are linear springs).
+
+    Raises
+    ------
+    ValueError
+        If the law is unknown, or its constants are missing or not positive.
+    """
+    law = str(meta.get("contact_law", "hooke"))
+    if law == "hooke":
+        k_n = float(meta["k_n"])
+        if not k_n > 0:
+            raise ValueError(f"k_n must be > 0, got {k_n}")
+        return LinearSpring(k_n)
+    if law == "hertz":
+        e_eff = float(meta["E_eff"])
+        if not (e_eff > 0 and math.isfinite(e_eff)):
+            raise ValueError(f"E_eff must be > 0, got {e_eff}")
+        return HertzSpring(e_eff)
+    raise ValueError(f"contact_law must be hooke or hertz, got {law!r}")
+
+
+def as_law(law) -> ContactLaw:
+    """``law`` itself, or :class:`LinearSpring` of it if it is a number (a ``k_n``
+    [m_d/tau^2]): the energies of linear springs can be asked for with their constant."""
+    if isinstance(law, (int, float, np.floating)):
+        return LinearSpring(float(law))
+    return law
