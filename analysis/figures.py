@@ -573,6 +573,20 @@ def _scatter_runs(ax, runs: pd.DataFrame, x: str, y, yerr=None, xerr=None) -> No
             )
 
 
+#: The estimate R_E of each contact law (analysis.estimates.elastic_kinetic_ratio_of_run).
+R_E_LABELS = {
+    "hooke": r"$R_E = (P d_m)^2 / (k_n m v^2)$",
+    "hertz": r"$R_E = (P / E_y d_m)^{2/3} P / (\rho v^2)$",
+}
+
+
+def _one_law(runs: pd.DataFrame) -> str | None:
+    """The contact law of every row (rows analysed before the column existed are linear
+    springs), or None if the rows mix laws."""
+    laws = set(runs["contact_law"].fillna("hooke")) if "contact_law" in runs else {"hooke"}
+    return laws.pop() if len(laws) == 1 else None
+
+
 def elastic_kinetic_ratio(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame):
     """E_e / T_k against the estimate R_E from the measured pressure and the wall speed.
 
@@ -601,7 +615,7 @@ def elastic_kinetic_ratio(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame):
     ax.axvline(1.0, color="grey", ls=":", lw=0.8)
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel(r"$R_E = (P d_m)^2 / (k_n m v^2)$")
+    ax.set_xlabel(R_E_LABELS.get(_one_law(runs), r"$R_E$ (each run's contact law)"))
     ax.set_ylabel(r"$E_e / T_k$")
     fig.legend(*ax.get_legend_handles_labels(), fontsize=7, loc="outside right upper")
     return fig

@@ -146,6 +146,7 @@ def system_summary(
     row = {
         "protocol": meta.protocol,
         "geometry": meta.geometry,
+        "contact_law": meta.contact.name,
         "n_flow": meta.n_flow,
         "nu": meta.nu,
         "nu_measured": float(ts["nu"].mean()),

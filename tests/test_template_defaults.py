@@ -199,6 +199,21 @@ def test_contact_defaults_are_the_schemas(name):
         )
 
 
+def test_hertz_law_defaults_are_the_schemas():
+    """contact_law_hertz.lmp's own defaults are the schema's Hertz constants, and its header
+    states the time step the workflow passes for them (t_c/50 at v = 10)."""
+    contact = config.section_defaults("contact")
+    law_file = TEMPLATE_DIR / "contact_law_hertz.lmp"
+    defaults = {n: v for n, v, _ in _index_lines(law_file)}
+    assert float(defaults["youngs_modulus"]) == contact["youngs_modulus"]
+    assert float(defaults["poisson"]) == contact["poisson"]
+    assert float(defaults["e_n"]) == contact["e_n"]
+    assert float(defaults["tangential_damping"]) == params.TANGENTIAL_DAMPING_RATIO
+    model = params.HertzContact.from_config({**contact, "model": "hertz"}, 10.0)
+    header = law_file.read_text()
+    assert f"t_c = {model.t_c:.3g} tau" in header and f"dt = {model.dt:.2g} tau" in header
+
+
 @pytest.mark.parametrize(
     "ramp_name, shear_name",
     [("in.ramp.lmp", "in.shear.lmp"), ("in.le_ramp.lmp", "in.le_shear.lmp")],
