@@ -38,6 +38,7 @@ LAMMPS_FIXTURES = frozenset(
         "le_ramp",  # test_lees_edwards.py
         "serial_and_mpi",  # test_mpi.py
         "dense_run",  # test_stress.py
+        "hertz_run",  # test_hertz.py
         "response_source",  # test_response.py
         "response_run",  # test_response.py
     }
