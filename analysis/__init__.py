@@ -8,7 +8,8 @@ Modules, by job:
 - a run's files: ``rundir`` (the run-directory contract, the atomic writer), ``runmeta``
   (``RunMeta``, a run's meta.json typed; ``RunLayout``, its cells and windows), ``settings``
   (analysis settings and defaults), ``readers`` (dump parsing), ``tables`` (the CSV format);
-- per frame: ``contacts``, ``cells``, ``energies``, ``mechanics`` (contact forces, relative
+- per frame: ``contacts``, ``contact_law`` (elastic force and energy of linear springs and
+  Hertz contacts), ``cells``, ``energies``, ``mechanics`` (contact forces, relative
   velocities, dissipated power), ``stress`` (stress tensor, wall loads, contact virial),
   ``budget`` (energy budget), ``heat`` (flux of fluctuation energy);
 - the one pass over a run: ``stream`` (frames, windows, ``run_pass`` and its observers),
