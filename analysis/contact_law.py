@@ -11,6 +11,12 @@ pair.  Two laws (``meta.json``'s ``contact_law``, :mod:`simulation.params`):
     energy ``(2/5) K x^(5/2) = (2/5) F x`` per contact.  A small fluctuation about a loaded
     compression ``x0`` is harmonic with the stiffness ``dF/dx = (3/2) K x0^(1/2)``.
 
+The Mindlin tangential spring of Hertz contacts (stiffness ``k_t a``, ``k_t = 8 G*``, contact
+radius ``a = sqrt(R_eff x)``) stores about ``|F_t|^2 / (2 k_t a)``: an estimate, because the
+dumped tangential force holds the tangential dashpot's part too, and because ``k_t a``
+changed while the spring was stretched (:meth:`HertzSpring.tangential_energy`).  Linear
+springs here have no tangential spring.
+
 Every law gives, per contact, a *pair factor* (the part of the stiffness set by the pair's
 radii: none for linear springs, ``K`` for Hertz), so that energies and forces are
 functions of ``x`` and that factor only.  Forces in ``m_d d_m/tau^2``, energies in
@@ -51,6 +57,9 @@ class ContactLaw(Protocol):
         """Arm [d_m] at which LAMMPS's pair style applies the tangential force to a disk of
         ``radius`` in a contact of compression ``x``: its torque is ``lever n x F_t``."""
 
+    def tangential_energy(self, ft, x, pair) -> np.ndarray:
+        """Energy held by each contact's tangential spring, from the dumped ``|F_t|``."""
+
 
 @dataclass(frozen=True)
 class LinearSpring:
@@ -86,6 +95,10 @@ class LinearSpring:
         """gran/hooke applies the tangential force at the disk's radius."""
         return np.asarray(radius, dtype=float)
 
+    def tangential_energy(self, ft, x, pair=None) -> np.ndarray:
+        """gran/hooke's tangential force is a dashpot: no spring, no energy."""
+        return np.zeros(np.shape(ft))
+
 
 @dataclass(frozen=True)
 class HertzSpring:
@@ -96,9 +109,13 @@ class HertzSpring:
     e_eff : float
         Contact modulus ``E* = E / (2 (1 - nu^2))`` of two bodies of the disks' material
         [m_d/(tau^2 d_m)]; the frozen wall disks are of the same material.
+    g_eff : float
+        Shear modulus of the contact ``G* = E / (4 (2 - nu) (1 + nu))`` [m_d/(tau^2 d_m)]
+        (the Mindlin stiffness is ``8 G* a``); NaN if unknown.
     """
 
     e_eff: float
+    g_eff: float = math.nan
     name = "hertz"
 
     def pair_factor(self, r_i, r_j) -> np.ndarray:
@@ -128,6 +145,14 @@ class HertzSpring:
         """pair granular applies it at the centre of the overlap, ``r - x/2``."""
         return np.asarray(radius, dtype=float) - 0.5 * np.asarray(x, dtype=float)
 
+    def tangential_energy(self, ft, x, pair) -> np.ndarray:
+        """``|F_t|^2 / (2 k_t a)`` with ``k_t = 8 G*`` and ``a = sqrt(R_eff x)`` (``sqrt(R_eff)``
+        from the pair factor ``K``): an estimate (see the module docstring)."""
+        ft, x = np.asarray(ft, dtype=float), np.asarray(x, dtype=float)
+        a = 3.0 * pair / (4.0 * self.e_eff) * np.sqrt(np.maximum(x, 0.0))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(a > 0, ft * ft / (16.0 * self.g_eff * a), 0.0)
+
 
 def from_meta(meta: Mapping) -> ContactLaw:
     """The law of a run's ``meta.json`` (``contact_law``; runs recorded before the key
@@ -148,7 +173,7 @@ def from_meta(meta: Mapping) -> ContactLaw:
         e_eff = float(meta["E_eff"])
         if not (e_eff > 0 and math.isfinite(e_eff)):
             raise ValueError(f"E_eff must be > 0, got {e_eff}")
-        return HertzSpring(e_eff)
+        return HertzSpring(e_eff, float(meta.get("G_eff", math.nan)))
     raise ValueError(f"contact_law must be hooke or hertz, got {law!r}")
 
 

@@ -51,11 +51,16 @@ class ContactInstances:
     pair : ndarray of float64 or None
         The contact law's pair factor of the collision (``K`` for Hertz,
         :mod:`analysis.contact_law`); None for linear springs or without a law.
+    e_t : ndarray of float64 or None
+        The collision's tangential-spring energy (an estimate for Hertz-Mindlin, 0 for linear
+        springs, :meth:`analysis.contact_law.HertzSpring.tangential_energy`) [m_d (d_m/tau)^2];
+        None without a law.
     """
 
     owner: np.ndarray
     x: np.ndarray
     pair: np.ndarray | None = None
+    e_t: np.ndarray | None = None
 
 
 def contact_instances(atoms: AtomFrame, contacts: ContactFrame, law=None) -> ContactInstances:
@@ -70,11 +75,17 @@ def contact_instances(atoms: AtomFrame, contacts: ContactFrame, law=None) -> Con
     x = atoms.radius[i] + atoms.radius[j] - contacts.dist
     fi = atoms.type[i] == TYPE_FLOW
     fj = atoms.type[j] == TYPE_FLOW
-    pair = None if law is None else law.pair_factor(atoms.radius[i], atoms.radius[j])
+    if law is None:
+        return ContactInstances(
+            owner=np.concatenate([i[fi], j[fj]]), x=np.concatenate([x[fi], x[fj]])
+        )
+    pair = law.pair_factor(atoms.radius[i], atoms.radius[j])
+    e_t = law.tangential_energy(contacts.ft, x, pair)
     return ContactInstances(
         owner=np.concatenate([i[fi], j[fj]]),
         x=np.concatenate([x[fi], x[fj]]),
         pair=None if pair is None else np.concatenate([pair[fi], pair[fj]]),
+        e_t=np.concatenate([e_t[fi], e_t[fj]]),
     )
 
 

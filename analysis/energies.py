@@ -52,6 +52,11 @@ Hertz contacts (``F = K x^(3/2)``, ``K`` per pair)
     ``T_k + T_e``.
 ``E_kin``
     ``<e_kin>``: the full kinetic energy, mean flow and rotation included.
+``E_e_t``
+    Energy of the tangential springs per particle, each contact's counted like ``E_e``'s:
+    0 for linear springs (gran/hooke has none), an estimate ``|F_t|^2 / (2 k_t a)`` for the
+    Mindlin springs of Hertz contacts (:mod:`analysis.contact_law`).  Not part of ``E_e``,
+    ``T_e`` or ``U``: the paper's elastic energy is the normal compressions'.
 ``U``
     ``E_kin + E_e_mean`` (the paper's ``U = E_kin + <E_e>``).
 ``E_kin_comoving``
@@ -99,6 +104,7 @@ STAT_COLUMNS = (
     "dU2_lab",
     "U_comoving",
     "dU2_comoving",
+    "E_e_t",
 )
 #: Output keys of :func:`system_window_stats`.
 SYSTEM_STAT_KEYS = ("U_system", "dU2_system")
@@ -256,6 +262,7 @@ def cell_window_stats(
     n_cells: int,
     law,
     inst_pair=None,
+    inst_e_t=None,
     beta: float = BETA_DISK,
 ) -> dict[str, np.ndarray]:
     """Energies and temperatures of every cell in one time window.
@@ -284,6 +291,9 @@ def cell_window_stats(
         of linear springs.
     inst_pair : ndarray, shape (n_instances,), optional
         The law's pair factor of each instance (``K`` for Hertz); None for linear springs.
+    inst_e_t : ndarray, shape (n_instances,), optional
+        Tangential-spring energy of each instance [m_d (d_m/tau)^2]
+        (:meth:`analysis.contact_law.HertzSpring.tangential_energy`); None: no springs.
     beta : float
         Rotational weight in ``T_k``; 1/2 for uniform disks.  The energies
         ``e_kin`` and ``e_kin'`` always use the disk inertia ``m r^2/2``.
@@ -332,6 +342,13 @@ def cell_window_stats(
             "x_mean": x_mean,
             "T_k": 0.5 * kin2 * inv_N,
             "E_e": cell_mean(e_el),
+            # the tangential springs' energy per particle, apart from E_e (eq. 2 is the normal
+            # compressions'); 0 without tangential springs
+            "E_e_t": cell_mean(
+                np.zeros(n_s)
+                if inst_e_t is None
+                else np.bincount(inst_sample, weights=inst_e_t, minlength=n_s)
+            ),  # fmt: skip
             "E_kin": cell_mean(e_kin),
             "E_kin_comoving": cell_mean(e_kin_c),
             "dU2_lab": cell_var(e_kin + e_el),

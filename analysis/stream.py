@@ -70,6 +70,8 @@ class FrameSamples:
         Compression of each instance [d_m].
     inst_pair : ndarray or None
         The contact law's pair factor of each instance (None for linear springs).
+    inst_e_t : ndarray
+        Tangential-spring energy of each instance (0 for linear springs) [m_d (d_m/tau)^2].
     cell_area : float
         Area of every cell in this frame [d_m^2].
     atoms : AtomFrame
@@ -111,6 +113,7 @@ class FrameSamples:
         self.inst_owner = flow_index[inst.owner]
         self.inst_x = inst.x
         self.inst_pair = inst.pair
+        self.inst_e_t = inst.e_t
         self.cell_area = meta.L_x * H / grid.n_cells
 
     @cached_property
@@ -195,7 +198,7 @@ SAMPLE_ARRAYS = ("cell", "mass", "radius", "vx", "vy", "omegaz")
 def window_samples(buf: Sequence[FrameSamples]) -> dict[str, np.ndarray]:
     """One window's frames as flat arrays: :data:`SAMPLE_ARRAYS`, ``frame`` (index in the
     window of each sample), ``inst_sample`` (sample of each contact instance), ``inst_x``
-    and ``inst_pair`` (None for linear springs)."""
+    ``inst_pair`` (None for linear springs) and ``inst_e_t``."""
     sizes = [len(f.cell) for f in buf]
     offsets = np.cumsum([0] + sizes[:-1])
     out = {name: np.concatenate([getattr(f, name) for f in buf]) for name in SAMPLE_ARRAYS}
@@ -204,6 +207,7 @@ def window_samples(buf: Sequence[FrameSamples]) -> dict[str, np.ndarray]:
     out["inst_x"] = np.concatenate([f.inst_x for f in buf])
     pairs = [f.inst_pair for f in buf]
     out["inst_pair"] = None if any(p is None for p in pairs) else np.concatenate(pairs)
+    out["inst_e_t"] = np.concatenate([f.inst_e_t for f in buf])
     return out
 
 

@@ -37,6 +37,7 @@ CELL_QUANTITIES = (
     "dU2_lab",
     "U_comoving",
     "dU2_comoving",
+    "E_e_t",
 )
 #: Whole-system values of a window (one per window, the same in each of its cells' rows).
 WINDOW_QUANTITIES = energies.SYSTEM_STAT_KEYS

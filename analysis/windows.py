@@ -110,7 +110,7 @@ def window_rows(window: Window, law, beta: float, v_wall: float) -> dict:
     args = [cat[name] for name in (*stream.SAMPLE_ARRAYS, "inst_sample", "inst_x")]
     laws = {"law": law, "inst_pair": cat["inst_pair"]}
     stats = energies.cell_window_stats(
-        *args, n_frames=len(buf), n_cells=grid.n_cells, beta=beta, **laws
+        *args, n_frames=len(buf), n_cells=grid.n_cells, beta=beta, inst_e_t=cat["inst_e_t"], **laws
     )
     whole = energies.system_window_stats(
         cat["frame"], *args, n_frames=len(buf), n_cells=grid.n_cells, **laws

@@ -337,6 +337,12 @@ class HertzContact:
         return effective_modulus(self.youngs_modulus, self.poisson)
 
     @property
+    def g_eff(self) -> float:
+        """Shear modulus of the contact ``G* = E / (4 (2 - nu) (1 + nu))`` [m_d/(tau^2 d_m)]:
+        LAMMPS's Mindlin stiffness (``NULL``) is ``8 G* a``."""
+        return self.youngs_modulus / (4.0 * (2.0 - self.poisson) * (1.0 + self.poisson))
+
+    @property
     def v_star_unit(self) -> float:
         """Speed unit ``d_m sqrt(E* d_m / m_d)`` for the dimensionless speed ``v*``."""
         return D_MEAN * math.sqrt(self.e_eff * D_MEAN / M_MEAN)
@@ -360,6 +366,7 @@ class HertzContact:
             "youngs_modulus": self.youngs_modulus,
             "poisson": self.poisson,
             "E_eff": self.e_eff,
+            "G_eff": self.g_eff,
             "mu": self.mu,
             "e_n": self.e_n,
             "impact_speed": self.impact_speed,

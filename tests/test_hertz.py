@@ -112,6 +112,21 @@ def test_hertz_spring_force_energy_and_pair_factor_by_hand():
     assert sums[1] == pytest.approx(law.total_energy(x, K), rel=1e-15)
 
 
+def test_mindlin_spring_energy_estimate_by_hand():
+    """|F_t|^2 / (2 k_t a), k_t = 8 G*, a = sqrt(R_eff x); none for linear springs."""
+    e_y, nu = 1.0e7, 0.3
+    model = hertz(1.0, youngs_modulus=e_y, poisson=nu)
+    law = contact_law.from_meta(model.meta())
+    g_eff = e_y / (4 * (2 - nu) * (1 + nu))
+    assert law.g_eff == pytest.approx(g_eff, rel=1e-15)
+    r_i, r_j, x, ft = 0.5, 0.6, 0.01, 30.0
+    a = math.sqrt(r_i * r_j / (r_i + r_j) * x)
+    expected = ft**2 / (2 * 8 * g_eff * a)
+    got = law.tangential_energy(np.array([ft]), np.array([x]), law.pair_factor(r_i, r_j))
+    assert got[0] == pytest.approx(expected, rel=1e-12)
+    assert contact_law.LinearSpring(2e5).tangential_energy(np.array([ft]), np.array([x]))[0] == 0
+
+
 def test_contact_law_from_meta():
     assert contact_law.from_meta({"k_n": 2e5}) == contact_law.LinearSpring(2e5)
     assert contact_law.from_meta({"contact_law": "hertz", "E_eff": 5.0}).e_eff == 5.0
@@ -299,7 +314,8 @@ def hertz_run(tiny_config, tmp_path_factory):
 def test_hertz_run_records_its_law(hertz_run):
     cfg, run = hertz_run
     meta = RunMeta.read(run)
-    assert meta.contact == contact_law.HertzSpring(config.contact_model(cfg).e_eff)
+    model = config.contact_model(cfg)
+    assert meta.contact == contact_law.HertzSpring(model.e_eff, model.g_eff)
     raw = rundir.read_meta(run)
     assert raw["contact_law"] == "hertz" and raw["lammps_variables"]["contact_law"] == "hertz"
     assert "k_n" not in raw["lammps_variables"]
