@@ -129,7 +129,15 @@ class HertzSpring:
         return pair * x * np.sqrt(x)
 
     def energy(self, x, pair) -> np.ndarray:
-        """``(2/5) K x^(5/2)``."""
+        """``(2/5) K x^(5/2)``.
+
+        Raises
+        ------
+        ValueError
+            Without the pair factors (``pair`` None): a Hertz energy depends on the radii.
+        """
+        if pair is None:
+            raise ValueError("Hertz energies need each contact's pair factor K (pair_factor)")
         x = np.asarray(x, dtype=float)
         return 0.4 * pair * x * x * np.sqrt(x)
 

@@ -107,6 +107,8 @@ def test_hertz_spring_force_energy_and_pair_factor_by_hand():
     np.testing.assert_allclose(law.force(x, K), K * x**1.5, rtol=1e-15)
     # (2/5) F x, the integral of the force
     np.testing.assert_allclose(law.energy(x, K), 0.4 * law.force(x, K) * x, rtol=1e-15)
+    with pytest.raises(ValueError, match="pair factor"):
+        law.energy(x, None)
     sums = law.energy_sums(np.array([1, 1]), x, K, 3)
     assert sums[0] == 0 and sums[2] == 0
     assert sums[1] == pytest.approx(law.total_energy(x, K), rel=1e-15)
