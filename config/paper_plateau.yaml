@@ -5,6 +5,13 @@
 # Cost model: python -m simulation.cost config/paper.yaml config/paper_plateau.yaml
 # (the v = 0.01 rungs are most of it; the time step t_c/25 of
 # config/sensitivity/dt_coarse.yaml would halve it where it is shown to hold).
+# Geometry: bulk shear.  Per unit strain both geometries cost the same (the walls add 5 % of
+# frozen disks); measured at nu = 0.86, v = 0.1 on 2000 disks, a walls rung is steady after
+# strain 0.06-0.27 and a bulk rung after 0.09 (three seeds, config/paper_bulk.yaml), and
+# against I the two fall on one curve, so the bulk, without wall slip and with one shear rate
+# across the box, is the cleaner test.  Strain 1 per rung leaves the stationarity test's
+# power at about 0.5-0.8 on these slow rungs (0.48-0.56 at strain 2, v = 0.1): the plateau's
+# verdict rests on the seed-to-seed scatter more than on the drift test.
 study: paper_plateau
 geometry: lees_edwards
 steady: {nu: [], v_wall: 1.0}
