@@ -10,7 +10,7 @@
 # strain 0.06-0.27 and a bulk rung after 0.09 (three seeds, config/paper_bulk.yaml), and
 # against I the two fall on one curve, so the bulk, without wall slip and with one shear rate
 # across the box, is the cleaner test.  Strain 1 per rung leaves the stationarity test's
-# power at about 0.5-0.8 on these slow rungs (0.48-0.56 at strain 2, v = 0.1): the plateau's
+# power at about 0.7-0.8 on these slow rungs (0.48-0.56 at strain 2, v = 0.1): the plateau's
 # verdict rests on the seed-to-seed scatter more than on the drift test.
 study: paper_plateau
 geometry: lees_edwards
