@@ -345,3 +345,89 @@ def test_hertz_energy_budget_closes_at_dense_sampling(hertz_run):
     assert scale > 0
     closure = (energy[-1] - energy[0] - np.trapezoid(p_in - d_rate, t)) / scale
     assert abs(closure) < 3e-3
+
+
+# ---------------------------------------------------------------------------
+# the same law file for spheres (3D)
+# ---------------------------------------------------------------------------
+#: Density that gives a sphere of diameter d_m the mass 1 (``set density``, 3D: m = rho pi d^3/6).
+SPHERE_DENSITY = 6.0 / math.pi
+
+
+def sphere_collision(tmp_path, contact: params.HertzContact, v1, v2, steps: int) -> dict:
+    """Two unit spheres (d = 1, m = 1) in 3D with the project's Hertz law: sphere 1 at -x
+    with velocity ``v1``, sphere 2 at +x with ``v2``, just apart; dumped every step.
+
+    Returns the final ``vx vy vz omegax omegay omegaz`` per sphere and the contact rows."""
+    gap = 2.0 * contact.dt * abs(v1[0] - v2[0])
+    lines = [
+        "dimension 3", "units lj", "atom_style sphere", "atom_modify map array",
+        "boundary p p p", "comm_modify vel yes",
+        "region box block -5 5 -5 5 -5 5 units box", "create_box 1 box",
+        f"create_atoms 1 single {-0.5 - gap / 2!r} 0.0 0.0 units box",
+        f"create_atoms 1 single {0.5 + gap / 2!r} 0.0 0.0 units box",
+        "set group all diameter 1.0", f"set group all density {SPHERE_DENSITY!r}",
+        f"set atom 1 vx {v1[0]!r} vy {v1[1]!r} vz {v1[2]!r}",
+        f"set atom 2 vx {v2[0]!r} vy {v2[1]!r} vz {v2[2]!r}",
+        *hertz_law_lines(contact, TEMPLATE_DIR),
+        "neighbor 0.3 bin", "neigh_modify delay 0 every 1 check yes",
+        f"timestep {contact.dt!r}",
+        "fix integrate all nve/sphere",
+        "compute cpair all pair/local dist force cutoff radius",
+        "dump contacts all local 1 contacts.dump c_cpair[1] c_cpair[2]",
+        "dump_modify contacts format float %.17g",
+        f"run {steps}",
+        "write_dump all custom final.dump id mass vx vy vz omegax omegay omegaz "
+        "modify sort id format float %.17g",
+    ]  # fmt: skip
+    (tmp_path / "in.spheres").parent.mkdir(parents=True, exist_ok=True)
+    (tmp_path / "in.spheres").write_text("\n".join(lines) + "\n")
+    from simulation.lammps_runner import run_lammps
+
+    run_lammps(tmp_path / "in.spheres", {}, tmp_path)
+    final = read_atom_frames(tmp_path / "final.dump")[0][1]
+    rows = read_local_frames(tmp_path / "contacts.dump", columns=("dist", "fn"))
+    return {"final": final, "rows": rows}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("v_rel", [0.5, 5.0])
+def test_hertz_sphere_collision_time_and_restitution(tmp_path, v_rel):
+    """Spheres: the same law file gives the analytic elastic contact time (damping off) and
+    the configured restitution (e_n = 0.5) at two impact speeds."""
+    K = None
+    for e_n in (1.0, 0.5):
+        contact = hertz(5.0, e_n=e_n)
+        K = mean_pair_prefactor(contact)
+        t_c = params.hertz_contact_time(K, params.M_EFF_MEAN, v_rel)
+        out = sphere_collision(
+            tmp_path / f"e{e_n}", contact, (v_rel / 2, 0, 0), (-v_rel / 2, 0, 0),
+            int(4 * t_c / contact.dt),
+        )  # fmt: skip
+        final = out["final"]
+        assert final["mass"] == pytest.approx([1.0, 1.0], rel=1e-12)
+        e = (final["vx"][1] - final["vx"][0]) / v_rel
+        assert e == pytest.approx(e_n, abs=0.005)
+        if e_n == 1.0:
+            steps_in_contact = sum(1 for _, rows in out["rows"] if len(rows))
+            # a single phase: within one step of the analytic time
+            assert abs(steps_in_contact * contact.dt - t_c) <= 1.5 * contact.dt
+
+
+@pytest.mark.slow
+def test_sliding_sphere_spins_up_with_sphere_inertia(tmp_path):
+    """An oblique, sliding collision of two spheres: the spin each gains is set by the
+    tangential impulse and the sphere's inertia I = (2/5) m r^2 (a disk's, 1/2 m r^2, would
+    give 20 % less spin), at the lever r - x/2 of pair granular (x/2r = 0.15 % here).
+    Measured: 1.011; the 1 % is the contact normal's tilt while the spheres slide past each
+    other (the normal force then has a part along y)."""
+    contact = hertz(3.0)
+    out = sphere_collision(tmp_path, contact, (0.5, 1.5, 0.0), (-0.5, -1.5, 0.0), 2000)
+    final = out["final"]
+    dv_t = final["vy"][0] - 1.5  # the tangential impulse over the mass, sphere 1 (m = 1)
+    omega = final["omegaz"][0]
+    assert abs(dv_t) > 0.1 and abs(omega) > 0.1
+    # torque impulse r J_t = I d(omega): omega = (5/2) dv_t / r with r = 1/2, sign by n x F_t
+    ratio = abs(omega) / (2.5 * abs(dv_t) / 0.5)
+    assert ratio == pytest.approx(1.0, abs=0.02)
+    assert np.all(np.abs(final["omegax"]) < 1e-12) and np.all(np.abs(final["omegay"]) < 1e-12)
