@@ -123,12 +123,6 @@ def kinetic_energy(mass, radius, vx, vy, omegaz) -> np.ndarray:
     ) * np.square(omegaz)
 
 
-def elastic_energy(sum_x2, k_n: float) -> np.ndarray:
-    """Per-particle elastic energy ``(k_n/2) sum_c x_c^2`` [m_d (d_m/tau)^2] of linear springs
-    (eq. 2's summand)."""
-    return 0.5 * k_n * np.asarray(sum_x2, dtype=float)
-
-
 def sample_elastic_energy(inst_sample, inst_x, n_samples: int, law, inst_pair=None) -> np.ndarray:
     """Elastic energy ``e_el`` of every sample: the energies of its collisions
     (``(k_n/2) sum_c x_c^2`` for linear springs) [m_d (d_m/tau)^2].
