@@ -69,7 +69,7 @@ def contact_instances(atoms: AtomFrame, contacts: ContactFrame, law=None) -> Con
     A flow-flow contact gives two instances (one per disk, same ``x``), a
     flow-wall contact one (the flow disk's).  Wall-wall pairs, should any be
     present, give none.  With a contact ``law`` (:mod:`analysis.contact_law`) the
-    instances carry its pair factor.
+    instances carry its pair factor and their tangential-spring energy.
     """
     i, j = contact_atom_index(atoms, contacts)
     x = atoms.radius[i] + atoms.radius[j] - contacts.dist

@@ -197,7 +197,7 @@ SAMPLE_ARRAYS = ("cell", "mass", "radius", "vx", "vy", "omegaz")
 
 def window_samples(buf: Sequence[FrameSamples]) -> dict[str, np.ndarray]:
     """One window's frames as flat arrays: :data:`SAMPLE_ARRAYS`, ``frame`` (index in the
-    window of each sample), ``inst_sample`` (sample of each contact instance), ``inst_x``
+    window of each sample), ``inst_sample`` (sample of each contact instance), ``inst_x``,
     ``inst_pair`` (None for linear springs) and ``inst_e_t``."""
     sizes = [len(f.cell) for f in buf]
     offsets = np.cumsum([0] + sizes[:-1])
