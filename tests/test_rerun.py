@@ -186,6 +186,11 @@ def study(tmp_path_factory) -> Study:
     s = Study(root, env, {})
     s.full = job_stats(s.snakemake())
     yield s
+    # every edit of the module undone (byte for byte, checked by ``edited``): together they
+    # plan nothing (one dry run for all of them; test_undone_edit_plans_nothing checks one
+    # edit on its own)
+    out = s.dry_run()
+    assert NOTHING in out, f"the undone edits still plan jobs:\n{job_stats(out)}"
     # the edits were made in the copy only (other files of the repository may legitimately
     # change meanwhile, so look for this test's own edit)
     assert not edited_in_repo()
@@ -193,8 +198,9 @@ def study(tmp_path_factory) -> Study:
 
 @contextmanager
 def edited(study: Study, relpath: str, line: str = MARKER + "\n"):
-    """Append ``line`` to a file of the copy; afterwards restore its exact content and check
-    that the undone edit plans nothing."""
+    """Append ``line`` to a file of the copy; afterwards restore its exact content (the
+    digests are of contents, so the undone edit plans nothing: checked once per edit in
+    test_undone_edit_plans_nothing and for all edits together when the module ends)."""
     path = study.root / relpath
     original = path.read_bytes()
     path.write_bytes(original + (b"" if original.endswith(b"\n") else b"\n") + line.encode())
@@ -203,8 +209,16 @@ def edited(study: Study, relpath: str, line: str = MARKER + "\n"):
     finally:
         path.write_bytes(original)
     assert path.read_bytes() == original
-    out = study.dry_run()
-    assert NOTHING in out, f"reverting {relpath} still plans jobs:\n{job_stats(out)}"
+
+
+def test_undone_edit_plans_nothing(study):
+    """An edited template and analysis module, restored to their exact content, plan
+    nothing: the digests are of the contents, not of the times."""
+    for relpath in ("lammps_inputs/contact_model.lmp", "analysis/energies.py"):
+        with edited(study, relpath):
+            assert NOTHING not in study.dry_run()
+        out = study.dry_run()
+        assert NOTHING in out, f"reverting {relpath} still plans jobs:\n{job_stats(out)}"
 
 
 def test_copy_imports_resolve_to_the_copy(study):
