@@ -408,7 +408,7 @@ def law_section(contact: dict) -> dict:
     return {k: v for k, v in contact.items() if k not in drop}
 
 
-def contact_model(contact: dict, impact_speed: float):
+def contact_model(contact: dict, impact_speed: float) -> "ContactModel | HertzContact":
     """The contact law of a ``contact`` config section: :class:`ContactModel` (``hooke``,
     the default) or :class:`HertzContact` (``hertz``, whose time step needs the study's
     largest impact speed [d_m/tau])."""

@@ -75,7 +75,7 @@ def _template_dir_variable(cfg: dict, template: str) -> dict:
 
 def prepare_variables(
     cfg: dict, nu: float, seed: int
-) -> tuple[dict, params.ContactModel, params.Packing]:
+) -> tuple[dict, params.ContactModel | params.HertzContact, params.Packing]:
     """LAMMPS variables of ``in.prepare.lmp`` for one packing."""
     system = cfg["system"]
     contact = contact_model(cfg)
@@ -228,7 +228,7 @@ def start_restart(start_meta: dict, start_dir: str | Path) -> Path:
 
 def shear_variables(
     cfg: dict, spec: ShearSpec, start_meta: dict, start_file: Path
-) -> tuple[dict, params.RunLength, params.ContactModel]:
+) -> tuple[dict, params.RunLength, params.ContactModel | params.HertzContact]:
     """LAMMPS variables of a shear or ramp run, its length and the contact model.
 
     The dump names and ``resume_file`` are left to :func:`start_or_resume`.
@@ -355,7 +355,7 @@ def shear_meta(
     spec: ShearSpec,
     start_meta: dict,
     start_dir: Path,
-    contact: params.ContactModel,
+    contact: params.ContactModel | params.HertzContact,
     length: params.RunLength,
     variables: dict,
     segments: list[dict],
