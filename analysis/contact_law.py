@@ -32,6 +32,12 @@ from typing import Mapping, Protocol
 import numpy as np
 
 
+def hertz_prefactor(e_eff, r_eff):
+    """``K`` of the Hertz law ``F = K x^(3/2)``: ``K = (4/3) E* sqrt(R_eff)``
+    [m_d/(tau^2 d_m^(1/2))], for a contact modulus ``E*`` and effective radius ``R_eff``."""
+    return 4.0 / 3.0 * e_eff * np.sqrt(r_eff)
+
+
 class ContactLaw(Protocol):
     """What the analysis needs of a contact law (see the module docstring)."""
 
@@ -121,7 +127,7 @@ class HertzSpring:
     def pair_factor(self, r_i, r_j) -> np.ndarray:
         """``K = (4/3) E* sqrt(r_i r_j / (r_i + r_j))`` of each pair."""
         r_i, r_j = np.asarray(r_i, dtype=float), np.asarray(r_j, dtype=float)
-        return 4.0 / 3.0 * self.e_eff * np.sqrt(r_i * r_j / (r_i + r_j))
+        return hertz_prefactor(self.e_eff, r_i * r_j / (r_i + r_j))
 
     def force(self, x, pair) -> np.ndarray:
         """``K x^(3/2)``."""

@@ -56,7 +56,7 @@ def mean_flow_at(s, n_y: int, strip_mean) -> np.ndarray:
 
 
 def contact_point_fluctuations(
-    frame, n_y: int, Vx, Vy, Omega, law=None
+    frame, n_y: int, Vx, Vy, Omega, law
 ) -> tuple[np.ndarray, np.ndarray]:
     """Fluctuating velocities of both contact points of every contact of a frame.
 
@@ -72,9 +72,9 @@ def contact_point_fluctuations(
         Number of strips.
     Vx, Vy, Omega : ndarray, shape (n_y,)
         The window's mean flow per strip.
-    law : ContactLaw, optional
+    law : ContactLaw
         The run's contact law, for the lever arm ``a`` of its pair style
-        (:meth:`analysis.contact_law.ContactLaw.lever`); None: the radius (gran/hooke).
+        (:meth:`analysis.contact_law.ContactLaw.lever`).
 
     Returns
     -------
@@ -99,8 +99,7 @@ def contact_point_fluctuations(
             )
         )
         spin = atoms.omegaz[rows] - mean_flow_at(s_end, n_y, Omega)
-        arm = atoms.radius[rows] if law is None else law.lever(atoms.radius[rows], mech.x)
-        spin = np.where(flow, spin, 0.0) * arm
+        spin = np.where(flow, spin, 0.0) * law.lever(atoms.radius[rows], mech.x)
         return v + sign * spin[:, None] * z_cross_n
 
     return end(mech.i, s_i, mech.flow_i, -1.0), end(mech.j, s_j, mech.flow_j, 1.0)

@@ -17,6 +17,9 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass
 
+# the analysis's Hertz law, so that the time step and the energies use one K
+from analysis.contact_law import hertz_prefactor
+
 #: Areal density that gives a disk of diameter 1 the mass 1 (``set density/disc``).
 DISK_DENSITY = 4.0 / math.pi
 #: Mean flow-disk diameter, the length unit.
@@ -264,12 +267,6 @@ def effective_modulus(youngs_modulus: float, poisson: float) -> float:
     return youngs_modulus / (2.0 * (1.0 - poisson * poisson))
 
 
-def hertz_prefactor(e_eff: float, r_eff: float) -> float:
-    """``K`` of the Hertz law ``F = K x^(3/2)``: ``K = (4/3) E* sqrt(R_eff)``
-    [m_d/(tau^2 d_m^(1/2))]."""
-    return 4.0 / 3.0 * e_eff * math.sqrt(r_eff)
-
-
 #: ``t_c = HERTZ_TC_FACTOR x_max / v`` for an elastic Hertz collision:
 #: ``2 int_0^1 du / sqrt(1 - u^(5/2)) = (4/5) B(2/5, 1/2)`` (about 2.943).
 HERTZ_TC_FACTOR = 0.8 * math.gamma(0.4) * math.gamma(0.5) / math.gamma(0.9)
@@ -391,7 +388,7 @@ class HertzContact:
         if mu < 0:
             raise ValueError(f"contact.mu must be >= 0, got {mu}")
         _check_restitution(e_n)
-        k = hertz_prefactor(effective_modulus(e_y, poisson), R_EFF_MEAN)
+        k = float(hertz_prefactor(effective_modulus(e_y, poisson), R_EFF_MEAN))
         t_c = hertz_contact_time(k, M_EFF_MEAN, impact_speed)
         dt = float(contact["dt_per_tc"]) * t_c
         return cls(e_y, poisson, e_n, mu, float(impact_speed), t_c, dt)

@@ -29,6 +29,7 @@ from lammps_snippets import (
 from analysis import budget, contact_law, energies, mechanics, readers, rundir
 from analysis.runmeta import RunMeta
 from simulation import config, params, runs
+from simulation.lammps_runner import run_lammps
 
 TEMPLATE_DIR = REPO_ROOT / "lammps_inputs"
 N_PAIRS = 8
@@ -42,7 +43,7 @@ def hertz(impact_speed: float, **overrides) -> params.HertzContact:
 
 def mean_pair_prefactor(contact: params.HertzContact) -> float:
     """``K`` of two disks of diameter d_m."""
-    return params.hertz_prefactor(contact.e_eff, params.R_EFF_MEAN)
+    return float(contact_law.hertz_prefactor(contact.e_eff, params.R_EFF_MEAN))
 
 
 # ---------------------------------------------------------------------------
@@ -382,8 +383,6 @@ def sphere_collision(tmp_path, contact: params.HertzContact, v1, v2, steps: int)
     ]  # fmt: skip
     (tmp_path / "in.spheres").parent.mkdir(parents=True, exist_ok=True)
     (tmp_path / "in.spheres").write_text("\n".join(lines) + "\n")
-    from simulation.lammps_runner import run_lammps
-
     run_lammps(tmp_path / "in.spheres", {}, tmp_path)
     final = read_atom_frames(tmp_path / "final.dump")[0][1]
     rows = read_local_frames(tmp_path / "contacts.dump", columns=("dist", "fn"))
