@@ -231,7 +231,7 @@ def _check_relations(cfg: dict, check_templates: bool) -> None:
     # every packing must be reachable from the lattice, and its gap must hold a cell
     for key, nu in _all_nu(cfg):
         try:
-            pk = params.packing(system, nu)
+            pk = params.packing(system, nu, cfg["dimension"])
         except ValueError as exc:
             raise ConfigError(f"{key}: {exc}") from None
         if cfg["analysis"]["cell_width"] > pk.H_nominal:
@@ -250,6 +250,11 @@ def _check_relations(cfg: dict, check_templates: bool) -> None:
             f"{cfg['output']['frames']}, got {cfg['output']['checkpoints']}"
         )
     response = cfg["response"]
+    if response["enabled"] and cfg["dimension"] != 2:
+        raise ConfigError(
+            f"response.enabled: the colour-field response (the Einstein relation) is "
+            f"implemented for 2D runs only, got dimension: {cfg['dimension']}"
+        )
     if response["enabled"]:
         # the runs a response run continues, each in its own geometry (the study's by default)
         sources = (

@@ -174,7 +174,7 @@ def run_costs(cfg: dict) -> pd.DataFrame:
     runs = [(run, run.previous, out["frames"]) for run in plan.shear_runs]
     runs += [(r, r.source, cfg["response"]["frames"]) for r in plan.responses]
     for run, previous, frames in runs:
-        H = params.packing(cfg["system"], run.nu).H_nominal
+        H = params.packing(cfg["system"], run.nu, cfg["dimension"]).H_nominal
         length = params.run_length(
             contact,
             run.v_wall,
@@ -290,7 +290,7 @@ def job_priorities(cfg: dict) -> dict[str, float]:
     contact = config.contact_model(cfg)
     n_flow, ramp, output = cfg["system"]["n_flow"], cfg["ramp"], cfg["output"]
     for run in plan.ramps:
-        H = params.packing(cfg["system"], run.nu_start).H_nominal
+        H = params.packing(cfg["system"], run.nu_start, cfg["dimension"]).H_nominal
         length = params.run_length(
             contact,
             run.v_wall,

@@ -1,7 +1,8 @@
 """The parameter model: one place where every derived number is computed.
 
 Units are LAMMPS ``lj`` units with the mean flow-disk diameter ``d_m = 1`` and
-the mass of a disk of diameter ``d_m`` equal to 1 (areal density ``4/pi``).
+the mass of a disk (or, in 3D, a sphere) of diameter ``d_m`` equal to 1 (areal density
+``4/pi``, volume density ``6/pi``).
 Times are in the LAMMPS time unit ``tau``; speeds in ``d_m / tau``.
 
 The config (validated by :mod:`simulation.config`) holds only independent inputs
@@ -22,6 +23,10 @@ from analysis.contact_law import hertz_prefactor
 
 #: Areal density that gives a disk of diameter 1 the mass 1 (``set density/disc``).
 DISK_DENSITY = 4.0 / math.pi
+#: Volume density that gives a sphere of diameter 1 the mass 1 (``set density``).
+SPHERE_DENSITY = 6.0 / math.pi
+#: Dimensions the templates build (``dimension_2d.lmp``, ``dimension_3d.lmp``).
+DIMENSIONS = (2, 3)
 #: Mean flow-disk diameter, the length unit.
 D_MEAN = 1.0
 #: Mass of a disk of the mean diameter, the mass unit.
@@ -434,6 +439,35 @@ def mean_disk_area(size_dist: str, poly: float, ratio: float) -> float:
     return math.pi * mean_d2 / 4.0
 
 
+def mean_sphere_volume(size_dist: str, poly: float, ratio: float) -> float:
+    """Expected volume of one flow sphere [d_m^3] for the size distribution.
+
+    Uniform diameters in ``d_m (1 +/- poly)`` have ``<d^3> = d_m^3 (1 + poly^2)``.
+    """
+    if size_dist == "uniform":
+        mean_d3 = D_MEAN**3 * (1.0 + poly**2)
+    elif size_dist == "bidisperse":
+        d_s, d_l = bidisperse_diameters(ratio)
+        mean_d3 = 0.5 * (d_s**3 + d_l**3)
+    else:
+        raise ValueError(
+            f"system.size_distribution must be uniform or bidisperse, got {size_dist!r}"
+        )
+    return math.pi * mean_d3 / 6.0
+
+
+def particle_density(dimension: int) -> float:
+    """Density that gives a flow particle of diameter ``d_m`` the mass 1: per area for
+    disks (2D), per volume for spheres (3D) [m_d/d_m^dimension]."""
+    return {2: DISK_DENSITY, 3: SPHERE_DENSITY}[_check_dimension(dimension)]
+
+
+def _check_dimension(dimension: int) -> int:
+    if dimension not in DIMENSIONS:
+        raise ValueError(f"dimension must be one of {DIMENSIONS}, got {dimension!r}")
+    return dimension
+
+
 def bidisperse_diameters(ratio: float) -> tuple[float, float]:
     """Small and large diameters with mean ``d_m`` and ``d_l / d_s = ratio``."""
     d_s = 2.0 * D_MEAN / (1.0 + ratio)
@@ -458,14 +492,22 @@ class Packing:
     L_x : float
         Wall length = periodic length in x [d_m].
     n_wall : int
-        Disks per wall row; wall disk diameter ``L_x / n_wall``.
+        Disks per wall row (3D: spheres per wall edge along x); wall disk diameter
+        ``L_x / n_wall``.
     lattice_a : float
         Initial lattice spacing [d_m].
     n_col, n_row : int
         Lattice columns and rows.
     H_nominal : float
-        Gap for the target nu using the *expected* disk area [d_m]; the
-        template uses the actual area of the drawn disks.
+        Gap for the target nu using the *expected* disk area (3D: sphere volume) [d_m]; the
+        template uses the actual area (volume) of the drawn particles.
+    dimension : int
+        2 (disks) or 3 (spheres).
+    L_z : float
+        Periodic box depth in z [d_m]: a whole number of wall-sphere diameters in 3D, 1 in 2D
+        (the thickness of a 2D box).
+    n_lay : int
+        Lattice layers in z (1 in 2D).
     """
 
     n_flow: int
@@ -475,6 +517,9 @@ class Packing:
     n_col: int
     n_row: int
     H_nominal: float
+    dimension: int = 2
+    L_z: float = 1.0
+    n_lay: int = 1
 
     @property
     def d_wall(self) -> float:
@@ -482,17 +527,26 @@ class Packing:
         return self.L_x / self.n_wall
 
 
-def packing(system: dict, nu: float) -> Packing:
-    """Lattice for ``system`` (config section) and a target volume fraction.
+#: Largest volume fraction a packing may be compressed to, per dimension: above the densest
+#: packings of near-monodisperse disks (0.907, hexagonal) and spheres (0.740, fcc).
+MAX_NU = {2: 0.92, 3: 0.75}
+
+
+def packing(system: dict, nu: float, dimension: int = 2) -> Packing:
+    """Lattice for ``system`` (config section), a target volume fraction and the dimension.
+
+    In 3D the box is ``L_x`` by ``system.box_depth`` in x-z, the lattice simple cubic and
+    the walls square sheets of ``L_x/d_wall`` by ``L_z/d_wall`` frozen spheres.
 
     Raises
     ------
     ValueError
-        If ``nu`` or ``n_flow`` are out of range, or the initial lattice
-        would already be denser than ``nu``.
+        If ``nu`` or ``n_flow`` are out of range, the box depth is not a whole number of
+        wall-sphere diameters, or the initial lattice would already be denser than ``nu``.
     """
-    if not 0.0 < nu < 0.92:
-        raise ValueError(f"nu must lie in (0, 0.92), got {nu}")
+    nu_max = MAX_NU[_check_dimension(dimension)]
+    if not 0.0 < nu < nu_max:
+        raise ValueError(f"nu must lie in (0, {nu_max}) in {dimension}D, got {nu}")
     n_flow = int(system["n_flow"])
     if n_flow < 1:
         raise ValueError(f"system.n_flow must be >= 1, got {n_flow}")
@@ -502,18 +556,37 @@ def packing(system: dict, nu: float) -> Packing:
     n_col = int(L_x // a)
     if n_col < 1:
         raise ValueError(f"system.wall_length={L_x} is shorter than one lattice spacing {a:.3g}")
-    n_row = -(-n_flow // n_col)
-    area = n_flow * mean_disk_area(
-        system["size_distribution"], system["polydispersity"], system["bidisperse_ratio"]
-    )
-    H_nominal = area / (nu * L_x)
-    nu_lattice = area / (L_x * n_row * a)
+    sizes = (system["size_distribution"], system["polydispersity"], system["bidisperse_ratio"])
+    if dimension == 2:
+        L_z, n_lay, solid = 1.0, 1, n_flow * mean_disk_area(*sizes)
+    else:
+        L_z = _box_depth(system, L_x / n_wall, a)
+        n_lay, solid = int(L_z // a), n_flow * mean_sphere_volume(*sizes)
+    n_row = -(-n_flow // (n_col * n_lay))
+    H_nominal = solid / (nu * L_x * L_z)
+    nu_lattice = solid / (L_x * L_z * n_row * a)
     if nu_lattice >= nu:
         raise ValueError(
             f"nu={nu} is below the initial lattice volume fraction {nu_lattice:.3f}; "
             "lower system.lattice_spacing"
         )
-    return Packing(n_flow, L_x, n_wall, a, n_col, n_row, H_nominal)
+    return Packing(n_flow, L_x, n_wall, a, n_col, n_row, H_nominal, dimension, L_z, n_lay)
+
+
+def _box_depth(system: dict, d_wall: float, lattice_a: float) -> float:
+    """``system.box_depth`` [d_m], checked: whole wall spheres, at least one lattice layer."""
+    L_z = float(system["box_depth"])
+    n_wall_z = round(L_z / d_wall)
+    if abs(L_z - n_wall_z * d_wall) > 1e-9 * L_z:
+        raise ValueError(
+            f"system.box_depth={L_z} must be a whole number of wall-sphere diameters "
+            f"d_wall={d_wall:.6g} (the wall sheets are periodic in z)"
+        )
+    if L_z < lattice_a:
+        raise ValueError(
+            f"system.box_depth={L_z} is shorter than one lattice spacing {lattice_a:.3g}"
+        )
+    return L_z
 
 
 # --------------------------------------------------------------------------
@@ -619,9 +692,9 @@ def ramp_wall_speed(
     Parameters
     ----------
     A_flow : float
-        Total flow-disk area [d_m^2].
+        Total flow-disk area [d_m^2] (3D: flow-sphere volume [d_m^3]).
     L_x : float
-        Wall length [d_m].
+        Wall length [d_m] (3D: the wall area L_x L_z [d_m^2]).
     H_start : float
         Gap at the start [d_m].
     nu_end : float

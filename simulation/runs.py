@@ -79,10 +79,11 @@ def prepare_variables(
     """LAMMPS variables of ``in.prepare.lmp`` for one packing."""
     system = cfg["system"]
     contact = contact_model(cfg)
-    pk = params.packing(system, nu)
+    pk = params.packing(system, nu, cfg["dimension"])
     d_small, d_large = params.bidisperse_diameters(system["bidisperse_ratio"])
     relax_steps = int(round(cfg["prepare"]["relax_time"] / contact.dt))
     variables = {
+        "dimension": pk.dimension,
         "n_flow": pk.n_flow,
         "L_x": pk.L_x,
         "n_wall": pk.n_wall,
@@ -90,10 +91,12 @@ def prepare_variables(
         "poly": float(system["polydispersity"]),
         "d_small": d_small,
         "d_large": d_large,
-        "density": params.DISK_DENSITY,
+        "density": params.particle_density(pk.dimension),
         "lattice_a": pk.lattice_a,
         "n_col": pk.n_col,
         "n_row": pk.n_row,
+        "n_lay": pk.n_lay,
+        "L_z": pk.L_z,
         "seed": int(seed),
         "T_init": float(system["initial_temperature"]),
         **_contact_vars(contact, cfg["contact"]["skin"]),
@@ -144,7 +147,9 @@ def prepare(cfg: dict, nu: float, seed: int, run_dir: str | Path) -> dict:
         **contact.meta(),
         "n_flow": pk.n_flow,
         **_geometry_meta(cfg, pk, summary),
+        "dimension": pk.dimension,
         "L_x": pk.L_x,
+        "L_z": pk.L_z,
         "H": summary["H"],
         "nu": summary["nu"],
         "nu_target": float(nu),
@@ -252,13 +257,14 @@ def shear_variables(
     if spec.nu_end:
         vy_wall = params.ramp_wall_speed(
             start_meta["A_flow"],
-            start_meta["L_x"],
+            start_meta["L_x"] * start_meta.get("L_z", 1.0),  # the wall area in 3D
             start_meta["H"],
             spec.nu_end,
             length.n_steps * contact.dt,
         )
     variables = {
         "restart_file": str(start_file),
+        "dimension": _dimension(start_meta),
         **_contact_vars(contact, cfg["contact"]["skin"]),
         "v_wall": float(spec.v_wall),
         "vy_wall": vy_wall,
@@ -368,6 +374,8 @@ def shear_meta(
         "protocol": spec.protocol,
         **contact.meta(),
         **{k: start_meta[k] for k in _INHERITED},
+        "dimension": _dimension(start_meta),
+        "L_z": float(start_meta.get("L_z", 1.0)),
         "nu_end": summary["nu_final"],
         "H_end": summary["H_final"],
         "vy_wall": variables["vy_wall"],
@@ -402,6 +410,11 @@ def shear_meta(
         },
         "lammps_variables": variables,
     }
+
+
+def _dimension(start_meta: dict) -> int:
+    """The dimension of a run's start state (packings made before 3D existed are 2D)."""
+    return int(start_meta.get("dimension", 2))
 
 
 def _shear_geometry_meta(start_meta: dict, spec: ShearSpec) -> dict:

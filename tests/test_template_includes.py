@@ -73,6 +73,8 @@ def test_included_templates_follows_nested_includes(tmp_path):
             TEMPLATE_DIR / n
             for n in (
                 "start_or_resume.lmp",
+                "dimension_2d.lmp",  # dimension_${dimension}d.lmp: every file it can name
+                "dimension_3d.lmp",
                 "contact_model.lmp",
                 "contact_law_hertz.lmp",  # a variable file name: every file it can name
                 "contact_law_hooke.lmp",

@@ -27,6 +27,15 @@ properties:
       y (no walls), deformed by fix deform at gamma_dot = v_wall / L_y, with L_y the
       height the gap H would have; v_wall is then the wall-equivalent speed (in the
       ramp the box height shrinks as the gap would).
+  dimension:
+    enum: [2, 3]
+    default: 2
+    description: >
+      2: disks in the x-y plane (the paper's system). 3: spheres, the box periodic in z as
+      well (depth system.box_depth; the walls are square sheets of frozen spheres in x-z),
+      shear along x, gradient along y; nu is then a volume fraction (jamming near 0.64 for
+      frictionless spheres, lower with friction). Every column keeps its name. The Einstein
+      response (response.enabled) is 2D only.
 
   lammps:
     type: object
@@ -81,6 +90,14 @@ properties:
         maximum: 100000
         default: 20.0
         description: Length of each wall = periodic length L_x [d_m]; the paper uses 50.
+      box_depth:
+        type: number
+        minimum: 2
+        maximum: 100000
+        default: 8.0
+        description: >
+          3D only: periodic depth L_z of the box in z [d_m], a whole number of wall-sphere
+          diameters (L_x / round(L_x)); a 2D box is 1 thick whatever this says.
       size_distribution:
         enum: [uniform, bidisperse]
         default: uniform
