@@ -39,6 +39,7 @@ LAMMPS_FIXTURES = frozenset(
         "serial_and_mpi",  # test_mpi.py
         "dense_run",  # test_stress.py
         "hertz_run",  # test_hertz.py
+        "sphere_run",  # test_spheres.py
         "response_source",  # test_response.py
         "response_run",  # test_response.py
     }

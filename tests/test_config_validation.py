@@ -92,6 +92,9 @@ BAD = [
     ("seeds", [-1], "seeds.0", "minimum of 0"),
     ("study", "my study", "study", "does not match"),
     ("study", DELETE, "<top level>", "'study' is a required property"),
+    ("dimension", 4, "dimension", "is not one of [2, 3]"),
+    ("dimension", "3", "dimension", "is not one of [2, 3]"),
+    ("system.box_depth", 1.0, "system.box_depth", "minimum of 2"),
 ]
 
 
@@ -237,6 +240,43 @@ def test_prepare_with_unreachable_nu_refused_before_lammps(tiny_config, tmp_path
 def test_bad_response_block_refused(raw_tiny, geometry, response, text):
     raw = dict(raw_tiny, geometry=geometry, response=response)
     with pytest.raises(ConfigError, match=text):
+        config.validate(raw)
+
+
+def _raw_tiny_3d() -> dict:
+    with open(TESTS_DIR / "configs" / "tiny3d.yaml") as fh:
+        return yaml.safe_load(fh)
+
+
+def test_tiny_3d_config_passes():
+    cfg = config.validate(_raw_tiny_3d())
+    assert cfg["dimension"] == 3 and cfg["system"]["box_depth"] == 4.0
+
+
+def test_response_refused_in_3d():
+    raw = dict(_raw_tiny_3d(), geometry="lees_edwards", response={"enabled": True})
+    with pytest.raises(ConfigError, match="^response.enabled: .* 2D runs only, got dimension: 3"):
+        config.validate(raw)
+
+
+@pytest.mark.parametrize(
+    "system, text",
+    [
+        ({"box_depth": 4.5}, "box_depth=4.5 must be a whole number of wall-sphere diameters"),
+        ({"box_depth": 2.0, "lattice_spacing": 2.0}, "shorter than one lattice spacing"),
+    ],
+)
+def test_3d_box_refused_naming_the_key(system, text):
+    raw = _raw_tiny_3d()
+    raw["system"].update(system)
+    with pytest.raises(ConfigError, match=text):
+        config.validate(raw)
+
+
+def test_3d_volume_fraction_bound_names_the_dimension():
+    raw = _raw_tiny_3d()
+    raw["steady"]["nu"] = [0.80]
+    with pytest.raises(ConfigError, match=r"^steady.nu.0: nu must lie in \(0, 0.75\) in 3D"):
         config.validate(raw)
 
 

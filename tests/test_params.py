@@ -140,6 +140,36 @@ def test_packing_geometry():
     assert pk.H_nominal == pytest.approx(300 * math.pi / 4 * (1 + 0.01 / 3) / (0.8 * 20.0))
 
 
+def test_mean_sphere_volume_and_density():
+    assert params.mean_sphere_volume("uniform", 0.0, 1.4) == pytest.approx(math.pi / 6)
+    # <d^3> of a uniform d in [0.9, 1.1] = ((1.1)^4 - (0.9)^4) / (4 * 0.2) = 1 + 0.1^2
+    assert params.mean_sphere_volume("uniform", 0.1, 1.4) == pytest.approx(math.pi / 6 * 1.01)
+    d_s, d_l = params.bidisperse_diameters(1.4)
+    assert params.mean_sphere_volume("bidisperse", 0.1, 1.4) == pytest.approx(
+        math.pi / 12 * (d_s**3 + d_l**3)
+    )
+    # a sphere of diameter 1 has the mass 1, as a disk does
+    assert params.particle_density(3) * math.pi / 6 == pytest.approx(1.0, rel=1e-15)
+    assert params.particle_density(2) == params.DISK_DENSITY
+    with pytest.raises(ValueError, match="dimension must be one of"):
+        params.particle_density(1)
+
+
+def test_packing_geometry_3d():
+    system = config.validate({"study": "p", "system": {"wall_length": 8.0, "box_depth": 6.0}})[
+        "system"
+    ]
+    pk = params.packing(system, 0.6, 3)
+    assert (pk.dimension, pk.L_z, pk.d_wall) == (3, 6.0, 1.0)
+    a = 1.2 * 1.1
+    assert (pk.n_col, pk.n_lay) == (int(8.0 // a), int(6.0 // a)) == (6, 4)
+    assert pk.n_row == -(-300 // 24) == 13  # 300 spheres on 6 x 4 sites per row
+    assert pk.H_nominal == pytest.approx(300 * math.pi / 6 * 1.01 / (0.6 * 8.0 * 6.0))
+    # a 2D packing is one layer in a box 1 thick, whatever box_depth says
+    pk2 = params.packing(system, 0.8)
+    assert (pk2.dimension, pk2.L_z, pk2.n_lay) == (2, 1.0, 1)
+
+
 @pytest.mark.parametrize("nu, match", [(0.0, "nu"), (0.92, "nu"), (-0.5, "nu"), (0.3, "lattice")])
 def test_packing_refuses(nu, match):
     system = config.validate({"study": "p"})["system"]
