@@ -4,12 +4,14 @@ Two files per run (named in its ``meta.json``, see :mod:`analysis.rundir`):
 
 ``atoms.dump.gz``
     ``dump custom``: ``id type radius mass x y z vx vy vz omegaz`` per atom,
-    sorted by id, 17 significant digits.
+    sorted by id, 17 significant digits; a 3D run (spheres) adds ``omegax omegay``,
+    and the column ``omegax`` is what marks a dump as 3D (:data:`ATOM_COLUMNS_3D`).
 ``contacts.dump.gz``
     ``dump local``: ``id1 id2 dist fn ft fnx fny ftx fty``, one row per
     touching pair; ``(fnx + ftx, fny + fty)`` is the full contact force on
-    ``id1`` due to ``id2``.  ``dist`` has 17 significant digits, the forces 10
-    (dumps written before the forces were shortened have 17: both read alike).
+    ``id1`` due to ``id2``.  A 3D run adds ``fnz ftz`` (:data:`CONTACT_COLUMNS_3D`).
+    ``dist`` has 17 significant digits, the forces 10 (dumps written before the forces
+    were shortened have 17: both read alike).
 
 Both are read one frame at a time, so memory does not depend on the run
 length, and columns are found by *name* (a dump with its columns in another
@@ -52,8 +54,15 @@ ATOM_COLUMNS = ("id", "type", "radius", "mass", "x", "y", "vx", "vy", "omegaz")
 #: Per-atom columns of a colour-field run (the Einstein relation): the image flag along y and
 #: the colour; read where a dump has them (:attr:`AtomFrame.iy`, :attr:`AtomFrame.colour`).
 TRACER_COLUMNS = ("iy", "v_colour")
+#: Per-atom columns of a 3D dump (spheres) besides :data:`ATOM_COLUMNS`; ``omegax`` marks a
+#: dump as 3D (a 2D dump has ``z`` and ``vz`` too, constant, and they are not read there).
+ATOM_COLUMNS_3D = ("z", "vz", "omegax", "omegay")
+#: The column whose presence makes a per-atom dump a 3D one.
+MARK_3D = "omegax"
 #: Columns the analysis needs from the per-contact dump.
 CONTACT_COLUMNS = ("id1", "id2", "dist", "fn", "ft", "fnx", "fny", "ftx", "fty")
+#: Per-contact columns of a 3D dump: the z components of the normal and tangential force.
+CONTACT_COLUMNS_3D = ("fnz", "ftz")
 #: Float columns of a contact frame (every column but the ids).
 CONTACT_FLOAT_COLUMNS = CONTACT_COLUMNS[2:]
 #: Atom types written by the templates.
@@ -91,6 +100,11 @@ class AtomFrame:
     tilt : float
         Tilt factor ``xy`` of a triclinic box [d_m] (the Lees-Edwards shear: the periodic
         image above the box is shifted by ``tilt`` along x); 0 for an orthogonal box.
+    z, vz : ndarray of float64 or None
+        3D runs: position (z wrapped into the box) [d_m] and velocity along z [d_m/tau];
+        None for a 2D dump.
+    omegax, omegay : ndarray of float64 or None
+        3D runs: angular velocity about x and y [1/tau]; None for a 2D dump.
     iy : ndarray of int64 or None
         Image flag along y (the unwrapped height is ``y + iy L_y``), where the dump has it
         (the colour-field runs, :data:`TRACER_COLUMNS`).
@@ -112,6 +126,15 @@ class AtomFrame:
     tilt: float = 0.0
     iy: np.ndarray | None = None
     colour: np.ndarray | None = None
+    z: np.ndarray | None = None
+    vz: np.ndarray | None = None
+    omegax: np.ndarray | None = None
+    omegay: np.ndarray | None = None
+
+    @property
+    def dimension(self) -> int:
+        """3 for a dump of spheres (it has ``omegax``), 2 for disks."""
+        return 2 if self.omegax is None else 3
 
     @property
     def n_atoms(self) -> int:
@@ -127,6 +150,11 @@ class AtomFrame:
     def L_y(self) -> float:
         """Box height in y [d_m]."""
         return float(self.box[1, 1] - self.box[1, 0])
+
+    @property
+    def L_z(self) -> float:
+        """Box depth in z [d_m]: periodic in a 3D run (1 for the 2D box from -0.5 to 0.5)."""
+        return float(self.box[2, 1] - self.box[2, 0])
 
 
 @dataclass
@@ -147,6 +175,8 @@ class ContactFrame:
     fnx, fny, ftx, fty : ndarray of float64
         Normal and tangential force vectors on ``id1`` due to ``id2``
         [m_d d_m / tau^2]; the force on ``id2`` is their opposite.
+    fnz, ftz : ndarray of float64 or None
+        3D runs: their z components [m_d d_m / tau^2]; None for a 2D dump.
     """
 
     timestep: int
@@ -159,6 +189,13 @@ class ContactFrame:
     fny: np.ndarray
     ftx: np.ndarray
     fty: np.ndarray
+    fnz: np.ndarray | None = None
+    ftz: np.ndarray | None = None
+
+    @property
+    def dimension(self) -> int:
+        """3 for a dump with the z components of the forces, else 2."""
+        return 2 if self.fnz is None else 3
 
     @property
     def force_x(self) -> np.ndarray:
@@ -169,6 +206,19 @@ class ContactFrame:
     def force_y(self) -> np.ndarray:
         """y component of the full contact force on ``id1`` [m_d d_m / tau^2]."""
         return self.fny + self.fty
+
+    @property
+    def force_z(self) -> np.ndarray:
+        """z component of the full contact force on ``id1`` (3D dumps only).
+
+        Raises
+        ------
+        ValueError
+            For a 2D dump (no ``fnz``, ``ftz``).
+        """
+        if self.fnz is None:
+            raise ValueError(f"timestep {self.timestep}: a 2D contact dump has no fnz, ftz")
+        return self.fnz + self.ftz
 
     @property
     def n_contacts(self) -> int:
@@ -414,6 +464,10 @@ def _atom_frame(path, step, box, cols, table, tilt: float = 0.0) -> AtomFrame:
         for name, c in zip(("iy", "colour"), TRACER_COLUMNS)
         if c in cols
     }
+    three_d = {
+        c: np.ascontiguousarray(table[order, cols[c]])
+        for c in _required_set(path, step, cols, ATOM_COLUMNS_3D, MARK_3D)
+    }
     return AtomFrame(
         timestep=step,
         box=box,
@@ -422,7 +476,21 @@ def _atom_frame(path, step, box, cols, table, tilt: float = 0.0) -> AtomFrame:
         **{c: np.ascontiguousarray(get[c][order]) for c in ATOM_COLUMNS[2:]},
         tilt=tilt,
         **tracer,
+        **three_d,
     )
+
+
+def _required_set(path, step, cols, group, mark) -> tuple[str, ...]:
+    """The columns of ``group`` if the dump has the column ``mark`` (then it must have all of
+    them), else none: a 3D dump is recognised by ``mark`` and read whole."""
+    if mark not in cols:
+        return ()
+    missing = [c for c in group if c not in cols]
+    if missing:
+        raise DumpError(
+            f"{path}: timestep {step}: a 3D dump (it has {mark!r}) lacks the column(s) {missing}"
+        )
+    return group
 
 
 def iter_atom_frames(path: str | Path, backend: str = "numpy") -> Iterator[AtomFrame]:
@@ -447,7 +515,8 @@ def iter_atom_frames(path: str | Path, backend: str = "numpy") -> Iterator[AtomF
         Truncated or corrupt file, missing column, changing atom count.
     """
     if backend == "numpy":
-        for step, box, cols, table in iter_dump_blocks(path, "ATOMS", ATOM_COLUMNS, TRACER_COLUMNS):
+        optional = TRACER_COLUMNS + ATOM_COLUMNS_3D
+        for step, box, cols, table in iter_dump_blocks(path, "ATOMS", ATOM_COLUMNS, optional):
             edges, tilt = box_and_tilt(box)
             yield _atom_frame(path, step, edges, cols, table, tilt)
     elif backend == "mdanalysis":
@@ -464,10 +533,13 @@ def _iter_atom_frames_mda(path: str | Path) -> Iterator[AtomFrame]:
     with open_dump(path) as fh:  # MDAnalysis warns and skips absent columns; we refuse
         for _ in range(_HEADER_LINES - 1):
             fh.readline()
-        _column_index(path, "first", fh.readline().decode(), "ATOMS", ATOM_COLUMNS)
+        first = _column_index(
+            path, "first", fh.readline().decode(), "ATOMS", ATOM_COLUMNS, ATOM_COLUMNS_3D
+        )
+    columns = ATOM_COLUMNS + _required_set(path, "first", first, ATOM_COLUMNS_3D, MARK_3D)
     try:
         # dt=1 only silences MDAnalysis's "no dt" warning: times come from timesteps
-        reader = DumpReader(path, additional_columns=list(ATOM_COLUMNS), dt=1.0)
+        reader = DumpReader(path, additional_columns=list(columns), dt=1.0)
         with reader:
             for ts in reader:
                 d = ts.data
@@ -478,8 +550,8 @@ def _iter_atom_frames_mda(path: str | Path) -> Iterator[AtomFrame]:
                 if ts.dimensions[5] != 90.0:  # triclinic: b = (xy, L_y), at angle gamma to x
                     b_len, gamma = ts.dimensions[1], np.radians(ts.dimensions[5])
                     box[1, 1], tilt = b_len * np.sin(gamma), float(b_len * np.cos(gamma))
-                table = np.column_stack([d[c] for c in ATOM_COLUMNS])
-                cols = {c: i for i, c in enumerate(ATOM_COLUMNS)}
+                table = np.column_stack([d[c] for c in columns])
+                cols = {c: i for i, c in enumerate(columns)}
                 last = step
                 yield _atom_frame(path, step, box, cols, table, tilt)
     except DumpError:
@@ -500,7 +572,8 @@ def iter_contact_frames(path: str | Path) -> Iterator[ContactFrame]:
     Parameters
     ----------
     path : path
-        Dump with at least the columns :data:`CONTACT_COLUMNS`, in any order.
+        Dump with at least the columns :data:`CONTACT_COLUMNS`, in any order; with
+        :data:`CONTACT_COLUMNS_3D` too (both or neither), a 3D dump.
 
     Yields
     ------
@@ -511,12 +584,16 @@ def iter_contact_frames(path: str | Path) -> Iterator[ContactFrame]:
     DumpError
         Truncated or corrupt file, missing column.
     """
-    for step, _box, cols, table in iter_dump_blocks(path, "ENTRIES", CONTACT_COLUMNS):
+    blocks = iter_dump_blocks(path, "ENTRIES", CONTACT_COLUMNS, CONTACT_COLUMNS_3D)
+    for step, _box, cols, table in blocks:
+        floats = CONTACT_FLOAT_COLUMNS + _required_set(
+            path, step, cols, CONTACT_COLUMNS_3D, CONTACT_COLUMNS_3D[0]
+        )
         yield ContactFrame(
             timestep=step,
             id1=table[:, cols["id1"]].astype(np.int64),
             id2=table[:, cols["id2"]].astype(np.int64),
-            **{c: np.ascontiguousarray(table[:, cols[c]]) for c in CONTACT_FLOAT_COLUMNS},
+            **{c: np.ascontiguousarray(table[:, cols[c]]) for c in floats},
         )
 
 

@@ -19,6 +19,7 @@ from types import MappingProxyType
 from typing import Mapping
 
 from . import cells, contact_law, rundir
+from . import dimension as dimension_
 from .settings import AnalysisSettings, resolve
 
 #: Protocols of a shear run (``meta["protocol"]``); a packing (``prepare``) has no dumps to
@@ -52,6 +53,10 @@ class RunMeta:
         Time step [tau].
     L_x : float
         Periodic length along x [d_m].
+    dimension : int
+        2 (disks; a ``meta.json`` without the key) or 3 (spheres, :mod:`analysis.dimension`).
+    L_z : float
+        Periodic depth along z of a 3D run [d_m]; NaN in 2D.
     H, H_end : float
         Gap at the start and at the end of the run [d_m] (the box height ``L_y`` in the
         Lees-Edwards geometry).
@@ -106,6 +111,8 @@ class RunMeta:
     contacts_file: str
     response: Mapping | None = field(repr=False)
     raw: Mapping = field(repr=False)
+    dimension: int = 2
+    L_z: float = math.nan
 
     @classmethod
     def read(cls, run_dir: str | Path) -> "RunMeta":
@@ -133,6 +140,7 @@ class RunMeta:
                 )
             geometry = str(meta.get("geometry", cells.WALLS))
             walls = geometry != cells.LEES_EDWARDS
+            dim = dimension_.check(meta.get("dimension", 2))
             return cls(
                 run_dir=Path(run_dir),
                 protocol=protocol,
@@ -158,6 +166,8 @@ class RunMeta:
                 contacts_file=str(meta["files"]["contacts"]),
                 response=MappingProxyType(dict(meta["response"])) if "response" in meta else None,
                 raw=MappingProxyType(dict(meta)),
+                dimension=dim,
+                L_z=float(meta["L_z"]) if dim == 3 else math.nan,
             )
         except KeyError as err:
             raise ValueError(f"{where}: no key {err.args[0]!r}") from None
@@ -175,6 +185,12 @@ class RunMeta:
     def H_min(self) -> float:
         """Smallest gap of the run [d_m] (a ramp closes it): sets the number of strips."""
         return min(self.H, self.H_end)
+
+    @property
+    def cross_section(self) -> float:
+        """Length (2D) or area (3D) of a plane of constant y: ``L_x`` or ``L_x L_z`` [d_m^(D-1)];
+        a cell's measure is it times the cell's height."""
+        return self.L_x if self.dimension == 2 else self.L_x * self.L_z
 
     @property
     def atoms_path(self) -> Path:
@@ -211,6 +227,27 @@ class RunLayout:
         return cells.CellGrid(
             cells.n_strips(self.meta.H_min, cfg.cell_width), cfg.x_bins, self.meta.L_x
         )
+
+    @cached_property
+    def beta(self) -> float:
+        """The rotational weight of ``T_k`` (``I = beta m r^2``): the settings' ``beta`` for
+        disks; for spheres :data:`analysis.dimension.INERTIA_SPHERE`.
+
+        Raises
+        ------
+        ValueError
+            For a 3D run with a ``beta`` other than the default (the disk's 1/2): the
+            setting is a 2D one, and a sphere's weight is fixed by its inertia.
+        """
+        beta = self.settings.beta
+        if self.meta.dimension == 2:
+            return beta
+        if beta != AnalysisSettings.beta:
+            raise ValueError(
+                f"{self.meta.run_dir}: analysis.beta = {beta} is a 2D setting (disks); a 3D "
+                f"run's T_k uses the sphere's I = {dimension_.INERTIA_SPHERE} m r^2"
+            )
+        return dimension_.INERTIA_SPHERE
 
     @cached_property
     def windows(self) -> list[range]:

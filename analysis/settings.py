@@ -12,6 +12,8 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
+from .dimension import INERTIA_DISK
+
 #: Definitions of the energy fluctuation dU^2 (see :mod:`analysis.energies`).
 DU2_DEFINITIONS = ("comoving", "lab", "system")
 #: Forms of the model temperature T_m (see :mod:`analysis.thermo`).
@@ -34,7 +36,9 @@ class AnalysisSettings:
         Leading fraction of the frames of a steady or sweep run dropped as transient.
     beta : float
         Rotational weight in T_k; 1/2 makes ``(beta/4) m d^2 omega^2`` the
-        rotational energy of a uniform disk (the paper prints 1/4).
+        rotational energy of a uniform disk (the paper prints 1/4).  A 2D setting: a 3D
+        run takes the sphere's 2/5 and refuses any other value
+        (:attr:`analysis.runmeta.RunLayout.beta`).
     du2 : str
         Definition of dU^2 and its matching U, one of :data:`DU2_DEFINITIONS`.
     tm_form : str
@@ -55,7 +59,7 @@ class AnalysisSettings:
     x_bins: int = 1
     window_frames: int = 10
     transient_fraction: float = 0.25
-    beta: float = 0.5
+    beta: float = INERTIA_DISK
     du2: str = "comoving"
     tm_form: str = "sqrt_ratio"
     fit_min_U: float = 0.0
