@@ -16,6 +16,10 @@ their stretch); it is bounded, so over a steady run it averages out.
 Dissipation is also attributed to cells (:func:`cell_dissipation`): a
 flow-flow contact gives half to each disk's cell, a wall contact all of it to
 its flow disk's cell (the wall disks belong to no cell).
+
+3D runs (spheres): the same with 3-vectors (the walls' power ``F . u_wall`` with the z
+components) and the spheres' kinetic energy, translation and the three spins
+(:func:`analysis.energies.kinetic_energy`).
 """
 
 from __future__ import annotations
@@ -24,7 +28,7 @@ import numpy as np
 
 from . import contact_law
 from .energies import kinetic_energy
-from .mechanics import ContactMechanics, force_on_flow
+from .mechanics import ContactMechanics, force_on_flow, velocity_vectors
 from .readers import TYPE_FLOW, TYPE_TOP, AtomFrame
 
 #: Keys of :func:`frame_budget` [m_d d_m^2/tau^3 for rates, m_d d_m^2/tau^2 for energies].
@@ -65,12 +69,16 @@ def frame_budget(atoms: AtomFrame, mech: ContactMechanics, law) -> dict[str, flo
         not per particle).
     """
     _, wall_row, force = force_on_flow(mech)
-    u_wall = np.column_stack((atoms.vx[wall_row], atoms.vy[wall_row]))
+    if atoms.dimension == 2:
+        u_wall = np.column_stack((atoms.vx[wall_row], atoms.vy[wall_row]))
+    else:
+        u_wall = velocity_vectors(atoms, wall_row)
     power = np.einsum("ij,ij->i", force, u_wall)
     flow = atoms.type == TYPE_FLOW
     e_kin = kinetic_energy(
-        atoms.mass[flow], atoms.radius[flow], atoms.vx[flow], atoms.vy[flow], atoms.omegaz[flow]
-    )
+        atoms.mass[flow], atoms.radius[flow], atoms.vx[flow], atoms.vy[flow], atoms.omegaz[flow],
+        **flow_three_d(atoms, flow),
+    )  # fmt: skip
     p_in_top = float(power[atoms.type[wall_row] == TYPE_TOP].sum())
     return _budget(float(power.sum()), p_in_top, mech, e_kin, law)
 
@@ -116,10 +124,20 @@ def frame_budget_lees_edwards(
     m, height = atoms.mass[flow], atoms.y[flow] - atoms.box[1, 0]
     c_x = atoms.vx[flow] - gamma_dot * height
     c_y = atoms.vy[flow] - strain_rate_y * height
-    e_kin = kinetic_energy(m, atoms.radius[flow], c_x, c_y, atoms.omegaz[flow])
+    e_kin = kinetic_energy(
+        m, atoms.radius[flow], c_x, c_y, atoms.omegaz[flow], **flow_three_d(atoms, flow)
+    )
     w_xy = float(np.sum(m * c_x * c_y) + mech.force[:, 0] @ mech.d[:, 1])
     w_yy = float(np.sum(m * c_y * c_y) + mech.force[:, 1] @ mech.d[:, 1])
     return _budget(-(gamma_dot * w_xy + strain_rate_y * w_yy), np.nan, mech, e_kin, law)
+
+
+def flow_three_d(atoms: AtomFrame, flow: np.ndarray) -> dict:
+    """The 3D keywords of :func:`analysis.energies.kinetic_energy` (``vz``, ``omegax``,
+    ``omegay``) of the atoms ``flow`` of a frame; empty in 2D."""
+    if atoms.dimension == 2:
+        return {}
+    return {"vz": atoms.vz[flow], "omegax": atoms.omegax[flow], "omegay": atoms.omegay[flow]}
 
 
 def cell_dissipation(mech: ContactMechanics, atom_cell: np.ndarray, n_cells: int) -> np.ndarray:

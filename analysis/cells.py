@@ -11,6 +11,9 @@ run, so no cell is ever narrower than about ``cell_width``.  A particle
 belongs to the cell of its centre in each frame; centres slightly outside
 [0, 1) (a disk pressed into a wall row) go to the edge strip.
 
+In a 3D run (spheres, periodic in x and z) a strip is a slab of constant y over the whole
+``L_x L_z`` cross-section, cut into x-bins alike; z is not binned.
+
 In the Lees-Edwards geometry (bulk shear in a periodic box, no walls) the gap
 is the box height: ``s = (y - ylo) / L_y`` (:func:`gap_edges`).
 """
@@ -22,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .dimension import grain_measure
 from .readers import TYPE_BOTTOM, TYPE_FLOW, TYPE_TOP, AtomFrame
 
 
@@ -67,6 +71,11 @@ def flow_area(atoms: AtomFrame) -> float:
     """Sum of flow-disk areas ``pi r^2`` [d_m^2]."""
     r = atoms.radius[atoms.type == TYPE_FLOW]
     return float(np.pi * np.sum(r * r))
+
+
+def flow_volume(atoms: AtomFrame) -> float:
+    """Sum of flow-sphere volumes ``(4/3) pi r^3`` of a 3D frame [d_m^3]."""
+    return float(np.sum(grain_measure(atoms.radius[atoms.type == TYPE_FLOW], 3)))
 
 
 def n_strips(H_min: float, cell_width: float) -> int:

@@ -72,6 +72,19 @@ Hertz contacts (``F = K x^(3/2)``, ``K`` per pair)
     no contacts) ``e_kin'`` is exponential with mean T, so ``U = T``,
     ``dU2 = T^2``, ``c_v = 1`` and ``T_m = sqrt(dU2/c_v) = T_k``.
 
+3D runs (spheres, :mod:`analysis.dimension`): every energy is still per particle.  The
+velocities and spins have three components, passed as the keywords ``vz``, ``omegax``,
+``omegay`` beside the 2D arguments (which keep ``vx, vy, omegaz``), and the sphere's
+inertia is ``I = (2/5) m r^2``:
+
+``e_kin = m (u^2 + v^2 + w^2)/2 + (2/5) m r^2 |omega|^2 / 2``
+    and ``e_kin'`` likewise with the primes;
+``T_k``
+    ``1/(2N) [ sum m |u'|^2 + (beta/4) sum m d^2 |omega'|^2 ]`` with ``beta = 2/5``
+    (:attr:`analysis.runmeta.RunLayout.beta`): the co-moving kinetic energy per particle.
+    The mean flow subtracts the cell's mass-weighted mean of each velocity component and
+    the inertia-weighted (``m d^2``) mean of each spin component.
+
 The variances leave out the variance *between* cells and windows.
 :func:`system_window_stats` gives the canonical, whole-system definition for
 one window: with ``E(t) = sum over the flow disks of (e_kin' + e_el)`` in
@@ -86,6 +99,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import contact_law
+from .dimension import INERTIA_DISK, INERTIA_SPHERE
 
 #: Output columns of :func:`cell_window_stats`, in table order.
 STAT_COLUMNS = (
@@ -109,18 +123,42 @@ STAT_COLUMNS = (
 #: Output keys of :func:`system_window_stats`.
 SYSTEM_STAT_KEYS = ("U_system", "dU2_system")
 #: Default rotational weight in T_k (uniform disk).
-BETA_DISK = 0.5
+BETA_DISK = INERTIA_DISK
 
 
-def kinetic_energy(mass, radius, vx, vy, omegaz) -> np.ndarray:
-    """Per-particle kinetic energy with disk inertia ``I = m r^2/2`` [m_d (d_m/tau)^2].
+def is_three_d(vz, omegax, omegay) -> bool:
+    """Whether the 3D components are given (all three), or none of them (2D).
 
-    ``e_kin = m (vx^2 + vy^2)/2 + I omegaz^2/2``.
+    Raises
+    ------
+    ValueError
+        If only some are given.
+    """
+    given = [a is not None for a in (vz, omegax, omegay)]
+    if any(given) and not all(given):
+        raise ValueError("3D samples need vz, omegax and omegay together")
+    return all(given)
+
+
+def kinetic_energy(mass, radius, vx, vy, omegaz, *, vz=None, omegax=None, omegay=None):
+    """Per-particle kinetic energy of uniform disks, or of spheres in 3D [m_d (d_m/tau)^2].
+
+    Disks: ``e_kin = m (vx^2 + vy^2)/2 + I omegaz^2/2`` with ``I = m r^2/2``.  Spheres (``vz``,
+    ``omegax``, ``omegay`` given [d_m/tau], [1/tau]): ``m |v|^2/2 + I |omega|^2/2`` with
+    ``I = (2/5) m r^2``.
+
+    Returns
+    -------
+    ndarray
     """
     mass = np.asarray(mass, dtype=float)
-    return 0.5 * mass * (np.square(vx) + np.square(vy)) + 0.25 * mass * np.square(
-        radius
-    ) * np.square(omegaz)
+    if not is_three_d(vz, omegax, omegay):
+        return 0.5 * mass * (np.square(vx) + np.square(vy)) + 0.5 * INERTIA_DISK * mass * np.square(
+            radius
+        ) * np.square(omegaz)
+    translation = np.square(vx) + np.square(vy) + np.square(vz)
+    rotation = np.square(omegax) + np.square(omegay) + np.square(omegaz)
+    return 0.5 * mass * translation + 0.5 * INERTIA_SPHERE * mass * np.square(radius) * rotation
 
 
 def sample_elastic_energy(inst_sample, inst_x, n_samples: int, law, inst_pair=None) -> np.ndarray:
@@ -187,6 +225,22 @@ def cell_mean_flow(
     )
 
 
+def comoving_velocities_3d(
+    cell, mass, radius, vz, omegax, omegay, *, n_cells: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The 3D components of :func:`comoving_velocities`: ``vz`` about the cell's mass-weighted
+    mean [d_m/tau], ``omegax`` and ``omegay`` about the cell's inertia-weighted (``m d^2``)
+    means [1/tau].  Parameters as there (``vz``, ``omegax``, ``omegay`` per sample)."""
+    cell = np.asarray(cell, dtype=np.int64)
+    mass = np.asarray(mass, dtype=float)
+    inert = mass * np.square(2.0 * np.asarray(radius, dtype=float))  # m d^2
+    return (
+        _deviation(cell, n_cells, mass, np.asarray(vz, dtype=float)),
+        _deviation(cell, n_cells, inert, np.asarray(omegax, dtype=float)),
+        _deviation(cell, n_cells, inert, np.asarray(omegay, dtype=float)),
+    )
+
+
 def _weighted_deviation_sq(cell, n_cells, weight, value):
     """Per cell: ``sum w (value - mean_w)^2`` with the w-weighted cell mean (two passes)."""
     dev = _deviation(cell, n_cells, weight, value)
@@ -227,19 +281,25 @@ def comoving_velocities(
     )
 
 
-def comoving_kinetic_energy(cell, mass, radius, vx, vy, omegaz, *, n_cells: int) -> np.ndarray:
+def comoving_kinetic_energy(
+    cell, mass, radius, vx, vy, omegaz, *, n_cells: int, vz=None, omegax=None, omegay=None
+) -> np.ndarray:
     """Per-sample kinetic energy in the frame co-moving with its cell [m_d (d_m/tau)^2].
 
     ``e_kin' = m (u'^2 + v'^2)/2 + (m r^2/2) omega'^2/2`` with the primes of
     :func:`comoving_velocities`; its cell mean is ``T_k`` for ``beta = 1/2``.
-    Parameters as in :func:`comoving_velocities`.
+    Parameters as in :func:`comoving_velocities`; with ``vz``, ``omegax``, ``omegay`` (3D)
+    the spheres' energy with the primes of :func:`comoving_velocities_3d` too.
 
     Returns
     -------
     ndarray, shape (n_samples,)
     """
     u, v, w = comoving_velocities(cell, mass, radius, vx, vy, omegaz, n_cells=n_cells)
-    return kinetic_energy(mass, radius, u, v, w)
+    if not is_three_d(vz, omegax, omegay):
+        return kinetic_energy(mass, radius, u, v, w)
+    uz, wx, wy = comoving_velocities_3d(cell, mass, radius, vz, omegax, omegay, n_cells=n_cells)
+    return kinetic_energy(mass, radius, u, v, w, vz=uz, omegax=wx, omegay=wy)
 
 
 def cell_window_stats(
@@ -258,6 +318,9 @@ def cell_window_stats(
     inst_pair=None,
     inst_e_t=None,
     beta: float = BETA_DISK,
+    vz=None,
+    omegax=None,
+    omegay=None,
 ) -> dict[str, np.ndarray]:
     """Energies and temperatures of every cell in one time window.
 
@@ -289,8 +352,11 @@ def cell_window_stats(
         Tangential-spring energy of each instance [m_d (d_m/tau)^2]
         (:meth:`analysis.contact_law.HertzSpring.tangential_energy`); None: no springs.
     beta : float
-        Rotational weight in ``T_k``; 1/2 for uniform disks.  The energies
-        ``e_kin`` and ``e_kin'`` always use the disk inertia ``m r^2/2``.
+        Rotational weight in ``T_k``; 1/2 for uniform disks (2/5 for spheres).  The
+        energies ``e_kin`` and ``e_kin'`` always use the body's inertia (``m r^2/2`` for
+        disks, ``(2/5) m r^2`` for spheres).
+    vz, omegax, omegay : ndarray, shape (n_samples,), optional
+        3D runs: velocity along z [d_m/tau] and spins about x and y [1/tau]; None in 2D.
 
     Returns
     -------
@@ -310,11 +376,22 @@ def cell_window_stats(
     N = np.bincount(cell, minlength=n_cells).astype(float)
     inert = mass * np.square(2.0 * np.asarray(radius, dtype=float))  # m d^2
     u, v, w = comoving_velocities(cell, mass, radius, vx, vy, omegaz, n_cells=n_cells)
-    kin2 = np.bincount(
-        cell, weights=mass * (u * u + v * v) + 0.25 * beta * inert * w * w, minlength=n_cells
-    )
-    e_kin = kinetic_energy(mass, radius, vx, vy, omegaz)
-    e_kin_c = kinetic_energy(mass, radius, u, v, w)
+    if not is_three_d(vz, omegax, omegay):
+        kin2 = np.bincount(
+            cell, weights=mass * (u * u + v * v) + 0.25 * beta * inert * w * w, minlength=n_cells
+        )
+        e_kin = kinetic_energy(mass, radius, vx, vy, omegaz)
+        e_kin_c = kinetic_energy(mass, radius, u, v, w)
+    else:
+        uz, wx, wy = comoving_velocities_3d(cell, mass, radius, vz, omegax, omegay, n_cells=n_cells)
+        spin2 = w * w + wx * wx + wy * wy
+        kin2 = np.bincount(
+            cell,
+            weights=mass * (u * u + v * v + uz * uz) + 0.25 * beta * inert * spin2,
+            minlength=n_cells,
+        )
+        e_kin = kinetic_energy(mass, radius, vx, vy, omegaz, vz=vz, omegax=omegax, omegay=omegay)
+        e_kin_c = kinetic_energy(mass, radius, u, v, w, vz=uz, omegax=wx, omegay=wy)
     e_el = sample_elastic_energy(inst_sample, inst_x, n_s, law, inst_pair)
     inst_cell = cell[inst_sample]
     n_inst = np.bincount(inst_cell, minlength=n_cells).astype(float)
@@ -387,6 +464,9 @@ def system_window_stats(
     n_cells: int,
     law,
     inst_pair=None,
+    vz=None,
+    omegax=None,
+    omegay=None,
 ) -> dict[str, float]:
     """Whole-system energy and its fluctuation over the frames of one window.
 
@@ -411,7 +491,7 @@ def system_window_stats(
         ``N_t``, frames in the window; a frame without samples counts with ``E = 0``.
     n_cells : int
         Number of cells.
-    law, inst_pair
+    law, inst_pair, vz, omegax, omegay
         As in :func:`cell_window_stats`.
 
     Returns
@@ -436,8 +516,9 @@ def system_window_stats(
         )
     if n_s == 0:
         return {"U_system": float("nan"), "dU2_system": float("nan")}
+    three_d = {"vz": vz, "omegax": omegax, "omegay": omegay}
     energy = comoving_kinetic_energy(
-        cell, mass, radius, vx, vy, omegaz, n_cells=n_cells
+        cell, mass, radius, vx, vy, omegaz, n_cells=n_cells, **three_d
     ) + sample_elastic_energy(inst_sample, inst_x, n_s, law, inst_pair)
     total = np.bincount(frame, weights=energy, minlength=n_frames)  # E(t)
     n_mean = n_s / n_frames

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .dimension import grain_measure
+
 
 def elastic_kinetic_ratio(P, E_y, rho, v, C: float = 1.0):
     """Ratio of elastic to kinetic energy per particle, ``R_E = C (P/E_y)^(2/3) (P / (rho v^2))``.
@@ -85,9 +87,10 @@ def elastic_kinetic_ratio_of_run(P, rho, v, meta, d: float = 1.0):
     Parameters
     ----------
     P : array_like
-        Pressure [m_d/tau^2 in 2D].
+        Pressure [m_d/tau^2 in 2D, m_d/(d_m tau^2) in 3D].
     rho : array_like
-        Areal density of the grains [m_d/d_m^2].
+        Areal density of the grains [m_d/d_m^2]; in 3D (``meta.dimension``) their density
+        [m_d/d_m^3], the mass of the spheres' ``m`` of the linear law following from it.
     v : float
         Typical speed [d_m/tau] (the wall speed).
     meta : analysis.runmeta.RunMeta
@@ -95,9 +98,13 @@ def elastic_kinetic_ratio_of_run(P, rho, v, meta, d: float = 1.0):
     d : float
         Disk diameter [d_m].
     """
+    three_d = meta.dimension == 3
     if meta.contact.name == "hertz":
-        return elastic_kinetic_ratio(
-            np.asarray(P, dtype=float) / d, float(meta.raw["youngs_modulus"]), rho, v
-        )
-    mass = rho * (np.pi / 4.0 * d * d)  # a disk of diameter d
+        # a 3D pressure is already a force per area: the strain is P / E_y
+        stress = np.asarray(P, dtype=float) if three_d else np.asarray(P, dtype=float) / d
+        return elastic_kinetic_ratio(stress, float(meta.raw["youngs_modulus"]), rho, v)
+    if three_d:
+        mass = rho * grain_measure(0.5 * d, 3)  # a sphere of diameter d
+    else:
+        mass = rho * (np.pi / 4.0 * d * d)  # a disk of diameter d
     return elastic_kinetic_ratio_linear(P, meta.contact.k_n, mass, v, d)

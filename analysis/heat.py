@@ -24,6 +24,10 @@ primes the deviations from the cell-window mean flow as in ``T_k``
 
 A wall disk's fluctuating velocity is its velocity minus the mean flow of its
 flow partner's cell (the slip), without spin (wall disks do not rotate).
+
+3D runs (spheres): ``A`` is the cell's volume, the velocities, spins and forces are
+3-vectors (``u' = v - V - a (w - Omega) x n`` at a contact point), and ``e'`` is the
+spheres' co-moving kinetic energy; the fluxes are still along y.
 """
 
 from __future__ import annotations
@@ -32,7 +36,8 @@ import numpy as np
 import pandas as pd
 
 from . import contact_law
-from .energies import cell_mean_flow, kinetic_energy
+from .energies import _weighted_mean, cell_mean_flow, kinetic_energy
+from .mechanics import spin_vectors
 from .readers import TYPE_FLOW
 
 #: Per-cell flux columns of the cells table.
@@ -105,6 +110,60 @@ def contact_point_fluctuations(
     return end(mech.i, s_i, mech.flow_i, -1.0), end(mech.j, s_j, mech.flow_j, 1.0)
 
 
+def strip_mean_flow_3d(cell, mass, radius, vz, omegax, omegay, *, n_cells: int):
+    """The 3D components of the mean flow per cell: the mass-weighted mean ``vz`` [d_m/tau]
+    and the inertia-weighted (``m d^2``) mean spins about x and y [1/tau], as
+    :func:`analysis.energies.comoving_velocities_3d` subtracts them."""
+    mass = np.asarray(mass, dtype=float)
+    inert = mass * np.square(2.0 * np.asarray(radius, dtype=float))  # m d^2
+    return tuple(
+        _weighted_mean(cell, n_cells, weight, np.asarray(value, dtype=float))
+        for weight, value in ((mass, vz), (inert, omegax), (inert, omegay))
+    )
+
+
+def contact_point_fluctuations_3d(frame, n_y: int, mean_flow, law) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`contact_point_fluctuations` of a 3D frame.
+
+    Parameters
+    ----------
+    frame : analysis.stream.FrameSamples
+        With ``atoms``, ``atom_s`` and ``mech`` (3-vectors).
+    n_y : int
+        Number of strips.
+    mean_flow : tuple of six ndarray, shape (n_y,)
+        The window's mean flow per strip: ``Vx, Vy, Omega_z`` (:func:`cell_mean_flow`), then
+        ``Vz, Omega_x, Omega_y`` (:func:`strip_mean_flow_3d`).
+    law : ContactLaw
+        For the lever arm ``a``.
+
+    Returns
+    -------
+    u_i, u_j : ndarray, shape (n_contacts, 3)
+        ``v - V - a (w - Omega) x n`` at ``i``'s contact point and ``v - V + a (w - Omega) x n``
+        at ``j``'s [d_m/tau]; a wall sphere: ``v - V`` at its flow partner's centre.
+    """
+    atoms, mech = frame.atoms, frame.mech
+    n = mech.d / np.sqrt(np.einsum("ij,ij->i", mech.d, mech.d))[:, None]
+    Vx, Vy, Oz, Vz, Ox, Oy = mean_flow
+    velocity = np.column_stack((atoms.vx, atoms.vy, atoms.vz))
+    spin = spin_vectors(atoms)
+    s = frame.atom_s
+    s_i = np.where(mech.flow_i, s[mech.i], s[mech.j])
+    s_j = np.where(mech.flow_j, s[mech.j], s[mech.i])
+
+    def end(rows, s_end, flow, sign):
+        def at(profile):
+            return mean_flow_at(s_end, n_y, profile)
+
+        v = velocity[rows] - np.column_stack((at(Vx), at(Vy), at(Vz)))
+        w = spin[rows] - np.column_stack((at(Ox), at(Oy), at(Oz)))
+        w = np.where(flow[:, None], w, 0.0) * law.lever(atoms.radius[rows], mech.x)[:, None]
+        return v + sign * np.cross(w, n)
+
+    return end(mech.i, s_i, mech.flow_i, -1.0), end(mech.j, s_j, mech.flow_j, 1.0)
+
+
 def window_fluxes(window, law) -> dict[str, np.ndarray]:
     """:data:`FLUX_COLUMNS` of every cell, time-averaged over a window's frames.
 
@@ -128,7 +187,15 @@ def window_fluxes(window, law) -> dict[str, np.ndarray]:
     args = (cell, cat["mass"], cat["radius"], cat["vx"], cat["vy"], cat["omegaz"])
     strip_flow = cell_mean_flow(cell // grid.n_x, *args[1:], n_cells=grid.n_y)
     u, vy_prime, w = window.comoving
-    e_kin = kinetic_energy(cat["mass"], cat["radius"], u, vy_prime, w)
+    three_d = window.comoving_3d is not None
+    if not three_d:
+        e_kin = kinetic_energy(cat["mass"], cat["radius"], u, vy_prime, w)
+    else:
+        e_kin = window.comoving_kinetic_energy()
+        extra = (cat["vz"], cat["omegax"], cat["omegay"])
+        strip_flow += strip_mean_flow_3d(
+            cell // grid.n_x, cat["mass"], cat["radius"], *extra, n_cells=grid.n_y
+        )
     inv_area = 1.0 / np.array([f.cell_area for f in buf])[cat["frame"]]
     n_t = len(buf)
     q_kin = np.bincount(cell, weights=e_kin * vy_prime * inv_area, minlength=n_cells) / n_t
@@ -148,7 +215,10 @@ def window_fluxes(window, law) -> dict[str, np.ndarray]:
         vy_f = vy_prime[offset : offset + n_flow]
         q_pot += np.bincount(f.cell, weights=e_pot[flow] * vy_f, minlength=n_cells) / f.cell_area
         offset += n_flow
-        u_i, u_j = contact_point_fluctuations(f, grid.n_y, *strip_flow, law=law)
+        if three_d:
+            u_i, u_j = contact_point_fluctuations_3d(f, grid.n_y, strip_flow, law)
+        else:
+            u_i, u_j = contact_point_fluctuations(f, grid.n_y, *strip_flow, law=law)
         transfer = 0.5 * np.einsum("ij,ij->i", mech.force, u_i + u_j) * mech.d[:, 1]
         contact, pcell, frac = f.pieces
         q_coll += np.bincount(pcell, weights=transfer[contact] * frac, minlength=n_cells) / (

@@ -20,6 +20,9 @@ excess kurtosis (0 for a Gaussian) of the energies and of the velocity
 fluctuation components ``u', v'``.  References for a 2D Maxwellian at
 temperature T: ``u'`` Gaussian (excess kurtosis 0); translational ``e_kin``
 exponential (skewness 2, excess kurtosis 6).
+3D runs (spheres): ``e_kin`` is the spheres' co-moving kinetic energy (three translations,
+three rotations with ``I = (2/5) m r^2``); the velocity moments are of the x and y
+components, as in 2D (the third, ``w'``, is not histogrammed).
 Units: energies in ``m_d (d_m/tau)^2``, velocities in ``d_m/tau``.
 """
 
@@ -154,12 +157,13 @@ class StreamingHistogram:
 
 def window_energies(window: Window, law) -> dict[str, np.ndarray]:
     """Per-sample ``e_kin``, ``e_el``, ``u'``, ``v'`` of one window (``law`` the run's contact
-    law, :mod:`analysis.contact_law`)."""
+    law, :mod:`analysis.contact_law`).  In a 3D run ``e_kin`` is the spheres' whole co-moving
+    kinetic energy and ``u'``, ``v'`` are still the x and y components."""
     cat = window.samples
-    m, r = cat["mass"], cat["radius"]
-    du, dv, dw = window.comoving
+    m = cat["mass"]
+    du, dv, _ = window.comoving
     return {
-        "e_kin": energies.kinetic_energy(m, r, du, dv, dw),
+        "e_kin": window.comoving_kinetic_energy(),
         "e_el": energies.sample_elastic_energy(
             cat["inst_sample"], cat["inst_x"], len(m), law, cat["inst_pair"]
         ),

@@ -22,6 +22,11 @@ For a contact between atoms ``i`` (the dump's ``id1``) and ``j`` (``id2``):
     pair granular, :meth:`analysis.contact_law.ContactLaw.lever`) and ``w`` the spins
     about z.
 
+In a 3D run (spheres, a box periodic in x and z) the vectors have three components: ``d``
+takes the minimum image in x and z (and the Lees-Edwards image in y as above), ``F`` is
+``(fnx + ftx, fny + fty, fnz + ftz)``, and ``du = v_i - v_j - (a_i w_i + a_j w_j) x n``
+with ``w`` the spin vectors; with ``w = (0, 0, w_z)`` this is the 2D form.
+
 Power (rates of energy per contact, [m_d d_m^2 / tau^3]):
 
 ``power_normal = (F_el(x) - fn) v_n = eta_n v_n^2``
@@ -58,17 +63,17 @@ class ContactMechanics:
         Row indices (into the atom frame) of ``id1`` and ``id2``.
     flow_i, flow_j : ndarray of bool
         Whether ``i`` / ``j`` is a flow disk (a wall contact has one False).
-    d : ndarray, shape (n, 2)
-        Branch vector ``r_i - r_j`` [d_m].
-    force : ndarray, shape (n, 2)
+    d : ndarray, shape (n, D)
+        Branch vector ``r_i - r_j`` [d_m] (``D`` = 2, or 3 in a 3D run).
+    force : ndarray, shape (n, D)
         Full contact force on ``i`` [m_d d_m / tau^2].
-    force_t : ndarray, shape (n, 2)
-        Its tangential part ``(ftx, fty)``.
+    force_t : ndarray, shape (n, D)
+        Its tangential part ``(ftx, fty[, ftz])``.
     x : ndarray
         Compression ``a_i + a_j - |d|`` [d_m].
     v_n : ndarray
         Normal relative velocity (> 0 separating) [d_m/tau].
-    du : ndarray, shape (n, 2)
+    du : ndarray, shape (n, D)
         Relative velocity of the contact points, rotation included [d_m/tau].
     power_normal, power_friction : ndarray
         Dissipation by the normal dashpot, and the tangential force's power
@@ -96,6 +101,11 @@ class ContactMechanics:
     def n_contacts(self) -> int:
         """Number of contacts."""
         return len(self.i)
+
+    @property
+    def dimension(self) -> int:
+        """2 or 3: the number of components of the vectors."""
+        return self.d.shape[1]
 
     @property
     def dissipation(self) -> np.ndarray:
@@ -179,6 +189,9 @@ def forces_images(
     for images in (lagged, dumped):
         ddx, ddy, _, _ = images.nearest(dx, dy, 0.0, 0.0)
         dist = np.hypot(minimum_image(ddx, atoms.L_x), ddy)
+        if atoms.dimension == 3:  # the z image does not depend on the box in y
+            dz = minimum_image(atoms.z[i][across] - atoms.z[j][across], atoms.L_z)
+            dist = np.sqrt(dist * dist + dz * dz)
         mismatch.append(np.max(np.abs(dist - contacts.dist[across])))
     return (lagged, dumped)[int(np.argmin(mismatch))]
 
@@ -206,8 +219,11 @@ def contact_mechanics(
     Returns
     -------
     ContactMechanics
+        With 3-vectors for a 3D frame (spheres; :func:`_contact_mechanics_3d`).
     """
     law = contact_law.as_law(law)
+    if atoms.dimension == 3:
+        return _contact_mechanics_3d(atoms, contacts, law, images)
     i, j = contact_atom_index(atoms, contacts)
     dx, dy = atoms.x[i] - atoms.x[j], atoms.y[i] - atoms.y[j]
     dvx, dvy = atoms.vx[i] - atoms.vx[j], atoms.vy[i] - atoms.vy[j]
@@ -245,6 +261,71 @@ def contact_mechanics(
     )
 
 
+def _contact_mechanics_3d(
+    atoms: AtomFrame, contacts: ContactFrame, law, images: LeesEdwardsImages | None
+) -> ContactMechanics:
+    """:func:`contact_mechanics` of a 3D frame: minimum image in x and z (and the
+    Lees-Edwards image in y), ``du = dv - (a_i w_i + a_j w_j) x n`` with the spin vectors.
+
+    Raises
+    ------
+    ValueError
+        If the contact dump lacks the z components of the forces.
+    """
+    if contacts.dimension != 3:
+        raise ValueError(
+            f"timestep {contacts.timestep}: a 3D atom frame needs the contact columns "
+            "fnz, ftz, which the contact dump lacks"
+        )
+    i, j = contact_atom_index(atoms, contacts)
+    dx, dy = atoms.x[i] - atoms.x[j], atoms.y[i] - atoms.y[j]
+    dvx, dvy = atoms.vx[i] - atoms.vx[j], atoms.vy[i] - atoms.vy[j]
+    if images is not None:
+        dx, dy, dvx, dvy = images.nearest(dx, dy, dvx, dvy)
+    dz = minimum_image(atoms.z[i] - atoms.z[j], atoms.L_z)
+    d = np.column_stack((minimum_image(dx, atoms.L_x), dy, dz))
+    dist = np.sqrt(np.einsum("ij,ij->i", d, d))
+    n = d / dist[:, None]
+    dv = np.column_stack((dvx, dvy, atoms.vz[i] - atoms.vz[j]))
+    v_n = np.einsum("ij,ij->i", dv, n)
+    x = atoms.radius[i] + atoms.radius[j] - dist
+    pair = law.pair_factor(atoms.radius[i], atoms.radius[j])
+    spin = spin_vectors(atoms)
+    lever = (
+        law.lever(atoms.radius[i], x)[:, None] * spin[i]
+        + law.lever(atoms.radius[j], x)[:, None] * spin[j]
+    )
+    du = dv - np.cross(lever, n)
+    force_t = np.column_stack((contacts.ftx, contacts.fty, contacts.ftz))
+    force = np.column_stack((contacts.fnx, contacts.fny, contacts.fnz)) + force_t
+    return ContactMechanics(
+        i=i,
+        j=j,
+        flow_i=atoms.type[i] == TYPE_FLOW,
+        flow_j=atoms.type[j] == TYPE_FLOW,
+        d=d,
+        force=force,
+        force_t=force_t,
+        x=x,
+        v_n=v_n,
+        du=du,
+        power_normal=(law.force(x, pair) - contacts.fn) * v_n,
+        power_friction=-np.einsum("ij,ij->i", force_t, du),
+        pair=pair,
+    )
+
+
+def spin_vectors(atoms: AtomFrame) -> np.ndarray:
+    """``(omegax, omegay, omegaz)`` of every atom of a 3D frame, shape (n_atoms, 3) [1/tau]."""
+    return np.column_stack((atoms.omegax, atoms.omegay, atoms.omegaz))
+
+
+def velocity_vectors(atoms: AtomFrame, rows=slice(None)) -> np.ndarray:
+    """Velocities of the atoms ``rows`` as vectors, shape (n, 2) or (n, 3) in 3D [d_m/tau]."""
+    comps = (atoms.vx, atoms.vy) if atoms.dimension == 2 else (atoms.vx, atoms.vy, atoms.vz)
+    return np.column_stack([c[rows] for c in comps])
+
+
 def force_on_flow(mech: ContactMechanics) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Wall contacts seen from their flow disk.
 
@@ -252,7 +333,7 @@ def force_on_flow(mech: ContactMechanics) -> tuple[np.ndarray, np.ndarray, np.nd
     -------
     flow_row, wall_row : ndarray of int64
         Atom rows of the flow disk and of the wall disk of every wall contact.
-    force : ndarray, shape (n_wall_contacts, 2)
+    force : ndarray, shape (n_wall_contacts, D)
         Contact force on the flow disk due to the wall disk [m_d d_m / tau^2].
     """
     wall = mech.wall

@@ -116,7 +116,7 @@ def kinetic_fluctuation_per_disk(window: Window) -> list[np.ndarray]:
     s = window.samples
     e = energies.comoving_kinetic_energy(
         s["cell"], s["mass"], s["radius"], s["vx"], s["vy"], s["omegaz"],
-        n_cells=window.layout.grid.n_cells,
+        n_cells=window.layout.grid.n_cells, **window.three_d,
     )  # fmt: skip
     out, start = [], 0
     for f in window.frames:
@@ -203,7 +203,11 @@ def save_snapshots(path: str | Path, frames: dict[str, dict[str, SnapshotFrame]]
             for k in _ATOM_FIELDS
             if getattr(snap.atoms, k) is not None
         }
-        arrays |= {f"{which}.contacts.{k}": getattr(snap.contacts, k) for k in _CONTACT_FIELDS}
+        arrays |= {  # the z forces of a 3D run only where present
+            f"{which}.contacts.{k}": getattr(snap.contacts, k)
+            for k in _CONTACT_FIELDS
+            if getattr(snap.contacts, k) is not None
+        }
         arrays |= {f"{which}.value.{q}": s.value for q, s in by_quantity.items()}
         arrays |= {
             f"{which}.frame": snap.frame,
@@ -235,7 +239,11 @@ def load_snapshots(path: str | Path, quantity: str = DEFAULT_QUANTITY) -> list[S
                 k: data[f"{which}.atoms.{k}"] for k in _ATOM_FIELDS if f"{which}.atoms.{k}" in data
             }
             atoms["timestep"], atoms["tilt"] = int(atoms["timestep"]), float(atoms["tilt"])
-            cont = {k: data[f"{which}.contacts.{k}"] for k in _CONTACT_FIELDS}
+            cont = {
+                k: data[f"{which}.contacts.{k}"]
+                for k in _CONTACT_FIELDS
+                if f"{which}.contacts.{k}" in data
+            }
             cont["timestep"] = int(cont["timestep"])
             out.append(
                 SnapshotFrame(

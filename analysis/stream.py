@@ -57,13 +57,15 @@ class FrameSamples:
     H : float
         Gap between the wall rows' inner edges in this frame [d_m].
     nu : float
-        ``A_flow / (L_x H)``.
+        ``A_flow / (L_x H)``; in 3D the spheres' volume over ``L_x L_z H``.
     strain : float
         Accumulated shear strain ``int v_wall / H dt`` since step 0.
     cell : ndarray of int64
         Flat cell id of each flow disk.
     mass, radius, vx, vy, omegaz : ndarray
         Per flow disk [m_d], [d_m], [d_m/tau], [1/tau].
+    vz, omegax, omegay : ndarray or None
+        3D runs: per flow sphere [d_m/tau], [1/tau] (:data:`SAMPLE_ARRAYS_3D`); None in 2D.
     inst_owner : ndarray of int64
         Flow-disk index (into the arrays above) of each collision instance.
     inst_x : ndarray
@@ -73,7 +75,8 @@ class FrameSamples:
     inst_e_t : ndarray
         Tangential-spring energy of each instance (0 for linear springs) [m_d (d_m/tau)^2].
     cell_area : float
-        Area of every cell in this frame [d_m^2].
+        Area of every cell in this frame [d_m^2]; in 3D its volume ``L_x L_z H / n_cells``
+        [d_m^3] (the name is kept: it is what the per-area quantities divide by).
     atoms : AtomFrame
         The whole frame (walls included).
     contact_frame : ContactFrame
@@ -102,19 +105,28 @@ class FrameSamples:
         flow_index = np.cumsum(flow) - 1  # atom row -> flow-disk index
         self.atom_s = (atoms.y - bottom) / H
         self.atom_cell = grid.assign(self.atom_s, atoms.x)
-        self.nu = cells.flow_area(atoms) / (meta.L_x * H)
+        if meta.dimension == 2:
+            self.nu = cells.flow_area(atoms) / (meta.L_x * H)
+        else:
+            self.nu = cells.flow_volume(atoms) / (meta.cross_section * H)
         self.cell = self.atom_cell[flow]
         self.mass = atoms.mass[flow]
         self.radius = atoms.radius[flow]
         self.vx = atoms.vx[flow]
         self.vy = atoms.vy[flow]
         self.omegaz = atoms.omegaz[flow]
+        for name in SAMPLE_ARRAYS_3D:  # None in 2D
+            values = getattr(atoms, name)
+            setattr(self, name, None if values is None else values[flow])
         inst = contacts.contact_instances(atoms, contact_frame, meta.contact)
         self.inst_owner = flow_index[inst.owner]
         self.inst_x = inst.x
         self.inst_pair = inst.pair
         self.inst_e_t = inst.e_t
-        self.cell_area = meta.L_x * H / grid.n_cells
+        if meta.dimension == 2:
+            self.cell_area = meta.L_x * H / grid.n_cells
+        else:
+            self.cell_area = meta.cross_section * H / grid.n_cells
 
     @cached_property
     def _mechanics(self) -> tuple:
@@ -193,15 +205,22 @@ def iter_samples(
 #: Per-sample arrays of :class:`FrameSamples`, in the argument order of
 #: :func:`analysis.energies.cell_window_stats`.
 SAMPLE_ARRAYS = ("cell", "mass", "radius", "vx", "vy", "omegaz")
+#: Per-sample arrays of a 3D run besides :data:`SAMPLE_ARRAYS`: the keywords of
+#: :func:`analysis.energies.cell_window_stats` (None in 2D).
+SAMPLE_ARRAYS_3D = ("vz", "omegax", "omegay")
 
 
 def window_samples(buf: Sequence[FrameSamples]) -> dict[str, np.ndarray]:
-    """One window's frames as flat arrays: :data:`SAMPLE_ARRAYS`, ``frame`` (index in the
-    window of each sample), ``inst_sample`` (sample of each contact instance), ``inst_x``,
-    ``inst_pair`` (None for linear springs) and ``inst_e_t``."""
+    """One window's frames as flat arrays: :data:`SAMPLE_ARRAYS`, :data:`SAMPLE_ARRAYS_3D`
+    (None in 2D), ``frame`` (index in the window of each sample), ``inst_sample`` (sample of
+    each contact instance), ``inst_x``, ``inst_pair`` (None for linear springs) and
+    ``inst_e_t``."""
     sizes = [len(f.cell) for f in buf]
     offsets = np.cumsum([0] + sizes[:-1])
     out = {name: np.concatenate([getattr(f, name) for f in buf]) for name in SAMPLE_ARRAYS}
+    for name in SAMPLE_ARRAYS_3D:
+        parts = [getattr(f, name) for f in buf]
+        out[name] = None if parts[0] is None else np.concatenate(parts)
     out["frame"] = np.repeat(np.arange(len(buf)), sizes)
     out["inst_sample"] = np.concatenate([f.inst_owner + o for f, o in zip(buf, offsets)])
     out["inst_x"] = np.concatenate([f.inst_x for f in buf])
@@ -244,6 +263,40 @@ class Window:
             s["cell"], s["mass"], s["radius"], s["vx"], s["vy"], s["omegaz"],
             n_cells=self.layout.grid.n_cells,
         )  # fmt: skip
+
+    @cached_property
+    def three_d(self) -> dict:
+        """The 3D sample arrays as keywords (``vz``, ``omegax``, ``omegay`` of
+        :func:`analysis.energies.cell_window_stats`); empty in 2D."""
+        s = self.samples
+        if s["vz"] is None:
+            return {}
+        return {name: s[name] for name in SAMPLE_ARRAYS_3D}
+
+    @cached_property
+    def comoving_3d(self) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """3D runs: ``vz`` and the spins about x and y of every sample about its cell's window
+        mean flow (:func:`analysis.energies.comoving_velocities_3d`) [d_m/tau], [1/tau];
+        None in 2D.  :attr:`comoving` holds the x, y and spin-z components in both."""
+        if not self.three_d:
+            return None
+        s = self.samples
+        return energies.comoving_velocities_3d(
+            s["cell"], s["mass"], s["radius"], s["vz"], s["omegax"], s["omegay"],
+            n_cells=self.layout.grid.n_cells,
+        )  # fmt: skip
+
+    def comoving_kinetic_energy(self) -> np.ndarray:
+        """Every sample's kinetic energy about its cell's window mean flow, rotation included
+        (:func:`analysis.energies.kinetic_energy` of :attr:`comoving` and, in 3D,
+        :attr:`comoving_3d`) [m_d (d_m/tau)^2]."""
+        s = self.samples
+        u, v, w = self.comoving
+        extra = self.comoving_3d
+        if extra is None:
+            return energies.kinetic_energy(s["mass"], s["radius"], u, v, w)
+        uz, wx, wy = extra
+        return energies.kinetic_energy(s["mass"], s["radius"], u, v, w, vz=uz, omegax=wx, omegay=wy)
 
     @cached_property
     def H(self) -> float:

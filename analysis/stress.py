@@ -23,6 +23,12 @@ With friction the contact part is not symmetric; ``sigma_yx`` is kept.
 LAMMPS's ``compute pressure`` writes ``pxy = sum d_x F_y / V``, which is the
 ``yx`` component here.
 
+3D runs (spheres): the cell's measure is its volume ``V = L_x L_z dy``, the sums run over
+3-vectors, and the tensor gains ``sigma_zz`` (:func:`components`; the off-diagonal
+components with z are not kept); the pressure is ``P = (sigma_xx + sigma_yy + sigma_zz)/3``
+(``(sigma_xx + sigma_yy)/2`` in 2D, :func:`pressure`), the wall loads are forces per wall
+area ``L_x L_z``, and the grain density of ``I`` is mass over sphere volume.
+
 The parts of wall-contact branches that lie inside the wall rows (outside
 the gap ``0 <= s < 1``) belong to no cell: the cells' contact virials plus
 that remainder equal the system's contact virial ``sum_c F_c d_c`` exactly.
@@ -38,7 +44,14 @@ from .readers import TYPE_BOTTOM, TYPE_TOP, AtomFrame
 
 #: Tensor components in table order: ``sigma_<ab>`` sums ``F_a d_b``.
 COMPONENTS = ("xx", "yy", "xy", "yx")
-_AXES = {"x": 0, "y": 1}
+#: Components of a 3D run: those of 2D, then ``zz`` (for the pressure, a third of the trace).
+COMPONENTS_3D = (*COMPONENTS, "zz")
+_AXES = {"x": 0, "y": 1, "z": 2}
+
+
+def components(dimension: int) -> tuple[str, ...]:
+    """:data:`COMPONENTS` (2D) or :data:`COMPONENTS_3D`."""
+    return COMPONENTS if dimension == 2 else COMPONENTS_3D
 
 
 def _crossings(start, delta, lo, hi):
@@ -120,10 +133,12 @@ def contact_virial(mech: ContactMechanics) -> np.ndarray:
 
     Returns
     -------
-    ndarray, shape (4,)
+    ndarray, shape (4,) (5 in 3D, :func:`components`)
         [m_d d_m^2 / tau^2]; ``[yx]`` equals LAMMPS's ``pxy * vol`` (virial only).
     """
-    return np.array([mech.force[:, _AXES[a]] @ mech.d[:, _AXES[b]] for a, b in COMPONENTS])
+    return np.array(
+        [mech.force[:, _AXES[a]] @ mech.d[:, _AXES[b]] for a, b in components(mech.dimension)]
+    )
 
 
 def cell_contact_virial(
@@ -171,16 +186,18 @@ def branch_pieces(
 
 
 def virial_of_pieces(mech: ContactMechanics, pieces, n_cells: int) -> np.ndarray:
-    """Per cell, ``sum_c F_c,a d_c,b l_c`` from :func:`branch_pieces` (shape (n_cells, 4))."""
+    """Per cell, ``sum_c F_c,a d_c,b l_c`` from :func:`branch_pieces` (shape (n_cells, 4), in 3D
+    (n_cells, 5): :func:`components`)."""
     contact, cell, frac = pieces
-    out = np.empty((n_cells, len(COMPONENTS)))
-    for k, (a, b) in enumerate(COMPONENTS):
+    comps = components(mech.dimension)
+    out = np.empty((n_cells, len(comps)))
+    for k, (a, b) in enumerate(comps):
         fd = mech.force[:, _AXES[a]] * mech.d[:, _AXES[b]]
         out[:, k] = np.bincount(cell, weights=fd[contact] * frac, minlength=n_cells)
     return out
 
 
-def kinetic_stress_sums(cell, mass, u, v, n_cells: int) -> np.ndarray:
+def kinetic_stress_sums(cell, mass, u, v, n_cells: int, w=None) -> np.ndarray:
     """Per cell, ``sum m u'_a u'_b`` over samples for :data:`COMPONENTS`.
 
     Parameters
@@ -190,22 +207,26 @@ def kinetic_stress_sums(cell, mass, u, v, n_cells: int) -> np.ndarray:
     mass, u, v : ndarray
         Mass [m_d] and velocity about the cell's mean flow [d_m/tau].
     n_cells : int
+    w : ndarray, optional
+        3D runs: the z velocity about the cell's mean flow [d_m/tau]; the result then has
+        the columns of :data:`COMPONENTS_3D`.
 
     Returns
     -------
-    ndarray, shape (n_cells, 4)
+    ndarray, shape (n_cells, 4) (5 in 3D)
         [m_d d_m^2 / tau^2] (the kinetic part is symmetric: ``xy == yx``).
     """
-    comps = {"x": u, "y": v}
+    comps = {"x": u, "y": v, "z": w}
     return np.column_stack(
         [
             np.bincount(cell, weights=mass * comps[a] * comps[b], minlength=n_cells)
-            for a, b in COMPONENTS
+            for a, b in components(2 if w is None else 3)
         ]
     )
 
 
-#: Keys of :func:`wall_loads`: force of the flow on each wall per length [m_d / tau^2].
+#: Keys of :func:`wall_loads`: force of the flow on each wall per length [m_d / tau^2]
+#: (per area in 3D [m_d / (d_m tau^2)]).
 WALL_LOAD_KEYS = ("f_top_x", "f_top_y", "f_bottom_x", "f_bottom_y")
 
 
@@ -215,26 +236,39 @@ def no_wall_loads() -> dict[str, float]:
 
 
 def wall_loads(atoms: AtomFrame, mech: ContactMechanics) -> dict[str, float]:
-    """Force of the flow disks on each wall per length of wall.
+    """Force of the flow disks on each wall per length of wall (per area ``L_x L_z`` in 3D).
 
     Returns
     -------
     dict
-        :data:`WALL_LOAD_KEYS` [m_d d_m / tau^2 per d_m].  In a steady state
-        ``(f_top_x, f_top_y) = (sigma_xy, sigma_yy) = -(f_bottom_x, f_bottom_y)``.
+        :data:`WALL_LOAD_KEYS` [m_d d_m / tau^2 per d_m, per d_m^2 in 3D].  In a steady
+        state ``(f_top_x, f_top_y) = (sigma_xy, sigma_yy) = -(f_bottom_x, f_bottom_y)``.
+        The z components of a 3D run are not kept.
     """
     _, wall_row, force = force_on_flow(mech)
     wall_type = atoms.type[wall_row]
+    wall_measure = atoms.L_x if mech.dimension == 2 else atoms.L_x * atoms.L_z
     out = {}
     for name, t in (("top", TYPE_TOP), ("bottom", TYPE_BOTTOM)):
-        on_wall = -force[wall_type == t].sum(axis=0) / atoms.L_x
+        on_wall = -force[wall_type == t].sum(axis=0) / wall_measure
         out[f"f_{name}_x"], out[f"f_{name}_y"] = float(on_wall[0]), float(on_wall[1])
     return out
 
 
-def pressure(sigma_xx, sigma_yy):
-    """In-plane pressure ``P = (sigma_xx + sigma_yy) / 2`` [m_d / tau^2] (2D stress units)."""
-    return 0.5 * (np.asarray(sigma_xx, dtype=float) + np.asarray(sigma_yy, dtype=float))
+def pressure(sigma_xx, sigma_yy, sigma_zz=None):
+    """Pressure, a mean of the normal stresses (compressive positive).
+
+    2D: the in-plane ``P = (sigma_xx + sigma_yy) / 2`` [m_d / tau^2] (2D stress units).
+    3D (``sigma_zz`` given): ``P = (sigma_xx + sigma_yy + sigma_zz) / 3`` [m_d / (d_m tau^2)].
+    """
+    if sigma_zz is None:
+        return 0.5 * (np.asarray(sigma_xx, dtype=float) + np.asarray(sigma_yy, dtype=float))
+    trace = (
+        np.asarray(sigma_xx, dtype=float)
+        + np.asarray(sigma_yy, dtype=float)
+        + np.asarray(sigma_zz, dtype=float)
+    )
+    return trace / 3.0
 
 
 def effective_friction(sigma_xy, sigma_yy):
@@ -257,7 +291,8 @@ def inertial_number(gamma_dot, P, rho_grain, d: float = 1.0):
     P : float or ndarray
         Pressure [m_d / tau^2].
     rho_grain : float or ndarray
-        Areal density of the disks' material, mass over disk area [m_d / d_m^2].
+        Areal density of the disks' material, mass over disk area [m_d / d_m^2]; in 3D
+        mass over sphere volume [m_d / d_m^3].
     d : float
         Grain diameter [d_m]; the mean diameter, 1 in these units.
     """

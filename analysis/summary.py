@@ -41,8 +41,9 @@ CELL_QUANTITIES = (
 )
 #: Whole-system values of a window (one per window, the same in each of its cells' rows).
 WINDOW_QUANTITIES = energies.SYSTEM_STAT_KEYS
-#: Per-area cell quantities: the system value of a window is their mean over cells.
-AREA_QUANTITIES = ("sigma_xx", "sigma_yy", "sigma_xy", "sigma_yx", "Gamma")
+#: Per-area cell quantities: the system value of a window is their mean over cells
+#: (``sigma_zz`` in 3D runs only).
+AREA_QUANTITIES = ("sigma_xx", "sigma_yy", "sigma_xy", "sigma_yx", "sigma_zz", "Gamma")
 #: System values derived per window: from the system stress (and, for ``R_E``, the wall
 #: speed), and the width of the sheared band from the velocity profile (:mod:`analysis.band`).
 DERIVED_QUANTITIES = ("P", "mu_eff", "I", "R_E", "band_width")
@@ -91,7 +92,7 @@ def system_timeseries(cells_df: pd.DataFrame) -> pd.DataFrame:
     by_area = cells_df.groupby("window")[[q for q in AREA_QUANTITIES if q in cells_df]].mean()
     ts = pd.concat([first, total, _weighted_by_window(cells_df, weighted), by_area], axis=1)
     if "sigma_yy" in ts:
-        ts["P"] = stress_.pressure(ts["sigma_xx"], ts["sigma_yy"])
+        ts["P"] = stress_.pressure(ts["sigma_xx"], ts["sigma_yy"], ts.get("sigma_zz"))
         ts["mu_eff"] = stress_.effective_friction(ts["sigma_xy"], ts["sigma_yy"])
         ts["I"] = stress_.inertial_number(ts["gamma_dot_wall"], ts["P"], ts["rho_grain"])
     if {"vx_mean", "v_wall"} <= set(cells_df):

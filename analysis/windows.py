@@ -17,6 +17,7 @@ import pandas as pd
 
 from . import budget, energies, heat, stream
 from . import stress as stress_
+from .dimension import grain_measure
 from .runmeta import RunLayout
 from .stream import Window
 
@@ -40,12 +41,13 @@ MECHANICS_COLUMNS = (
 #: Window-level mechanics of the whole system (the same in each of the window's rows):
 #: wall loads, the energy budget's frame means, the system's contact virial (frame mean),
 #: the energy at the window's first and last frame, the wall shear rate and grain density.
+#: ``W_zz`` is there in 3D runs only (as ``sigma_zz`` among the cell columns).
 WINDOW_MECHANICS = (
     *stress_.WALL_LOAD_KEYS,
     *(k for k in budget.BUDGET_KEYS if k != "E_total"),
     "E_total_first",
     "E_total_last",
-    *(f"W_{c}" for c in stress_.COMPONENTS),
+    *(f"W_{c}" for c in stress_.COMPONENTS_3D),
     "gamma_dot_wall",
     "rho_grain",
 )
@@ -60,22 +62,30 @@ def window_mechanics(window: Window, v_wall: float) -> dict:
     from the branch pieces in the cell; :mod:`analysis.stress`).  ``Gamma`` is
     the dissipation rate per area [m_d/tau^3], ``gamma_dot`` the derivative of
     the cell-window mean ``vx`` across the strips [1/tau] (NaN with one strip).
+
+    3D runs: the cells' measure is their volume, the stress gains ``sigma_zz`` (and the
+    system virial ``W_zz``), ``P`` is a third of the trace and the grain density is mass
+    over sphere volume (:mod:`analysis.stress`).
     """
     buf, cat, grid = window.frames, window.samples, window.layout.grid
+    dim = window.layout.meta.dimension
     n_t, n_cells = len(buf), grid.n_cells
     area = np.array([f.cell_area for f in buf])
     cell, mass = cat["cell"], cat["mass"]
     flow_args = (cell, mass, cat["radius"], cat["vx"], cat["vy"], cat["omegaz"])
     u, v, _ = window.comoving
+    w = None if dim == 2 else window.comoving_3d[0]
     inv_area = 1.0 / area[cat["frame"]]
-    kinetic = stress_.kinetic_stress_sums(cell, mass * inv_area, u, v, n_cells) / n_t
+    kinetic = stress_.kinetic_stress_sums(cell, mass * inv_area, u, v, n_cells, w=w) / n_t
     contact = sum(f.virial_cells / f.cell_area for f in buf) / n_t
-    sigma = {f"sigma_{c}": kinetic[:, k] + contact[:, k] for k, c in enumerate(stress_.COMPONENTS)}
+    comps = stress_.components(dim)
+    sigma = {f"sigma_{c}": kinetic[:, k] + contact[:, k] for k, c in enumerate(comps)}
     m_cell = np.bincount(cell, weights=mass, minlength=n_cells)
     # the mean flow T_k is taken about; NaN (not 0) in a cell without disks
     vx_mean = np.where(m_cell > 0, energies.cell_mean_flow(*flow_args, n_cells=n_cells)[0], np.nan)
     with np.errstate(invalid="ignore", divide="ignore"):
-        rho = m_cell / np.bincount(cell, weights=np.pi * cat["radius"] ** 2, minlength=n_cells)
+        grains = grain_measure(cat["radius"], dim)
+        rho = m_cell / np.bincount(cell, weights=grains, minlength=n_cells)
     H = window.H
     profile = vx_mean.reshape(grid.n_y, grid.n_x)
     gamma_dot = (
@@ -83,7 +93,7 @@ def window_mechanics(window: Window, v_wall: float) -> dict:
         if grid.n_y > 1
         else np.full(n_cells, np.nan)
     )
-    P = stress_.pressure(sigma["sigma_xx"], sigma["sigma_yy"])
+    P = stress_.pressure(sigma["sigma_xx"], sigma["sigma_yy"], sigma.get("sigma_zz"))
     per_cell = {
         "vx_mean": vx_mean,
         **sigma,
@@ -96,11 +106,11 @@ def window_mechanics(window: Window, v_wall: float) -> dict:
     frame_keys = [k for k in buf[0].frame_values if k != "E_total"]
     whole = {k: float(np.mean([f.frame_values[k] for f in buf])) for k in frame_keys}
     virial = np.mean([f.virial_system for f in buf], axis=0)
-    whole |= {f"W_{c}": float(virial[k]) for k, c in enumerate(stress_.COMPONENTS)}
+    whole |= {f"W_{c}": float(virial[k]) for k, c in enumerate(comps)}
     whole["E_total_first"] = buf[0].frame_values["E_total"]
     whole["E_total_last"] = buf[-1].frame_values["E_total"]
     whole["gamma_dot_wall"] = v_wall / H
-    whole["rho_grain"] = float(mass.sum() / np.sum(np.pi * cat["radius"] ** 2))
+    whole["rho_grain"] = float(mass.sum() / np.sum(grains))
     return per_cell | whole
 
 
@@ -109,6 +119,7 @@ def window_rows(window: Window, law, beta: float, v_wall: float) -> dict:
     buf, cat, grid = window.frames, window.samples, window.layout.grid
     args = [cat[name] for name in (*stream.SAMPLE_ARRAYS, "inst_sample", "inst_x")]
     laws = {"law": law, "inst_pair": cat["inst_pair"]}
+    laws |= window.three_d  # the 3D components (none in 2D)
     stats = energies.cell_window_stats(
         *args, n_frames=len(buf), n_cells=grid.n_cells, beta=beta, inst_e_t=cat["inst_e_t"], **laws
     )
@@ -159,7 +170,7 @@ class CellTable:
 
     def observe(self, window: Window) -> None:
         meta = self.layout.meta
-        rows = window_rows(window, meta.contact, self.layout.settings.beta, meta.v_wall)
+        rows = window_rows(window, meta.contact, self.layout.beta, meta.v_wall)
         self._rows.append(pd.DataFrame(rows))
 
     def result(self) -> pd.DataFrame:
