@@ -122,7 +122,8 @@ def per_particle_sums(
 def recompute_contacts(
     atoms: AtomFrame, L_x: float, chunk: int = 512
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Touching pairs from the positions alone: brute force, minimum image in x.
+    """Touching pairs from the positions alone: brute force, minimum image in x (and in z,
+    with the frame's box depth, for a 3D frame of spheres).
 
     Wall-wall pairs are excluded, as in the LAMMPS neighbour list.  Cost is
     ``O(n^2)`` in ``chunk``-row blocks (memory ``O(chunk * n)``): meant for
@@ -151,7 +152,13 @@ def recompute_contacts(
         dx = atoms.x[rows, None] - atoms.x[None, :]
         dx -= L_x * np.round(dx / L_x)  # minimum image
         dy = atoms.y[rows, None] - atoms.y[None, :]
-        x = atoms.radius[rows, None] + atoms.radius[None, :] - np.hypot(dx, dy)
+        if atoms.dimension == 2:
+            dist = np.hypot(dx, dy)
+        else:  # spheres: periodic in z too
+            dz = atoms.z[rows, None] - atoms.z[None, :]
+            dz -= atoms.L_z * np.round(dz / atoms.L_z)
+            dist = np.sqrt(dx * dx + dy * dy + dz * dz)
+        x = atoms.radius[rows, None] + atoms.radius[None, :] - dist
         keep = (
             (x > 0) & (rows[:, None] < np.arange(n)[None, :]) & ~(wall[rows, None] & wall[None, :])
         )

@@ -15,6 +15,11 @@ either side of the boundary is drawn with the minimum image, as two half
 segments, one from each partner towards the other's image (each clipped at the
 box edge), and a disk that overlaps the boundary is drawn at both edges.
 
+3D runs (spheres, periodic in x and z): a snapshot draws the spheres' projections on the
+x-y plane (circles of their radii at their x, y) and the contacts' projected segments; z is
+not drawn, so spheres at different depths overlap in the picture, and a contact across the
+periodic boundary in z (minimum image in z) is drawn between the projected centres.
+
 Data: the frames drawn and their per-disk energies come from
 :mod:`analysis.snapshot_data`; the workflow keeps them in each run's one pass,
 so a snapshot reads no dump (:func:`saved_snapshot`); :func:`run_snapshot`

@@ -43,6 +43,7 @@ import numpy as np
 import pandas as pd
 
 from . import einstein, readers
+from .dimension import require_2d
 from .runmeta import RunLayout
 from .stream import Window
 
@@ -86,6 +87,13 @@ class TracerResponse:
 
     def __init__(self, layout: RunLayout):
         meta = layout.meta
+        # the estimators, the species (mass over disk area) and the kinetic temperatures
+        # per species are written for disks
+        require_2d(
+            meta.dimension,
+            "analysis.einstein",
+            "the colour-field response (Einstein relation) is implemented for 2D runs only",
+        )
         if meta.response is None:
             raise ValueError(f"{meta.run_dir}: not a response run (no 'response' in meta.json)")
         self.layout = layout
