@@ -7,7 +7,8 @@ Modules, by job:
 
 - a run's files: ``rundir`` (the run-directory contract, the atomic writer), ``runmeta``
   (``RunMeta``, a run's meta.json typed; ``RunLayout``, its cells and windows), ``settings``
-  (analysis settings and defaults), ``readers`` (dump parsing), ``tables`` (the CSV format);
+  (analysis settings and defaults), ``readers`` (dump parsing), ``tables`` (the CSV format),
+  ``dimension`` (disks of 2D runs and spheres of 3D runs: inertia, grain measures);
 - per frame: ``contacts``, ``contact_law`` (elastic force and energy of linear springs and
   Hertz contacts), ``cells``, ``energies``, ``mechanics`` (contact forces, relative
   velocities, dissipated power), ``stress`` (stress tensor, wall loads, contact virial),

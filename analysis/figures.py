@@ -10,6 +10,10 @@ The figures are plain :class:`~matplotlib.figure.Figure` objects, made without
 pyplot: importing this module sets no backend and registers no figure with
 pyplot, so it leaves a notebook's or an application's matplotlib setup alone,
 and a figure nobody holds is freed like any other object.
+
+The tables of 3D runs (spheres) have the same columns (3D adds ``sigma_zz``, ``W_zz``), so
+every figure draws them alike; the equilibrium references of the distribution figures
+(the Gamma shape 3/2 of a disk's kinetic energy) are those of disks.
 """
 
 from __future__ import annotations

@@ -20,6 +20,9 @@ cut into at most :data:`N_BLOCKS` runs of consecutive windows.  Blocks add up, s
 scaled distributions (the bin edges divided by the run's final rms or mean) and the
 block-bootstrap errors of their shapes (:mod:`analysis.shapes`) are computed later,
 exactly, from the tables alone (:func:`analysis.distributions.distribution_tables`).
+
+In a 3D run (spheres) ``u``, ``v`` are the x and y components (the z component is not
+histogrammed) and ``e_kin`` is the spheres' whole co-moving kinetic energy.
 """
 
 from __future__ import annotations
