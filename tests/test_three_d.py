@@ -15,9 +15,11 @@ import numpy as np
 import pytest
 
 from analysis import (
+    budget,
     contacts,
     dimension,
     energies,
+    heat,
     mechanics,
     readers,
     runpass,
@@ -429,3 +431,41 @@ def test_lees_edwards_3d_branch_across_y_and_z(tmp_path):
     # kinetic: mean vx 0, u'_x = +-0.1: sum m u'^2 = 0.02 along x
     assert cells["sigma_xx"].iloc[0] == pytest.approx((0.02 + 1 / 3 * 0.1) / volume)
     assert np.isnan(system["f_top_x"].iloc[0])  # no walls
+
+
+def test_collisional_heat_flux_of_spins_about_x(tmp_path):
+    # i (id 1) sits on j (id 2): d = (0, 0.9, 0), n = (0, 1, 0); i moves along z, j spins about x
+    flow = [
+        [0, 1, 0.5, 1.0, 2.0, 3.5, 1.5, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0],
+        [0, 1, 0.5, 1.0, 2.0, 2.6, 1.5, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0],
+    ]
+    # force on i: normal (0, 3, 0), tangential (0, 0, 2)
+    contact = [[1, 2, 0.9, 3.0, 2.0, 0.0, 3.0, 0.0, 0.0, 0.0, 2.0]]
+    run = write_run(tmp_path / "stack", [flow], [contact])
+    layout = RunMeta.read(run).layout(
+        {"cell_width": 100.0, "window_frames": 1, "transient_fraction": 0.0}
+    )
+    (window,) = list(stream.iter_windows(layout))
+    q = heat.window_fluxes(window, K_N)
+    # one strip: V = (0, 0, 0.5), mean spin (1, 0, 0); lever 0.5
+    # u'_i = (0, 0, 0.5) - 0.5 (-1, 0, 0) x n = (0, 0, 0.5) + (0, 0, 0.5) = (0, 0, 1)
+    # u'_j = (0, 0, -0.5) + 0.5 (1, 0, 0) x n = (0, 0, -0.5) + (0, 0, 0.5) = 0
+    # F . (u'_i + u'_j)/2 = 2 * 1/2 = 1, times d_y = 0.9, over the cell volume
+    volume = L_X * L_Z * H_GAP
+    assert q["q_y_coll"][0] == pytest.approx(0.9 / volume, rel=1e-12)
+    assert q["q_y_kin"][0] == pytest.approx(0.0, abs=1e-15)  # nothing moves along y
+
+
+def test_wall_power_and_energy_of_a_3d_frame():
+    # a flow sphere (id 1) touches the top wall's sphere (id 2), which moves at (1, 0, 0.5)
+    atoms = _atoms(
+        x=[2.0, 2.0], y=[4.9, 5.8], z=[1.0, 1.0], type=np.array([1, readers.TYPE_TOP]),
+        vx=[0.0, 1.0], vz=[2.0, 0.5], omegay=[3.0, 0.0],
+    )  # fmt: skip
+    cf = _contact(1, 2, 0.9, fn_vec=[0.0, -2.0, 0.0], ft_vec=[0.5, 0.0, 0.3])
+    mech = mechanics.contact_mechanics(atoms, cf, K_N)
+    values = budget.frame_budget(atoms, mech, K_N)
+    # F . u_wall = 0.5 * 1 + 0.3 * 0.5
+    assert values["P_in"] == pytest.approx(0.65) and values["P_in_top"] == pytest.approx(0.65)
+    # the flow sphere: m v^2/2 = 2, I w^2/2 = 0.5 * 0.1 * 9 = 0.45; the spring: k_n x^2/2 = 0.5
+    assert values["E_total"] == pytest.approx(2.0 + 0.45 + 0.5)
