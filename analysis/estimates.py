@@ -82,7 +82,9 @@ def elastic_kinetic_ratio_of_run(P, rho, v, meta, d: float = 1.0):
 
     Hertz contacts: the paper's :func:`elastic_kinetic_ratio` with the run's Young's modulus,
     in 2D with ``P/(E_y d)`` for the strain ``(P/E_y)`` (a 2D pressure is a force per length);
-    linear springs: :func:`elastic_kinetic_ratio_linear`.  ``C = 1`` in both.
+    linear springs: :func:`elastic_kinetic_ratio_linear`.  ``C = 1`` in both.  In a 3D run
+    (``meta.dimension``) the strain is ``P/E_y`` itself and the linear law's contact force
+    scale is ``P d^2``: ``R_E = (P d^2)^2 / (k_n m v^2)`` with ``m = rho pi d^3 / 6``.
 
     Parameters
     ----------
@@ -105,6 +107,9 @@ def elastic_kinetic_ratio_of_run(P, rho, v, meta, d: float = 1.0):
         return elastic_kinetic_ratio(stress, float(meta.raw["youngs_modulus"]), rho, v)
     if three_d:
         mass = rho * grain_measure(0.5 * d, 3)  # a sphere of diameter d
-    else:
-        mass = rho * (np.pi / 4.0 * d * d)  # a disk of diameter d
+        # the contact force scale is P d^2 in 3D (P d in 2D): P d is passed as the "2D" P
+        return elastic_kinetic_ratio_linear(
+            np.asarray(P, dtype=float) * d, meta.contact.k_n, mass, v, d
+        )
+    mass = rho * (np.pi / 4.0 * d * d)  # a disk of diameter d
     return elastic_kinetic_ratio_linear(P, meta.contact.k_n, mass, v, d)

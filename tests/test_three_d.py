@@ -469,3 +469,12 @@ def test_wall_power_and_energy_of_a_3d_frame():
     assert values["P_in"] == pytest.approx(0.65) and values["P_in_top"] == pytest.approx(0.65)
     # the flow sphere: m v^2/2 = 2, I w^2/2 = 0.5 * 0.1 * 9 = 0.45; the spring: k_n x^2/2 = 0.5
     assert values["E_total"] == pytest.approx(2.0 + 0.45 + 0.5)
+
+
+def test_elastic_kinetic_ratio_of_a_3d_run(tmp_path):
+    from analysis import estimates
+
+    meta = RunMeta.read(_pair_run(tmp_path, n_frames=1))
+    # linear springs: (P d^2)^2 / (k_n m v^2), m = rho pi d^3 / 6 = 1 for rho = 6/pi
+    r_e = estimates.elastic_kinetic_ratio_of_run(2.0, 6 / np.pi, 0.5, meta)
+    assert r_e == pytest.approx(4.0 / (K_N * 1.0 * 0.25))
