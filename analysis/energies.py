@@ -225,19 +225,33 @@ def cell_mean_flow(
     )
 
 
-def comoving_velocities_3d(
+def cell_mean_flow_3d(
     cell, mass, radius, vz, omegax, omegay, *, n_cells: int
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The 3D components of :func:`comoving_velocities`: ``vz`` about the cell's mass-weighted
-    mean [d_m/tau], ``omegax`` and ``omegay`` about the cell's inertia-weighted (``m d^2``)
-    means [1/tau].  Parameters as there (``vz``, ``omegax``, ``omegay`` per sample)."""
+    """The 3D components of :func:`cell_mean_flow`: the mass-weighted mean ``vz`` [d_m/tau] and
+    the inertia-weighted (``m d^2``) mean spins about x and y [1/tau] of every cell (0 in
+    empty cells).  Parameters as in :func:`comoving_velocities` (``vz``, ``omegax``,
+    ``omegay`` per sample)."""
     cell = np.asarray(cell, dtype=np.int64)
     mass = np.asarray(mass, dtype=float)
     inert = mass * np.square(2.0 * np.asarray(radius, dtype=float))  # m d^2
     return (
-        _deviation(cell, n_cells, mass, np.asarray(vz, dtype=float)),
-        _deviation(cell, n_cells, inert, np.asarray(omegax, dtype=float)),
-        _deviation(cell, n_cells, inert, np.asarray(omegay, dtype=float)),
+        _weighted_mean(cell, n_cells, mass, np.asarray(vz, dtype=float)),
+        _weighted_mean(cell, n_cells, inert, np.asarray(omegax, dtype=float)),
+        _weighted_mean(cell, n_cells, inert, np.asarray(omegay, dtype=float)),
+    )
+
+
+def comoving_velocities_3d(
+    cell, mass, radius, vz, omegax, omegay, *, n_cells: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The 3D components of :func:`comoving_velocities`: ``vz``, ``omegax`` and ``omegay``
+    about their cell's means of :func:`cell_mean_flow_3d` [d_m/tau], [1/tau]."""
+    cell = np.asarray(cell, dtype=np.int64)
+    means = cell_mean_flow_3d(cell, mass, radius, vz, omegax, omegay, n_cells=n_cells)
+    return tuple(
+        np.asarray(value, dtype=float) - mean[cell]
+        for value, mean in zip((vz, omegax, omegay), means)
     )
 
 

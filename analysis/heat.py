@@ -36,7 +36,7 @@ import numpy as np
 import pandas as pd
 
 from . import contact_law
-from .energies import _weighted_mean, cell_mean_flow, kinetic_energy
+from .energies import cell_mean_flow, cell_mean_flow_3d, kinetic_energy
 from .mechanics import spin_vectors
 from .readers import TYPE_FLOW
 
@@ -110,18 +110,6 @@ def contact_point_fluctuations(
     return end(mech.i, s_i, mech.flow_i, -1.0), end(mech.j, s_j, mech.flow_j, 1.0)
 
 
-def strip_mean_flow_3d(cell, mass, radius, vz, omegax, omegay, *, n_cells: int):
-    """The 3D components of the mean flow per cell: the mass-weighted mean ``vz`` [d_m/tau]
-    and the inertia-weighted (``m d^2``) mean spins about x and y [1/tau], as
-    :func:`analysis.energies.comoving_velocities_3d` subtracts them."""
-    mass = np.asarray(mass, dtype=float)
-    inert = mass * np.square(2.0 * np.asarray(radius, dtype=float))  # m d^2
-    return tuple(
-        _weighted_mean(cell, n_cells, weight, np.asarray(value, dtype=float))
-        for weight, value in ((mass, vz), (inert, omegax), (inert, omegay))
-    )
-
-
 def contact_point_fluctuations_3d(frame, n_y: int, mean_flow, law) -> tuple[np.ndarray, np.ndarray]:
     """:func:`contact_point_fluctuations` of a 3D frame.
 
@@ -133,7 +121,7 @@ def contact_point_fluctuations_3d(frame, n_y: int, mean_flow, law) -> tuple[np.n
         Number of strips.
     mean_flow : tuple of six ndarray, shape (n_y,)
         The window's mean flow per strip: ``Vx, Vy, Omega_z`` (:func:`cell_mean_flow`), then
-        ``Vz, Omega_x, Omega_y`` (:func:`strip_mean_flow_3d`).
+        ``Vz, Omega_x, Omega_y`` (:func:`analysis.energies.cell_mean_flow_3d`).
     law : ContactLaw
         For the lever arm ``a``.
 
@@ -193,7 +181,7 @@ def window_fluxes(window, law) -> dict[str, np.ndarray]:
     else:
         e_kin = window.comoving_kinetic_energy()
         extra = (cat["vz"], cat["omegax"], cat["omegay"])
-        strip_flow += strip_mean_flow_3d(
+        strip_flow += cell_mean_flow_3d(
             cell // grid.n_x, cat["mass"], cat["radius"], *extra, n_cells=grid.n_y
         )
     inv_area = 1.0 / np.array([f.cell_area for f in buf])[cat["frame"]]
