@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .dimension import grain_measure
+
 
 def elastic_kinetic_ratio(P, E_y, rho, v, C: float = 1.0):
     """Ratio of elastic to kinetic energy per particle, ``R_E = C (P/E_y)^(2/3) (P / (rho v^2))``.
@@ -80,14 +82,17 @@ def elastic_kinetic_ratio_of_run(P, rho, v, meta, d: float = 1.0):
 
     Hertz contacts: the paper's :func:`elastic_kinetic_ratio` with the run's Young's modulus,
     in 2D with ``P/(E_y d)`` for the strain ``(P/E_y)`` (a 2D pressure is a force per length);
-    linear springs: :func:`elastic_kinetic_ratio_linear`.  ``C = 1`` in both.
+    linear springs: :func:`elastic_kinetic_ratio_linear`.  ``C = 1`` in both.  In a 3D run
+    (``meta.dimension``) the strain is ``P/E_y`` itself and the linear law's contact force
+    scale is ``P d^2``: ``R_E = (P d^2)^2 / (k_n m v^2)`` with ``m = rho pi d^3 / 6``.
 
     Parameters
     ----------
     P : array_like
-        Pressure [m_d/tau^2 in 2D].
+        Pressure [m_d/tau^2 in 2D, m_d/(d_m tau^2) in 3D].
     rho : array_like
-        Areal density of the grains [m_d/d_m^2].
+        Areal density of the grains [m_d/d_m^2]; in 3D (``meta.dimension``) their density
+        [m_d/d_m^3], the mass of the spheres' ``m`` of the linear law following from it.
     v : float
         Typical speed [d_m/tau] (the wall speed).
     meta : analysis.runmeta.RunMeta
@@ -95,9 +100,16 @@ def elastic_kinetic_ratio_of_run(P, rho, v, meta, d: float = 1.0):
     d : float
         Disk diameter [d_m].
     """
+    three_d = meta.dimension == 3
     if meta.contact.name == "hertz":
-        return elastic_kinetic_ratio(
-            np.asarray(P, dtype=float) / d, float(meta.raw["youngs_modulus"]), rho, v
+        # a 3D pressure is already a force per area: the strain is P / E_y
+        stress = np.asarray(P, dtype=float) if three_d else np.asarray(P, dtype=float) / d
+        return elastic_kinetic_ratio(stress, float(meta.raw["youngs_modulus"]), rho, v)
+    if three_d:
+        mass = rho * grain_measure(0.5 * d, 3)  # a sphere of diameter d
+        # the contact force scale is P d^2 in 3D (P d in 2D): P d is passed as the "2D" P
+        return elastic_kinetic_ratio_linear(
+            np.asarray(P, dtype=float) * d, meta.contact.k_n, mass, v, d
         )
     mass = rho * (np.pi / 4.0 * d * d)  # a disk of diameter d
     return elastic_kinetic_ratio_linear(P, meta.contact.k_n, mass, v, d)
