@@ -14,11 +14,14 @@ import math
 
 import numpy as np
 import pytest
+import yaml
 from conftest import TESTS_DIR
 from lammps_snippets import read_atom_frames, read_local_frames
+from test_stress import _thermo_rows
 
-from analysis import rundir
+from analysis import budget, mechanics, readers, rundir, runpass, stress
 from analysis.readers import TYPE_BOTTOM, TYPE_FLOW, TYPE_TOP
+from analysis.runmeta import RunMeta
 from simulation import config, params, runs
 
 TINY_3D = TESTS_DIR / "configs" / "tiny3d.yaml"
@@ -29,11 +32,11 @@ CONTACT_COLUMNS_3D = "id1 id2 dist fn ft fnx fny ftx fty fnz ftz".split()
 
 @pytest.fixture(scope="module")
 def sphere_run(tmp_path_factory):
-    """The tiny 3D study's packing at nu = 0.60, sheared at v = 1 over a strain of 0.3."""
+    """The tiny 3D study's packing at nu = 0.60, sheared at v = 1 over a strain of 3."""
     cfg = config.load_config(TINY_3D)
     base = tmp_path_factory.mktemp("spheres")
     runs.prepare(cfg, 0.60, 1, base / "packing")
-    runs.shear(cfg, base / "packing", base / "run", v_wall=1.0, strain=0.3, max_time=2.0,
+    runs.shear(cfg, base / "packing", base / "run", v_wall=1.0, strain=3.0, max_time=20.0,
                protocol="steady")  # fmt: skip
     return cfg, base / "packing", base / "run"
 
@@ -114,3 +117,104 @@ def test_sphere_contact_forces_have_three_components(sphere_run, tmp_path):
     flow = atoms["type"] == TYPE_FLOW
     assert np.abs(atoms["omegax"][flow]).max() > 0 and np.abs(atoms["omegay"][flow]).max() > 0
     assert meta["dimension"] == 3 and params.particle_density(3) == pytest.approx(6 / math.pi)
+
+
+@pytest.fixture(scope="module")
+def sphere_tables(sphere_run):
+    """``analyze_run`` of :func:`sphere_run`: (cells, system)."""
+    cfg, _, run = sphere_run
+    return runpass.analyze_run(run, cfg["analysis"])
+
+
+@pytest.fixture(scope="module")
+def hertz_sphere_run(tmp_path_factory):
+    """The tiny 3D packing at nu = 0.60 with Hertz-Mindlin contacts, sheared at v = 1 and
+    dumped every few steps (for the energy budget)."""
+    raw = yaml.safe_load(TINY_3D.read_text())
+    raw.update(
+        contact={"model": "hertz"},
+        output={"frames": 1600, "min_sample_tc": 0.05},
+        steady={"nu": [0.60], "v_wall": 1.0, "strain": 0.05, "max_time": 0.5},
+    )
+    cfg = config.validate(raw)
+    base = tmp_path_factory.mktemp("hertz_spheres")
+    runs.prepare(cfg, 0.60, 1, base / "packing")
+    runs.shear(cfg, base / "packing", base / "run", v_wall=1.0, strain=0.05, max_time=0.5,
+               protocol="steady")  # fmt: skip
+    return base / "run"
+
+
+@pytest.mark.slow
+def test_sphere_momentum_balance_stress_equals_wall_loads(sphere_tables):
+    """sigma_yy and sigma_xy of every slab equal the walls' loads per area L_x L_z (momentum
+    balance across the gap), and P = trace/3 of the 3D stress."""
+    cells_df, system = sphere_tables
+    row = system.iloc[0]
+    assert row["f_top_y"] > 0 and row["f_top_x"] < 0
+    assert row["f_bottom_y"] == pytest.approx(-row["f_top_y"], rel=0.03)
+    strips = cells_df[~cells_df["transient"]].groupby("cell")[["sigma_yy", "sigma_xy"]].mean()
+    assert len(strips) >= 3
+    np.testing.assert_allclose(strips["sigma_yy"], row["f_top_y"], rtol=0.03)
+    # the flow's mean x momentum still changes in this short run of 80 spheres: the two
+    # walls' shear loads differ by 10 % (measured), the strips lie between them
+    shear_load = 0.5 * (row["f_top_x"] - row["f_bottom_x"])
+    np.testing.assert_allclose(strips["sigma_xy"], shear_load, rtol=0.1)
+    assert row["P"] == pytest.approx((row["sigma_xx"] + row["sigma_yy"] + row["sigma_zz"]) / 3)
+    assert 0.0 < row["mu_eff"] < 0.5 and row["I"] > 0
+
+
+def _virials(run):
+    """Per thermo frame: the analysis's contact virial (xx, yy, yx) and LAMMPS's compute
+    pressure (virial part, pxx pyy pxy, the last = sum d_x F_y: our yx) x volume."""
+    meta = RunMeta.read(run)
+    thermo = _thermo_rows(run / "log.lammps")
+    mine, lammps = [], []
+    for af, cf in readers.iter_run_frames(meta):
+        if af.timestep in thermo:
+            row = thermo[af.timestep]
+            mech = mechanics.contact_mechanics(af, cf, meta.contact)
+            w = dict(zip(stress.COMPONENTS_3D, stress.contact_virial(mech)))
+            mine.append([w["xx"], w["yy"], w["yx"]])
+            lammps.append([row["Volume"] * row[f"c_cvirial[{k}]"] for k in (1, 2, 4)])
+    return np.asarray(mine), np.asarray(lammps)
+
+
+@pytest.mark.slow
+def test_sphere_contact_virial_equals_lammps_compute_pressure(sphere_run, tmp_path):
+    """The 3D contact virial sum d_a F_b (branch images in x and z, 3-vector forces) against
+    LAMMPS's compute pressure: to the dump's precision for elastic, frictionless contacts
+    (e_n = 1: gran/hooke then has no damping and no tangential force), and to 1e-3 with
+    damping, whose dumped value for a contact with a ghost atom (most contacts of a 4 x 4 box
+    cross x or z) uses that atom's half-step velocity (docs/physics.md; measured 1.4e-3 at
+    worst in 3D)."""
+    cfg, packing, run = sphere_run
+    raw = yaml.safe_load(TINY_3D.read_text())
+    raw["contact"] = {"e_n": 1.0}
+    elastic = config.validate(raw)
+    runs.shear(elastic, packing, tmp_path / "elastic", v_wall=1.0, strain=0.3, max_time=2.0,
+               protocol="steady")  # fmt: skip
+    for path, rtol in ((tmp_path / "elastic", 1e-8), (run, 2e-3)):
+        mine, lammps = _virials(path)
+        assert len(mine) >= 10
+        np.testing.assert_allclose(mine, lammps, rtol=0, atol=rtol * np.abs(lammps).max())
+
+
+@pytest.mark.slow
+def test_hertz_sphere_energy_budget_closes(hertz_sphere_run):
+    """dE = int (P_in - D) dt over a densely dumped 3D Hertz-Mindlin run, with E the spheres'
+    kinetic energy (I = (2/5) m r^2, three spin components) plus (2/5) K x^(5/2) per contact
+    and D the normal and frictional dissipation with the slip (a_i w_i + a_j w_j) x n: every
+    3D piece of the analysis against what LAMMPS integrates."""
+    meta = RunMeta.read(hertz_sphere_run)
+    t, p_in, d_rate, energy = [], [], [], []
+    for af, cf in readers.iter_run_frames(meta):
+        b = budget.frame_budget(af, mechanics.contact_mechanics(af, cf, meta.contact), meta.contact)
+        t.append(af.timestep * meta.dt)
+        p_in.append(b["P_in"])
+        d_rate.append(b["D_rate"])
+        energy.append(b["E_total"])
+    t, p_in, d_rate = map(np.asarray, (t, p_in, d_rate))
+    scale = np.trapezoid(np.abs(p_in), t) + np.trapezoid(d_rate, t)
+    assert scale > 0 and np.trapezoid(d_rate, t) > 0
+    closure = (energy[-1] - energy[0] - np.trapezoid(p_in - d_rate, t)) / scale
+    assert abs(closure) < 1e-3, closure  # measured -4.8e-5
