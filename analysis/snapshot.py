@@ -15,10 +15,10 @@ either side of the boundary is drawn with the minimum image, as two half
 segments, one from each partner towards the other's image (each clipped at the
 box edge), and a disk that overlaps the boundary is drawn at both edges.
 
-3D runs (spheres, periodic in x and z): a snapshot draws the spheres' projections on the
-x-y plane (circles of their radii at their x, y) and the contacts' projected segments; z is
-not drawn, so spheres at different depths overlap in the picture, and a contact across the
-periodic boundary in z (minimum image in z) is drawn between the projected centres.
+3D runs (spheres, periodic in x and z): a snapshot is a slice, the spheres whose centres lie
+within :data:`SLAB_HALF_WIDTH_DM` of the mid-depth plane z = L_z/2 (periodic distance),
+drawn as circles of their radii at their x, y, and the contacts between two of them as their
+projected segments (the whole depth projected would pile several layers onto each other).
 
 Data: the frames drawn and their per-disk energies come from
 :mod:`analysis.snapshot_data`; the workflow keeps them in each run's one pass,
@@ -69,6 +69,8 @@ COLOR_PERCENTILES = (1.0, 99.0)
 PANEL_WIDTH_IN = 6.0
 MAX_WIDTH_DM = 0.4
 CMAP = "viridis"
+#: 3D runs: half-thickness of the slice about the mid-depth plane that a snapshot draws [d_m].
+SLAB_HALF_WIDTH_DM = 0.5
 #: ``gid`` of the artists of a panel, for finding them in a drawn figure.
 GID_FLOW, GID_WALL, GID_CONTACTS = "flow_disks", "wall_disks", "contacts"
 
@@ -76,6 +78,17 @@ GID_FLOW, GID_WALL, GID_CONTACTS = "flow_disks", "wall_disks", "contacts"
 # --------------------------------------------------------------------------
 # geometry: periodic images
 # --------------------------------------------------------------------------
+def drawn_atoms(af: readers.AtomFrame, half_width: float = SLAB_HALF_WIDTH_DM) -> np.ndarray:
+    """Which atoms a snapshot draws: all of a 2D frame; of a 3D frame those whose centres lie
+    within ``half_width`` [d_m] of the mid-depth plane ``z = (z_lo + z_hi)/2`` (periodic)."""
+    if af.dimension == 2:
+        return np.ones(af.n_atoms, dtype=bool)
+    z_lo, z_hi = (float(b) for b in af.box[2])
+    dz = af.z - 0.5 * (z_lo + z_hi)
+    dz -= af.L_z * np.round(dz / af.L_z)
+    return np.abs(dz) <= half_width
+
+
 def contact_segments(
     x: np.ndarray,
     y: np.ndarray,
@@ -250,9 +263,10 @@ def draw_snapshot(
     af, cf = snap.atoms, snap.contacts
     x_lo = float(af.box[0, 0])
     drawn = {}
+    shown = drawn_atoms(af)
     for gid, kind in (
-        (GID_FLOW, af.type == readers.TYPE_FLOW),
-        (GID_WALL, af.type != readers.TYPE_FLOW),
+        (GID_FLOW, shown & (af.type == readers.TYPE_FLOW)),
+        (GID_WALL, shown & (af.type != readers.TYPE_FLOW)),
     ):
         rows = np.flatnonzero(kind)
         if snap.periodic_y:
@@ -284,9 +298,10 @@ def draw_snapshot(
         ax.add_collection(disks)
         drawn[gid] = disks
     i, j = readers.contact_atom_index(af, cf)
+    both = np.flatnonzero(shown[i] & shown[j])  # every contact of a 2D frame
     y_images = (af.L_y, af.tilt) if snap.periodic_y else None
-    segments, contact = contact_segments(af.x, af.y, i, j, snap.L_x, y_images)
-    widths = max_width_pt * np.clip(cf.fn[contact], 0.0, None) / fn_max
+    segments, contact = contact_segments(af.x, af.y, i[both], j[both], snap.L_x, y_images)
+    widths = max_width_pt * np.clip(cf.fn[both][contact], 0.0, None) / fn_max
     chains = LineCollection(
         segments, linewidths=widths, colors="k", capstyle="round", zorder=3, gid=GID_CONTACTS
     )
@@ -390,9 +405,14 @@ def snapshot_figure(
 
 def run_title(meta: RunMeta) -> str:
     """A run's parameters as a figure title."""
+    grains = (
+        "disks"
+        if meta.dimension == 2
+        else (f"spheres (the slice |z - L_z/2| ≤ {SLAB_HALF_WIDTH_DM:g} $d_m$)")
+    )
     return (
         f"{meta.protocol} run: ν = {meta.nu:.3g}, v = {meta.v_wall:g} "
-        f"$d_m/\\tau$, seed {meta.seed}, {meta.n_flow} disks"
+        f"$d_m/\\tau$, seed {meta.seed}, {meta.n_flow} {grains}"
     )
 
 

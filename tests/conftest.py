@@ -40,6 +40,7 @@ LAMMPS_FIXTURES = frozenset(
         "dense_run",  # test_stress.py
         "hertz_run",  # test_hertz.py
         "sphere_run",  # test_spheres.py
+        "hertz_sphere_run",  # test_spheres.py
         "response_source",  # test_response.py
         "response_run",  # test_response.py
     }

@@ -478,3 +478,15 @@ def test_elastic_kinetic_ratio_of_a_3d_run(tmp_path):
     # linear springs: (P d^2)^2 / (k_n m v^2), m = rho pi d^3 / 6 = 1 for rho = 6/pi
     r_e = estimates.elastic_kinetic_ratio_of_run(2.0, 6 / np.pi, 0.5, meta)
     assert r_e == pytest.approx(4.0 / (K_N * 1.0 * 0.25))
+
+
+def test_a_3d_snapshot_draws_the_mid_depth_slice():
+    """The spheres within SLAB_HALF_WIDTH_DM of z = L_z/2, the periodic distance counted (a
+    sphere at z = 0.1 is 2.9 from the middle of a box 6 deep); every atom of a 2D frame."""
+    from analysis import snapshot
+
+    z = np.array([3.0, 3.5, 2.4, 0.1, 5.9])
+    af = _atoms(x=np.arange(5.0), y=np.ones(5), z=z)
+    af.box[2] = (0.0, 6.0)
+    assert snapshot.drawn_atoms(af).tolist() == [True, True, False, False, False]
+    assert snapshot.drawn_atoms(af, half_width=3.0).all()
