@@ -27,8 +27,7 @@ from matplotlib.figure import Figure
 
 from .cells import LEES_EDWARDS, WALLS
 from .shapes import (
-    GAMMA_SHAPE_DISK,
-    GAMMA_SHAPE_TRANSLATION,
+    EQUILIBRIUM_GAMMA_SHAPES,
     VELOCITY_COMPONENTS,
     gamma_pdf,
     gaussian_pdf,
@@ -451,14 +450,15 @@ def velocity_distributions(vel: pd.DataFrame, shapes: pd.DataFrame):
     return fig
 
 
-def scaled_energy_distributions(energies: pd.DataFrame, forces: pd.DataFrame):
+def scaled_energy_distributions(energies: pd.DataFrame, forces: pd.DataFrame, dimension: int = 2):
     """Per-particle kinetic and elastic energies scaled by their means, with references.
 
     Rows: steady runs per nu, sweep runs per wall speed.  Left: ``e_kin'/<e_kin'>`` with
     the equilibrium references, Gamma distributions of unit mean and shape 3/2 (two
     translations and one rotation at one temperature) and 1 (the translations alone,
-    exponential).  Right: ``e_el/<e_el>`` (no equilibrium reference) beside the energy of
-    a single contact ``f_n^2/<f_n^2>`` from the measured normal forces (dotted, same colour).
+    exponential); for spheres (``dimension`` 3) shapes 3 (three and three) and 3/2.
+    Right: ``e_el/<e_el>`` (no equilibrium reference) beside the energy of a single contact
+    ``f_n^2/<f_n^2>`` from the measured normal forces (dotted, same colour).
 
     Parameters
     ----------
@@ -466,7 +466,11 @@ def scaled_energy_distributions(energies: pd.DataFrame, forces: pd.DataFrame):
         ``protocol, nu, v_wall, seed, kind ('kinetic' or 'elastic'), x_lo, x_hi, pdf``.
     forces : DataFrame
         ``protocol, nu, v_wall, seed, quantity ('f_n' or 'e_contact'), x_lo, x_hi, pdf``.
+    dimension : int
+        2 (disks) or 3 (spheres): which equilibrium references.
     """
+    all_dof, translations = EQUILIBRIUM_GAMMA_SHAPES[dimension]
+    grains = {2: "2 translations + 1 rotation", 3: "3 translations + 3 rotations"}[dimension]
     fig = Figure(figsize=(9.5, 7.0), layout="constrained")
     axes = fig.subplots(len(DISTRIBUTION_ROWS), 2, squeeze=False)
     grid = np.logspace(-4, 1.5, 200)
@@ -487,8 +491,8 @@ def scaled_energy_distributions(energies: pd.DataFrame, forces: pd.DataFrame):
                 x, pdf = _centres(c[c["quantity"] == "e_contact"], log=False)
                 el.loglog(x, pdf, ":", color=colour, lw=0.8)
         for shape, style, name in (
-            (GAMMA_SHAPE_DISK, "k--", "Gamma(3/2): equilibrium, 2 translations + 1 rotation"),
-            (GAMMA_SHAPE_TRANSLATION, "k:", "exponential: equilibrium, translations alone"),
+            (all_dof, "k--", f"Gamma({all_dof:g}): equilibrium, {grains}"),
+            (translations, "k:", f"Gamma({translations:g}): equilibrium, translations alone"),
         ):
             kin.loglog(grid, gamma_pdf(grid, shape), style, lw=0.8, label=name)
         el.plot([], [], "k:", lw=1.0, label=r"one contact, $f_n^2/\langle f_n^2\rangle$")

@@ -53,10 +53,11 @@ N_NODES = 4
 #: tables give the same errors).
 N_BOOTSTRAP = 200
 BOOTSTRAP_SEED = 2003
-#: The equilibrium references of the scaled kinetic energy: Gamma shapes of two
-#: translations plus one rotation, and of the translations alone.
-GAMMA_SHAPE_DISK = 1.5
-GAMMA_SHAPE_TRANSLATION = 1.0
+#: The equilibrium references of the scaled kinetic energy, per dimension: the Gamma shapes
+#: (half the number of quadratic degrees of freedom) of all of them and of the translations
+#: alone; disks have two translations and one rotation, spheres three and three.
+EQUILIBRIUM_GAMMA_SHAPES = {2: (1.5, 1.0), 3: (3.0, 1.5)}
+GAMMA_SHAPE_DISK, GAMMA_SHAPE_TRANSLATION = EQUILIBRIUM_GAMMA_SHAPES[2]
 #: Tail exponent and flatness of a Gaussian.
 GAUSSIAN_ALPHA, GAUSSIAN_FLATNESS = 2.0, 3.0
 #: The velocity fluctuation components (names in the tables) and their labels.

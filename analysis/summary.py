@@ -149,6 +149,7 @@ def system_summary(
         "protocol": meta.protocol,
         "geometry": meta.geometry,
         "contact_law": meta.contact.name,
+        "dimension": meta.dimension,
         "n_flow": meta.n_flow,
         "nu": meta.nu,
         "nu_measured": float(ts["nu"].mean()),

@@ -9,8 +9,9 @@ log = setup_logging(snakemake)
 name = snakemake.wildcards.name
 frames = [tables.read_table(p) for p in snakemake.input.tables]
 draw = getattr(figures, name)
-# a figure that labels its axes by the geometry (walls or Lees-Edwards) is told the study's
-options = {"geometry": snakemake.config["geometry"]}
+# a figure that labels its axes by the geometry (walls or Lees-Edwards), or draws references
+# of disks or spheres, is told the study's
+options = {"geometry": snakemake.config["geometry"], "dimension": snakemake.config["dimension"]}
 kwargs = {k: v for k, v in options.items() if k in inspect.signature(draw).parameters}
 fig = draw(*frames, **kwargs)
 figure_files.save(fig, snakemake.output.png, snakemake.output.pdf)
