@@ -37,7 +37,8 @@ onstart:
         _cores = workflow.cores
     except WorkflowError:
         _cores = None
-    print(f"cost model, whole study: {cost.estimate_text(cost.run_costs(config), cores=_cores)}")
+    estimate = cost.estimate_text(cost.run_costs(config), cost.default_rate(config), cores=_cores)
+    print(f"cost model, whole study: {estimate}")
 
 
 rule all:

@@ -18,6 +18,10 @@ Sections (``--sections``; all but ``backends`` by default):
     frames/s), peak memory and analysis time / simulation time on the section's own runs.
 ``scheduling``
     ``snakemake --cores 1`` against ``--cores 2`` on a small sweep.
+``laws``
+    the serial shear throughput of linear springs and Hertz-Mindlin contacts, disks and
+    spheres, each at the jammed end of its dimension (about 1000 particles), relative to 2D
+    linear springs: the cost model's per-law and per-dimension factors.
 ``backends``
     the analysis of a 300-disk run per ``--frames`` with the numpy and MDAnalysis per-atom
     parsers: the atoms dump read alone, the analysis, the tracemalloc peak (memory does not
@@ -62,7 +66,7 @@ import measure  # noqa: E402
 import publish  # noqa: E402
 
 #: The sections run by default, in this order; :data:`EXTRA_SECTIONS` only when named.
-SECTIONS = ("parallel", "shear", "analysis", "scheduling")
+SECTIONS = ("parallel", "shear", "analysis", "scheduling", "laws")
 EXTRA_SECTIONS = ("backends",)
 #: Above this 1-minute load average before the start the machine counts as busy.
 MAX_LOAD = 0.5
@@ -125,6 +129,12 @@ def parse_args(argv=None):
         nargs="+",
         default=[500, 2000, 8000],
         help="shear: disk numbers of the cost-growth measurement",
+    )
+    ap.add_argument(
+        "--laws-time",
+        type=float,
+        default=3.0,
+        help="laws: simulated time of each shear run [tau]",
     )
     ap.add_argument(
         "--heavy-frames",
@@ -190,6 +200,8 @@ def main(argv=None) -> None:
     if "scheduling" in args.sections:
         results["scheduling"] = measure.snakemake_cores(work)
         print("cores", results["scheduling"], flush=True)
+    if "laws" in args.sections:
+        results["laws"] = measure.run_laws(work, args)
     if "backends" in args.sections:
         results["backends"] = measure.run_backends(work, args)
     if args.studies:

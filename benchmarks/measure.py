@@ -436,6 +436,55 @@ def run_shear(work: Path, args) -> dict:
     return {"serial": serial, "scaling": scaling}
 
 
+#: The systems of the ``laws`` section: contact law, dimension, system keys and nu, each at the
+#: jammed end of its dimension (where a step costs most) with about 1000 particles, walls.
+LAW_SYSTEMS = (
+    ("hooke", 2, {"n_flow": 1000, "wall_length": 25.0}, 0.86),
+    ("hertz", 2, {"n_flow": 1000, "wall_length": 25.0}, 0.86),
+    ("hooke", 3, {"n_flow": 1000, "wall_length": 8.0, "box_depth": 8.0}, 0.62),
+    ("hertz", 3, {"n_flow": 1000, "wall_length": 8.0, "box_depth": 8.0}, 0.62),
+)
+
+
+def run_laws(work: Path, args) -> dict:
+    """The ``laws`` section: the serial shear throughput of each contact law and dimension
+    (:data:`LAW_SYSTEMS`), each relative to the first (2D linear springs); the cost model's
+    ``simulation.cost.RELATIVE_RATE`` holds these ratios."""
+    rows = []
+    for law, dimension, system, nu in LAW_SYSTEMS:
+        cfg = config.validate(
+            {
+                "study": "bench_laws",
+                "dimension": dimension,
+                "system": system,
+                "contact": {"model": law},
+                "output": {"frames": 20, "checkpoints": 0},
+                "steady": {"nu": [nu], "v_wall": 1.0},
+            }
+        )
+        pack, run_dir = work / f"laws_{law}_{dimension}d", work / f"laws_{law}_{dimension}d_run"
+        if not (pack / rundir.META).exists():
+            runs.prepare(cfg, nu, 1, pack)
+        shutil.rmtree(run_dir, ignore_errors=True)
+        runs.shear(cfg, pack, run_dir, 1.0, strain=1e9, max_time=args.laws_time, protocol="steady")
+        log = parallel.parse_log((run_dir / rundir.LOG).read_text())
+        rows.append(
+            {
+                "law": law,
+                "dimension": dimension,
+                "nu": nu,
+                "n_flow": system["n_flow"],
+                "steps": log["steps"],
+                "dt": config.contact_model(cfg).dt,
+                "atom_steps_per_s": log["steps"] * system["n_flow"] / log["loop_s"],
+            }
+        )
+        print("laws", rows[-1], flush=True)
+    for row in rows:
+        row["relative"] = row["atom_steps_per_s"] / rows[0]["atom_steps_per_s"]
+    return {"systems": rows}
+
+
 def run_analysis(work: Path, args, shear: dict | None) -> dict:
     """The ``analysis`` section: the given runs against the baseline first (before the
     section's own LAMMPS runs load the machine), then the throughput."""

@@ -357,10 +357,35 @@ def report_studies(res: dict) -> list[str]:
     return [f"- `{cf}`: {sec / 60:.1f} min" for cf, sec in res.items()]
 
 
+def report_laws(res: dict) -> list[str]:
+    return [
+        "Serial shear runs between walls at v = 1 (the workflow's input), about 1000 particles "
+        "at the jammed end of each dimension; `relative`: throughput over the 2D linear "
+        "springs' (the cost model's `RELATIVE_RATE`, `simulation/cost.py`).",
+        "",
+        *_table(
+            ["contact law", "particles", "ν", "dt [τ]", "steps", "atom-steps/s", "relative"],
+            [
+                [
+                    r["law"],
+                    f"{r['n_flow']} {'disks' if r['dimension'] == 2 else 'spheres'}",
+                    r["nu"],
+                    f"{r['dt']:.3g}",
+                    r["steps"],
+                    f"{r['atom_steps_per_s']:.3g}",
+                    f"{r['relative']:.2f}",
+                ]
+                for r in res["systems"]
+            ],
+        ),
+    ]
+
+
 REPORTS = {
     "parallel": report_parallel,
     "shear": report_shear,
     "analysis": report_analysis,
     "scheduling": report_scheduling,
+    "laws": report_laws,
     "studies": report_studies,
 }

@@ -32,9 +32,13 @@ from . import config, params, study
 from .config import load_config
 from .progress import LOOP_RE
 
-#: Serial gran/hooke throughput measured on the benchmark machine [atom-steps/s]
+#: Serial gran/hooke throughput of disks measured on the benchmark machine [atom-steps/s]
 #: (docs/performance.md); pass --rate, or --calibrate, for another machine.
 DEFAULT_RATE = 1.2e7
+#: Serial throughput of each (contact law, dimension) relative to :data:`DEFAULT_RATE`'s 2D
+#: linear springs, at the jammed end of each dimension: ``python benchmarks/benchmark.py
+#: --sections laws`` (docs/performance.md, *Contact laws and dimensions*).
+RELATIVE_RATE = {("hooke", 2): 1.0, ("hertz", 2): 0.33, ("hooke", 3): 0.33, ("hertz", 3): 0.15}
 #: Atom-steps per unit of a Snakemake job priority (:func:`job_priorities`).
 PRIORITY_UNIT = 1e6
 #: The ``protocol`` of the runs the cost model covers (``meta.json``).
@@ -209,6 +213,12 @@ def run_costs(cfg: dict) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def default_rate(cfg: dict) -> float:
+    """:data:`DEFAULT_RATE` for the config's contact law and dimension (:data:`RELATIVE_RATE`)
+    [atom-steps/s]."""
+    return DEFAULT_RATE * RELATIVE_RATE[(cfg["contact"]["model"], cfg["dimension"])]
+
+
 def summary(costs: pd.DataFrame, rate: float | Throughput = DEFAULT_RATE, cores: int = 2) -> dict:
     """Total core-seconds, the longest chain and a wall-time estimate on ``cores`` cores.
 
@@ -355,7 +365,11 @@ def main(argv=None) -> None:
         help="study config (YAML), and overlays laid over it as --configfile lays them",
     )
     ap.add_argument(
-        "--rate", type=float, default=DEFAULT_RATE, help="LAMMPS throughput per core [atom-steps/s]"
+        "--rate",
+        type=float,
+        default=None,
+        help="LAMMPS throughput per core [atom-steps/s] (default: the benchmark machine's for "
+        "the config's contact law and dimension)",
     )
     ap.add_argument(
         "--calibrate",
@@ -373,10 +387,12 @@ def main(argv=None) -> None:
         "also print the wall time with every run on 2 ranks",
     )
     args = ap.parse_args(argv)
-    costs = run_costs(load_config(*args.config))
+    cfg = load_config(*args.config)
+    costs = run_costs(cfg)
+    rate = default_rate(cfg) if args.rate is None else args.rate
     with pd.option_context("display.width", 200, "display.max_rows", 500):
         print(costs.drop(columns=["chain", "previous"]).to_string(index=False, float_format="%.4g"))
-    throughput = Throughput.uniform(args.rate)
+    throughput = Throughput.uniform(rate)
     if args.calibrate:
         measured = pd.concat([measured_runs(r) for r in args.calibrate], ignore_index=True)
         throughput = calibrate(measured)
@@ -390,7 +406,7 @@ def main(argv=None) -> None:
             f"{model.sum() / 60:.1f} modelled (largest misfit of a run: "
             f"{(model / measured['loop_s'] - 1).abs().max():.0%})"
         )
-    rate_text = "the calibrated rates" if args.calibrate else f"{args.rate:.3g} atom-steps/s"
+    rate_text = "the calibrated rates" if args.calibrate else f"{rate:.3g} atom-steps/s"
     print("\n" + estimate_text(costs, throughput, args.cores, rate_text))
     serial = makespan(costs, throughput, args.cores)
     print(f"greedy schedule, serial runs: {serial / 60:.1f} min on {args.cores} cores")

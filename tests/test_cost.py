@@ -167,7 +167,8 @@ def test_the_workflow_prints_the_cost_model_when_a_study_starts(tiny_study):
     """Before the first job: the whole study's core-minutes, longest chain and wall time on
     the --cores given, the same line as the cost model of the config."""
     printed = (tiny_study / TINY_STUDY_OUTPUT).read_text()
-    line = cost.estimate_text(cost.run_costs(load_config(TINY_CONFIG)), cores=2)
+    cfg = load_config(TINY_CONFIG)
+    line = cost.estimate_text(cost.run_costs(cfg), cost.default_rate(cfg), cores=2)
     assert f"cost model, whole study: {line}" in printed, printed[:3000]
     assert printed.index("cost model") < printed.index("rule ")  # before any job
 
@@ -177,3 +178,17 @@ def test_the_estimate_without_a_core_count_gives_no_wall_time():
     with_cores, without = cost.estimate_text(costs, cores=2), cost.estimate_text(costs, cores=None)
     assert "on 2 cores" in with_cores and "cores" not in without
     assert re.search(r"\d+ shear runs, [\d.]+ core-minutes", without)
+
+
+def test_hertz_and_spheres_cost_their_measured_factor_more():
+    """The default rate follows the contact law and the dimension (RELATIVE_RATE): the same
+    runs cost 1/RELATIVE_RATE times the linear-spring disks' core-minutes."""
+    base = load_config(TINY_CONFIG)
+    assert cost.default_rate(base) == cost.DEFAULT_RATE
+    costs = cost.run_costs(base)
+    for law, dimension in cost.RELATIVE_RATE:
+        cfg = {**base, "contact": {**base["contact"], "model": law}, "dimension": dimension}
+        factor = cost.RELATIVE_RATE[(law, dimension)]
+        assert cost.default_rate(cfg) == pytest.approx(cost.DEFAULT_RATE * factor)
+        slower = cost.summary(costs, cost.default_rate(cfg))["core_seconds"]
+        assert slower == pytest.approx(cost.summary(costs)["core_seconds"] / factor)
