@@ -41,6 +41,7 @@ LAMMPS_FIXTURES = frozenset(
         "hertz_run",  # test_hertz.py
         "sphere_run",  # test_spheres.py
         "hertz_sphere_run",  # test_spheres.py
+        "le_sphere_run",  # test_spheres.py
         "response_source",  # test_response.py
         "response_run",  # test_response.py
     }

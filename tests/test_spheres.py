@@ -172,7 +172,10 @@ def _virials(run):
     for af, cf in readers.iter_run_frames(meta):
         if af.timestep in thermo:
             row = thermo[af.timestep]
-            mech = mechanics.contact_mechanics(af, cf, meta.contact)
+            images = None  # walls; the Lees-Edwards box: the images its forces saw
+            if meta.is_lees_edwards:
+                images = mechanics.forces_images(af, cf, meta.v_wall, meta.vy_wall, meta.dt)
+            mech = mechanics.contact_mechanics(af, cf, meta.contact, images)
             w = dict(zip(stress.COMPONENTS_3D, stress.contact_virial(mech)))
             mine.append([w["xx"], w["yy"], w["yx"]])
             lammps.append([row["Volume"] * row[f"c_cvirial[{k}]"] for k in (1, 2, 4)])
@@ -182,7 +185,7 @@ def _virials(run):
 @pytest.mark.slow
 def test_sphere_contact_virial_equals_lammps_compute_pressure(sphere_run, tmp_path):
     """The 3D contact virial sum d_a F_b (branch images in x and z, 3-vector forces) against
-    LAMMPS's compute pressure: to the dump's precision for elastic, frictionless contacts
+    LAMMPS's compute pressure: to the output's precision for elastic, frictionless contacts
     (e_n = 1: gran/hooke then has no damping and no tangential force), and to 1e-3 with
     damping, whose dumped value for a contact with a ghost atom (most contacts of a 4 x 4 box
     cross x or z) uses that atom's half-step velocity (docs/physics.md; measured 1.4e-3 at
@@ -218,3 +221,36 @@ def test_hertz_sphere_energy_budget_closes(hertz_sphere_run):
     assert scale > 0 and np.trapezoid(d_rate, t) > 0
     closure = (energy[-1] - energy[0] - np.trapezoid(p_in - d_rate, t)) / scale
     assert abs(closure) < 1e-3, closure  # measured -4.8e-5
+
+
+@pytest.fixture(scope="module")
+def le_sphere_run(tmp_path_factory):
+    """The tiny 3D packing in the Lees-Edwards box at nu = 0.60 with elastic, frictionless
+    linear springs (e_n = 1), sheared at v = 1 over a strain of 0.3."""
+    raw = yaml.safe_load(TINY_3D.read_text())
+    raw.update(geometry="lees_edwards", contact={"e_n": 1.0})
+    cfg = config.validate(raw)
+    base = tmp_path_factory.mktemp("le_spheres")
+    runs.prepare(cfg, 0.60, 1, base / "packing")
+    runs.shear(cfg, base / "packing", base / "run", v_wall=1.0, strain=0.3, max_time=2.0,
+               protocol="steady")  # fmt: skip
+    return base / "packing", base / "run"
+
+
+@pytest.mark.slow
+def test_sphere_lees_edwards_box_and_virial(le_sphere_run, tmp_path):
+    """Spheres in the periodic box: nu = sum (pi/6) d^3 / (L_x L_y L_z) exactly, the box
+    tilted by the shear, and the 3D contact virial with the Lees-Edwards images in y and the
+    minimum images in x and z equal to LAMMPS's compute pressure to the dump's precision."""
+    packing, run = le_sphere_run
+    meta = rundir.read_meta(packing)
+    ((_, atoms),) = read_atom_frames(_plain(packing / rundir.PACKING_SNAPSHOT, tmp_path))
+    volume = np.sum(math.pi / 6.0 * (2.0 * atoms["radius"]) ** 3)
+    assert meta["dimension"] == 3 and meta["n_wall"] == 0
+    assert volume / (meta["L_x"] * meta["L_y"] * meta["L_z"]) == pytest.approx(0.60, rel=1e-12)
+    frames = list(readers.iter_run_frames(RunMeta.read(run)))
+    assert frames[-1][0].tilt > 0.2 * meta["L_y"]  # sheared by about the strain 0.3
+    mine, lammps = _virials(run)
+    assert len(mine) >= 10
+    # 1e-7: the thermo output's digits (measured 3.5e-8)
+    np.testing.assert_allclose(mine, lammps, rtol=0, atol=1e-7 * np.abs(lammps).max())
