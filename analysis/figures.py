@@ -581,18 +581,23 @@ def _scatter_runs(ax, runs: pd.DataFrame, x: str, y, yerr=None, xerr=None) -> No
             )
 
 
-#: The estimate R_E of each contact law (analysis.estimates.elastic_kinetic_ratio_of_run).
+#: The estimate R_E of each contact law and dimension
+#: (analysis.estimates.elastic_kinetic_ratio_of_run): a 2D pressure is a force per length.
 R_E_LABELS = {
-    "hooke": r"$R_E = (P d_m)^2 / (k_n m v^2)$",
-    "hertz": r"$R_E = (P / E_y d_m)^{2/3} P / (\rho v^2)$",
+    ("hooke", 2): r"$R_E = (P d_m)^2 / (k_n m v^2)$",
+    ("hertz", 2): r"$R_E = (P / E_y d_m)^{2/3} P / (\rho v^2)$",
+    ("hooke", 3): r"$R_E = (P d_m^2)^2 / (k_n m v^2)$",
+    ("hertz", 3): r"$R_E = (P / E_y)^{2/3} P / (\rho v^2)$",
 }
 
 
-def _one_law(runs: pd.DataFrame) -> str | None:
-    """The contact law of every row (rows analysed before the column existed are linear
-    springs), or None if the rows mix laws."""
-    laws = set(runs["contact_law"].fillna("hooke")) if "contact_law" in runs else {"hooke"}
-    return laws.pop() if len(laws) == 1 else None
+def _one_model(runs: pd.DataFrame) -> tuple[str, int] | None:
+    """The contact law and dimension of every row (rows analysed before the columns existed
+    are linear springs, 2D), or None if the rows mix them."""
+    laws = runs["contact_law"].fillna("hooke") if "contact_law" in runs else ["hooke"] * len(runs)
+    dims = runs["dimension"].fillna(2) if "dimension" in runs else [2] * len(runs)
+    models = {(str(law), int(dim)) for law, dim in zip(laws, dims)}
+    return models.pop() if len(models) == 1 else None
 
 
 def elastic_kinetic_ratio(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame):
@@ -623,7 +628,7 @@ def elastic_kinetic_ratio(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame):
     ax.axvline(1.0, color="grey", ls=":", lw=0.8)
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel(R_E_LABELS.get(_one_law(runs), r"$R_E$ (each run's contact law)"))
+    ax.set_xlabel(R_E_LABELS.get(_one_model(runs), r"$R_E$ (each run's contact law)"))
     ax.set_ylabel(r"$E_e / T_k$")
     fig.legend(*ax.get_legend_handles_labels(), fontsize=7, loc="outside right upper")
     return fig

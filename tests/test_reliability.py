@@ -191,7 +191,7 @@ def test_lammps_errors_fail_the_rule_with_lammps_error_line(tmp_path):
     target = f"{RUN}/meta.json"
 
     # (a) a typo in a fix style
-    _edit_template(templates, "nve/sphere disc", "nve/sphre disc")
+    _edit_template(templates, "flow ${integrator}", "flow nve/sphre disc")
     proc = run_snakemake(work, "--configfile", str(cfgfile), "--cores", "1", target, check=False)
     out = proc.stdout + proc.stderr
     assert proc.returncode != 0

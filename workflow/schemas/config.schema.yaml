@@ -34,7 +34,8 @@ properties:
       2: disks in the x-y plane (the paper's system). 3: spheres, the box periodic in z as
       well (depth system.box_depth; the walls are square sheets of frozen spheres in x-z),
       shear along x, gradient along y; nu is then a volume fraction (jamming near 0.64 for
-      frictionless spheres, lower with friction). Every column keeps its name. The Einstein
+      linear springs, whose viscous friction holds no static load, near 0.58 for Hertz-Mindlin
+      at mu = 0.5). Every column keeps its name. The Einstein
       response (response.enabled) is 2D only.
 
   lammps:
