@@ -244,21 +244,7 @@ def contact_mechanics(
     du = dv - lever[:, None] * z_cross_n
     force_t = np.column_stack((contacts.ftx, contacts.fty))
     force = np.column_stack((contacts.fnx, contacts.fny)) + force_t
-    return ContactMechanics(
-        i=i,
-        j=j,
-        flow_i=atoms.type[i] == TYPE_FLOW,
-        flow_j=atoms.type[j] == TYPE_FLOW,
-        d=d,
-        force=force,
-        force_t=force_t,
-        x=x,
-        v_n=v_n,
-        du=du,
-        power_normal=(law.force(x, pair) - contacts.fn) * v_n,
-        power_friction=-np.einsum("ij,ij->i", force_t, du),
-        pair=pair,
-    )
+    return _assemble(atoms, contacts, law, (i, j), d, x, v_n, du, force_t, force, pair)
 
 
 def _contact_mechanics_3d(
@@ -298,6 +284,14 @@ def _contact_mechanics_3d(
     du = dv - np.cross(lever, n)
     force_t = np.column_stack((contacts.ftx, contacts.fty, contacts.ftz))
     force = np.column_stack((contacts.fnx, contacts.fny, contacts.fnz)) + force_t
+    return _assemble(atoms, contacts, law, (i, j), d, x, v_n, du, force_t, force, pair)
+
+
+def _assemble(atoms, contacts, law, pairs, d, x, v_n, du, force_t, force, pair):
+    """The :class:`ContactMechanics` of a frame from its contacts' geometry and forces (2D or
+    3D alike): flags of the flow partners, and the powers of the normal dashpot
+    ``(F_el(x) - fn) v_n`` and of the tangential force ``-F_t . du``."""
+    i, j = pairs
     return ContactMechanics(
         i=i,
         j=j,

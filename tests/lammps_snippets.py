@@ -273,3 +273,25 @@ def applied_forces(frames: list[tuple[int, dict]], index: int, dt: float) -> np.
     for n in range(len(v) - 1):
         f[n + 1] = 2.0 * m * (v[n + 1] - v[n]) / dt - f[n]
     return f
+
+
+def energy_budget_closure(meta) -> tuple[float, float]:
+    """``(E_end - E_start - int (P_in - D) dt) / scale`` of a densely dumped run, with
+    ``scale = int |P_in| dt + int D dt`` (the walls' work can have either sign while the flow
+    starts; the dissipation cannot); returns (closure, int D dt).  ``meta`` is the run's
+    :class:`analysis.runmeta.RunMeta`; every frame's budget is
+    :func:`analysis.budget.frame_budget`."""
+    from analysis import budget, mechanics, readers
+
+    t, p_in, d_rate, energy = [], [], [], []
+    for af, cf in readers.iter_run_frames(meta):
+        b = budget.frame_budget(af, mechanics.contact_mechanics(af, cf, meta.contact), meta.contact)
+        t.append(af.timestep * meta.dt)
+        p_in.append(b["P_in"])
+        d_rate.append(b["D_rate"])
+        energy.append(b["E_total"])
+    t, p_in, d_rate = map(np.asarray, (t, p_in, d_rate))
+    dissipated = np.trapezoid(d_rate, t)
+    scale = np.trapezoid(np.abs(p_in), t) + dissipated
+    assert scale > 0
+    return (energy[-1] - energy[0] - np.trapezoid(p_in - d_rate, t)) / scale, dissipated

@@ -18,6 +18,7 @@ from conftest import REPO_ROOT
 from lammps_snippets import (
     Disk,
     Snippet,
+    energy_budget_closure,
     head_on_pairs,
     hertz_law_lines,
     pair_box,
@@ -26,7 +27,7 @@ from lammps_snippets import (
     read_local_frames,
 )
 
-from analysis import budget, contact_law, energies, mechanics, readers, rundir
+from analysis import contact_law, energies, rundir
 from analysis.runmeta import RunMeta
 from simulation import config, params, runs
 from simulation.lammps_runner import run_lammps
@@ -330,21 +331,8 @@ def test_hertz_energy_budget_closes_at_dense_sampling(hertz_run):
     analysis's elastic energy is the one LAMMPS's forces store, and the tangential force acts
     at pair granular's lever ``r - x/2`` (measured: 6e-4 of the work and dissipation; 1.4e-2
     with the radius as the lever)."""
-    cfg, run = hertz_run
-    meta = RunMeta.read(run)
-    t, p_in, d_rate, energy = [], [], [], []
-    for af, cf in readers.iter_run_frames(meta):
-        b = budget.frame_budget(af, mechanics.contact_mechanics(af, cf, meta.contact), meta.contact)
-        t.append(af.timestep * meta.dt)
-        p_in.append(b["P_in"])
-        d_rate.append(b["D_rate"])
-        energy.append(b["E_total"])
-    t, p_in, d_rate = map(np.asarray, (t, p_in, d_rate))
-    # the scale: the work of the walls and the dissipation (the walls' work can be of either
-    # sign while the flow starts; the dissipation cannot)
-    scale = np.trapezoid(np.abs(p_in), t) + np.trapezoid(d_rate, t)
-    assert scale > 0
-    closure = (energy[-1] - energy[0] - np.trapezoid(p_in - d_rate, t)) / scale
+    _, run = hertz_run
+    closure, _ = energy_budget_closure(RunMeta.read(run))
     assert abs(closure) < 3e-3
 
 

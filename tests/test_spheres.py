@@ -16,10 +16,10 @@ import numpy as np
 import pytest
 import yaml
 from conftest import TESTS_DIR
-from lammps_snippets import read_atom_frames, read_local_frames
+from lammps_snippets import energy_budget_closure, read_atom_frames, read_local_frames
 from test_stress import _thermo_rows
 
-from analysis import budget, mechanics, readers, rundir, runpass, stress
+from analysis import mechanics, readers, rundir, runpass, stress
 from analysis.readers import TYPE_BOTTOM, TYPE_FLOW, TYPE_TOP
 from analysis.runmeta import RunMeta
 from simulation import config, params, runs
@@ -208,18 +208,8 @@ def test_hertz_sphere_energy_budget_closes(hertz_sphere_run):
     kinetic energy (I = (2/5) m r^2, three spin components) plus (2/5) K x^(5/2) per contact
     and D the normal and frictional dissipation with the slip (a_i w_i + a_j w_j) x n: every
     3D piece of the analysis against what LAMMPS integrates."""
-    meta = RunMeta.read(hertz_sphere_run)
-    t, p_in, d_rate, energy = [], [], [], []
-    for af, cf in readers.iter_run_frames(meta):
-        b = budget.frame_budget(af, mechanics.contact_mechanics(af, cf, meta.contact), meta.contact)
-        t.append(af.timestep * meta.dt)
-        p_in.append(b["P_in"])
-        d_rate.append(b["D_rate"])
-        energy.append(b["E_total"])
-    t, p_in, d_rate = map(np.asarray, (t, p_in, d_rate))
-    scale = np.trapezoid(np.abs(p_in), t) + np.trapezoid(d_rate, t)
-    assert scale > 0 and np.trapezoid(d_rate, t) > 0
-    closure = (energy[-1] - energy[0] - np.trapezoid(p_in - d_rate, t)) / scale
+    closure, dissipated = energy_budget_closure(RunMeta.read(hertz_sphere_run))
+    assert dissipated > 0
     assert abs(closure) < 1e-3, closure  # measured -4.8e-5
 
 
