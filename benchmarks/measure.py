@@ -436,12 +436,13 @@ def run_shear(work: Path, args) -> dict:
     return {"serial": serial, "scaling": scaling}
 
 
-#: The systems of the ``laws`` section: contact law, dimension, system keys and nu, each at the
-#: jammed end of its dimension (where a step costs most) with about 1000 particles, walls.
+#: The systems of the ``laws`` section: contact law, dimension, system keys and nu, each jammed
+#: (where a step costs most) with about 1000 particles, walls.  Linear-spring spheres jam near
+#: nu = 0.64, Hertz-Mindlin ones near 0.58 (docs/physics.md).
 LAW_SYSTEMS = (
     ("hooke", 2, {"n_flow": 1000, "wall_length": 25.0}, 0.86),
     ("hertz", 2, {"n_flow": 1000, "wall_length": 25.0}, 0.86),
-    ("hooke", 3, {"n_flow": 1000, "wall_length": 8.0, "box_depth": 8.0}, 0.62),
+    ("hooke", 3, {"n_flow": 1000, "wall_length": 8.0, "box_depth": 8.0}, 0.66),
     ("hertz", 3, {"n_flow": 1000, "wall_length": 8.0, "box_depth": 8.0}, 0.62),
 )
 
@@ -460,6 +461,7 @@ def run_laws(work: Path, args) -> dict:
                 "contact": {"model": law},
                 "output": {"frames": 20, "checkpoints": 0},
                 "steady": {"nu": [nu], "v_wall": 1.0},
+                "ramp": {"enabled": False},  # its default volume fractions are the disks'
             }
         )
         pack, run_dir = work / f"laws_{law}_{dimension}d", work / f"laws_{law}_{dimension}d_run"

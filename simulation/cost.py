@@ -38,7 +38,7 @@ DEFAULT_RATE = 1.2e7
 #: Serial throughput of each (contact law, dimension) relative to :data:`DEFAULT_RATE`'s 2D
 #: linear springs, at the jammed end of each dimension: ``python benchmarks/benchmark.py
 #: --sections laws`` (docs/performance.md, *Contact laws and dimensions*).
-RELATIVE_RATE = {("hooke", 2): 1.0, ("hertz", 2): 0.33, ("hooke", 3): 0.33, ("hertz", 3): 0.15}
+RELATIVE_RATE = {("hooke", 2): 1.0, ("hertz", 2): 0.52, ("hooke", 3): 0.53, ("hertz", 3): 0.33}
 #: Atom-steps per unit of a Snakemake job priority (:func:`job_priorities`).
 PRIORITY_UNIT = 1e6
 #: The ``protocol`` of the runs the cost model covers (``meta.json``).
