@@ -87,8 +87,11 @@ def _slurm_args() -> list[str]:
     args = [
         "--profile",
         str(PROFILE),
+        # the first status check, and the interval after a check that found a job finished:
+        # 2 s on this one-node test cluster, whose jobs take seconds (the plugin adds 10 s per
+        # check that finds none finished, up to 180 s)
         "--slurm-init-seconds-before-status-checks",
-        "10",
+        "2",
         "--slurm-no-account",
     ]
     if not _accounting_enabled():
