@@ -21,12 +21,13 @@ from dataclasses import asdict, dataclass
 # the analysis's Hertz law, so that the time step and the energies use one K
 from analysis.contact_law import hertz_prefactor
 
+# the analysis's list of dimensions and its check (the templates build both)
+from analysis.dimension import check as check_dimension
+
 #: Areal density that gives a disk of diameter 1 the mass 1 (``set density/disc``).
 DISK_DENSITY = 4.0 / math.pi
 #: Volume density that gives a sphere of diameter 1 the mass 1 (``set density``).
 SPHERE_DENSITY = 6.0 / math.pi
-#: Dimensions the templates build (``dimension_2d.lmp``, ``dimension_3d.lmp``).
-DIMENSIONS = (2, 3)
 #: Mean flow-disk diameter, the length unit.
 D_MEAN = 1.0
 #: Mass of a disk of the mean diameter, the mass unit.
@@ -459,13 +460,7 @@ def mean_sphere_volume(size_dist: str, poly: float, ratio: float) -> float:
 def particle_density(dimension: int) -> float:
     """Density that gives a flow particle of diameter ``d_m`` the mass 1: per area for
     disks (2D), per volume for spheres (3D) [m_d/d_m^dimension]."""
-    return {2: DISK_DENSITY, 3: SPHERE_DENSITY}[_check_dimension(dimension)]
-
-
-def _check_dimension(dimension: int) -> int:
-    if dimension not in DIMENSIONS:
-        raise ValueError(f"dimension must be one of {DIMENSIONS}, got {dimension!r}")
-    return dimension
+    return {2: DISK_DENSITY, 3: SPHERE_DENSITY}[check_dimension(dimension)]
 
 
 def bidisperse_diameters(ratio: float) -> tuple[float, float]:
@@ -544,7 +539,7 @@ def packing(system: dict, nu: float, dimension: int = 2) -> Packing:
         If ``nu`` or ``n_flow`` are out of range, the box depth is not a whole number of
         wall-sphere diameters, or the initial lattice would already be denser than ``nu``.
     """
-    nu_max = MAX_NU[_check_dimension(dimension)]
+    nu_max = MAX_NU[check_dimension(dimension)]
     if not 0.0 < nu < nu_max:
         raise ValueError(f"nu must lie in (0, {nu_max}) in {dimension}D, got {nu}")
     n_flow = int(system["n_flow"])
