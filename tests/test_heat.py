@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import gzip
 import json
 
 import numpy as np
 import pytest
+from synthetic_runs import write_walls_run
 
 from analysis import heat, readers, runpass, stream
 from analysis.runmeta import RunMeta
@@ -14,16 +14,21 @@ from analysis.runmeta import RunMeta
 ATOM_HEADER = " ".join(("id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz", "omegaz"))
 CONTACT_HEADER = " ".join(readers.CONTACT_COLUMNS)
 L_X, Y_TOP = 10.0, 11.0  # box length; the top wall row's centre height (bottom row at 0)
-
-
-def _frame(kind, step, header, rows):
-    count = "ATOMS" if kind == "ATOMS" else "ENTRIES"
-    body = "".join(" ".join(repr(float(v)) for v in row) + "\n" for row in rows)
-    return (
-        f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF {count}\n{len(rows)}\n"
-        f"ITEM: BOX BOUNDS pp ff pp\n0 {L_X}\n-1 {Y_TOP + 1}\n-0.5 0.5\n"
-        f"ITEM: {kind} {header}\n{body}"
-    )
+BOX = f"ITEM: BOX BOUNDS pp ff pp\n0 {L_X}\n-1 {Y_TOP + 1}\n-0.5 0.5\n"
+META = {  # a walls run of this box; the frame counts and files are set by write_walls_run
+    "protocol": "steady",
+    "k_n": 1000.0,
+    "d_wall": 1.0,
+    "L_x": L_X,
+    "H": Y_TOP - 1.0,
+    "H_end": Y_TOP - 1.0,
+    "nu": 0.1,
+    "v_wall": 0.0,
+    "vy_wall": 0.0,
+    "dt": 0.01,
+    "strain": 0.0,
+    "seed": 1,
+}
 
 
 def _walls():
@@ -36,38 +41,18 @@ def _walls():
 
 
 def write_run(run_dir, flow_frames, contact_frames, every=10):
-    """A run directory from per-frame flow-disk rows and contact rows (ids assigned here)."""
-    run_dir.mkdir(parents=True)
-    with (
-        gzip.open(run_dir / "atoms.dump.gz", "wt") as fa,
-        gzip.open(run_dir / "contacts.dump.gz", "wt") as fc,
-    ):
-        for k, (flow, contacts) in enumerate(zip(flow_frames, contact_frames)):
-            rows = [list(r) for r in flow] + _walls()
-            for n, row in enumerate(rows):
-                row[0] = n + 1
-            fa.write(_frame("ATOMS", k * every, ATOM_HEADER, rows))
-            fc.write(_frame("ENTRIES", k * every, CONTACT_HEADER, contacts))
-    meta = {
-        "protocol": "steady",
-        "k_n": 1000.0,
-        "d_wall": 1.0,
-        "L_x": L_X,
-        "H": Y_TOP - 1.0,
-        "H_end": Y_TOP - 1.0,
-        "nu": 0.1,
-        "v_wall": 0.0,
-        "vy_wall": 0.0,
-        "dt": 0.01,
-        "sample_every": every,
-        "n_frames": len(flow_frames),
-        "strain": 0.0,
-        "seed": 1,
-        "n_flow": len(flow_frames[0]),
-        "files": {"atoms": "atoms.dump.gz", "contacts": "contacts.dump.gz"},
-    }
-    (run_dir / "meta.json").write_text(json.dumps(meta))
-    return run_dir
+    """A run directory from per-frame flow-disk rows and contact rows (ids assigned there)."""
+    return write_walls_run(
+        run_dir,
+        flow_frames,
+        contact_frames,
+        wall_rows=_walls(),
+        atom_header=ATOM_HEADER,
+        contact_header=CONTACT_HEADER,
+        box=BOX,
+        meta=META,
+        every=every,
+    )
 
 
 def test_gas_at_rest_has_no_flux(tmp_path):

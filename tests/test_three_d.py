@@ -8,11 +8,9 @@ wall load per area L_x L_z, the cell volume, rho_grain = 6/pi).
 
 from __future__ import annotations
 
-import gzip
-import json
-
 import numpy as np
 import pytest
+from synthetic_runs import dump_frame, write_walls_run
 
 from analysis import (
     budget,
@@ -37,16 +35,11 @@ H_GAP = Y_TOP - 1.0  # between the wall rows' inner edges (wall diameter 1)
 K_N = 100.0
 
 
-def _frame(kind, step, header, rows, box=None):
-    count = "ATOMS" if kind == "ATOMS" else "ENTRIES"
+BOX = f"ITEM: BOX BOUNDS pp ff pp\n0 {L_X}\n-1 {Y_TOP + 1}\n0 {L_Z}\n"
 
-    def text(v):  # ids and types as integers (MDAnalysis parses them so)
-        return str(v) if isinstance(v, (int, np.integer)) else repr(float(v))
 
-    body = "".join(" ".join(text(v) for v in row) + "\n" for row in rows)
-    box = box or f"ITEM: BOX BOUNDS pp ff pp\n0 {L_X}\n-1 {Y_TOP + 1}\n0 {L_Z}\n"
-    head = f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF {count}\n{len(rows)}\n"
-    return f"{head}{box}ITEM: {kind} {header}\n{body}"
+def _frame(kind, step, header, rows, box=BOX):
+    return dump_frame(kind, step, header, rows, box)
 
 
 def _walls():
@@ -60,19 +53,8 @@ def _walls():
 
 
 def write_run(run_dir, flow_frames, contact_frames, every=10, **meta_changes):
-    """A 3D walls run from per-frame flow rows (``id`` column filled here: flow spheres first,
+    """A 3D walls run from per-frame flow rows (``id`` column filled there: flow spheres first,
     ids 1, 2, ...; then the walls) and contact rows (ids as in the flow rows)."""
-    run_dir.mkdir(parents=True)
-    with (
-        gzip.open(run_dir / "atoms.dump.gz", "wt") as fa,
-        gzip.open(run_dir / "contacts.dump.gz", "wt") as fc,
-    ):
-        for k, (flow, cont) in enumerate(zip(flow_frames, contact_frames)):
-            rows = [list(r) for r in flow] + _walls()
-            for n, row in enumerate(rows):
-                row[0] = n + 1
-            fa.write(_frame("ATOMS", k * every, ATOM_HEADER_3D, rows))
-            fc.write(_frame("ENTRIES", k * every, CONTACT_HEADER_3D, cont))
     meta = {
         "protocol": "steady",
         "dimension": 3,
@@ -86,15 +68,20 @@ def write_run(run_dir, flow_frames, contact_frames, every=10, **meta_changes):
         "v_wall": 0.0,
         "vy_wall": 0.0,
         "dt": 0.01,
-        "sample_every": every,
-        "n_frames": len(flow_frames),
         "strain": 0.0,
         "seed": 1,
-        "n_flow": len(flow_frames[0]),
-        "files": {"atoms": "atoms.dump.gz", "contacts": "contacts.dump.gz"},
     } | meta_changes
-    (run_dir / "meta.json").write_text(json.dumps(meta))
-    return run_dir
+    return write_walls_run(
+        run_dir,
+        flow_frames,
+        contact_frames,
+        wall_rows=_walls(),
+        atom_header=ATOM_HEADER_3D,
+        contact_header=CONTACT_HEADER_3D,
+        box=BOX,
+        meta=meta,
+        every=every,
+    )
 
 
 def _atoms(**columns) -> readers.AtomFrame:
@@ -401,22 +388,22 @@ def test_lees_edwards_3d_branch_across_y_and_z(tmp_path):
         [2, 1, 0.2, 1.0, 0.6, 0.1, 2.9, -0.1, 0.0, 0.0, 0.0, 0.0, 0.0],
     ]
     contact = [[1, 2, 0.3, 1.0, 0.0, -1 / 3, -2 / 3, 0.0, 0.0, 2 / 3, 0.0]]
-    run = tmp_path / "le"
-    run.mkdir()
-    with (
-        gzip.open(run / "atoms.dump.gz", "wt") as fa,
-        gzip.open(run / "contacts.dump.gz", "wt") as fc,
-    ):
-        for step in (0, 10):
-            fa.write(_frame("ATOMS", step, ATOM_HEADER_3D, rows, box))
-            fc.write(_frame("ENTRIES", step, CONTACT_HEADER_3D, contact, box))
     meta = {
         "protocol": "steady", "geometry": "lees_edwards", "dimension": 3, "L_z": L_Z,
         "k_n": K_N, "L_x": L_X, "H": L_y, "nu": 0.1, "v_wall": 0.0, "dt": 0.01,
-        "sample_every": 10, "n_frames": 2, "strain": 0.0, "seed": 1, "n_flow": 2,
-        "files": {"atoms": "atoms.dump.gz", "contacts": "contacts.dump.gz"},
+        "strain": 0.0, "seed": 1,
     }  # fmt: skip
-    (run / "meta.json").write_text(json.dumps(meta))
+    # no walls in the Lees-Edwards box; two frames 10 steps apart
+    run = write_walls_run(
+        tmp_path / "le",
+        [rows, rows],
+        [contact, contact],
+        wall_rows=[],
+        atom_header=ATOM_HEADER_3D,
+        contact_header=CONTACT_HEADER_3D,
+        box=box,
+        meta=meta,
+    )
     af, cf = next(readers.iter_run_frames(RunMeta.read(run)))
     images = mechanics.forces_images(af, cf, 0.0, 0.0, 0.01)
     mech = mechanics.contact_mechanics(af, cf, K_N, images)
