@@ -3,8 +3,10 @@
 # off), three seeds.  Laid over the paper config, a study of its own:
 #   snakemake --cores 2 --configfile config/paper.yaml config/paper_plateau.yaml
 # Cost model: python -m simulation.cost config/paper.yaml config/paper_plateau.yaml
-# (the v = 0.01 rungs are most of it; the time step t_c/25 of
-# config/sensitivity/dt_coarse.yaml would halve it where it is shown to hold).
+# (estimated before the run: 443 core-minutes at 1.2e7 atom-steps/s, at least 222 min on
+# 2 cores, one seed's ladder 148 min; the v = 0.01 rungs, 36e6 steps each, are 68 % of it;
+# it took 416 core-minutes at the measured quiet rate, 1.28e7).  The time step t_c/25 of
+# config/sensitivity/dt_coarse.yaml would halve it where it is shown to hold.
 # Geometry: bulk shear.  Per unit strain both geometries cost the same (the walls add 5 % of
 # frozen disks); measured at nu = 0.86, v = 0.1 on 2000 disks, a walls rung is steady after
 # strain 0.06-0.27 and a bulk rung after 0.09 (three seeds, config/paper_bulk.yaml), and
