@@ -39,6 +39,28 @@ def dump_frame(kind: str, step: int, header: str, rows, box: str) -> str:
     return f"{head}{box}ITEM: {kind} {header}\n{body}"
 
 
+def walls_meta(L_x: float, H: float, k_n: float, **changes) -> dict:
+    """``meta.json`` entries of a steady walls run at rest (box length ``L_x``, gap ``H``).
+
+    ``changes`` override or add entries (e.g. ``dimension``, ``L_z``).
+    """
+    meta = {
+        "protocol": "steady",
+        "k_n": k_n,
+        "d_wall": 1.0,
+        "L_x": L_x,
+        "H": H,
+        "H_end": H,
+        "nu": 0.1,
+        "v_wall": 0.0,
+        "vy_wall": 0.0,
+        "dt": 0.01,
+        "strain": 0.0,
+        "seed": 1,
+    }
+    return meta | changes
+
+
 def write_walls_run(
     run_dir: Path,
     flow_frames,

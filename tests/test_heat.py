@@ -6,7 +6,7 @@ import json
 
 import numpy as np
 import pytest
-from synthetic_runs import write_walls_run
+from synthetic_runs import walls_meta, write_walls_run
 
 from analysis import heat, readers, runpass, stream
 from analysis.runmeta import RunMeta
@@ -15,20 +15,7 @@ ATOM_HEADER = " ".join(("id", "type", "radius", "mass", "x", "y", "z", "vx", "vy
 CONTACT_HEADER = " ".join(readers.CONTACT_COLUMNS)
 L_X, Y_TOP = 10.0, 11.0  # box length; the top wall row's centre height (bottom row at 0)
 BOX = f"ITEM: BOX BOUNDS pp ff pp\n0 {L_X}\n-1 {Y_TOP + 1}\n-0.5 0.5\n"
-META = {  # a walls run of this box; the frame counts and files are set by write_walls_run
-    "protocol": "steady",
-    "k_n": 1000.0,
-    "d_wall": 1.0,
-    "L_x": L_X,
-    "H": Y_TOP - 1.0,
-    "H_end": Y_TOP - 1.0,
-    "nu": 0.1,
-    "v_wall": 0.0,
-    "vy_wall": 0.0,
-    "dt": 0.01,
-    "strain": 0.0,
-    "seed": 1,
-}
+META = walls_meta(L_X, Y_TOP - 1.0, k_n=1000.0)
 
 
 def _walls():

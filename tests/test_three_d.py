@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from synthetic_runs import dump_frame, write_walls_run
+from synthetic_runs import dump_frame, walls_meta, write_walls_run
 
 from analysis import (
     budget,
@@ -55,22 +55,7 @@ def _walls():
 def write_run(run_dir, flow_frames, contact_frames, every=10, **meta_changes):
     """A 3D walls run from per-frame flow rows (``id`` column filled there: flow spheres first,
     ids 1, 2, ...; then the walls) and contact rows (ids as in the flow rows)."""
-    meta = {
-        "protocol": "steady",
-        "dimension": 3,
-        "L_z": L_Z,
-        "k_n": K_N,
-        "d_wall": 1.0,
-        "L_x": L_X,
-        "H": H_GAP,
-        "H_end": H_GAP,
-        "nu": 0.1,
-        "v_wall": 0.0,
-        "vy_wall": 0.0,
-        "dt": 0.01,
-        "strain": 0.0,
-        "seed": 1,
-    } | meta_changes
+    meta = walls_meta(L_X, H_GAP, K_N, dimension=3, L_z=L_Z, **meta_changes)
     return write_walls_run(
         run_dir,
         flow_frames,
