@@ -13,6 +13,7 @@ import dataclasses
 from dataclasses import dataclass
 
 from .dimension import INERTIA_DISK
+from .stationarity import DEFAULT_MAX_CORRELATION, DEFAULT_POWER
 
 #: Definitions of the energy fluctuation dU^2 (see :mod:`analysis.energies`).
 DU2_DEFINITIONS = ("comoving", "lab", "system")
@@ -53,6 +54,11 @@ class AnalysisSettings:
         Drift (in standard errors) above which a run is not steady ...
     steady_tolerance : float
         ... unless the drift, relative over the analysed span, is at most this.
+    steady_max_correlation : float
+        Largest lag-1 correlation of successive windows the drift test is calibrated for
+        (:mod:`analysis.drift_null`).
+    steady_power : float
+        Probability with which the reported detectable drift is found.
     """
 
     cell_width: float = 2.0
@@ -67,6 +73,8 @@ class AnalysisSettings:
     steady_only: bool = True
     steady_sigma: float = 3.0
     steady_tolerance: float = 0.1
+    steady_max_correlation: float = DEFAULT_MAX_CORRELATION
+    steady_power: float = DEFAULT_POWER
 
     def __post_init__(self):
         if self.cell_width <= 0:
@@ -92,6 +100,15 @@ class AnalysisSettings:
         if self.steady_tolerance < 0:
             raise ValueError(
                 f"analysis.steady_tolerance: must be >= 0, got {self.steady_tolerance}"
+            )
+        if not 0.0 <= self.steady_max_correlation <= 0.99:
+            raise ValueError(
+                "analysis.steady_max_correlation: must lie in [0, 0.99], got "
+                f"{self.steady_max_correlation}"
+            )
+        if not 0.5 <= self.steady_power < 1.0:
+            raise ValueError(
+                f"analysis.steady_power: must lie in [0.5, 1), got {self.steady_power}"
             )
 
     def replace(self, **changes) -> "AnalysisSettings":

@@ -166,7 +166,13 @@ def system_summary(
         "du2": cfg.du2,
     }
     row.update(
-        stationarity.stationarity(ts, sigma=cfg.steady_sigma, tolerance=cfg.steady_tolerance)
+        stationarity.stationarity(
+            ts,
+            sigma=cfg.steady_sigma,
+            tolerance=cfg.steady_tolerance,
+            max_correlation=cfg.steady_max_correlation,
+            power=cfg.steady_power,
+        )
     )
     # the later of the two; np.fmax so that one undefined estimate does not hide the other
     row["strain_to_steady"] = float(

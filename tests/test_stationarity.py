@@ -5,8 +5,12 @@ import math
 import numpy as np
 import pandas as pd
 import pytest
+from scipy import stats as scipy_stats
 
+from analysis import drift_null
 from analysis.stationarity import (
+    DEFAULT_ALPHA,
+    DEFAULT_MAX_CORRELATION,
     DEFAULT_QUANTITIES,
     DriftResult,
     detect_equilibration,
@@ -142,8 +146,7 @@ def test_equilibration_strain():
 # --- drift test --------------------------------------------------------------------------
 
 # x = 0..3, y = 1, 3, 2, 5: mean x = 1.5, mean y = 2.75, S_xx = 5, S_xy = 5.5 -> slope 1.1;
-# residuals -0.1, 0.8, -1.3, 0.6, RSS = 2.7, s^2 = 1.35, var = 1.35 / 5 = 0.27;
-# residual g: C(1) = -1.9 / (3 * 0.675) < 0 -> raw g = 0.045, clamped to 1.
+# residuals -0.1, 0.8, -1.3, 0.6, RSS = 2.7, s^2 = 1.35, var = 1.35 / 5 = 0.27.
 X4 = np.array([0.0, 1.0, 2.0, 3.0])
 Y4 = np.array([1.0, 3.0, 2.0, 5.0])
 
@@ -153,12 +156,17 @@ def test_drift_hand_computed_four_points():
     assert isinstance(r, DriftResult)
     assert r.n == 4
     assert r.slope == pytest.approx(1.1, abs=1e-12)
-    assert r.slope_err_ols == pytest.approx(math.sqrt(0.27), abs=1e-12)
-    assert r.g == 1.0
     assert r.slope_err == pytest.approx(math.sqrt(0.27), abs=1e-12)
     assert r.t == pytest.approx(1.1 / math.sqrt(0.27), abs=1e-12)
     assert r.drift == pytest.approx(1.1 * 3 / 2.75, abs=1e-12)
     assert r.drift_err == pytest.approx(math.sqrt(0.27) * 3 / 2.75, abs=1e-12)
+    cal = drift_null.calibration(4, DEFAULT_MAX_CORRELATION, DEFAULT_ALPHA)
+    assert r.critical_t == cal.critical_t
+    assert r.detectable == pytest.approx(cal.power_factor * r.drift_err)
+    # residual lag-1 correlation: sum r_i r_(i+1) / 3 over sum r_i^2 / 4
+    # = (-0.08 - 1.04 - 0.78) / 3 / (2.7 / 4)
+    assert r.correlation == pytest.approx(-1.9 / 3 / 0.675)
+    assert not r.significant()
 
 
 def test_drift_errors_raise_the_variance_only_when_larger():
@@ -192,6 +200,7 @@ def test_drift_too_few_points_gives_nans():
     ]:
         r = drift_test(x, y)
         assert all(math.isnan(v) for v in (r.slope, r.slope_err, r.t, r.drift, r.drift_err))
+        assert not r.significant()
     assert drift_test([1.0, 2.0], [2.0, 3.0]).n == 2
     with pytest.raises(ValueError):
         drift_test([1.0, 2.0, 3.0], [1.0, 2.0])
@@ -205,38 +214,89 @@ def test_drift_constant_and_exact_line():
     assert line.t == math.inf or abs(line.t) > 1e6
 
 
+# --- the calibration of the drift test -------------------------------------------------------
+
+
+@pytest.mark.parametrize("n", [4, 6, 10])
+def test_gaussian_white_noise_critical_value_is_students(n):
+    """Independent Gaussian windows: t of an OLS slope is Student t with n - 2 dof, so the
+    Monte Carlo null's 0.27 % quantile must be that of Student's distribution (MC error)."""
+    slope, se = drift_null._null_sample(n, 0.0, "gaussian")
+    mc = np.quantile(np.abs(slope) / se, 1.0 - DEFAULT_ALPHA)
+    assert mc == pytest.approx(scipy_stats.t.isf(DEFAULT_ALPHA / 2, n - 2), rel=0.08)
+    # and the test's critical value is at least that (the skewed noise may need more)
+    assert drift_null.calibration(n, 0.0, DEFAULT_ALPHA).critical_t >= 0.95 * mc
+
+
+def test_large_n_limit_is_the_inflated_gaussian():
+    cal = drift_null.calibration(10_000, 0.5, DEFAULT_ALPHA)
+    inflation = math.sqrt(1.5 / 0.5)
+    assert cal.critical_t == pytest.approx(3.0 * inflation, rel=1e-3)
+    assert cal.power_factor == pytest.approx((3.0 + 0.8416) * inflation, rel=1e-3)
+
+
+def test_calibration_is_deterministic_and_grows_with_the_correlation():
+    a = drift_null.calibration(8, 0.5, 0.01)
+    drift_null.calibration.cache_clear()
+    assert drift_null.calibration(8, 0.5, 0.01) == a
+    weaker = drift_null.calibration(8, 0.2, 0.01)
+    assert weaker.critical_t < a.critical_t and weaker.power_factor < a.power_factor
+    with pytest.raises(ValueError, match="at least 3"):
+        drift_null.calibration(2, 0.5, 0.01)
+    with pytest.raises(ValueError, match="max_correlation"):
+        drift_null.calibration(8, 1.0, 0.01)
+
+
+def fresh_ar1(n, phi, size, noise, seed):
+    """AR(1) series from another random stream than the calibration's."""
+    return drift_null.ar1_noise(n, phi, size, noise, np.random.default_rng(seed))
+
+
+@pytest.mark.parametrize("noise", drift_null.NOISES)
+@pytest.mark.parametrize("n", [6, 12])
+def test_false_positive_rate_is_nominal_at_the_bound(noise, n):
+    """At the calibrated correlation the test flags a stationary series at its level, for
+    Gaussian and for skewed noise (4000 fresh series; 5 % level so that the binomial error
+    is small): within 3 binomial standard errors of 5 % for the less favourable noise, and
+    not above it for the other."""
+    alpha, phi, size = 0.05, DEFAULT_MAX_CORRELATION, 4000
+    y = fresh_ar1(n, phi, size, noise, seed=7 + n)
+    x = np.arange(n, dtype=float)
+    flagged = np.mean(
+        [drift_test(x, 10.0 + row, max_correlation=phi, alpha=alpha).significant() for row in y]
+    )
+    tol = 3.0 * math.sqrt(alpha * (1 - alpha) / size)
+    assert flagged <= alpha + tol
+    assert flagged >= (alpha - tol if noise == "gamma" else 0.0)
+
+
+def test_weaker_correlation_is_conservative():
+    n, size = 8, 4000
+    y = fresh_ar1(n, 0.0, size, "gaussian", seed=3)
+    flagged = np.mean([drift_test(np.arange(n), 10 + row, alpha=0.05).significant() for row in y])
+    assert flagged < 0.05
+
+
+def test_detectable_drift_is_found_with_the_stated_power():
+    """A drift of the reported detectable size (computed from the median error under the
+    null model) is found in about 80 % of series at the correlation bound."""
+    n, phi, size, alpha = 10, DEFAULT_MAX_CORRELATION, 3000, 0.05
+    cal = drift_null.calibration(n, phi, alpha)
+    y = fresh_ar1(n, phi, size, "gamma", seed=21)
+    _, se = drift_null.ols_slope_and_error(y)
+    slope = cal.power_factor * float(np.median(se))
+    x = np.arange(n, dtype=float)
+    tests = [drift_test(x, row + slope * x, max_correlation=phi, alpha=alpha) for row in y]
+    found = np.mean([r.significant() for r in tests])
+    assert found == pytest.approx(0.8, abs=3.0 * math.sqrt(0.16 / size) + 0.02)
+
+
 def stationary_frame(seed, n=40, phi=0.5, quantities=("U",)):
     rng = np.random.default_rng(seed)
     data = {"strain": np.linspace(0.05, 2.0, n)}
     for q in quantities:
         data[q] = 10.0 + ar1(n, phi, rng)
     return pd.DataFrame(data)
-
-
-def test_ar1_is_steady_and_error_is_inflated():
-    steady, ratios = [], []
-    for seed in range(200):
-        df = stationary_frame(seed)
-        steady.append(stationarity(df, quantities=("U",), sigma=3.0)["steady"])
-        r = drift_test(df["strain"], df["U"])
-        ratios.append(r.slope_err / r.slope_err_ols)
-    assert np.mean(steady) >= 0.95
-    ratios = np.array(ratios)
-    assert np.all(ratios >= 1.0)
-    # for phi = 0.5 the true inflation is sqrt(3); the small-sample estimate is lower
-    assert np.median(ratios) > 1.2
-    assert np.mean(ratios > 1.0) > 0.8
-
-
-def test_naive_errors_would_flag_too_many():
-    # the reason for the inflation: with naive OLS errors the same runs fail more often
-    naive_fail = inflated_fail = 0
-    for seed in range(200):
-        df = stationary_frame(seed)
-        r = drift_test(df["strain"], df["U"])
-        naive_fail += abs(r.slope / r.slope_err_ols) >= 3.0
-        inflated_fail += abs(r.t) >= 3.0
-    assert naive_fail > inflated_fail
 
 
 def test_linear_drift_flagged():
@@ -256,18 +316,19 @@ def test_linear_drift_flagged():
     assert out["steady"] is False
     assert out["n_windows_tested"] == n
     assert out["drift_U"] == pytest.approx(0.30, abs=0.01)
-    assert out["drift_U_t"] > 3.0
+    assert out["drift_U_t"] > out["drift_critical_t"]
     assert 0 < out["drift_U_err"] < 0.01
-    # 20 windows with 0.2 % noise on U: a drift of 3 sigma = under 3 % would have been seen
-    assert out["drift_U_detectable"] == pytest.approx(3 * out["drift_U_err"])
-    assert out["drift_U_detectable"] < 0.03
+    # 20 windows with 0.2 % noise on U: a drift of under 5 % would have been seen
+    cal = drift_null.calibration(n, DEFAULT_MAX_CORRELATION, DEFAULT_ALPHA)
+    assert out["drift_U_detectable"] == pytest.approx(cal.power_factor * out["drift_U_err"])
+    assert out["drift_U_detectable"] < 0.05
     for q in ("T_g", "E_e", "T_k"):
         assert abs(out[f"drift_{q}"]) < 0.02
 
 
 def test_small_significant_drift_is_steady_within_the_tolerance():
-    """A precise run drifting by 5 %: significant (t >> 3), steady only with a 10 % margin;
-    the 30 % drift of the previous test stays unsteady under the same margin."""
+    """A precise run drifting by 5 %: significant, steady only with a 10 % margin; the 30 %
+    drift of the previous test stays unsteady under the same margin."""
     n = 20
     strain = np.linspace(0.5, 4.5, n)
     rng = np.random.default_rng(5)
@@ -279,7 +340,7 @@ def test_small_significant_drift_is_steady_within_the_tolerance():
         "T_k": 0.1 + 0.001 * rng.standard_normal(n),
     }
     strict = stationarity(data)
-    assert strict["drift_U_t"] > 10 and strict["steady"] is False
+    assert strict["drift_U_t"] > 3 * strict["drift_critical_t"] and strict["steady"] is False
     assert strict["drift_U"] == pytest.approx(0.05, abs=0.002)
     assert stationarity(data, tolerance=0.1)["steady"] is True
     assert stationarity(data, tolerance=0.04)["steady"] is False
@@ -292,18 +353,25 @@ def test_small_significant_drift_is_steady_within_the_tolerance():
 def test_stationarity_keys_and_values():
     df = stationary_frame(1, quantities=DEFAULT_QUANTITIES)
     out = stationarity(df)
-    expected = {"steady", "n_windows_tested", "detectable_drift"} | {
-        f"drift_{q}{s}" for q in DEFAULT_QUANTITIES for s in ("", "_err", "_t", "_detectable")
-    }
+    expected = {
+        "steady",
+        "n_windows_tested",
+        "detectable_drift",
+        "drift_critical_t",
+        "window_correlation",
+    } | {f"drift_{q}{s}" for q in DEFAULT_QUANTITIES for s in ("", "_err", "_t", "_detectable")}
     assert set(out) == expected
     assert isinstance(out["steady"], bool)
     assert out["n_windows_tested"] == 40
     r = drift_test(df["strain"], df["E_e"])
     assert out["drift_E_e"] == r.drift and out["drift_E_e_t"] == r.t
-    # the power: 3 sigma of each drift; the run's the weakest of them
-    assert out["drift_E_e_detectable"] == pytest.approx(3.0 * r.drift_err)
+    assert out["drift_critical_t"] == r.critical_t
+    assert out["window_correlation"] == drift_test(df["strain"], df["U"]).correlation
+    # the power: the 80 % drift of each quantity; the run's the weakest of U and T_g
+    assert out["drift_E_e_detectable"] == r.detectable
     assert out["detectable_drift"] == max(out[f"drift_{q}_detectable"] for q in ("U", "T_g"))
-    assert stationarity(df, sigma=2.0)["drift_E_e_detectable"] == pytest.approx(2.0 * r.drift_err)
+    # a looser level detects smaller drifts
+    assert stationarity(df, sigma=2.0)["drift_E_e_detectable"] < r.detectable
     # a dict of arrays gives the same answer as the DataFrame
     assert stationarity({k: df[k].to_numpy() for k in df}) == out
 
@@ -334,8 +402,29 @@ def test_stationarity_nan_windows_and_errors():
     df["T_g"] = np.nan
     only_u = stationarity(df, quantities=("U", "T_g"))
     assert math.isnan(only_u["drift_T_g_t"])
-    assert only_u["steady"] == (abs(only_u["drift_U_t"]) < 3.0)
+    u = drift_test(df["strain"], df["U"])
+    assert only_u["steady"] == (not u.significant())
     with pytest.raises(KeyError):
         stationarity(df, quantities=("missing",))
     with pytest.raises(ValueError):
         stationarity(df, quantities=("U",), sigma=0.0)
+
+
+# --- the estimators of pymbar ------------------------------------------------------------
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_inefficiency_and_equilibration_agree_with_pymbar(seed):
+    """The kept estimators against pymbar.timeseries itself: g exactly (fast=False,
+    mintime=3), the equilibration start exactly and n_eff up to pymbar's (N - t0 + 1)."""
+    timeseries = pytest.importorskip("pymbar.timeseries")
+    rng = np.random.default_rng(seed)
+    x = np.exp(-np.arange(120) / 15.0) * 3.0 + ar1(120, 0.7, rng)
+    assert statistical_inefficiency(x) == pytest.approx(
+        timeseries.statistical_inefficiency(x, fast=False, mintime=3), rel=1e-12
+    )
+    t0, g, n_eff = detect_equilibration(x)
+    t0_ref, g_ref, n_eff_ref = timeseries.detect_equilibration(x, fast=False)
+    assert t0 == int(t0_ref)
+    assert g == pytest.approx(float(g_ref), rel=1e-5)
+    assert n_eff == pytest.approx(float(n_eff_ref) * (x.size - t0) / (x.size - t0 + 1), rel=1e-5)

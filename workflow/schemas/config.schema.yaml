@@ -488,8 +488,9 @@ properties:
         exclusiveMinimum: 0
         default: 3.0
         description: >
-          Stationarity test: a run is steady when the drift of each of U, T_g, E_e
-          and T_k across its analysed windows is below steady_sigma standard errors
+          Stationarity test at the false-positive rate of a two-sided Gaussian test at
+          steady_sigma standard errors (0.27 % at 3): a run is steady when the drift of
+          each of U, T_g, E_e and T_k across its analysed windows is not significant
           or, if significant, at most steady_tolerance (relative).
       steady_tolerance:
         type: number
@@ -498,6 +499,23 @@ properties:
         description: >
           Relative drift over the analysed span accepted as steady even when it is
           significant (long precise runs); 0 gives the pure significance test.
+      steady_max_correlation:
+        type: number
+        minimum: 0
+        maximum: 0.99
+        default: 0.5
+        description: >
+          Largest lag-1 correlation of successive windows for which the drift test keeps
+          its false-positive rate (the critical value is computed for AR(1) windows with
+          this correlation, Gaussian or skewed); above it the test is not calibrated.
+      steady_power:
+        type: number
+        minimum: 0.5
+        exclusiveMaximum: 1
+        default: 0.8
+        description: >
+          Probability with which the reported detectable drift (drift_Q_detectable,
+          detectable_drift) is found by the drift test.
       tm_form:
         enum: [sqrt_ratio, printed]
         default: sqrt_ratio
