@@ -27,6 +27,37 @@ from .settings import AnalysisSettings, resolve
 SHEAR_PROTOCOLS = ("steady", "sweep", "ramp", "response")
 
 
+@dataclass(frozen=True)
+class PowerRecord:
+    """How a run continued to a power target ended (``meta["power"]``).
+
+    Attributes
+    ----------
+    target : float
+        The largest detectable relative drift of U and T_g asked for.
+    max_strain : float
+        The cap on the run's strain.
+    met : bool
+        Whether the last check met the target (False: the cap was reached first).
+    chunks : int
+        Chunks of strain run (checks made).
+    """
+
+    target: float
+    max_strain: float
+    met: bool
+    chunks: int
+
+    @classmethod
+    def from_dict(cls, power: Mapping) -> "PowerRecord":
+        return cls(
+            float(power["target"]),
+            float(power["max_strain"]),
+            bool(power["met"]),
+            len(power["chunks"]),
+        )
+
+
 @dataclass(frozen=True, eq=False)
 class RunMeta:
     """The parameters of one finished shear or ramp run (its ``meta.json``).
@@ -85,6 +116,9 @@ class RunMeta:
         ``heavy_mass_ratio``, ``max_lag_strain``, ``source``); None for any other run.
     raw : Mapping
         The whole file, read-only (provenance: LAMMPS version, variables, ...).
+    power : PowerRecord or None
+        The power target of a run continued in chunks of strain until it met it; None for a
+        run of one chunk.
     """
 
     run_dir: Path
@@ -113,6 +147,7 @@ class RunMeta:
     raw: Mapping = field(repr=False)
     dimension: int = 2
     L_z: float = math.nan
+    power: PowerRecord | None = None
 
     @classmethod
     def read(cls, run_dir: str | Path) -> "RunMeta":
@@ -168,6 +203,7 @@ class RunMeta:
                 raw=MappingProxyType(dict(meta)),
                 dimension=dim,
                 L_z=float(meta["L_z"]) if dim == 3 else math.nan,
+                power=PowerRecord.from_dict(meta["power"]) if meta.get("power") else None,
             )
         except KeyError as err:
             raise ValueError(f"{where}: no key {err.args[0]!r}") from None

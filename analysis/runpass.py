@@ -154,7 +154,15 @@ def analyze_run(
     analysis.readers.DumpError
         On truncated or inconsistent dumps.
     """
-    layout = RunMeta.read(run_dir).layout(settings)
+    return cells_and_system(RunMeta.read(run_dir), settings, backend)
+
+
+def cells_and_system(
+    meta: RunMeta, settings: AnalysisSettings | dict | None = None, backend: str = "numpy"
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """:func:`analyze_run` of a run described by ``meta`` (read or not from its meta.json:
+    a run continued to a power target checks its dumps before its meta.json exists)."""
+    layout = meta.layout(settings)
     (cells_df,) = stream.run_pass(layout, [CellTable(layout)], backend)
     return cells_df, system_summary(cells_df, layout.meta, layout.settings)
 

@@ -133,9 +133,10 @@ def system_summary(
         run), ``start`` (``rest`` or ``ladder``), ``strain_before`` (shear the
         packing had seen before this run), ``strain_analysed`` (covered by the
         analysed windows), ``n_windows, window_frames, n_cells``, ``steady``,
-        ``drift_Q, drift_Q_err, drift_Q_t`` (Q = U, T_g, E_e, T_k),
-        ``strain_to_steady``, then ``Q`` and ``Q_err`` for each of
-        :data:`SYSTEM_QUANTITIES`.
+        ``drift_Q, drift_Q_err, drift_Q_t, drift_Q_detectable`` (Q = U, T_g, E_e, T_k),
+        ``detectable_drift``, ``drift_critical_t``, ``window_correlation``; for a run with a
+        power target ``power_target, power_met, power_chunks``; ``strain_to_steady``, then
+        ``Q`` and ``Q_err`` for each of :data:`SYSTEM_QUANTITIES`.
     """
     cfg = resolve(settings)
     full = system_timeseries(cells_df)
@@ -174,6 +175,10 @@ def system_summary(
             power=cfg.steady_power,
         )
     )
+    if meta.power is not None:  # a run continued in chunks of strain to a power target
+        row["power_target"] = meta.power.target
+        row["power_met"] = meta.power.met
+        row["power_chunks"] = meta.power.chunks
     # the later of the two; np.fmax so that one undefined estimate does not hide the other
     row["strain_to_steady"] = float(
         np.fmax(*(stationarity.equilibration_strain(full["strain"], full[q]) for q in ("U", "T_g")))

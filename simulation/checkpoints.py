@@ -36,6 +36,9 @@ from analysis.rundir import atomic_write
 
 SEGMENTS_FILE = "segments.json"
 RUN_KEY_FILE = "run_key.json"
+#: The last step of the chunk of strain a run continued to a power target is running
+#: (:func:`write_target_steps`); absent for a run of one chunk.
+TARGET_FILE = "target_steps.json"
 #: LAMMPS writes this at the start and at the end of every restart file.
 RESTART_MAGIC = b"LammpS RestartT\x00"
 _CHECKPOINT_RE = re.compile(r"^checkpoint\.(\d+)\.restart$")
@@ -138,8 +141,9 @@ def last_complete_step(path: str | Path) -> int | None:
     return last
 
 
-def merge(run_dir: str | Path, kind: str, out_name: str) -> None:
-    """Merge the segments of ``kind`` into the gzip file ``out_name`` (atomically); delete them.
+def merge(run_dir: str | Path, kind: str, out_name: str, keep: bool = False) -> None:
+    """Merge the segments of ``kind`` into the gzip file ``out_name`` (atomically); delete them
+    unless ``keep`` (a run continued to a power target merges after each chunk of strain).
 
     A run that was never resumed has one complete segment, which is compressed as it is.
     """
@@ -162,6 +166,8 @@ def merge(run_dir: str | Path, kind: str, out_name: str) -> None:
                     if stop is not None and step >= stop:
                         break
                     dst.write(text)
+    if keep:
+        return
     for path in paths:
         path.unlink(missing_ok=True)
 
@@ -200,6 +206,31 @@ def choose_resume(
     return usable[-1] if usable else None
 
 
+def write_target_steps(run_dir: str | Path, n_steps: int, checks: list[dict]) -> None:
+    """Record the last step of the chunk being run and the power checks of the chunks before
+    it (read back when a killed chunk resumes)."""
+    with atomic_write(Path(run_dir) / TARGET_FILE) as fh:
+        fh.write(json.dumps({"n_steps": int(n_steps), "checks": checks}))
+
+
+def read_target_steps(run_dir: str | Path) -> tuple[int, list[dict]] | None:
+    """The recorded last step of the current chunk and the checks before it, or None."""
+    try:
+        record = json.loads((Path(run_dir) / TARGET_FILE).read_text())
+        return int(record["n_steps"]), list(record["checks"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def continuation_checkpoint(run_dir: str | Path, final_restart: str, step: int) -> Path:
+    """Copy a finished chunk's final state to ``checkpoint.<step>.restart``, the checkpoint
+    the next chunk (and a resume of it) continues from."""
+    run_dir = Path(run_dir)
+    path = run_dir / checkpoint_pattern().replace("*", str(int(step)))
+    shutil.copyfile(run_dir / final_restart, path)
+    return path
+
+
 def clean(run_dir: str | Path) -> None:
     """Remove segments, checkpoints and the segment record (fresh start or after merging)."""
     run_dir = Path(run_dir)
@@ -208,3 +239,4 @@ def clean(run_dir: str | Path) -> None:
             path.unlink()
     (run_dir / SEGMENTS_FILE).unlink(missing_ok=True)
     (run_dir / RUN_KEY_FILE).unlink(missing_ok=True)
+    (run_dir / TARGET_FILE).unlink(missing_ok=True)

@@ -223,6 +223,19 @@ def _check_relations(cfg: dict, check_templates: bool) -> None:
                 f"{key}.min_time: must be <= {key}.max_time={section['max_time']}, "
                 f"got {section['min_time']}"
             )
+        if ("power" in section) != ("max_strain" in section):
+            given, missing = ("power", "max_strain")
+            if "max_strain" in section:
+                given, missing = missing, given
+            raise ConfigError(
+                f"{key}.{missing}: needed with {key}.{given} (a run continued to a power "
+                f"target needs a cap on its strain, and a cap a target)"
+            )
+        if "max_strain" in section and section["max_strain"] < section["strain"]:
+            raise ConfigError(
+                f"{key}.max_strain: must be >= {key}.strain={section['strain']} (the first "
+                f"chunk), got {section['max_strain']}"
+            )
     ramp = cfg["ramp"]
     if ramp["enabled"] and ramp["nu_end"] <= ramp["nu_start"]:
         raise ConfigError(

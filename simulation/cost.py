@@ -20,6 +20,7 @@ much) and the cost of writing a frame, which dominates the short, fast runs.
 from __future__ import annotations
 
 import argparse
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -208,9 +209,31 @@ def run_costs(cfg: dict) -> pd.DataFrame:
                 "atom_steps": length.n_steps * cfg["system"]["n_flow"],
                 "n_flow": cfg["system"]["n_flow"],
                 "frames": length.n_frames,
+                "max_chunks": max_chunks(run),
             }
         )
     return pd.DataFrame(rows)
+
+
+def max_chunks(run) -> int:
+    """Chunks of strain a run may take: 1, or for a run with a power target as many of its
+    ``strain`` as fit in its ``max_strain`` (:func:`simulation.runs.run_shear_spec`)."""
+    if getattr(run, "power", None) is None:
+        return 1
+    return max(1, math.floor(run.max_strain / run.strain * (1.0 + 1e-9)))
+
+
+def capped_costs(costs: pd.DataFrame) -> pd.DataFrame:
+    """:func:`run_costs` with every run with a power target at its strain cap (the most a
+    study may cost; the expected cost is that of one chunk each)."""
+    k = costs["max_chunks"] if "max_chunks" in costs else 1
+    return costs.assign(
+        strain=costs["strain"] * k,
+        time=costs["time"] * k,
+        steps=costs["steps"] * k,
+        atom_steps=costs["atom_steps"] * k,
+        frames=costs["frames"] * k,
+    )
 
 
 def default_rate(cfg: dict) -> float:
@@ -255,11 +278,23 @@ def estimate_text(
     if rate_text is None:
         rate_text = f"{rate:.3g} atom-steps/s" if isinstance(rate, float | int) else "its rates"
     wall = f"; at least {s['wall_estimate_s'] / 60:.1f} min on {cores} cores" if cores else ""
-    return (
+    text = (
         f"{s['runs']} shear runs, {s['core_seconds'] / 60:.1f} core-minutes at "
         f"{rate_text}; longest chain {s.get('longest_chain', '-')}: "
         f"{s['longest_chain_s'] / 60:.1f} min{wall} (shear runs only)"
     )
+    if "max_chunks" in costs and (costs["max_chunks"] > 1).any():
+        cap = summary(capped_costs(costs), rate, cores or 1)
+        n = int((costs["max_chunks"] > 1).sum())
+        cap_wall = (
+            f", at least {cap['wall_estimate_s'] / 60:.1f} min on {cores} cores" if cores else ""
+        )
+        text += (
+            f"; with the first chunk of strain each (the expected cost); if all {n} runs with "
+            f"a power target run to their max_strain: {cap['core_seconds'] / 60:.1f} "
+            f"core-minutes{cap_wall}"
+        )
+    return text
 
 
 def chain_seconds(costs: pd.DataFrame, rate: float | Throughput) -> pd.Series:

@@ -15,6 +15,7 @@ LAMMPS as ``-var`` values, then recorded in each run's ``meta.json``.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import asdict, dataclass
 
@@ -169,6 +170,15 @@ def _check_restitution(e_n: float) -> None:
         raise ValueError(f"e_n must lie in (0, 1], got {e_n}")
 
 
+#: Tangential forces of the linear law (``contact.tangential``).
+TANGENTIAL_LAWS = ("viscous", "spring")
+#: ``k_t / k_n`` of the tangential spring: 2/7, the common choice since Silbert et al. (PRE 64,
+#: 051302, 2001).  For disks (I = m r^2/2) a sliding contact's effective mass is a third of
+#: the normal one, so the tangential frequency sqrt(3 k_t / m_eff) is 0.93 of the normal one: the
+#: time step of the normal spring resolves both.
+TANGENTIAL_SPRING_RATIO = 2.0 / 7.0
+
+
 @dataclass(frozen=True)
 class ContactModel:
     """Derived constants of the ``gran/hooke`` contact law.
@@ -187,6 +197,9 @@ class ContactModel:
         Binary contact time of the mean pair [tau].
     dt : float
         Integration time step [tau].
+    tangential : str
+        ``viscous`` (the paper's ``gran/hooke``: no tangential spring) or ``spring`` (a history
+        spring ``k_t`` beside the same damping, ``gran/hooke/history``).
     """
 
     k_n: float
@@ -195,6 +208,7 @@ class ContactModel:
     gamma_n: float
     t_c: float
     dt: float
+    tangential: str = "viscous"
 
     @property
     def gamma_t(self) -> float:
@@ -204,19 +218,28 @@ class ContactModel:
     law = "hooke"
 
     @property
+    def k_t(self) -> float:
+        """Tangential spring [m_d/tau^2]: ``TANGENTIAL_SPRING_RATIO k_n`` for ``spring``, 0
+        for the viscous law."""
+        return TANGENTIAL_SPRING_RATIO * self.k_n if self.tangential == "spring" else 0.0
+
+    @property
     def v_star_unit(self) -> float:
         """Speed unit ``d_m sqrt(k_n / m_d)`` for the dimensionless speed ``v*``."""
         return D_MEAN * math.sqrt(self.k_n / M_MEAN)
 
     def lammps_variables(self) -> dict:
         """The ``-var`` values of the contact law (``contact_law_hooke.lmp``)."""
-        return {
+        variables = {
             "contact_law": self.law,
             "k_n": self.k_n,
             "gamma_n": self.gamma_n,
             "mu": self.mu,
             "dt": self.dt,
         }
+        if self.tangential == "spring":  # the viscous law's variables as they always were
+            variables |= {"tangential": self.tangential, "k_t": self.k_t}
+        return variables
 
     def meta(self) -> dict:
         """What a run's ``meta.json`` records of the law (the analysis reads it back)."""
@@ -230,7 +253,9 @@ class ContactModel:
             "dt": self.dt,
             "t_c": self.t_c,
             "v_star_unit": self.v_star_unit,
-        }
+        } | (
+            {"tangential": self.tangential, "k_t": self.k_t} if self.tangential == "spring" else {}
+        )
 
     @classmethod
     def from_config(cls, contact: dict) -> "ContactModel":
@@ -252,7 +277,12 @@ class ContactModel:
             gamma = gamma_n_discrete(e_n, k_n, dt)
         else:
             gamma = gamma0
-        return cls(k_n=k_n, e_n=e_n, mu=mu, gamma_n=gamma, t_c=t_c, dt=dt)
+        tangential = contact.get("tangential", "viscous")
+        if tangential not in TANGENTIAL_LAWS:
+            raise ValueError(
+                f"contact.tangential must be one of {TANGENTIAL_LAWS}, got {tangential!r}"
+            )
+        return cls(k_n=k_n, e_n=e_n, mu=mu, gamma_n=gamma, t_c=t_c, dt=dt, tangential=tangential)
 
 
 #: Contact laws of ``contact.model``: linear springs (``gran/hooke``) or Hertz-Mindlin
@@ -401,7 +431,10 @@ class HertzContact:
 
 
 #: Keys of the ``contact`` section that only the other law reads.
-_OTHER_LAW_KEYS = {"hooke": ("youngs_modulus", "poisson"), "hertz": ("k_n", "damping_correction")}
+_OTHER_LAW_KEYS = {
+    "hooke": ("youngs_modulus", "poisson"),
+    "hertz": ("k_n", "damping_correction", "tangential"),
+}
 
 
 def law_section(contact: dict) -> dict:
@@ -610,6 +643,20 @@ class RunLength:
     n_frames: int
     strain: float
     capped: bool
+
+    def scaled(self, chunks: int) -> "RunLength":
+        """The length of ``chunks`` such runs one after the other (a run continued in chunks
+        of strain to a power target)."""
+        if chunks < 1:
+            raise ValueError(f"chunks must be >= 1, got {chunks}")
+        if chunks == 1:
+            return self
+        return dataclasses.replace(
+            self,
+            n_steps=self.n_steps * chunks,
+            n_frames=self.n_frames * chunks,
+            strain=self.strain * chunks,
+        )
 
 
 def run_length(

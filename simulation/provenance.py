@@ -141,14 +141,19 @@ def prepare_inputs(cfg: dict, nu: float, seed: int) -> str:
     return _digest_of(template_digest(cfg, template_name(cfg, "prepare")), variables)
 
 
+#: Fields of a run left out of its digest when None (not set), so that a run that sets none
+#: of them keeps the digest it had before the field existed.
+UNSET_FIELDS = ("geometry", "power", "max_strain")
+
+
 def _run_spec(run) -> dict:
-    """A run's fields (the ladder above it nested) for its digest; a ``geometry`` of None
-    (the study's) is left out at every level, so that the runs of a study that sets no
-    per-protocol geometry keep the digests they had before runs had a geometry."""
+    """A run's fields (the ladder above it nested) for its digest; a field of
+    :data:`UNSET_FIELDS` that is None (a ``geometry`` of None: the study's; no power target) is
+    left out at every level, so that runs that set none of them keep their digests."""
 
     def strip(node):
         if isinstance(node, dict):
-            return {k: strip(v) for k, v in node.items() if not (k == "geometry" and v is None)}
+            return {k: strip(v) for k, v in node.items() if not (k in UNSET_FIELDS and v is None)}
         return node
 
     return strip(dataclasses.asdict(run))

@@ -206,6 +206,11 @@ class ShearSpec:
         LAMMPS variables of the protocol beyond the shear's (the colour field's).
     meta : dict
         Entries of the run's meta.json beyond the shear's (the colour field's).
+    power : float or None
+        Power target: the largest ``detectable_drift`` (relative drift of U or T_g found with
+        80 % probability) at which the run stops; None = one chunk of ``strain``.
+    max_strain : float or None
+        Cap on the strain of a run with a power target.
     """
 
     protocol: str
@@ -217,6 +222,8 @@ class ShearSpec:
     template: str = "in.shear.lmp"
     variables: dict = field(default_factory=dict)
     meta: dict = field(default_factory=dict)
+    power: float | None = None
+    max_strain: float | None = None
 
 
 def start_restart(start_meta: dict, start_dir: str | Path) -> Path:
@@ -331,13 +338,20 @@ def start_or_resume(run_dir: Path, sample_every: int, key: dict) -> tuple[list[d
     }
 
 
-def execute(cfg: dict, template_path: Path, variables: dict, run_dir: Path) -> tuple[str, dict]:
-    """Run LAMMPS, merge the dump segments into the final dumps; (version, summary)."""
+def execute(
+    cfg: dict, template_path: Path, variables: dict, run_dir: Path, keep: bool = False
+) -> tuple[str, dict]:
+    """Run LAMMPS, merge the dump segments into the final dumps; (version, summary).
+
+    ``keep`` leaves the segments and checkpoints for another chunk of the same run (the
+    caller cleans up at the end); otherwise they are removed.
+    """
     version = run_lammps(template_path, variables, run_dir, **_lammps_kwargs(cfg, parallel=True))
     summary = read_summary(run_dir / SUMMARY)
     for kind, name in (("atoms", ATOMS_DUMP), ("contacts", CONTACTS_DUMP)):
-        checkpoints.merge(run_dir, kind, name)
-    checkpoints.clean(run_dir)
+        checkpoints.merge(run_dir, kind, name, keep=keep)
+    if not keep:
+        checkpoints.clean(run_dir)
     return version, summary
 
 
@@ -431,7 +445,14 @@ def _shear_geometry_meta(start_meta: dict, spec: ShearSpec) -> dict:
 
 
 def run_shear_spec(cfg: dict, spec: ShearSpec, start_dir: str | Path, run_dir: str | Path) -> dict:
-    """Run ``spec`` from the start state in ``start_dir``; returns the run's meta dict."""
+    """Run ``spec`` from the start state in ``start_dir``; returns the run's meta dict.
+
+    With a power target (``spec.power``) the run is sheared in chunks of the requested
+    strain, each continuing from the previous chunk's final state, until the stationarity
+    test on everything run so far detects a drift of at most ``spec.power`` in U and T_g
+    (``detectable_drift``) or the next chunk would pass ``spec.max_strain``
+    (:func:`power_check`).
+    """
     run_dir, start_dir = Path(run_dir), Path(start_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / rundir.META).unlink(
@@ -441,17 +462,84 @@ def run_shear_spec(cfg: dict, spec: ShearSpec, start_dir: str | Path, run_dir: s
     start_file = start_restart(start_meta, start_dir)
     variables, length, contact = shear_variables(cfg, spec, start_meta, start_file)
     template_path = template_dir(cfg) / spec.template
-    segments, dump_vars = start_or_resume(
-        run_dir, length.sample_every, run_key(template_path, variables, start_file)
-    )
+    key = run_key(template_path, variables, start_file)
+    if spec.power is not None:
+        key["power"] = {"target": spec.power, "max_strain": spec.max_strain}
+    segments, dump_vars = start_or_resume(run_dir, length.sample_every, key)
     variables.update(dump_vars)
-    version, summary = execute(cfg, template_path, variables, run_dir)
+    # a killed later chunk resumes with that chunk's last step, not the first chunk's
+    target = checkpoints.read_target_steps(run_dir) if len(segments) > 1 else None
+    variables["n_steps"], chunks = target or (length.n_steps, [])
+    while True:
+        checkpoints.write_target_steps(run_dir, variables["n_steps"], chunks)
+        version, summary = execute(cfg, template_path, variables, run_dir, keep=True)
+        if spec.power is None:
+            break
+        run_length = length.scaled(variables["n_steps"] // length.n_steps)
+        meta = shear_meta(
+            cfg,
+            spec,
+            start_meta,
+            start_dir,
+            contact,
+            run_length,
+            variables,
+            segments,
+            version,
+            summary,
+        )
+        check = power_check(meta, run_dir, cfg["analysis"])
+        chunks.append(check)
+        # the cap counts requested strain: a chunk's steps round its strain up a little
+        done = variables["n_steps"] // length.n_steps
+        if check["detectable_drift"] <= spec.power or (done + 1) * spec.strain > spec.max_strain * (
+            1.0 + 1e-9
+        ):
+            break
+        # the next chunk: continue from this one's final state, dumping a new segment
+        step = variables["n_steps"]
+        resume = checkpoints.continuation_checkpoint(run_dir, FINAL_RESTART, step)
+        segments.append({"index": segments[-1]["index"] + 1, "start": step})
+        checkpoints.write_segments(run_dir, segments)
+        index = segments[-1]["index"]
+        variables.update(
+            {
+                "resume_file": resume.name,
+                "atoms_dump": checkpoints.segment_name("atoms", index),
+                "contacts_dump": checkpoints.segment_name("contacts", index),
+                "n_steps": step + length.n_steps,
+            }
+        )
+    checkpoints.clean(run_dir)
+    run_length = length.scaled(variables["n_steps"] // length.n_steps)
     meta = shear_meta(
-        cfg, spec, start_meta, start_dir, contact, length, variables, segments, version, summary
+        cfg, spec, start_meta, start_dir, contact, run_length, variables, segments, version, summary
     )
+    if spec.power is not None:
+        meta["power"] = {
+            "target": float(spec.power),
+            "max_strain": float(spec.max_strain),
+            "met": bool(chunks[-1]["detectable_drift"] <= spec.power),
+            "chunks": chunks,
+        }
     meta.update(spec.meta)
     rundir.write_json(run_dir / rundir.META, meta)
     return meta
+
+
+def power_check(meta: dict, run_dir: Path, settings: dict) -> dict:
+    """The stationarity test on everything a run has dumped so far (its merged dumps and the
+    meta it would have now): the strain run and ``detectable_drift`` (the relative drift in U
+    or T_g found with 80 % probability), ``steady`` and the number of windows."""
+    from analysis import runmeta, runpass
+
+    row = runpass.cells_and_system(runmeta.RunMeta.from_dict(meta, run_dir), settings)[1].iloc[0]
+    return {
+        "strain": float(meta["strain"]),
+        "n_windows": int(row["n_windows"]),
+        "detectable_drift": float(row["detectable_drift"]),
+        "steady": bool(row["steady"]),
+    }
 
 
 def shear(
@@ -463,6 +551,8 @@ def shear(
     max_time: float,
     protocol: str = "shear",
     min_time: float = 0.0,
+    power: float | None = None,
+    max_strain: float | None = None,
 ) -> dict:
     """Shear at constant top-wall speed from a packing or a previous run; returns its meta dict.
 
@@ -483,6 +573,8 @@ def shear(
         Label stored in meta.json (``steady`` or ``sweep``).
     min_time : float
         Floor on the simulated time [tau].
+    power, max_strain : float or None
+        Power target and strain cap (:class:`ShearSpec`); None: one run of ``strain``.
     """
     spec = ShearSpec(
         protocol,
@@ -491,6 +583,8 @@ def shear(
         float(max_time),
         float(min_time),
         template=template_name(cfg, "shear"),
+        power=None if power is None else float(power),
+        max_strain=None if max_strain is None else float(max_strain),
     )
     return run_shear_spec(cfg, spec, start_dir, run_dir)
 

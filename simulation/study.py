@@ -79,6 +79,10 @@ class ShearRun:
     previous: "ShearRun | None" = None
     #: The run's geometry where it is not the study's (module docstring), else None.
     geometry: str | None = None
+    #: Power target (largest detectable drift of U and T_g, relative) and the strain cap of
+    #: a run continued in chunks of ``strain`` until it meets it; None: one chunk.
+    power: float | None = None
+    max_strain: float | None = None
 
     @property
     def directory(self) -> str:
@@ -278,6 +282,8 @@ def plan(cfg: dict) -> Plan:
             st["max_time"],
             st["min_time"],
             geometry=own_geometry(cfg, st),
+            power=st.get("power"),
+            max_strain=st.get("max_strain"),
         )
         for nu in st["nu"]
         for s in seeds
@@ -332,6 +338,8 @@ def sweep_runs(sweep: dict, seed: int, geometry: str | None = None) -> list[Shea
                 sweep["min_time"],
                 previous,
                 geometry,
+                sweep.get("power"),
+                sweep.get("max_strain"),
             )
         )
     return runs

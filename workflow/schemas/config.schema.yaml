@@ -150,6 +150,14 @@ properties:
         description: >
           hooke: normal spring constant [m_d/tau^2] (at most 1e12; the time step shrinks as
           1/sqrt(k_n), so each factor 100 costs 10x the steps).
+      tangential:
+        enum: [viscous, spring]
+        default: viscous
+        description: >
+          hooke: the tangential force. viscous (the paper's): gamma_t m_eff v_t capped at
+          mu F_n, no static friction (gran/hooke). spring: a history spring k_t = 2/7 k_n
+          with the same damping gamma_t = gamma_n/2, capped at mu F_n (gran/hooke/history):
+          a contact loaded below mu F_n holds.
       youngs_modulus:
         type: number
         exclusiveMinimum: 0
@@ -279,6 +287,19 @@ properties:
         minimum: 0
         default: 0.0
         description: Floor on the simulated time per run [tau] (<= max_time).
+      power:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        description: >
+          Power target: the run is sheared in chunks of `strain`, each continuing from the
+          last, until the stationarity test on everything run so far would find a relative
+          drift of this size in U and T_g with 80 % probability (detectable_drift <= power),
+          or until the next chunk would pass max_strain. Not set: one run of `strain`.
+      max_strain:
+        type: number
+        exclusiveMinimum: 0
+        description: Cap on the strain of a run with a power target (needed with power).
 
   sweeps:
     type: array
@@ -311,6 +332,19 @@ properties:
           description: >
             Floor on the simulated time per run [tau] (<= max_time), so fast runs span
             enough windows; they then cover more strain than requested.
+        power:
+          type: number
+          exclusiveMinimum: 0
+          maximum: 1
+          description: >
+            Power target: the run is sheared in chunks of `strain`, each continuing from the
+            last, until the stationarity test on everything run so far would find a relative
+            drift of this size in U and T_g with 80 % probability (detectable_drift <= power),
+            or until the next chunk would pass max_strain. Not set: one run of `strain`.
+        max_strain:
+          type: number
+          exclusiveMinimum: 0
+          description: Cap on the strain of a run with a power target (needed with power).
         seeds:
           type: array
           items: {type: integer, minimum: 0, maximum: 900000000}

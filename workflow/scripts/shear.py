@@ -19,10 +19,21 @@ try:
         run.max_time,
         protocol=run.protocol,
         min_time=run.min_time,
+        power=run.power,
+        max_strain=run.max_strain,
     )
 except Exception as exc:
     log.error("%s", exc)
     raise
+power = meta.get("power")
+if power:
+    log.info(
+        "power target %g: detectable drift %s after strain %s; %s",
+        power["target"],
+        ", ".join(f"{c['detectable_drift']:.3g}" for c in power["chunks"]),
+        ", ".join(f"{c['strain']:.3g}" for c in power["chunks"]),
+        "met" if power["met"] else f"not met at the cap, strain {power['max_strain']:g}",
+    )
 log.info(
     "%s nu=%g v=%g: %d steps, %d frames, strain %.4g%s",
     run.protocol,
