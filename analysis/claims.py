@@ -8,12 +8,10 @@ numbers or a small DataFrame, empty when the study lacks the runs it needs;
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pandas as pd
 
-from . import shapes, summary, thermo
+from . import lnv_model, shapes, summary, thermo, verdicts
 from .settings import DU2_DEFINITIONS
 from .studytables import NU_DECIMALS, StudyTables, nominal_nu
 
@@ -290,16 +288,17 @@ def stationarity_table(study: StudyTables) -> pd.DataFrame:
     return out.sort_values(["nu", "v_wall", "seed"], ascending=[True, False, True])
 
 
-#: Largest detectable drift (3 sigma, relative over the analysed span) a steady run may have
-#: and still count as a tested steady state: a weaker test calls a run "steady" that is only
-#: too noisy to tell.
+#: Largest detectable drift (relative over the analysed span, found with 80 % probability at
+#: the test's level) a steady run may have and still count as a tested steady state: a weaker
+#: test calls a run "steady" that is only too noisy to tell.
 POWER_LIMIT = 0.2
 
 
 def stationarity_power(study: StudyTables) -> pd.DataFrame:
     """The power of the stationarity test: per nu, how many runs called steady could hide a
-    drift larger than :data:`POWER_LIMIT` in U or T_g (``detectable_drift``: 3 times the
-    drift's standard error, the larger of the two), and which speeds they are."""
+    drift larger than :data:`POWER_LIMIT` in U or T_g (``detectable_drift``: the relative
+    drift the test finds with 80 % probability, the larger of the two), and which speeds
+    they are."""
     st = stationarity_table(study)
     if st.empty or "detectable_drift" not in st:
         return pd.DataFrame()
@@ -424,67 +423,34 @@ def run_agreement(
     return out.sort_values(key).reset_index(drop=True)
 
 
-def chi2_survival(chi2: float, dof: int) -> float:
-    """P(X >= chi2) for a chi-squared variable with ``dof`` (integer >= 1) degrees of freedom."""
-    x = 0.5 * chi2
-    if dof % 2 == 0:
-        return math.exp(-x) * sum(x**i / math.factorial(i) for i in range(dof // 2))
-    tail = sum(x ** (i + 0.5) / math.gamma(i + 1.5) for i in range((dof - 1) // 2))
-    return math.erfc(math.sqrt(x)) + math.exp(-x) * tail
-
-
-def _weighted_line(x, y, err) -> tuple[float, float, float]:
-    """Slope, its error and chi^2 of a weighted least-squares line (weights 1/err^2)."""
-    w = 1.0 / np.square(err)
-    X = np.column_stack([np.ones_like(x), x])
-    cov = np.linalg.inv(X.T @ (w[:, None] * X))
-    coef = cov @ (X.T @ (w * y))
-    return float(coef[1]), float(math.sqrt(cov[1, 1])), float(np.sum(w * (y - X @ coef) ** 2))
-
-
 #: Volume fraction whose slowest speeds :func:`lnv_law_test` tests by default (the densest of
 #: the paper's sweeps).
 LNV_LAW_NU = 0.86
 
 
 def lnv_law_test(study: StudyTables, nu: float = LNV_LAW_NU, n_slow: int = 5) -> pd.DataFrame:
-    """Is one line in ln v consistent with the slowest steady speeds of a sweep?
+    """Is U (and T_g) linear in ln v at the slowest steady speeds, or does it level off?
 
-    For U and T_g over the ``n_slow`` slowest steady speeds: the weighted line's slope,
-    its chi^2 and p-value (one ln v law fits if p is not small), and the slopes of the
-    slower and the faster three of them (sharing the middle speed when ``n_slow = 5``).
+    The model comparison of :func:`analysis.lnv_model.compare` on the ``n_slow`` slowest
+    steady speeds of the sweep table (seed means; errors the larger of the seed-to-seed and
+    the block error), per quantity (U and T_g), with the verdict on the paper's law by the
+    report's rule (:func:`analysis.verdicts.verdict`): the claim's p-value is the single
+    line's goodness of fit, the alternative's that of the line that levels off.
     """
     sw = study.sweep
     if sw.empty:
         return pd.DataFrame()
     at_nu = nominal_nu(sw) == round(nu, NU_DECIMALS)
-    grp = sw[at_nu & sw.get("steady", True)].sort_values("v_wall")
-    grp = grp.iloc[:n_slow]
+    grp = sw[at_nu & sw.get("steady", True)].sort_values("v_wall").iloc[:n_slow]
+    if len(grp) < lnv_model.MIN_SPEEDS:
+        return pd.DataFrame()
     rows = []
     for q in ("U", "T_g"):
-        x, y, e = np.log(grp["v_wall"].to_numpy()), grp[q].to_numpy(), grp[f"{q}_err"].to_numpy()
-        if len(x) < 3:
-            continue
-        slope, slope_err, chi2 = _weighted_line(x, y, e)
-        dof = len(x) - 2
-        slow = _weighted_line(x[:3], y[:3], e[:3])
-        fast = _weighted_line(x[-3:], y[-3:], e[-3:])
+        v = grp["v_wall"].to_numpy()
+        y, e = grp[q].to_numpy(), grp[f"{q}_err"].to_numpy()
+        r = lnv_model.compare(v, y, e)
         rows.append(
-            {
-                "quantity": q,
-                "speeds": len(x),
-                "v_max": float(grp["v_wall"].max()),
-                "slope": slope,
-                "slope_err": slope_err,
-                "chi2": chi2,
-                "dof": dof,
-                "p": chi2_survival(chi2, dof),
-                "slow slope": slow[0],
-                "slow slope_err": slow[1],
-                "fast slope": fast[0],
-                "fast slope_err": fast[1],
-                "difference/sigma": (fast[0] - slow[0]) / math.hypot(slow[1], fast[1]),
-            }
+            {"quantity": q, **r, "verdict": verdicts.verdict(r["p_line"], r["p_broken"])}
         )
     return pd.DataFrame(rows)
 

@@ -54,8 +54,11 @@ SECTIONS = (
     ("Strain covered", strains),
     ("Stationarity of the sweep runs", stationarity_table),
     ("Strain to steady state", steady_state_strain),
-    ("Power of the stationarity test (3 sigma drift it would detect)", stationarity_power),
-    (f"One ln v line over the slowest steady speeds? (nu = {LNV_LAW_NU:g})", lnv_law_test),
+    ("Power of the stationarity test (drift it finds with 80 % probability)", stationarity_power),
+    (
+        f"One ln v line, or a line that levels off? (slowest steady speeds, nu = {LNV_LAW_NU:g})",
+        lnv_law_test,
+    ),
     ("dU2 definition x T_m form (steady speeds)", du2_comparison),
     ("Mechanics: pressure, mu_eff, I, R_E, momentum balance, energy closure", mechanics_table),
     ("Does R_E predict E_e/T_k?", re_crossover),

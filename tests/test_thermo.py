@@ -256,15 +256,6 @@ def test_figures_draw_one_panel_per_nominal_nu():
     assert [ax.get_title() for ax in fig.axes if ax.get_title()] == ["ν = 0.86"]
 
 
-def test_chi2_survival_hand_values():
-    from analysis.claims import chi2_survival
-
-    assert chi2_survival(2.0, 2) == pytest.approx(np.exp(-1.0))  # dof 2: exp(-x/2)
-    assert chi2_survival(3.841458820694124, 1) == pytest.approx(0.05, rel=1e-9)
-    assert chi2_survival(7.814727903251178, 3) == pytest.approx(0.05, rel=1e-9)
-    assert chi2_survival(0.0, 4) == pytest.approx(1.0)
-
-
 def test_model_temperature_for_every_du2_definition():
     """Each definition's T_m uses its own dU2 and its own U for c_v: with U = T_g^2 every
     c_v is 2 T_g, so T_m = sqrt(dU2 / (2 T_g)) for the sqrt_ratio form, by hand."""
