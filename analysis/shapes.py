@@ -38,6 +38,8 @@ import warnings
 from typing import Callable
 
 import numpy as np
+from scipy import stats
+from scipy.special import logsumexp
 
 #: Tails are fitted from this many rms (velocities) or means (forces) on.
 TAIL_FROM = 1.0
@@ -103,15 +105,12 @@ def gamma_shape(sums) -> float:
 
 def gamma_pdf(x, shape: float) -> np.ndarray:
     """Gamma density of unit mean and shape ``k``: ``k^k x^(k-1) exp(-k x) / Gamma(k)``."""
-    x = np.asarray(x, dtype=float)
-    with np.errstate(divide="ignore"):
-        log_p = shape * math.log(shape) + (shape - 1) * np.log(x) - shape * x
-    return np.exp(log_p - math.lgamma(shape))
+    return stats.gamma.pdf(np.asarray(x, dtype=float), shape, scale=1.0 / shape)
 
 
 def gaussian_pdf(x) -> np.ndarray:
     """Unit Gaussian density."""
-    return np.exp(-0.5 * np.square(x)) / math.sqrt(2 * math.pi)
+    return stats.norm.pdf(np.asarray(x, dtype=float))
 
 
 def fold(edges, counts) -> tuple[np.ndarray, np.ndarray]:
@@ -137,20 +136,15 @@ def fold(edges, counts) -> tuple[np.ndarray, np.ndarray]:
     return edges[m:], counts[..., m:] + counts[..., :m][..., ::-1]
 
 
-def _logsumexp(a: np.ndarray, axis: int) -> np.ndarray:
-    top = np.max(a, axis=axis, keepdims=True)
-    return np.squeeze(top, axis) + np.log(np.sum(np.exp(a - top), axis=axis))
-
-
 def _log_bins(alpha, log_c, log_x, log_w) -> np.ndarray:
     """``ln int_bin exp(-c x^alpha) dx`` for parameters of shape (...,) -> (..., bins)."""
     z = np.exp(log_c[..., None, None] + alpha[..., None, None] * log_x)  # (..., bins, nodes)
-    return _logsumexp(log_w - z, axis=-1)
+    return logsumexp(log_w - z, axis=-1)
 
 
 def _log_likelihood(log_bin, n) -> np.ndarray:
     """Multinomial log-likelihood of counts ``n`` (R, bins) under ``log_bin`` (R, P, bins)."""
-    return np.einsum("rpb,rb->rp", log_bin, n) - n.sum(axis=1)[:, None] * _logsumexp(log_bin, -1)
+    return np.einsum("rpb,rb->rp", log_bin, n) - n.sum(axis=1)[:, None] * logsumexp(log_bin, -1)
 
 
 #: The search: a coarse grid over :data:`ALPHA_RANGE` x :data:`LOG_C_RANGE` with these
@@ -215,7 +209,7 @@ def _maximise(lo, hi, n, alpha) -> np.ndarray:
     grid = np.stack(np.meshgrid(a_grid, c_grid, indexing="ij"), -1).reshape(-1, 2)
     # the coarse grid is shared by every histogram: one table of bin integrals
     log_bin = _log_bins(grid[:, 0], grid[:, 1], log_x, log_w)
-    ll = n @ log_bin.T - n.sum(axis=1)[:, None] * _logsumexp(log_bin, -1)
+    ll = n @ log_bin.T - n.sum(axis=1)[:, None] * logsumexp(log_bin, -1)
     centre = grid[np.argmax(ll, axis=1)]  # (R, 2)
     offsets = np.linspace(-1.0, 1.0, STENCIL)
     stencil = np.stack(np.meshgrid(offsets if free else [0.0], offsets, indexing="ij"), -1)

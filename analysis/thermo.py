@@ -276,12 +276,22 @@ def _larger(a, b):
     return np.fmax(np.asarray(a, dtype=float), np.asarray(b, dtype=float))
 
 
+#: A run's realisation scatter over its block error: the error of a number from one seed is
+#: its block error times this.  Measured on the 200-disk robustness baseline (ladders at
+#: nu = 0.86 and 0.80, three seeds): the median over speeds and quantities of the
+#: seed-to-seed standard deviation over the mean block error of one run (docs/analysis.md,
+#: *Errors across seeds*).
+SINGLE_SEED_INFLATION = 2.0
+
+
 def _combine_runs(rows: pd.DataFrame) -> pd.DataFrame:
     """One row per speed: means over the runs (seeds) at that speed.
 
     A quantity's error is the larger of the combined statistical error
-    ``sqrt(sum err^2) / n`` and the seed-to-seed standard error of the mean
-    ``std / sqrt(n)``, so packing-to-packing scatter is never hidden.
+    ``sqrt(sum err^2) / n`` (``Q_block_err``) and the seed-to-seed standard error of the
+    mean ``std / sqrt(n)`` (``Q_seed_err``), so packing-to-packing scatter is never hidden;
+    ``Q_seed_over_block`` is their ratio.  A speed with one run has no seed-to-seed error:
+    its error is the block error times :data:`SINGLE_SEED_INFLATION` (``n_runs`` says so).
     ``steady`` is True when every run at that speed passed the stationarity test
     (rows without a ``steady`` column count as steady).
     """
@@ -298,8 +308,15 @@ def _combine_runs(rows: pd.DataFrame) -> pd.DataFrame:
         }
         for q in quantities:
             stat = math.sqrt((g[q + "_err"].fillna(0.0) ** 2).sum()) / len(g)
+            seed = _seed_sem(g[q])
             out[q] = g[q].mean()
-            out[q + "_err"] = float(_larger(stat, _seed_sem(g[q])))
+            if len(g) == 1:
+                out[q + "_err"] = float(SINGLE_SEED_INFLATION * stat)
+            else:
+                out[q + "_err"] = float(_larger(stat, seed))
+            out[q + "_block_err"] = stat
+            out[q + "_seed_err"] = seed
+            out[q + "_seed_over_block"] = seed / stat if stat > 0 else math.nan
         return pd.Series(out)
 
     sw = pd.DataFrame([agg(g) for _, g in rows.groupby("v_wall", sort=True)])
