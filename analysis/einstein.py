@@ -640,7 +640,8 @@ class EinsteinEstimate:
     T_slope, T_slope_err : float
         Slope of ``MSD`` against ``2 chi`` and its jackknife error [m_d (d_m/tau)^2].
     t_min, t_max : float
-        Fit range [tau] (NaN if none qualified).
+        The shortest and the longest lag fitted [tau] (the range bounds when fewer than two
+        lags qualified; NaN if no range did).
     n_fit : int
         Lags in the fit range.
     n_blocks : int
@@ -740,7 +741,7 @@ def einstein_estimate(
         T_E = T_E_err = T_slope = T_slope_err = nan
     return EinsteinEstimate(
         D, D_err, mu, mu_err, T_E, T_E_err, T_slope, T_slope_err,
-        t_min, t_hi, n_fit, blocks.n_blocks, resolved, flag,
+        float(t[0]), float(t[-1]), n_fit, blocks.n_blocks, resolved, flag,
     )  # fmt: skip
 
 

@@ -102,9 +102,13 @@ class TracerResponse:
         frame_time = meta.sample_every * meta.dt
         shear_rate = meta.v_wall / meta.H
         self.max_lag = max(1, round(meta.response["max_lag_strain"] / shear_rate / frame_time))
-        self.t_range = einstein.strain_lag_range(
+        t_from, _ = einstein.strain_lag_range(
             meta.response["fit_from_strain"], meta.response["max_lag_strain"], shear_rate
         )
+        # up to the longest lag itself: max_lag frames can be a hair longer than
+        # max_lag_strain (2.0003 for 2), and a bound in strain then dropped it from the fit;
+        # half a frame more keeps it whatever the round-off of the dumped times
+        self.t_range = (t_from, (self.max_lag + 0.5) * frame_time)
         self._acc: einstein.DisplacementAccumulator | None = None
         self._temperatures: list[dict] = []
 

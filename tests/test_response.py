@@ -128,6 +128,12 @@ def test_the_pass_gives_einstein_estimates_per_species(response_run, response_co
     # the diffusion coefficient is resolved (the MSD grows) even where the mobility is not
     assert table.loc[tracers.ALL, "D"] > 0 or table.loc[tracers.ALL, "flag"] == "no fit range"
     assert (table["T_ky"] > 0).all() and (table["T_k2"] > 0).all()
+    # the fit runs from fit_from_strain up to and including the longest lag (max_lag_strain)
+    meta = RunMeta.read(response_run)
+    assert table["t_max"].to_numpy() == pytest.approx(table["max_lag"].to_numpy(), rel=1e-9)
+    assert (table["t_max"] * meta.v_wall / meta.H).to_numpy() == pytest.approx(
+        meta.response["max_lag_strain"], rel=0.02
+    )
     # the system values of the run are those of an ordinary shear run
     assert results.system.iloc[0]["P"] > 0
     paths = runpass.write_results(results, response_run.parent / "out")
