@@ -6,7 +6,7 @@ min_version("9.0")
 
 from snakemake.exceptions import WorkflowError
 
-from simulation.config import validate
+from simulation.config import read_config_file, validate
 
 # The quick study is the default. A study given with --configfile is used *alone*: Snakemake
 # would otherwise lay it over the default file, and every key the study leaves out would
@@ -14,8 +14,12 @@ from simulation.config import validate
 if not workflow.overwrite_configfiles:
     workflow.configfile(f"{workflow.basedir}/config/config.yaml")
 
-# Fill defaults from workflow/schemas/config.schema.yaml and refuse bad values (naming the key)
-# before any rule runs.
+# Every config file read again strictly (naming the file: empty, not a mapping, a key given
+# twice, which Snakemake's loader keeps silently), then defaults from
+# workflow/schemas/config.schema.yaml and every bad value refused (naming the key) before any
+# rule runs.
+for _file in workflow.overwrite_configfiles or [f"{workflow.basedir}/config/config.yaml"]:
+    read_config_file(_file)
 _validated = validate(config)
 config.clear()
 config.update(_validated)

@@ -19,7 +19,7 @@ import yaml
 from analysis.cells import LEES_EDWARDS, WALLS
 from analysis.settings import AnalysisSettings, resolve
 
-from . import params, study
+from . import params, plan_checks, study
 
 #: Project root: run control belongs to this workflow and reads its schema and templates.
 REPO_ROOT = Path(__file__).resolve().parent.parent
@@ -112,8 +112,28 @@ def validate(config: dict, check_templates: bool = True) -> dict:
     if errors:
         err = errors[0]
         raise ConfigError(f"{_key_path(err)}: {err.message}{_hint(err)}")
+    _check_integers(cfg, schema, "")
     _check_relations(cfg, check_templates)
+    plan_checks.check_plan(cfg, contact_model(cfg), ConfigError)
     return cfg
+
+
+def _check_integers(instance, schema: dict, key: str) -> None:
+    """JSON Schema counts 2.0 as an integer; LAMMPS and the run paths do not: refuse a float
+    wherever the schema says integer (``system.n_flow: 200.0`` -> write 200)."""
+    integer = schema.get("type") == "integer" or (
+        "enum" in schema and all(type(e) is int for e in schema["enum"])
+    )
+    if integer and isinstance(instance, float):
+        hint = f" (write {int(instance)})" if instance.is_integer() else ""
+        raise ConfigError(f"{key or '<top level>'}: must be an integer, got {instance!r}{hint}")
+    if isinstance(instance, dict):
+        for name, sub in schema.get("properties", {}).items():
+            if name in instance:
+                _check_integers(instance[name], sub, f"{key}.{name}" if key else name)
+    elif isinstance(instance, list) and isinstance(schema.get("items"), dict):
+        for i, item in enumerate(instance):
+            _check_integers(item, schema["items"], f"{key}.{i}")
 
 
 def section_defaults(section: str) -> dict:
@@ -137,9 +157,56 @@ def load_config(path: str | Path, *overlays: str | Path, check_templates: bool =
     """
     raw: dict = {}
     for file in (path, *overlays):
-        with open(file) as fh:
-            _lay_over(raw, yaml.safe_load(fh) or {})
+        _lay_over(raw, read_config_file(file))
     return validate(raw, check_templates)
+
+
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """PyYAML's safe loader, refusing a key given twice in one mapping (PyYAML keeps the
+    last value silently)."""
+
+
+def _mapping_without_repeats(loader: yaml.SafeLoader, node, deep: bool = False) -> dict:
+    seen = set()
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if key in seen:
+            raise ConfigError(
+                f"{loader.name}: line {key_node.start_mark.line + 1}: the key {key!r} is given "
+                "twice in one mapping (YAML would keep the last value silently)"
+            )
+        seen.add(key)
+    return loader.construct_mapping(node, deep=deep)
+
+
+_UniqueKeyLoader.add_constructor(
+    yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _mapping_without_repeats
+)
+
+
+def read_config_file(path: str | Path) -> dict:
+    """One YAML config file as a mapping.
+
+    Raises
+    ------
+    ConfigError
+        Naming the file: missing, not YAML, empty, not a mapping, or a key given twice.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"{path}: no such config file")
+    try:
+        with open(path) as fh:
+            data = yaml.load(fh, Loader=_UniqueKeyLoader)  # noqa: S506 (a SafeLoader)
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{path}: not valid YAML: {exc}") from None
+    if data is None:
+        raise ConfigError(f"{path}: the config file is empty")
+    if not isinstance(data, dict):
+        raise ConfigError(
+            f"{path}: a config file must be a mapping of keys, got a {type(data).__name__}"
+        )
+    return data
 
 
 def _lay_over(base: dict, overlay: dict) -> dict:
@@ -247,6 +314,12 @@ def _check_relations(cfg: dict, check_templates: bool) -> None:
             pk = params.packing(system, nu, cfg["dimension"])
         except ValueError as exc:
             raise ConfigError(f"{key}: {exc}") from None
+        if pk.H_nominal < plan_checks.MIN_GAP_DIAMETERS * params.D_MEAN:
+            raise ConfigError(
+                f"system.n_flow: the gap at {key}={nu} is {pk.H_nominal:.3g} d_m, less than "
+                f"{plan_checks.MIN_GAP_DIAMETERS:g} disk diameters: raise system.n_flow or "
+                "lower system.wall_length"
+            )
         if cfg["analysis"]["cell_width"] > pk.H_nominal:
             raise ConfigError(
                 f"analysis.cell_width: must be <= the gap H={pk.H_nominal:.3g} d_m "

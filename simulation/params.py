@@ -219,9 +219,9 @@ class ContactModel:
 
     @property
     def k_t(self) -> float:
-        """Tangential spring [m_d/tau^2]: ``TANGENTIAL_SPRING_RATIO k_n`` for ``spring``, 0
-        for the viscous law."""
-        return TANGENTIAL_SPRING_RATIO * self.k_n if self.tangential == "spring" else 0.0
+        """Tangential spring [m_d/tau^2], ``TANGENTIAL_SPRING_RATIO k_n`` (the ``spring`` law's;
+        the viscous law passes it to LAMMPS unused)."""
+        return TANGENTIAL_SPRING_RATIO * self.k_n
 
     @property
     def v_star_unit(self) -> float:
@@ -230,16 +230,15 @@ class ContactModel:
 
     def lammps_variables(self) -> dict:
         """The ``-var`` values of the contact law (``contact_law_hooke.lmp``)."""
-        variables = {
+        return {
             "contact_law": self.law,
             "k_n": self.k_n,
             "gamma_n": self.gamma_n,
             "mu": self.mu,
             "dt": self.dt,
+            "tangential": self.tangential,
+            "k_t": self.k_t,
         }
-        if self.tangential == "spring":  # the viscous law's variables as they always were
-            variables |= {"tangential": self.tangential, "k_t": self.k_t}
-        return variables
 
     def meta(self) -> dict:
         """What a run's ``meta.json`` records of the law (the analysis reads it back)."""

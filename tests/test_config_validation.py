@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import re
 from pathlib import Path
 
 import pytest
@@ -95,6 +96,26 @@ BAD = [
     ("dimension", 4, "dimension", "is not one of [2, 3]"),
     ("dimension", "3", "dimension", "is not one of [2, 3]"),
     ("system.box_depth", 1.0, "system.box_depth", "minimum of 2"),
+    # the study as a whole (simulation/plan_checks.py)
+    ("seeds", [1, 1], "seeds", "1 appear(s) more than once"),
+    ("steady.nu", [0.80, 0.80], "steady.nu", "0.8 appear(s)"),
+    ("steady.nu", [0.80, 0.8000000001], "steady.nu", "six significant digits"),
+    ("sweeps.0.v_wall", [1.0, 1.0], "sweeps.0.v_wall", "1 appear(s)"),
+    ("sweeps.0.seeds", [2, 2], "sweeps.0.seeds", "2 appear(s)"),
+    (
+        "sweeps",
+        [{"nu": 0.86, "v_wall": [0.1, 1.0]}, {"nu": 0.86, "v_wall": [1.0, 10.0]}],
+        "sweeps",
+        "share the directory sweep/nu~0.86/v~1/seed~1",
+    ),
+    ("dimension", 2.0, "dimension", "must be an integer, got 2.0 (write 2)"),
+    ("output.frames", 12.0, "output.frames", "must be an integer, got 12.0 (write 12)"),
+    ("system.n_flow", 60.0, "system.n_flow", "(write 60)"),
+    ("seeds", [1.0], "seeds.0", "(write 1)"),
+    ("sweeps.0.max_time", 0.01, "sweeps.0.max_time", "too few for one window"),
+    ("steady.max_time", 0.01, "steady.max_time", "too few for one window"),
+    ("system.n_flow", 3, "system.n_flow", "less than 4 disk diameters"),
+    ("ramp.nu_bins", [0.60, 0.75], "ramp.nu_bins.0", "outside the ramp"),
 ]
 
 
@@ -119,6 +140,36 @@ def test_bad_config_file_refused(raw_tiny, tmp_path):
         config.load_config(path)
 
 
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("", "the config file is empty"),
+        ("- 1\n- 2\n", "a config file must be a mapping of keys, got a list"),
+        ("study: a\nstudy: b\n", "line 2: the key 'study' is given twice"),
+        ("steady:\n  nu: [0.8]\n  nu: [0.86]\n", "line 3: the key 'nu' is given twice"),
+        ("study: [unclosed\n", "not valid YAML"),
+    ],
+)
+def test_config_files_refused_naming_the_file(tmp_path, text, message):
+    path = tmp_path / "study.yaml"
+    path.write_text(text)
+    with pytest.raises(ConfigError, match=f"^{re.escape(str(path))}: .*{re.escape(message)}"):
+        config.load_config(path)
+    with pytest.raises(ConfigError, match="no such config file"):
+        config.read_config_file(tmp_path / "missing.yaml")
+
+
+def test_response_with_nothing_to_continue_and_too_short_responses(raw_tiny):
+    le = _set(raw_tiny, "geometry", "lees_edwards")
+    response = {"enabled": True, "source": "steady", "force": [0.02, 0.04], "strain": 30.0}
+    bad = _set(_set(le, "response", response), "steady.nu", [])
+    with pytest.raises(ConfigError, match=r"^response.enabled: no steady run to continue"):
+        config.validate(bad)
+    short = _set(_set(le, "response", {**response, "max_time": 0.5}), "ramp.enabled", False)
+    with pytest.raises(ConfigError, match=r"^response.max_time: the response run .* covers strain"):
+        config.validate(short)
+
+
 def test_non_mapping_refused():
     with pytest.raises(ConfigError, match="mapping"):
         config.validate([1, 2, 3])
@@ -129,6 +180,7 @@ def test_good_configs_pass_and_fill_defaults(raw_tiny):
     assert cfg["contact"] == {
         "model": "hooke",
         "k_n": 2.0e5,
+        "tangential": "viscous",
         "youngs_modulus": 1.0e7,
         "poisson": 0.3,
         "e_n": 0.5,
