@@ -324,7 +324,7 @@ def iter_raw_frames(path: str | Path) -> Iterator[tuple[int, list[bytes], int, b
                 yield step, head, n_rows, body
     except (EOFError, OSError, zlib.error) as exc:
         raise DumpError(
-            f"{path}: truncated or corrupt gzip stream after timestep {last}: {exc}"
+            f"{path}: truncated or corrupt gzip stream {_after(last)}: {exc}"
         ) from None
 
 
@@ -394,11 +394,16 @@ def iter_dump_blocks(
         yield from flush()
 
 
+def _after(last: int | None) -> str:
+    """Where in a dump an error is: after the last complete frame, or at its start."""
+    return "at the first frame" if last is None else f"after timestep {last}"
+
+
 def _frame_size(path, last, head) -> tuple[int, int]:
     """Timestep and row count of a frame from its 9 header lines."""
     if not head[0].startswith(b"ITEM: TIMESTEP"):
         raise DumpError(
-            f"{path}: after timestep {last}: expected 'ITEM: TIMESTEP', got {head[0][:60]!r}"
+            f"{path}: {_after(last)}: expected 'ITEM: TIMESTEP', got {head[0][:60]!r}"
         )
     where = f"{path}: timestep {head[1].strip().decode() if len(head) > 1 else '?'}"
     if len(head) < _HEADER_LINES:
@@ -558,7 +563,7 @@ def _iter_atom_frames_mda(path: str | Path) -> Iterator[AtomFrame]:
         raise
     except (EOFError, OSError, zlib.error, ValueError, IndexError) as exc:
         raise DumpError(
-            f"{path}: truncated, corrupt or inconsistent dump after timestep {last} "
+            f"{path}: truncated, corrupt or inconsistent dump {_after(last)} "
             f"(MDAnalysis: {type(exc).__name__}: {exc})"
         ) from None
 

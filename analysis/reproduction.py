@@ -130,6 +130,21 @@ def markdown_table(df: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
+def missing_tables(results: Path) -> str | None:
+    """Why ``results`` cannot be reported on (no such directory, no ``tables/``, no table in
+    it), or None."""
+    results = Path(results)
+    if not results.is_dir():
+        return f"{results}: no such results directory"
+    tables_dir = results / "tables"
+    if not tables_dir.is_dir() or not any(tables_dir.glob("*.csv")):
+        return (
+            f"{tables_dir}: no tables (the study has not been aggregated: run "
+            "snakemake on its config first)"
+        )
+    return None
+
+
 def report(results: Path, compare=()) -> str:
     """Every reproduction number of a study as Markdown, with other studies beside it.
 

@@ -55,6 +55,10 @@ class IncompleteRun(FileNotFoundError):
     """A run directory without ``meta.json``: the run did not finish."""
 
 
+class CorruptRun(ValueError):
+    """A run directory whose ``meta.json`` is not a JSON mapping."""
+
+
 def read_meta(run_dir: str | Path) -> dict:
     """The ``meta.json`` of a finished run.
 
@@ -67,7 +71,18 @@ def read_meta(run_dir: str | Path) -> dict:
     if not path.exists():
         raise IncompleteRun(f"{path}: no meta.json, the run did not finish")
     with open(path) as fh:
-        return json.load(fh)
+        try:
+            meta = json.load(fh)
+        except json.JSONDecodeError as exc:
+            raise CorruptRun(
+                f"{path}: not valid JSON ({exc}); rerun the run (snakemake --forcerun on it)"
+            ) from None
+    if not isinstance(meta, dict):
+        raise CorruptRun(
+            f"{path}: holds a {type(meta).__name__}, not a mapping of the run's parameters; "
+            "rerun the run (snakemake --forcerun on it)"
+        )
+    return meta
 
 
 @contextlib.contextmanager

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -422,7 +423,11 @@ def main(argv=None) -> None:
         "also print the wall time with every run on 2 ranks",
     )
     args = ap.parse_args(argv)
-    cfg = load_config(*args.config)
+    try:
+        cfg = load_config(*args.config)
+    except config.ConfigError as exc:  # one line naming the file or the key, no traceback
+        print(f"simulation.cost: {exc}", file=sys.stderr)
+        raise SystemExit(1) from None
     costs = run_costs(cfg)
     rate = default_rate(cfg) if args.rate is None else args.rate
     with pd.option_context("display.width", 200, "display.max_rows", 500):

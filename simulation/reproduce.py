@@ -8,6 +8,7 @@ because ``--reanalyze`` reads the study's YAML config for its analysis settings.
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 from analysis import reproduction
@@ -32,6 +33,11 @@ def main(argv=None) -> None:
         "(CONFIG: the study's config file, for its analysis settings)",
     )
     args = ap.parse_args(argv)
+    for results in (args.results, *args.compare):
+        problem = reproduction.missing_tables(results)
+        if problem:
+            print(f"simulation.reproduce: {problem}", file=sys.stderr)
+            raise SystemExit(1)
     print(reproduction.report(args.results, args.compare))
     if args.reanalyze:
         settings = analysis_settings(load_config(args.reanalyze))
