@@ -43,6 +43,63 @@ class LammpsError(RuntimeError):
     """A LAMMPS run failed; ``str()`` holds LAMMPS's error line and the log path."""
 
 
+class RunBusy(RuntimeError):
+    """Another LAMMPS process is still writing into the run directory."""
+
+
+#: File of a run directory holding the pid of the LAMMPS process writing into it.
+WRITER_FILE = "writer.pid"
+
+
+def _wheel_binary(executable: str) -> tuple[str, dict] | None:
+    """The LAMMPS binary behind the PyPI wheel's ``lmp`` launcher, and the environment the
+    launcher would give it (the bundled MPI library path), or None for any other executable.
+
+    The launcher is a Python process that runs the binary as its child: killing the runner
+    and the launcher left the binary running, parented to init.  Started directly, the
+    binary is the runner's child and dies with it (:func:`_die_with_parent`)."""
+    path = shutil.which(executable)
+    if path is None:
+        return None
+    try:
+        head = Path(path).read_text(errors="replace")[:400]
+    except (OSError, UnicodeDecodeError):
+        return None
+    if "from lammps.executable import lmp" not in head:
+        return None
+    saved = dict(os.environ)
+    try:  # the module sets LD_LIBRARY_PATH (and plugin paths) in os.environ on import
+        import lammps.executable as wheel
+
+        env = {k: v for k, v in os.environ.items() if saved.get(k) != v}
+    finally:
+        os.environ.clear()
+        os.environ.update(saved)
+    binary = Path(wheel.ROOT_DIR) / "lmp"
+    return (str(binary), env) if binary.is_file() else None
+
+
+def _die_with_parent() -> None:
+    """In the child before exec: get SIGKILL when the runner dies, however it dies (Linux)."""
+    try:
+        import ctypes
+        import signal
+
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass
+
+
+def _alive_writer(run_dir: Path) -> int | None:
+    """The pid recorded in ``run_dir/writer.pid`` if it is a live LAMMPS process, else None."""
+    try:
+        pid = int((run_dir / WRITER_FILE).read_text().split()[0])
+        cmdline = Path(f"/proc/{pid}/cmdline").read_bytes()
+    except (OSError, ValueError, IndexError):
+        return None
+    return pid if b"lmp" in cmdline else None
+
+
 def included_templates(template: str | Path, choices: dict | None = None) -> list[Path]:
     """Files included as ``include ${template_dir}/<file>``, nested includes too.
 
@@ -219,6 +276,12 @@ def run_lammps(
     """
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
+    writer = _alive_writer(run_dir)
+    if writer is not None:
+        raise RunBusy(
+            f"{run_dir}: LAMMPS process {writer} is still writing here ({WRITER_FILE}); "
+            "wait for it or kill it before rerunning"
+        )
     staged = stage_inputs(template, run_dir)
     if "template_dir" in template_variables(staged):
         # includes resolve to the staged copies, never to the live templates
@@ -235,6 +298,11 @@ def run_lammps(
         env["OMP_NUM_THREADS"] = "1"
     else:
         env.setdefault("OMP_NUM_THREADS", "1")
+    wheel = _wheel_binary(executable)
+    if wheel is not None:  # the binary itself, not the Python launcher in front of it
+        binary, extra = wheel
+        cmd = [binary if arg == executable else arg for arg in cmd]
+        env.update(extra)  # LD_LIBRARY_PATH as the launcher sets it (its old value included)
     stdout_path = run_dir / "lammps.stdout"
     reporter = ProgressReporter(_label(run_dir), log.info, progress_interval)
     returncode = _run_watched(cmd, run_dir, env, stdout_path, reporter)
@@ -281,8 +349,11 @@ def _run_watched(
             env=env,
             text=True,
             errors="replace",
+            preexec_fn=_die_with_parent if sys.platform == "linux" else None,
         ) as proc,
     ):
+        with atomic_write(run_dir / WRITER_FILE) as fh:
+            fh.write(f"{proc.pid}\n")
         try:
             for line in proc.stdout:
                 out.write(line)
@@ -290,6 +361,9 @@ def _run_watched(
         except BaseException:
             proc.kill()
             raise
+        finally:
+            proc.wait()
+            (run_dir / WRITER_FILE).unlink(missing_ok=True)
     return proc.returncode
 
 
