@@ -1,0 +1,157 @@
+"""Does a change of force law or parameter "modify only details"?  Variant against baseline.
+
+The paper states that "variation of the parameters or the force model modify only details of
+the results".  A variant study (another tangential law, stiffness, friction coefficient, size
+distribution or time step) is compared with the baseline at the volume fractions and speeds
+both ran, per observable:
+
+* the seed means of each study's sweep runs at that point (:func:`point_means`: errors the
+  seed-to-seed standard error with the block errors as a floor; one seed: its block error
+  times :data:`analysis.thermo.SINGLE_SEED_INFLATION`);
+* the ratio variant / baseline and its error, and ``z``, the difference in combined standard
+  errors;
+* a verdict on "only details" by the report's rule (:mod:`analysis.verdicts`) as an
+  equivalence question on the log ratio: the claim is a change within :data:`DETAIL`
+  (a factor 1.25 either way), the alternative a change of at least :data:`NOT_A_DETAIL`
+  (a factor 2); the p-value of each is that of the log ratio's distance from its interval.
+
+Observables (:data:`OBSERVABLES`) are the quasi-static ones in units of the pressure
+(``U/(P d_m^2)``, ``T_g/(P d_m^2)``), the effective friction, ``T_k/T_g``, ``E_e/T_k`` and
+the inertial number at the same speed.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+from scipy import stats
+
+from . import summary, verdicts
+from .studytables import NU_DECIMALS, StudyTables, nominal_nu
+from .thermo import SINGLE_SEED_INFLATION
+
+#: A change within this factor either way is a detail (the claim).
+DETAIL = 1.25
+#: A change of at least this factor either way is not a detail (the alternative).
+NOT_A_DETAIL = 2.0
+
+
+def _ratio(runs: pd.DataFrame, num: str, den: str) -> tuple[pd.Series, pd.Series]:
+    value = runs[num] / runs[den]
+    rel = np.hypot(runs[f"{num}_err"] / runs[num], runs[f"{den}_err"] / runs[den])
+    return value, np.abs(value) * rel
+
+
+#: Observable name -> function of the sweep runs giving (value, block error) per run.
+OBSERVABLES = {
+    "U/(P d^2)": lambda r: _ratio(r, "U", "P"),
+    "T_g/(P d^2)": lambda r: _ratio(r, "T_g", "P"),
+    "mu_eff": lambda r: (r["mu_eff"], r["mu_eff_err"]),
+    "T_k/T_g": lambda r: _ratio(r, "T_k", "T_g"),
+    "E_e/T_k": lambda r: _ratio(r, "E_e", "T_k"),
+    "I": lambda r: (r["I"], r["I_err"]),
+    "P": lambda r: (r["P"], r["P_err"]),
+}
+
+
+def point_means(study: StudyTables, steady_only: bool = True) -> pd.DataFrame:
+    """Per nu and speed: each observable's seed mean, its error and the number of seeds.
+
+    The steady runs of a point only, where it has any (as the sweep fits take them).
+    """
+    runs = study.sweep_runs
+    if runs.empty:
+        return pd.DataFrame()
+    runs = runs.assign(nu=nominal_nu(runs))
+    rows = []
+    for (nu, v), grp in runs.groupby(["nu", "v_wall"]):
+        if steady_only and "steady" in grp and grp["steady"].astype(bool).any():
+            grp = grp[grp["steady"].astype(bool)]
+        row = {"nu": nu, "v_wall": v, "seeds": len(grp)}
+        for name, of in OBSERVABLES.items():
+            values, errors = of(grp)
+            mean, seed_err = summary.block_average(values)
+            block = float(np.sqrt(np.nansum(np.square(errors)))) / len(grp)
+            if len(grp) == 1:
+                err = SINGLE_SEED_INFLATION * block
+            else:
+                err = float(np.fmax(seed_err, block))
+            row[name], row[f"{name}_err"] = mean, err
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def _interval_p(log_ratio: float, sigma: float, lo: float, hi: float) -> float:
+    """Two-sided Gaussian p-value of ``|log_ratio|`` lying in ``[lo, hi]`` (its distance
+    from the interval in standard errors; 1 inside it)."""
+    a = abs(log_ratio)
+    distance = max(lo - a, a - hi, 0.0)
+    return float(2.0 * stats.norm.sf(distance / sigma)) if sigma > 0 else float(distance == 0)
+
+
+def detail_verdict(ratio: float, ratio_err: float) -> str:
+    """The verdict on "only details" for one ratio variant/baseline (module docstring)."""
+    if not (ratio > 0 and ratio_err > 0):
+        return "not resolved"
+    lr, sigma = math.log(ratio), ratio_err / ratio
+    p_claim = _interval_p(lr, sigma, 0.0, math.log(DETAIL))
+    p_alt = _interval_p(lr, sigma, math.log(NOT_A_DETAIL), math.inf)
+    return verdicts.verdict(p_claim, p_alt)
+
+
+def compare(variant: StudyTables, baseline: StudyTables) -> pd.DataFrame:
+    """Per observable, nu and speed both studies ran: both values, the ratio, z and the
+    verdict on "only details"."""
+    a, b = point_means(variant), point_means(baseline)
+    if a.empty or b.empty:
+        return pd.DataFrame()
+    merged = a.merge(b, on=["nu", "v_wall"], suffixes=("", "_base"))
+    rows = []
+    for _, r in merged.iterrows():
+        for name in OBSERVABLES:
+            value, err = r[name], r[f"{name}_err"]
+            base, base_err = r[f"{name}_base"], r[f"{name}_err_base"]
+            ratio = value / base if base else math.nan
+            ratio_err = abs(ratio) * math.hypot(err / value, base_err / base) if value else math.nan
+            rows.append(
+                {
+                    "study": variant.name,
+                    "observable": name,
+                    "nu": round(float(r["nu"]), NU_DECIMALS),
+                    "v_wall": r["v_wall"],
+                    "seeds": int(r["seeds"]),
+                    "seeds_base": int(r["seeds_base"]),
+                    "value": value,
+                    "value_err": err,
+                    "baseline": base,
+                    "baseline_err": base_err,
+                    "ratio": ratio,
+                    "ratio_err": ratio_err,
+                    "z": (value - base) / math.hypot(err, base_err),
+                    "verdict": detail_verdict(ratio, ratio_err),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def seed_over_block(study: StudyTables, quantities=("U", "T_g", "T_k", "E_e", "P")) -> pd.DataFrame:
+    """Per nu, speed and quantity of the sweep runs: the seed-to-seed standard deviation over
+    the mean block error of one run (the realisation scatter a single seed's error misses)."""
+    runs = study.sweep_runs
+    if runs.empty:
+        return pd.DataFrame()
+    runs = runs.assign(nu=nominal_nu(runs))
+    rows = []
+    for (nu, v), grp in runs.groupby(["nu", "v_wall"]):
+        if len(grp) < 2:
+            continue
+        for q in quantities:
+            if q in grp and f"{q}_err" in grp:
+                sd = float(np.std(grp[q], ddof=1))
+                rows.append(
+                    {"nu": nu, "v_wall": v, "quantity": q, "seeds": len(grp),
+                     "seed_sd_over_block": sd / float(grp[f"{q}_err"].mean())}
+                )  # fmt: skip
+    return pd.DataFrame(rows)
