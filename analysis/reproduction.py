@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import runpass
+from . import robustness, runpass
 from .claims import (
     LNV_LAW_NU,
     crossover_nu,
@@ -128,6 +128,21 @@ def markdown_table(df: pd.DataFrame) -> str:
             + " |"
         )
     return "\n".join(lines) + "\n"
+
+
+def robustness_report(variants, baseline: Path) -> str:
+    """The variants against the baseline (:func:`analysis.robustness.compare`), and each
+    variant's ln v model comparison, as Markdown."""
+    base = StudyTables(baseline)
+    parts = [f"## Robustness: variants against {baseline}\n"]
+    for path in variants:
+        variant = StudyTables(path)
+        parts += [f"### {variant.name}\n", markdown_table(robustness.compare(variant, base))]
+        parts += [
+            f"ln v at the slow end ({variant.name}):\n",
+            markdown_table(lnv_law_test(variant)),
+        ]
+    return "\n".join(parts)
 
 
 def missing_tables(results: Path) -> str | None:

@@ -1,8 +1,8 @@
 """Command line: print a study's reproduction numbers (:func:`analysis.reproduction.report`).
 
 ``python -m simulation.reproduce results/paper [--compare results/other ...]
-[--reanalyze config/paper.yaml]``.  It lives here, not in ``analysis``,
-because ``--reanalyze`` reads the study's YAML config for its analysis settings.
+[--robustness results/variant ...] [--reanalyze config/paper.yaml]``.  It lives here, not
+in ``analysis``, because ``--reanalyze`` reads the study's YAML config for its analysis settings.
 """
 
 from __future__ import annotations
@@ -26,6 +26,15 @@ def main(argv=None) -> None:
         "--compare", type=Path, nargs="*", default=(), help="other results/<study> directories"
     )
     ap.add_argument(
+        "--robustness",
+        type=Path,
+        nargs="*",
+        default=(),
+        metavar="VARIANT",
+        help="variant studies (another force law or parameter) compared with this one, the "
+        "baseline: per observable the ratio, z and the verdict on 'only details'",
+    )
+    ap.add_argument(
         "--reanalyze",
         type=Path,
         metavar="CONFIG",
@@ -33,12 +42,14 @@ def main(argv=None) -> None:
         "(CONFIG: the study's config file, for its analysis settings)",
     )
     args = ap.parse_args(argv)
-    for results in (args.results, *args.compare):
+    for results in (args.results, *args.compare, *args.robustness):
         problem = reproduction.missing_tables(results)
         if problem:
             print(f"simulation.reproduce: {problem}", file=sys.stderr)
             raise SystemExit(1)
     print(reproduction.report(args.results, args.compare))
+    if args.robustness:
+        print(reproduction.robustness_report(args.robustness, args.results))
     if args.reanalyze:
         settings = analysis_settings(load_config(args.reanalyze))
         print("## Sensitivity to the cell width and the window length (steady runs)\n")
