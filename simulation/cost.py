@@ -291,7 +291,7 @@ def estimate_text(
             f", at least {cap['wall_estimate_s'] / 60:.1f} min on {cores} cores" if cores else ""
         )
         text += (
-            f"; with the first chunk of strain each (the expected cost); if all {n} runs with "
+            f"; that is with one chunk of strain each (the least it costs); if all {n} runs with "
             f"a power target run to their max_strain: {cap['core_seconds'] / 60:.1f} "
             f"core-minutes{cap_wall}"
         )
