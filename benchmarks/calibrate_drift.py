@@ -140,7 +140,7 @@ def resampled_table(
                 d = cal.power_factor * float(np.median(se))
                 power = flagged(y + d * np.arange(n), cal.critical_t).mean()
                 rows.append(
-                    f"| {run.parent.name}/{run.name} | {x.size} | {strain_per_window:.2f} | {q} "
+                    f"| {'/'.join(run.parts[-5:])} | {x.size} | {strain_per_window:.2f} | {q} "
                     f"| {corr:.2f} | {n} "
                     f"| {100 * fpr:.2f} % | {100 * power:.0f} % |"
                 )
