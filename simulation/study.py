@@ -53,6 +53,7 @@ TABLES = (
     "distribution_shapes",
     "response_runs",
     "effective_temperatures",
+    "einstein_linear",
 )
 
 

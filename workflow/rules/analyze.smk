@@ -148,6 +148,7 @@ rule aggregate_response:
     output:
         runs=f"{RESULTS}/tables/response_runs.csv",
         table=f"{RESULTS}/tables/effective_temperatures.csv",
+        linear=f"{RESULTS}/tables/einstein_linear.csv",
     params:
         inputs=analysis_inputs("aggregate_response"),
     log:
