@@ -56,23 +56,25 @@ values = st.one_of(
 
 
 def _overlay(base: dict, path: str, value) -> dict:
+    """``base`` with ``path`` set to ``value``; a path through a list goes through its first
+    item (a mapping is put there, or in place of a value that is not a container)."""
     cfg = copy.deepcopy(base)
     node = cfg
     *parents, last = path.split(".")
     for key in parents:
         if isinstance(node, list):
-            if not node:
-                node.append({})
-            node = node[0] if isinstance(node[0], dict) else {}
-        else:
-            nxt = node.get(key)
-            if not isinstance(nxt, (dict, list)):
-                nxt = node[key] = [] if key == "sweeps" else {}
-            node = nxt
+            if not node or not isinstance(node[0], dict):
+                node[:1] = [{}]
+            node = node[0]
+            continue
+        if not isinstance(node.get(key), (dict, list)):
+            node[key] = [] if key == "sweeps" else {}
+        node = node[key]
     if isinstance(node, list):
-        node.append({last: value}) if not node else node[0].__setitem__(last, value)
-    else:
-        node[last] = value
+        if not node or not isinstance(node[0], dict):
+            node[:1] = [{}]
+        node = node[0]
+    node[last] = value
     return cfg
 
 
