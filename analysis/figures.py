@@ -262,11 +262,13 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
         if not fit.empty and np.isfinite(fit.iloc[0]["a"]):
             f = fit.iloc[0]
             t_g = np.geomspace(grp["T_g"].min(), grp["T_g"].max(), 50)
+            # the fit is U = C T_g^a; drawn, like the data, as T_g against U (slope 1/a)
             ax.plot(
                 _power_law(f, t_g),
                 t_g,
                 "-",
-                label=f"$U \\propto T_g^{{a}}$, a = {f['a']:.2f} ± {f['a_err']:.2f}",
+                color=ax.containers[0].lines[0].get_color() if ax.containers else None,
+                label=f"fit $U = C\\,T_g^{{a}}$, a = {f['a']:.2f} ± {f['a_err']:.2f}",
             )
         ax.set_xscale("log")
         ax.set_yscale("log")
@@ -283,11 +285,19 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
         grp = grp[grp["v_wall"] <= f["v_slow_max"]]
         ins = axes[-1].inset_axes([0.58, 0.1, 0.38, 0.33])
         ln_v = np.log(grp["v_wall"].to_numpy())
-        ins.plot(ln_v, grp["U"], "o", ms=3, label="U")
-        ins.plot(ln_v, grp["T_g"], "s", ms=3, label=r"$T_g$")
-        ins.plot(ln_v, f["A"] + f["B"] * ln_v, "-", lw=1)
-        ins.plot(ln_v, f["C_prime"] + f["D"] * ln_v, "--", lw=1)
+        for q, marker, (a, b), name in (
+            ("U", "o", (f["A"], f["B"]), "U"),
+            ("T_g", "s", (f["C_prime"], f["D"]), r"$T_g$"),
+        ):
+            bars = ins.errorbar(
+                ln_v, grp[q], yerr=_col(grp, f"{q}_err"), fmt=marker, ms=3, capsize=1.5,
+                label=name,
+            )  # fmt: skip
+            # each ln v fit in the colour of the data it fits
+            ins.plot(ln_v, a + b * ln_v, "-", lw=1, color=bars.lines[0].get_color())
         ins.set_xlabel(r"$\ln v$", fontsize=7)
+        ins.set_ylabel(r"$U$, $T_g$", fontsize=7)
+        ins.set_title("slow speeds: lines are the ln v fits", fontsize=6)
         ins.tick_params(labelsize=6)
         ins.legend(fontsize=6)
     return fig
@@ -314,6 +324,8 @@ def fig4_temperatures(sweep: pd.DataFrame):
             ("T_k", "s", r"$T_k$"),
             ("T_m", "^", r"$T_m$"),
         ):
+            if col not in grp or not np.isfinite(grp[col].to_numpy(dtype=float)).any():
+                continue  # nothing to draw (no fit, no T_m): no legend entry either
             _errorbar_by_steadiness(
                 ax,
                 grp["v_wall"].to_numpy(),
@@ -331,10 +343,12 @@ def fig4_temperatures(sweep: pd.DataFrame):
         ax.set_xlabel(r"wall speed $v$ [$d_m/\tau$]")
         ax.set_ylabel("temperature [" + ENERGY_UNIT + "]")
         ax.set_title(key)
-        ax.legend(fontsize=7, loc="upper left")
+        ax.legend(fontsize=7, loc="upper left", framealpha=0.6)
         ins = ax.inset_axes([0.62, 0.1, 0.35, 0.3])
         ins.loglog(grp["v_wall"], grp["E_kin"], "o-", ms=3, label=r"$E_{kin}$")
         ins.loglog(grp["v_wall"], grp["E_e_mean"], "s-", ms=3, label=r"$\langle E_e\rangle$")
+        ins.set_xlabel(r"$v$ [$d_m/\tau$]", fontsize=6)
+        ins.set_ylabel("energy", fontsize=6)
         ins.tick_params(labelsize=6)
         ins.legend(fontsize=6)
     return fig

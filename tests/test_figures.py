@@ -79,3 +79,62 @@ def test_the_inertial_number_scaling_tells_the_studies_systems_apart(tmp_path):
     assert "ν=0.86, this study" in fig.axes[0].get_legend_handles_labels()[1]
     with pytest.raises(FileNotFoundError, match="no tables"):
         across.inertial_number_scaling([tmp_path / "missing"])
+
+
+def _sweep(with_t_m=True):
+    v = [0.01, 0.03, 0.1, 0.3, 1.0]
+    sweep = pd.DataFrame(
+        {
+            "nu": 0.86,
+            "v_wall": v,
+            "U": [3.0, 3.1, 3.6, 5.0, 9.0],
+            "T_g": [2.0, 2.05, 2.3, 3.0, 5.0],
+            "T_k": [1e-5, 3e-5, 1e-4, 1e-3, 1e-2],
+            "T_m": [2.5, 2.6, 2.9, 3.5, 6.0] if with_t_m else [float("nan")] * 5,
+            "E_kin": [1e-5, 3e-5, 1e-4, 1e-3, 1e-2],
+            "E_e_mean": [3.0, 3.1, 3.6, 5.0, 9.0],
+            "steady": [True, True, False, True, True],
+        }
+    )
+    for q in ("U", "T_g", "T_k", "T_m", "E_kin", "E_e_mean"):
+        sweep[f"{q}_err"] = 0.05 * sweep[q]
+    fits = pd.DataFrame(
+        [
+            {
+                "nu": 0.86,
+                "a": 1.5,
+                "a_err": 0.1,
+                "C": 1.2,
+                "A": 5.0,
+                "B": 0.5,
+                "C_prime": 3.0,
+                "D": 0.25,
+                "v_slow_max": 0.1,
+            }
+        ]  # fmt: skip
+    )
+    return sweep, fits
+
+
+@pytest.mark.parametrize("with_t_m", [True, False])
+def test_sweep_figures_have_labelled_axes_and_drawn_legend_entries(with_t_m):
+    from figure_checks import figure_defects
+
+    sweep, fits = _sweep(with_t_m)
+    assert figure_defects(figures.fig3_tg_vs_u(sweep, fits)) == []
+    assert figure_defects(figures.fig4_temperatures(sweep)) == []
+
+
+def test_the_checker_finds_an_unlabelled_axis_and_an_empty_legend_entry():
+    from figure_checks import figure_defects
+
+    fig = Figure()
+    ax = fig.add_subplot()
+    ax.plot([1, 2], [1, 2], label="data")
+    ax.plot([1, 2], [float("nan")] * 2, label="nothing")
+    ax.legend()
+    ax.set_xlabel("x")
+    assert figure_defects(fig) == [
+        "axes 0: no y label",
+        "axes 0: legend entry 'nothing' draws nothing",
+    ]
