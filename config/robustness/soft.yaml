@@ -4,5 +4,6 @@
 # rigid (quasi-static) limit the results in units of P d_m^2 and against I do not depend on
 # k_n.  The stiffness number k_n/(P d_m) of each run is in the robustness table.
 study: robust_soft
+seeds: [1, 2, 3]
 contact:
   k_n: 2.0e+4
