@@ -172,23 +172,29 @@ def ramp_run(tiny_config, tmp_path_factory) -> Path:
 TINY_STUDY_OUTPUT = "snakemake_output.txt"
 
 
-def run_snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
-    """Run this project's Snakefile in ``workdir`` (results go there).
-
-    The venv's tools are put on PATH.
-    """
+def snakemake_command(workdir: Path, *args: str) -> tuple[list[str], dict]:
+    """The command line and environment of this project's Snakefile run in ``workdir``
+    (results go there), with the venv's tools on PATH: the one place the tests build it."""
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
+    cmd = [
+        sys.executable,
+        "-m",
+        "snakemake",
+        "--snakefile",
+        str(REPO_ROOT / "Snakefile"),
+        "--directory",
+        str(workdir),
+        *args,
+    ]
+    return cmd, env
+
+
+def run_snakemake(workdir: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+    """Run this project's Snakefile in ``workdir`` (results go there), the command of
+    :func:`snakemake_command`."""
+    cmd, env = snakemake_command(workdir, *args)
     proc = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "snakemake",
-            "--snakefile",
-            str(REPO_ROOT / "Snakefile"),
-            "--directory",
-            str(workdir),
-            *args,
-        ],
+        cmd,
         cwd=REPO_ROOT,
         capture_output=True,
         text=True,

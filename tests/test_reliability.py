@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from conftest import REPO_ROOT, TINY_CONFIG, run_snakemake
+from conftest import REPO_ROOT, TINY_CONFIG, run_snakemake, snakemake_command
 
 from analysis import budget, contacts, energies, mechanics, readers, rundir, runpass, tables
 from simulation import checkpoints, config, params, runs
@@ -310,21 +310,9 @@ def test_snakemake_killed_during_shear_resumes_after_unlock(tmp_path):
     work.mkdir()
     cfgfile = _study_config(tmp_path / "cfg.yaml")
     run_dir = work / RUN
-    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
-    cmd = [
-        sys.executable,
-        "-m",
-        "snakemake",
-        "--snakefile",
-        str(REPO_ROOT / "Snakefile"),
-        "--directory",
-        str(work),
-        "--configfile",
-        str(cfgfile),
-        "--cores",
-        "1",
-        f"{RUN}/meta.json",
-    ]
+    cmd, env = snakemake_command(
+        work, "--configfile", str(cfgfile), "--cores", "1", f"{RUN}/meta.json"
+    )
     log = open(tmp_path / "killed.out", "w")
     proc = subprocess.Popen(
         cmd, cwd=REPO_ROOT, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True

@@ -16,18 +16,16 @@ from __future__ import annotations
 
 import importlib.util
 import json
-import os
 import re
 import shutil
 import subprocess
-import sys
 import time
 from pathlib import Path
 
 import pandas as pd
 import pytest
 import yaml
-from conftest import REPO_ROOT, TINY_CONFIG
+from conftest import REPO_ROOT, TINY_CONFIG, snakemake_command
 
 from analysis import tables
 from simulation import study
@@ -105,18 +103,7 @@ def run_on_slurm(workdir: Path, *args: str, check: bool = True) -> subprocess.Co
 
     The venv's tools are put on PATH.
     """
-    env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
-    cmd = [
-        sys.executable,
-        "-m",
-        "snakemake",
-        "--snakefile",
-        str(REPO_ROOT / "Snakefile"),
-        "--directory",
-        str(workdir),
-        *_slurm_args(),
-        *args,
-    ]
+    cmd, env = snakemake_command(workdir, *_slurm_args(), *args)
     t0 = time.monotonic()
     try:
         proc = subprocess.run(
