@@ -56,17 +56,21 @@ OBSERVABLES = {
 }
 
 
+def _points(study: StudyTables):
+    """The sweep runs grouped by nominal nu and speed (none for a study without sweeps)."""
+    runs = study.sweep_runs
+    if runs.empty:
+        return iter(())
+    return iter(runs.assign(nu=nominal_nu(runs)).groupby(["nu", "v_wall"]))
+
+
 def point_means(study: StudyTables, steady_only: bool = True) -> pd.DataFrame:
     """Per nu and speed: each observable's seed mean, its error and the number of seeds.
 
     The steady runs of a point only, where it has any (as the sweep fits take them).
     """
-    runs = study.sweep_runs
-    if runs.empty:
-        return pd.DataFrame()
-    runs = runs.assign(nu=nominal_nu(runs))
     rows = []
-    for (nu, v), grp in runs.groupby(["nu", "v_wall"]):
+    for (nu, v), grp in _points(study):
         if steady_only and "steady" in grp and grp["steady"].astype(bool).any():
             grp = grp[grp["steady"].astype(bool)]
         row = {"nu": nu, "v_wall": v, "seeds": len(grp)}
@@ -139,12 +143,8 @@ def compare(variant: StudyTables, baseline: StudyTables) -> pd.DataFrame:
 def seed_over_block(study: StudyTables, quantities=("U", "T_g", "T_k", "E_e", "P")) -> pd.DataFrame:
     """Per nu, speed and quantity of the sweep runs: the seed-to-seed standard deviation over
     the mean block error of one run (the realisation scatter a single seed's error misses)."""
-    runs = study.sweep_runs
-    if runs.empty:
-        return pd.DataFrame()
-    runs = runs.assign(nu=nominal_nu(runs))
     rows = []
-    for (nu, v), grp in runs.groupby(["nu", "v_wall"]):
+    for (nu, v), grp in _points(study):
         if len(grp) < 2:
             continue
         for q in quantities:

@@ -56,6 +56,18 @@ def flagged(y: np.ndarray, critical: float) -> np.ndarray:
     return np.abs(slope) >= critical * se
 
 
+def rates(y: np.ndarray, cal: drift_null.DriftCalibration) -> tuple[float, float]:
+    """False-positive rate of the series ``y`` (no drift) and the power against the reported
+    detectable drift: ``power_factor`` times the median error of these series (each series'
+    own error would make it circular)."""
+    _, se = drift_null.ols_slope_and_error(y)
+    d = cal.power_factor * float(np.median(se))
+    n = y.shape[1]
+    return float(flagged(y, cal.critical_t).mean()), float(
+        flagged(y + d * np.arange(n), cal.critical_t).mean()
+    )
+
+
 def old_flagged(y: np.ndarray, sigma: float = 3.0) -> np.ndarray:
     """The earlier test: OLS error inflated by g of the residuals, ``|t| >= sigma``."""
     n = y.shape[1]
@@ -78,13 +90,8 @@ def synthetic_table(max_correlation: float, alpha: float, seed: int = 1) -> list
         for phi in CORRELATIONS:
             for noise in drift_null.NOISES:
                 y = drift_null.ar1_noise(n, phi, N_SERIES, noise, rng)
-                fpr = flagged(y, cal.critical_t).mean()
+                fpr, power = rates(y, cal)
                 old = old_flagged(y[:N_SERIES_OLD]).mean()
-                # the drift of the reported size: power_factor x each series' own error
-                # would be circular; the median error of the null model at this phi is not
-                _, se = drift_null.ols_slope_and_error(y)
-                d = cal.power_factor * float(np.median(se))
-                power = flagged(y + d * np.arange(n), cal.critical_t).mean()
                 rows.append(
                     f"| {n} | {phi:g} | {noise} | {100 * fpr:.2f} % | {100 * old:.1f} % "
                     f"| {100 * power:.0f} % |"
@@ -134,11 +141,7 @@ def resampled_table(
             corr = stationarity.lag1_correlation(x - x.mean())
             for n in N_WINDOWS:
                 cal = drift_null.calibration(n, max_correlation, alpha)
-                y = block_resample(x, n, block, N_SERIES // 4, rng)
-                fpr = flagged(y, cal.critical_t).mean()
-                _, se = drift_null.ols_slope_and_error(y)
-                d = cal.power_factor * float(np.median(se))
-                power = flagged(y + d * np.arange(n), cal.critical_t).mean()
+                fpr, power = rates(block_resample(x, n, block, N_SERIES // 4, rng), cal)
                 rows.append(
                     f"| {'/'.join(run.parts[-5:])} | {x.size} | {strain_per_window:.2f} | {q} "
                     f"| {corr:.2f} | {n} "
