@@ -137,7 +137,10 @@ def robustness_report(variants, baseline: Path) -> str:
     parts = [f"## Robustness: variants against {baseline}\n"]
     for path in variants:
         variant = StudyTables(path)
-        parts += [f"### {variant.name}\n", markdown_table(robustness.compare(variant, base))]
+        parts += [f"### {variant.name}: at equal speed\n"]
+        parts += [markdown_table(robustness.compare(variant, base))]
+        parts += [f"### {variant.name}: at equal inertial number\n"]
+        parts += [markdown_table(robustness.compare_at_equal_I(variant, base))]
         parts += [
             f"ln v at the slow end ({variant.name}):\n",
             markdown_table(lnv_law_test(variant)),

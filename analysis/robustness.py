@@ -140,6 +140,56 @@ def compare(variant: StudyTables, baseline: StudyTables) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+#: Observables compared at equal inertial number (:func:`compare_at_equal_I`): those of the
+#: quasi-static rheology, functions of I alone in the rigid limit.
+AT_EQUAL_I = ("U/(P d^2)", "T_g/(P d^2)", "mu_eff", "T_k/T_g", "E_e/T_k")
+
+
+def compare_at_equal_I(variant: StudyTables, baseline: StudyTables) -> pd.DataFrame:
+    """Per observable of :data:`AT_EQUAL_I` and variant point: the baseline interpolated to the
+    variant's inertial number (linear in log I of the log observable between the baseline's
+    neighbouring speeds at the same nu; its error interpolated alike), the ratio, z and the
+    verdict.  A stiffness variant changes P, and so I at one speed: at equal speed it is
+    compared at another state, at equal I at the same one.  Points outside the baseline's
+    range of I are left out."""
+    a, b = point_means(variant), point_means(baseline)
+    if a.empty or b.empty:
+        return pd.DataFrame()
+    rows = []
+    for _, r in a.iterrows():
+        base = b[np.isclose(b["nu"], r["nu"])].sort_values("I")
+        if len(base) < 2 or not base["I"].min() <= r["I"] <= base["I"].max():
+            continue
+        log_i = np.log(base["I"].to_numpy())
+        for name in AT_EQUAL_I:
+            y, e = base[name].to_numpy(), base[f"{name}_err"].to_numpy()
+            if not (np.all(y > 0) and r[name] > 0):
+                continue
+            ref = float(np.exp(np.interp(math.log(r["I"]), log_i, np.log(y))))
+            ref_err = ref * float(np.interp(math.log(r["I"]), log_i, e / y))
+            ratio = r[name] / ref
+            ratio_err = ratio * math.hypot(r[f"{name}_err"] / r[name], ref_err / ref)
+            rows.append(
+                {
+                    "study": variant.name,
+                    "observable": name,
+                    "nu": round(float(r["nu"]), NU_DECIMALS),
+                    "v_wall": r["v_wall"],
+                    "I": r["I"],
+                    "seeds": int(r["seeds"]),
+                    "value": r[name],
+                    "value_err": r[f"{name}_err"],
+                    "baseline_at_I": ref,
+                    "baseline_at_I_err": ref_err,
+                    "ratio": ratio,
+                    "ratio_err": ratio_err,
+                    "z": (r[name] - ref) / math.hypot(r[f"{name}_err"], ref_err),
+                    "verdict": detail_verdict(ratio, ratio_err),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
 def seed_over_block(study: StudyTables, quantities=("U", "T_g", "T_k", "E_e", "P")) -> pd.DataFrame:
     """Per nu, speed and quantity of the sweep runs: the seed-to-seed standard deviation over
     the mean block error of one run (the realisation scatter a single seed's error misses)."""

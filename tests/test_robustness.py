@@ -64,3 +64,19 @@ def test_seed_over_block(tmp_path):
     # sd of 4.5, 5, 5.5 is 0.5; mean block error 0.05
     assert u["seed_sd_over_block"] == pytest.approx(10.0)
     assert np.isfinite(r["seed_sd_over_block"]).all()
+
+
+def test_at_equal_inertial_number_the_baseline_is_interpolated(tmp_path):
+    """A variant at the baseline's inertial numbers (the ends of its range): U/(P d^2) of the
+    baseline there, 5e-3, and the ratio 1.2 of a 1.2x U; outside the range, no row."""
+    variant = study(tmp_path, "v", factor=1.2)
+    runs = tables.read_table(variant.path("sweep_runs"))
+    tables.write_table(runs, variant.path("sweep_runs"))
+    cmp = robustness.compare_at_equal_I(StudyTables(variant.results), study(tmp_path, "b"))
+    u = cmp[cmp["observable"] == "U/(P d^2)"]
+    assert len(u) == 2 and u["ratio"].to_numpy() == pytest.approx([1.2, 1.2])
+    assert u["baseline_at_I"].to_numpy() == pytest.approx([5e-3, 5e-3])
+    # a variant outside the baseline's range of I is left out
+    runs["I"] = runs["I"] * 100.0
+    tables.write_table(runs, variant.path("sweep_runs"))
+    assert robustness.compare_at_equal_I(StudyTables(variant.results), study(tmp_path, "b2")).empty
