@@ -277,10 +277,11 @@ def _larger(a, b):
 
 
 #: A run's realisation scatter over its block error: the error of a number from one seed is
-#: its block error times this.  Measured on the 200-disk robustness baseline (ladders at
-#: nu = 0.86 and 0.80, three seeds): the median over speeds and quantities of the
-#: seed-to-seed standard deviation over the mean block error of one run (docs/analysis.md,
-#: *Errors across seeds*).
+#: its block error times this, a stated floor.  Measured (``robustness.seed_over_block``,
+#: three seeds, 200 disks at nu = 0.86, v = 0.03-1): the seed-to-seed standard deviation is
+#: 0.5-1.2 block errors with the viscous law and 1.5-8.7 with a tangential spring (medians
+#: 0.83 and 1.8); at the slow end of the 2000-disk plateau mu_eff scatters by 3.7 (docs/
+#: reproduction.md, *Robustness*).
 SINGLE_SEED_INFLATION = 2.0
 
 
