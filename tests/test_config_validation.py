@@ -165,6 +165,9 @@ def test_response_with_nothing_to_continue_and_too_short_responses(raw_tiny):
     bad = _set(_set(le, "response", response), "steady.nu", [])
     with pytest.raises(ConfigError, match=r"^response.enabled: no steady run to continue"):
         config.validate(bad)
+    same = _set(le, "response", {**response, "force": [0.05, 0.0500000001]})
+    with pytest.raises(ConfigError, match=r"^response.force: values must differ in the run paths"):
+        config.validate(same)
     short = _set(_set(le, "response", {**response, "max_time": 0.5}), "ramp.enabled", False)
     with pytest.raises(ConfigError, match=r"^response.max_time: the response run .* covers strain"):
         config.validate(short)
