@@ -267,7 +267,9 @@ def test_lammps_used_the_passed_contact_law(tiny_config, sheared_run):
     """The log echoes the pair_style and timestep with the passed values (17 digits)."""
     meta = rundir.read_meta(sheared_run)
     log = (sheared_run / meta["files"]["log"]).read_text()
-    assert (
-        f"pair_style     gran/hooke {meta['k_n']!r} NULL {meta['gamma_n']!r} NULL {meta['mu']!r} 1"
-    ) in log
+    # the law is chosen by an if (viscous or spring): LAMMPS echoes the command it ran
+    executed = (
+        f"pair_style gran/hooke {meta['k_n']!r} NULL {meta['gamma_n']!r} NULL {meta['mu']!r} 1"
+    )
+    assert executed in log.splitlines()
     assert f"timestep       {meta['dt']!r}" in log
