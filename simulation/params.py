@@ -172,6 +172,9 @@ def _check_restitution(e_n: float) -> None:
 
 #: Tangential forces of the linear law (``contact.tangential``).
 TANGENTIAL_LAWS = ("viscous", "spring")
+#: Variables of ``contact_law_hooke.lmp`` passed only for the spring law (the viscous law
+#: runs with their defaults, ``viscous`` and an unused k_t).
+SPRING_VARIABLES = ("tangential", "k_t")
 #: ``k_t / k_n`` of the tangential spring: 2/7, the common choice since Silbert et al. (PRE 64,
 #: 051302, 2001).  For disks (I = m r^2/2) a sliding contact's effective mass is a third of
 #: the normal one, so the tangential frequency sqrt(3 k_t / m_eff) is 0.93 of the normal one: the
@@ -219,8 +222,8 @@ class ContactModel:
 
     @property
     def k_t(self) -> float:
-        """Tangential spring [m_d/tau^2], ``TANGENTIAL_SPRING_RATIO k_n`` (the ``spring`` law's;
-        the viscous law passes it to LAMMPS unused)."""
+        """Tangential spring [m_d/tau^2], ``TANGENTIAL_SPRING_RATIO k_n`` (used by the
+        ``spring`` law only)."""
         return TANGENTIAL_SPRING_RATIO * self.k_n
 
     @property
@@ -230,15 +233,18 @@ class ContactModel:
 
     def lammps_variables(self) -> dict:
         """The ``-var`` values of the contact law (``contact_law_hooke.lmp``)."""
-        return {
+        variables = {
             "contact_law": self.law,
             "k_n": self.k_n,
             "gamma_n": self.gamma_n,
             "mu": self.mu,
             "dt": self.dt,
-            "tangential": self.tangential,
-            "k_t": self.k_t,
         }
+        # the viscous law leaves SPRING_VARIABLES at the template's defaults: its variables,
+        # and so every packing's and run's digest, stay what they were before the spring law
+        if self.tangential == "spring":
+            variables |= {"tangential": self.tangential, "k_t": self.k_t}
+        return variables
 
     def meta(self) -> dict:
         """What a run's ``meta.json`` records of the law (the analysis reads it back)."""

@@ -247,7 +247,12 @@ def test_prepare_passes_exactly_the_template_variables(tiny_config):
     declared = template_variables(
         config.template_dir(tiny_config) / "in.prepare.lmp", {"contact_law": "hooke"}
     )
-    assert set(variables) == set(declared)
+    # the viscous law leaves the spring's variables at their defaults (digests unchanged)
+    assert set(variables) == set(declared) - set(params.SPRING_VARIABLES)
+    spring = config.validate(
+        {**tiny_config, "contact": {**tiny_config["contact"], "tangential": "spring"}}
+    )
+    assert set(runs.prepare_variables(spring, 0.82, 1)[0]) == set(declared)
 
 
 @pytest.mark.parametrize(
@@ -260,7 +265,7 @@ def test_shear_and_ramp_pass_exactly_the_template_variables(
     declared = template_variables(
         config.template_dir(tiny_config) / template, {"contact_law": meta["contact_law"]}
     )
-    assert set(meta["lammps_variables"]) == set(declared)
+    assert set(meta["lammps_variables"]) == set(declared) - set(params.SPRING_VARIABLES)
 
 
 def test_lammps_used_the_passed_contact_law(tiny_config, sheared_run):

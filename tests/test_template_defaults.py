@@ -127,10 +127,15 @@ def test_lammps_sees_the_parsed_defaults(tmp_path, name):
 def test_prepare_defaults_are_the_workflows_values():
     variables, _, _ = runs.prepare_variables(config.validate({"study": "x"}), 0.80, 12345)
     defaults = index_defaults(TEMPLATE_DIR / "in.prepare.lmp")
-    # the workflow passes every template input, and nothing else
-    assert set(defaults) == set(variables)
+    # the workflow passes every template input but the spring law's (viscous: their
+    # defaults), and nothing else
+    assert set(defaults) - set(params.SPRING_VARIABLES) == set(variables)
+    # ... whose defaults are the viscous law and the spring the spring law would pass
+    assert defaults["tangential"] == "viscous"
+    k_t = params.TANGENTIAL_SPRING_RATIO * variables["k_n"]
+    assert _number(defaults["k_t"]) == pytest.approx(k_t, rel=1e-12, abs=0.0)
     compared = 0
-    for var in sorted(set(defaults) - FILE_VARIABLES):
+    for var in sorted(set(variables) - FILE_VARIABLES):
         expected, text = variables[var], defaults[var]
         if isinstance(expected, (int, float)) and not isinstance(expected, bool):
             value = _number(text)
@@ -153,8 +158,8 @@ def test_le_prepare_defaults_are_the_workflows_values():
     cfg = config.validate({"study": "x", "geometry": "lees_edwards", "ramp": {"enabled": False}})
     variables, _, _ = runs.prepare_variables(cfg, 0.80, 12345)
     defaults = index_defaults(TEMPLATE_DIR / "in.le_prepare.lmp")
-    assert set(defaults) == set(variables)
-    for var in sorted(set(defaults) - FILE_VARIABLES):
+    assert set(defaults) - set(params.SPRING_VARIABLES) == set(variables)
+    for var in sorted(set(variables) - FILE_VARIABLES):
         expected, text = variables[var], defaults[var]
         if isinstance(expected, (int, float)):
             assert _number(text) == pytest.approx(float(expected), rel=1e-12, abs=0.0), var
