@@ -85,7 +85,9 @@ def response_runs(run_dirs) -> pd.DataFrame:
     return pd.concat(rows, ignore_index=True) if rows else pd.DataFrame()
 
 
-def _seed_mean(grp: pd.DataFrame, q: str) -> tuple[float, float]:
+def seed_mean(grp: pd.DataFrame, q: str) -> tuple[float, float]:
+    """Seed mean of column ``q`` of the runs ``grp`` and its error
+    (:func:`analysis.einstein.combine_seeds`, with the runs' ``q_err`` where the table has it)."""
     errors = grp[f"{q}_err"] if f"{q}_err" in grp else None
     return einstein.combine_seeds(grp[q], errors)
 
@@ -112,24 +114,24 @@ def effective_temperatures(runs: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFr
         field_free = at.pop(0.0, None)  # a continuation without field: the unperturbed D
         forces = [f for f in everything if f > 0]
         # the reference: the smallest amplitude whose mobility is resolved (else the smallest)
-        resolved = [f for f in forces if np.isfinite(_seed_mean(at[f], "T_E")[0])]
+        resolved = [f for f in forces if np.isfinite(seed_mean(at[f], "T_E")[0])]
         reference = resolved[0] if resolved else forces[0]
         ref = at[reference]
         row = {"nu": nu, "v_wall": v, "species": species, "n_seeds": int(ref["seed"].nunique())}
         row["force_per_pressure"] = reference
         for q in SEED_MEANS:
-            row[q], row[f"{q}_err"] = _seed_mean(ref, q)
+            row[q], row[f"{q}_err"] = seed_mean(ref, q)
         row["status"] = "unchecked" if resolved else "unresolved"
         row["D_0"] = row["D_0_err"] = np.nan
         D_grows = False
         for f in forces:
             if f == reference:
                 continue
-            mu_f, mu_f_err = _seed_mean(at[f], "mu")
+            mu_f, mu_f_err = seed_mean(at[f], "mu")
             checked = abs(mu_f) >= einstein.RESOLVE_SIGMA * mu_f_err  # a resolved comparison
             agree = {}
             for q in ("mu", "D"):
-                value, err = _seed_mean(at[f], q)
+                value, err = seed_mean(at[f], q)
                 agree[q], z = einstein.linear_response(row[q], row[f"{q}_err"], value, err)
                 row[f"{q}_at_{f:g}"], row[f"{q}_at_{f:g}_err"] = value, err
                 row[f"z_{q}_at_{f:g}"] = z
@@ -141,14 +143,14 @@ def effective_temperatures(runs: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFr
                 if not agree["D"] and np.isnan(row["D_0"]):
                     D_grows = True
                     pair = sorted(
-                        [(reference, row["D"], row["D_err"]), (f, *_seed_mean(at[f], "D"))]
+                        [(reference, row["D"], row["D_err"]), (f, *seed_mean(at[f], "D"))]
                     )
                     row["D_0"], row["D_0_err"] = zero_field(*pair[0], *pair[1])
         if row["status"] == "ok" and D_grows:
             row["status"] = "D extrapolated"
         if field_free is not None:
             # the field-free D is the unperturbed one the Einstein relation pairs with mu
-            row["D_0"], row["D_0_err"] = _seed_mean(field_free, "D")
+            row["D_0"], row["D_0_err"] = seed_mean(field_free, "D")
             agree, z = einstein.linear_response(row["D"], row["D_err"], row["D_0"], row["D_0_err"])
             row["z_D_at_0"] = z
             if row["status"] in ("ok", "D extrapolated"):

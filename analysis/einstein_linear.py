@@ -30,15 +30,12 @@ import pandas as pd
 from scipy import stats
 
 from . import einstein, verdicts
+from .effective import seed_mean
 
 #: Largest amplitude (in units of P d_m) counted as a weak field.
 F_MAX = 0.02
 #: Fewest weak amplitudes for the linear-response criterion.
 MIN_AMPLITUDES = 3
-
-
-def _seed_mean(grp: pd.DataFrame, q: str) -> tuple[float, float]:
-    return einstein.combine_seeds(grp[q], grp[f"{q}_err"])
 
 
 def linear_regime(runs: pd.DataFrame, f_max: float = F_MAX) -> pd.DataFrame:
@@ -81,16 +78,16 @@ def linear_regime(runs: pd.DataFrame, f_max: float = F_MAX) -> pd.DataFrame:
         if free.empty:
             row["status"] = "no field-free run"
         else:
-            row["D_0"], row["D_0_err"] = _seed_mean(free, "D")
+            row["D_0"], row["D_0_err"] = seed_mean(free, "D")
             for q in ("P", "T_k", "T_g"):
                 mean, err = einstein.combine_seeds(free[q])
                 row[q], row[f"{q}_err"] = mean, err
         if amplitudes:
             mus = np.array(
-                [_seed_mean(weak[weak["force_per_pressure"] == f], "mu") for f in amplitudes]
+                [seed_mean(weak[weak["force_per_pressure"] == f], "mu") for f in amplitudes]
             )
             Ds = np.array(
-                [_seed_mean(weak[weak["force_per_pressure"] == f], "D") for f in amplitudes]
+                [seed_mean(weak[weak["force_per_pressure"] == f], "D") for f in amplitudes]
             )
             w = 1.0 / mus[:, 1] ** 2
             row["mu"] = float(np.sum(w * mus[:, 0]) / np.sum(w))

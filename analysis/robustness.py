@@ -5,9 +5,8 @@ the results".  A variant study (another tangential law, stiffness, friction coef
 distribution or time step) is compared with the baseline at the volume fractions and speeds
 both ran, per observable:
 
-* the seed means of each study's sweep runs at that point (:func:`point_means`: errors the
-  seed-to-seed standard error with the block errors as a floor; one seed: its block error
-  times :data:`analysis.thermo.SINGLE_SEED_INFLATION`);
+* the seed means of each study's sweep runs at that point (:func:`point_means`, the errors
+  of :func:`analysis.thermo.seed_mean`, as in the sweep table);
 * the ratio variant / baseline and its error, and ``z``, the difference in combined standard
   errors;
 * a verdict on "only details" by the report's rule (:mod:`analysis.verdicts`) as an
@@ -28,9 +27,8 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from . import summary, verdicts
+from . import thermo, verdicts
 from .studytables import NU_DECIMALS, StudyTables, nominal_nu
-from .thermo import SINGLE_SEED_INFLATION
 
 #: A change within this factor either way is a detail (the claim).
 DETAIL = 1.25
@@ -75,14 +73,7 @@ def point_means(study: StudyTables, steady_only: bool = True) -> pd.DataFrame:
             grp = grp[grp["steady"].astype(bool)]
         row = {"nu": nu, "v_wall": v, "seeds": len(grp)}
         for name, of in OBSERVABLES.items():
-            values, errors = of(grp)
-            mean, seed_err = summary.block_average(values)
-            block = float(np.sqrt(np.nansum(np.square(errors)))) / len(grp)
-            if len(grp) == 1:
-                err = SINGLE_SEED_INFLATION * block
-            else:
-                err = float(np.fmax(seed_err, block))
-            row[name], row[f"{name}_err"] = mean, err
+            row[name], row[f"{name}_err"], _, _ = thermo.seed_mean(*of(grp))
         rows.append(row)
     return pd.DataFrame(rows)
 

@@ -285,6 +285,23 @@ def _larger(a, b):
 SINGLE_SEED_INFLATION = 2.0
 
 
+def seed_mean(values: pd.Series, errors: pd.Series) -> tuple[float, float, float, float]:
+    """Mean of one quantity over the runs (seeds) of a point, and its error.
+
+    Returns ``(mean, error, block_error, seed_error)``: the combined statistical error
+    ``sqrt(sum err^2) / n`` (NaN errors count as 0), the seed-to-seed standard error of the
+    mean ``std / sqrt(n)`` (NaN for one run), and the error: the larger of the two, or for a
+    single run its block error times :data:`SINGLE_SEED_INFLATION`.
+    """
+    block = math.sqrt((errors.fillna(0.0) ** 2).sum()) / len(values)
+    seed = _seed_sem(values)
+    if len(values) == 1:
+        error = float(SINGLE_SEED_INFLATION * block)
+    else:
+        error = float(_larger(block, seed))
+    return values.mean(), error, block, seed
+
+
 def _combine_runs(rows: pd.DataFrame) -> pd.DataFrame:
     """One row per speed: means over the runs (seeds) at that speed.
 
@@ -308,13 +325,7 @@ def _combine_runs(rows: pd.DataFrame) -> pd.DataFrame:
             "steady": bool(steady.all()),
         }
         for q in quantities:
-            stat = math.sqrt((g[q + "_err"].fillna(0.0) ** 2).sum()) / len(g)
-            seed = _seed_sem(g[q])
-            out[q] = g[q].mean()
-            if len(g) == 1:
-                out[q + "_err"] = float(SINGLE_SEED_INFLATION * stat)
-            else:
-                out[q + "_err"] = float(_larger(stat, seed))
+            out[q], out[q + "_err"], stat, seed = seed_mean(g[q], g[q + "_err"])
             out[q + "_block_err"] = stat
             out[q + "_seed_err"] = seed
             out[q + "_seed_over_block"] = seed / stat if stat > 0 else math.nan

@@ -114,7 +114,7 @@ def validate(config: dict, check_templates: bool = True) -> dict:
         raise ConfigError(f"{_key_path(err)}: {err.message}{_hint(err)}")
     _check_integers(cfg, schema, "")
     _check_relations(cfg, check_templates)
-    plan_checks.check_plan(cfg, contact_model(cfg), ConfigError)
+    plan_checks.check_plan(cfg, ConfigError)
     return cfg
 
 

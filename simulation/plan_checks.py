@@ -15,7 +15,7 @@ from collections import Counter
 
 from analysis import cells
 
-from . import params, study
+from . import study
 
 #: Fewest mean-disk diameters the gap (the box height in bulk shear) must span
 #: (checked with the packings, :func:`simulation.config.validate`).
@@ -58,41 +58,35 @@ def check_paths(plan: study.Plan, error) -> None:
         )
 
 
-def check_lengths(cfg: dict, plan: study.Plan, contact, error) -> None:
+def check_lengths(cfg: dict, plan: study.Plan, error) -> None:
     """Every shear run holds an analysis window after its transient; every response run
-    spans its longest lag."""
-    out, an = cfg["output"], cfg["analysis"]
-    keys = {id(r): "steady" for r in plan.shear_runs if r.protocol == "steady"}
+    spans its longest lag (the lengths of the cost model, :func:`simulation.cost.run_costs`)."""
+    from .cost import run_costs  # cost imports config, which imports this module
+
+    an, rs = cfg["analysis"], cfg["response"]
+    responses = {r.path for r in plan.responses}
+    keys = {r.path: "steady" for r in plan.shear_runs if r.protocol == "steady"}
     for i, sw in enumerate(cfg["sweeps"]):
         for r in plan.shear_runs:
             if r.protocol == "sweep" and r.nu == sw["nu"] and r.v_wall in sw["v_wall"]:
-                keys.setdefault(id(r), f"sweeps.{i}")
-    for r in plan.shear_runs:
-        H = params.packing(cfg["system"], r.nu, cfg["dimension"]).H_nominal
-        length = params.run_length(
-            contact, r.v_wall, H, r.strain, r.max_time, out["frames"], out["min_sample_tc"],
-            r.min_time,
-        )
-        frames = length.n_frames + 1
+                keys.setdefault(r.path, f"sweeps.{i}")
+    for run in run_costs(cfg).itertuples():
+        if run.path in responses:
+            if run.strain <= rs["max_lag_strain"]:
+                raise error(
+                    f"response.max_time: the response run {run.path} covers strain "
+                    f"{run.strain:.3g}, not more than response.max_lag_strain="
+                    f"{rs['max_lag_strain']}: raise response.max_time"
+                )
+            continue
+        frames = run.frames + 1
         skip = cells.n_transient(frames, an["transient_fraction"])
         if (frames - skip) // an["window_frames"] < 1:
-            key = keys.get(id(r), "steady")
+            key = keys.get(run.path, "steady")
             raise error(
-                f"{key}.max_time: the run {r.path} gets {frames} frames ({skip} of them "
+                f"{key}.max_time: the run {run.path} gets {frames} frames ({skip} of them "
                 f"transient), too few for one window of analysis.window_frames="
                 f"{an['window_frames']}: raise {key}.max_time or output.frames"
-            )
-    rs = cfg["response"]
-    for r in plan.responses:
-        H = params.packing(cfg["system"], r.nu, cfg["dimension"]).H_nominal
-        length = params.run_length(
-            contact, r.v_wall, H, r.strain, r.max_time, rs["frames"], out["min_sample_tc"]
-        )
-        if length.strain <= rs["max_lag_strain"]:
-            raise error(
-                f"response.max_time: the response run {r.path} covers strain "
-                f"{length.strain:.3g}, not more than response.max_lag_strain="
-                f"{rs['max_lag_strain']}: raise response.max_time"
             )
 
 
@@ -120,11 +114,11 @@ def check_ramp_bins(cfg: dict, error) -> None:
             )
 
 
-def check_plan(cfg: dict, contact, error) -> None:
+def check_plan(cfg: dict, error) -> None:
     """All the checks of this module, in the order a user would fix them."""
     check_lists(cfg, error)
     check_ramp_bins(cfg, error)
     plan = study.plan(cfg)
     check_paths(plan, error)
     check_response_sources(cfg, plan, error)
-    check_lengths(cfg, plan, contact, error)
+    check_lengths(cfg, plan, error)
