@@ -33,6 +33,7 @@ from .shapes import (
     gaussian_pdf,
 )
 from .studytables import nominal_nu
+from .temperature_figure import temperature_comparison  # noqa: F401  (drawn by name)
 
 ENERGY_UNIT = r"$m_d (d_m/\tau)^2$"
 

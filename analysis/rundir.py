@@ -34,6 +34,9 @@ PACKING_SNAPSHOT = "prepared.atoms.gz"
 FINAL_RESTART = "final.restart"
 #: LAMMPS log of the latest attempt.
 LOG = "log.lammps"
+#: Stress series of a response run (gzip text: step and the mean P_xx, P_yy, P_xy over each
+#: row's interval, lammps_inputs/stress_series.lmp).
+STRESS_SERIES = "stress.txt.gz"
 #: Per-run results of the analysis pass (:mod:`analysis.runpass`): the cell-window table,
 #: the system row, the energy histograms and moments, the velocity profile, the frames a
 #: snapshot draws.
@@ -49,6 +52,10 @@ FLUCTUATION_HISTOGRAMS_TABLE = "fluctuation_histograms.csv"
 FLUCTUATION_MOMENTS_TABLE = "fluctuation_moments.csv"
 #: ... and of a colour-field (response) run, its Einstein-relation estimates.
 EINSTEIN_TABLE = "einstein.csv"
+#: ... and its Green-Kubo estimate and sub-box number fluctuations (:mod:`analysis.green_kubo`,
+#: :mod:`analysis.density_fluctuations`).
+GREEN_KUBO_TABLE = "green_kubo.csv"
+DENSITY_TABLE = "density_fluctuations.csv"
 
 
 class IncompleteRun(FileNotFoundError):

@@ -119,6 +119,9 @@ class RunMeta:
     power : PowerRecord or None
         The power target of a run continued in chunks of strain until it met it; None for a
         run of one chunk.
+    stress_file : str or None
+        The stress series inside ``run_dir`` (a response run, :mod:`analysis.green_kubo`);
+        None for a run without one.
     """
 
     run_dir: Path
@@ -148,6 +151,7 @@ class RunMeta:
     dimension: int = 2
     L_z: float = math.nan
     power: PowerRecord | None = None
+    stress_file: str | None = None
 
     @classmethod
     def read(cls, run_dir: str | Path) -> "RunMeta":
@@ -204,6 +208,7 @@ class RunMeta:
                 dimension=dim,
                 L_z=float(meta["L_z"]) if dim == 3 else math.nan,
                 power=PowerRecord.from_dict(meta["power"]) if meta.get("power") else None,
+                stress_file=meta["files"].get("stress"),
             )
         except KeyError as err:
             raise ValueError(f"{where}: no key {err.args[0]!r}") from None

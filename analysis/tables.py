@@ -32,3 +32,11 @@ def read_table(path: str | Path) -> pd.DataFrame:
         return pd.read_csv(path)
     except pd.errors.EmptyDataError:
         return pd.DataFrame()
+
+
+def concat_tables(paths) -> pd.DataFrame:
+    """The tables at ``paths`` (:func:`read_table`) one after the other, in the order given
+    (an empty frame for none)."""
+    frames = [read_table(p) for p in paths]
+    frames = [f for f in frames if not f.empty]
+    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()

@@ -5,7 +5,9 @@
 # continuation (2400 frames, time origins every 2 strain).
 #   snakemake --cores 2 --configfile config/einstein_weak.yaml
 # einstein_linear.csv: D from the field-free run, mu from the three weak fields, the linear
-# response checked on both (docs/analysis.md, *The linear regime*).
+# response checked on both (docs/analysis.md, *The linear regime*); green_kubo.csv and
+# density_fluctuations.csv: the Green-Kubo and density temperatures of the same runs, and
+# temperature_comparison.csv all of them side by side.
 # Cost model (python -m simulation.cost config/einstein_weak.yaml): 45 core-minutes at
 # 1.2e7 atom-steps/s, most of it the twelve continuations.
 study: einstein_weak
@@ -27,7 +29,17 @@ steady:
   v_wall: 1.0
   strain: 2.0
   max_time: 60.0
-sweeps: []
+# ladders at the neighbouring volume fractions (v = 3 then 1), only for the pressure slope
+# dP/dnu of the density temperature at v = 1 (no response runs: those continue the steady runs)
+sweeps:
+  - nu: 0.84
+    v_wall: [3.0, 1.0]
+    strain: 2.0
+    max_time: 60.0
+  - nu: 0.88
+    v_wall: [3.0, 1.0]
+    strain: 2.0
+    max_time: 60.0
 ramp:
   enabled: false
 response:

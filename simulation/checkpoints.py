@@ -97,6 +97,58 @@ def segment_name(kind: str, index: int) -> str:
     return f"{kind}.part{index}.dump"
 
 
+def series_segment_name(index: int) -> str:
+    """File name of stress-series segment ``index`` (plain text, as LAMMPS writes it)."""
+    return f"stress.part{index}.txt"
+
+
+def _series_rows(path: Path):
+    """``(step, line)`` of every complete data row of a ``fix ave/time`` file (comment lines
+    and a row cut short by a kill are skipped)."""
+    try:
+        fh = open(path, "rb")
+    except FileNotFoundError:
+        return
+    with fh:
+        for line in fh:
+            if line.startswith(b"#") or not line.endswith(b"\n"):
+                continue
+            fields = line.split()
+            if fields:
+                yield int(fields[0]), line
+
+
+def merge_series(run_dir: str | Path, out_name: str, keep: bool = False) -> None:
+    """Merge the stress-series segments into the gzip file ``out_name`` (atomically), as
+    :func:`merge` does the dumps: from segment k the rows before the first step of segment
+    k + 1 (the resumed run writes the rows after its checkpoint again), the header comment of
+    the first segment once.  The segments are deleted unless ``keep``."""
+    run_dir = Path(run_dir)
+    segments = read_segments(run_dir)
+    paths = [run_dir / series_segment_name(s["index"]) for s in segments]
+    with (
+        atomic_write(run_dir / out_name, "wb") as raw,
+        gzip.GzipFile(
+            filename="", fileobj=raw, mode="wb", compresslevel=MERGE_GZIP_LEVEL, mtime=0
+        ) as dst,
+    ):
+        with open(paths[0], "rb") as first:
+            for line in first:
+                if not line.startswith(b"#"):
+                    break
+                dst.write(line)
+        for nxt, path in zip(segments[1:] + [None], paths):
+            stop = nxt["start"] if nxt else None
+            for step, line in _series_rows(path):
+                if stop is not None and step > stop:
+                    break
+                dst.write(line)
+    if keep:
+        return
+    for path in paths:
+        path.unlink(missing_ok=True)
+
+
 #: gzip level of the merged dumps: level 1 is several times faster than the default 6
 #: on these digit-heavy files and compresses them almost as well.
 MERGE_GZIP_LEVEL = 1
@@ -234,7 +286,12 @@ def continuation_checkpoint(run_dir: str | Path, final_restart: str, step: int) 
 def clean(run_dir: str | Path) -> None:
     """Remove segments, checkpoints and the segment record (fresh start or after merging)."""
     run_dir = Path(run_dir)
-    for pattern in ("atoms.part*.dump", "contacts.part*.dump", "checkpoint.*.restart"):
+    for pattern in (
+        "atoms.part*.dump",
+        "contacts.part*.dump",
+        "stress.part*.txt",
+        "checkpoint.*.restart",
+    ):
         for path in run_dir.glob(pattern):
             path.unlink()
     (run_dir / SEGMENTS_FILE).unlink(missing_ok=True)

@@ -731,6 +731,35 @@ def shear_rate(v_wall: float, gap: float) -> float:
     return v_wall / gap
 
 
+#: Samples of the system stress averaged into one row of the stress series.
+STRESS_SAMPLES_PER_ROW = 10
+
+
+def stress_sampling(dt: float, t_c: float, every_tc: float) -> tuple[int, int]:
+    """Steps between rows of the stress series and between the samples averaged into a row.
+
+    Parameters
+    ----------
+    dt, t_c : float
+        Time step and binary contact time [tau].
+    every_tc : float
+        Interval between rows in contact times (``response.stress_every_tc``); 0: no series.
+
+    Returns
+    -------
+    (stress_every, stress_sample_every) : tuple of int
+        ``(0, 1)`` for no series; otherwise the row interval rounded to a whole number of
+        samples, :data:`STRESS_SAMPLES_PER_ROW` samples per row where the interval allows.
+    """
+    if every_tc < 0:
+        raise ValueError(f"response.stress_every_tc must be >= 0, got {every_tc}")
+    if every_tc == 0:
+        return 0, 1
+    row_steps = max(1, round(every_tc * t_c / dt))
+    sample = max(1, row_steps // STRESS_SAMPLES_PER_ROW)
+    return sample * max(1, round(row_steps / sample)), sample
+
+
 def ramp_wall_speed(
     A_flow: float, L_x: float, H_start: float, nu_end: float, duration: float
 ) -> float:

@@ -27,7 +27,14 @@ from pathlib import Path
 
 from analysis import rundir, tables
 from analysis.cells import LEES_EDWARDS, WALLS
-from analysis.rundir import ATOMS_DUMP, CONTACTS_DUMP, FINAL_RESTART, LOG, read_meta
+from analysis.rundir import (
+    ATOMS_DUMP,
+    CONTACTS_DUMP,
+    FINAL_RESTART,
+    LOG,
+    STRESS_SERIES,
+    read_meta,
+)
 
 from . import checkpoints, params, study
 from .config import contact_model, template_dir, template_name
@@ -308,15 +315,19 @@ def run_key(template_path: Path, variables: dict, start_file: Path) -> dict:
     }
 
 
-def start_or_resume(run_dir: Path, sample_every: int, key: dict) -> tuple[list[dict], dict]:
+def start_or_resume(
+    run_dir: Path, sample_every: int, key: dict, stress_series: bool = False
+) -> tuple[list[dict], dict]:
     """Resume a killed run from its newest usable checkpoint, else prepare a fresh start.
+
+    ``stress_series``: the run writes the stress series (its segments are named too).
 
     Returns
     -------
     segments : list of dict
         The dump segments so far, the new one last (recorded in the run directory).
     variables : dict
-        ``resume_file``, ``atoms_dump``, ``contacts_dump`` for LAMMPS.
+        ``resume_file``, ``atoms_dump``, ``contacts_dump`` (and ``stress_file``) for LAMMPS.
     """
     resume = checkpoints.choose_resume(run_dir, sample_every, key)
     if resume is None:
@@ -333,9 +344,26 @@ def start_or_resume(run_dir: Path, sample_every: int, key: dict) -> tuple[list[d
         (run_dir / LOG).replace(run_dir / f"log.part{index - 1}.lammps")
     return segments, {
         "resume_file": resume[1].name if resume else "none",
+        **segment_variables(index, stress_series),
+    }
+
+
+def segment_variables(index: int, stress_series: bool) -> dict:
+    """The output names of segment ``index`` of a run: its two dumps, and its stress series
+    if it writes one (a run without passes no such name, so its variables stay as they were
+    before the series existed)."""
+    names = {
         "atoms_dump": checkpoints.segment_name("atoms", index),
         "contacts_dump": checkpoints.segment_name("contacts", index),
     }
+    if stress_series:
+        names["stress_file"] = checkpoints.series_segment_name(index)
+    return names
+
+
+def writes_stress_series(variables: dict) -> bool:
+    """Whether a run with these LAMMPS variables writes the stress series."""
+    return int(variables.get("stress_every", 0)) > 0
 
 
 def execute(
@@ -350,6 +378,8 @@ def execute(
     summary = read_summary(run_dir / SUMMARY)
     for kind, name in (("atoms", ATOMS_DUMP), ("contacts", CONTACTS_DUMP)):
         checkpoints.merge(run_dir, kind, name, keep=keep)
+    if writes_stress_series(variables):
+        checkpoints.merge_series(run_dir, STRESS_SERIES, keep=keep)
     if not keep:
         checkpoints.clean(run_dir)
     return version, summary
@@ -421,6 +451,7 @@ def shear_meta(
             "contacts": CONTACTS_DUMP,
             "log": LOG,
             "final_restart": FINAL_RESTART,
+            **({"stress": STRESS_SERIES} if writes_stress_series(variables) else {}),
         },
         "lammps_variables": variables,
     }
@@ -465,7 +496,9 @@ def run_shear_spec(cfg: dict, spec: ShearSpec, start_dir: str | Path, run_dir: s
     key = run_key(template_path, variables, start_file)
     if spec.power is not None:
         key["power"] = {"target": spec.power, "max_strain": spec.max_strain}
-    segments, dump_vars = start_or_resume(run_dir, length.sample_every, key)
+    segments, dump_vars = start_or_resume(
+        run_dir, length.sample_every, key, writes_stress_series(variables)
+    )
     variables.update(dump_vars)
     # a killed later chunk resumes with that chunk's last step, not the first chunk's
     target = checkpoints.read_target_steps(run_dir) if len(segments) > 1 else None
@@ -505,8 +538,7 @@ def run_shear_spec(cfg: dict, spec: ShearSpec, start_dir: str | Path, run_dir: s
         variables.update(
             {
                 "resume_file": resume.name,
-                "atoms_dump": checkpoints.segment_name("atoms", index),
-                "contacts_dump": checkpoints.segment_name("contacts", index),
+                **segment_variables(index, writes_stress_series(variables)),
                 "n_steps": step + length.n_steps,
             }
         )
@@ -628,11 +660,17 @@ def response(
         raise ValueError(f"{source_dir}: no positive pressure P in system.csv, got {pressure}")
     rs = cfg["response"]
     force = run.force_per_pressure * pressure * params.D_MEAN
+    contact = contact_model(cfg)
+    stress_every, stress_sample_every = params.stress_sampling(
+        contact.dt, contact.t_c, float(rs["stress_every_tc"])
+    )
     colour = {
         "colour_field": 1,
         "colour_force": force,
         "heavy_fraction": float(rs["heavy_fraction"]),
         "heavy_mass_ratio": float(rs["heavy_mass_ratio"]),
+        "stress_every": stress_every,
+        "stress_sample_every": stress_sample_every,
     }
     info = {
         "response": {
@@ -644,6 +682,8 @@ def response(
             "heavy_mass_ratio": colour["heavy_mass_ratio"],
             "max_lag_strain": float(rs["max_lag_strain"]),
             "fit_from_strain": float(rs["fit_from_strain"]),
+            "stress_every": stress_every,
+            "stress_sample_every": stress_sample_every,
         }
     }
     spec = ShearSpec(

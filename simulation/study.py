@@ -34,6 +34,7 @@ FIGURE_INPUTS = {
     "inertial_number_scaling": ("steady_runs", "sweep_runs"),
     "heat_profiles": ("heat_profiles",),
     "effective_temperatures": ("effective_temperatures",),
+    "temperature_comparison": ("temperature_comparison",),
 }
 FIGURES = tuple(FIGURE_INPUTS)
 #: Aggregate tables (basename under results/<study>/tables/).
@@ -54,6 +55,9 @@ TABLES = (
     "response_runs",
     "effective_temperatures",
     "einstein_linear",
+    "green_kubo",
+    "density_fluctuations",
+    "temperature_comparison",
 )
 
 

@@ -67,6 +67,30 @@ rule analyze_response:
         "../scripts/analyze.py"
 
 
+rule fluctuation_temperatures:
+    """A response run's Green-Kubo estimate (its stress series) and sub-box number
+    fluctuations (its per-atom dump)."""
+    input:
+        meta=f"{RESULTS}/{{run}}/meta.json",
+        atoms=f"{RESULTS}/{{run}}/atoms.dump.gz",
+        stress=f"{RESULTS}/{{run}}/{rundir.STRESS_SERIES}",
+    output:
+        green_kubo=f"{RESULTS}/{{run}}/{rundir.GREEN_KUBO_TABLE}",
+        density=f"{RESULTS}/{{run}}/{rundir.DENSITY_TABLE}",
+    wildcard_constraints:
+        run=rf"response{OTHER_GEOMETRY}/[^/]+/[^/]+/f~[^/]+/seed~[0-9]+",
+    params:
+        inputs=analysis_inputs("fluctuation_temperatures"),
+    log:
+        f"{RESULTS}/logs/fluctuation_temperatures/{{run}}.log",
+    threads: 1
+    resources:
+        runtime=60,
+        mem_mb=2000,
+    script:
+        "../scripts/fluctuation_temperatures.py"
+
+
 rule aggregate_steady:
     input:
         system=run_tables(PLAN.steady, "system"),
@@ -144,11 +168,16 @@ rule aggregate_response:
         meta=run_tables(PLAN.responses, "meta"),
         einstein=run_tables(PLAN.responses, "einstein"),
         system=run_tables(PLAN.responses, "system"),
+        green_kubo=run_tables(PLAN.responses, "green_kubo"),
+        density=run_tables(PLAN.responses, "density_fluctuations"),
         sweep=f"{RESULTS}/tables/sweep.csv",
     output:
         runs=f"{RESULTS}/tables/response_runs.csv",
         table=f"{RESULTS}/tables/effective_temperatures.csv",
         linear=f"{RESULTS}/tables/einstein_linear.csv",
+        green_kubo=f"{RESULTS}/tables/green_kubo.csv",
+        density=f"{RESULTS}/tables/density_fluctuations.csv",
+        comparison=f"{RESULTS}/tables/temperature_comparison.csv",
     params:
         inputs=analysis_inputs("aggregate_response"),
     log:

@@ -108,6 +108,7 @@ rule response:
         atoms=f"{RESULTS}/{{response}}/nu~{{nu}}/v~{{v}}/f~{{f}}/seed~{{seed}}/atoms.dump.gz",
         contacts=f"{RESULTS}/{{response}}/nu~{{nu}}/v~{{v}}/f~{{f}}/seed~{{seed}}/contacts.dump.gz",
         final=f"{RESULTS}/{{response}}/nu~{{nu}}/v~{{v}}/f~{{f}}/seed~{{seed}}/final.restart",
+        stress=f"{RESULTS}/{{response}}/nu~{{nu}}/v~{{v}}/f~{{f}}/seed~{{seed}}/{rundir.STRESS_SERIES}",
     params:
         run=lambda w: PLAN.find_response(w.nu, w.v, w.f, w.seed, w.response),
         inputs=lambda w: provenance.response_inputs(

@@ -458,6 +458,18 @@ properties:
           sheared dense packing the displacement is ballistic, then caged or
           superdiffusive, below a strain of order 1); the MSD's log-log slope over that
           range is reported beside them (1 where the motion is diffusive).
+      stress_every_tc:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
+        default: 1.0
+        description: >
+          Interval between the rows of the stress series every response run writes
+          (stress.txt.gz: the mean system stress over each interval, sampled 10 times per
+          row), in binary contact times t_c. The Green-Kubo temperature
+          integrates its autocorrelation (analysis.green_kubo); a mean over the interval
+          leaves that integral unchanged, so the interval only needs to be short compared
+          with the decay of the correlation (a few t_c to a few inverse shear rates).
       heavy_fraction:
         type: number
         minimum: 0

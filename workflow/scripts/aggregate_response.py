@@ -4,7 +4,7 @@ temperatures; and in the linear regime, ``einstein_linear.csv``)."""
 
 from pathlib import Path
 
-from analysis import effective, einstein_linear, tables
+from analysis import effective, einstein_linear, tables, temperature_comparison
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)
@@ -19,4 +19,20 @@ for row in table.to_dict("records"):
     log.info(
         "nu=%g v=%g %s: T_E=%.4g (%s), T_k=%.4g T_g=%.4g",
         *(row[q] for q in ("nu", "v_wall", "species", "T_E", "status", "T_k2", "T_g")),
+    )
+# the other members at the same state points: Green-Kubo, density, beside T_k, T_g, T_m, T_ER
+green_kubo = tables.concat_tables(snakemake.input.green_kubo)
+density = tables.concat_tables(snakemake.input.density)
+tables.write_table(green_kubo, snakemake.output.green_kubo)
+tables.write_table(density, snakemake.output.density)
+comparison = temperature_comparison.compare(
+    runs, linear, green_kubo, density, tables.read_table(snakemake.input.sweep)
+)
+tables.write_table(comparison, snakemake.output.comparison)
+for row in comparison.to_dict("records"):
+    log.info(
+        "nu=%g v=%g: in P d^2: T_k=%.3g T_g=%.3g T_ER=%.3g T_GK=%.3g T_rho=%.3g",
+        *(row[q] for q in ("nu", "v_wall", "T_k_over_P", "T_g_over_P", "T_ER_all_over_P")),
+        row["T_GK_over_P"],
+        row["T_rho_over_P"],
     )

@@ -1,0 +1,171 @@
+"""The density temperature of a steady run: number fluctuations in sub-boxes and the
+compressibility equation.
+
+In equilibrium the number N of particles in a sub-volume large compared with d_m fluctuates
+as ``<dN^2> / <N> = T (d rho / d P)`` (the compressibility equation, k_B = 1; rho the
+number density).  A driven steady state defines its density temperature by the same
+relation, with ``d rho / d P`` from the pressure of steady states at neighbouring volume
+fractions at the same shear rate::
+
+    T_rho = Gamma_inf dP/drho = Gamma_inf <a> dP/dnu
+
+(``<a>`` the mean particle area, so ``rho = nu / <a>``).  Ono et al. (PRL 89, 095703, 2002)
+use the pressure fluctuations instead; at fixed volume those are not T times a
+compressibility (a Born term enters), while the number fluctuations of open sub-volumes are.
+
+``Gamma_inf``: finite sub-boxes hold fewer fluctuations than the thermodynamic limit, by the
+share ``f`` of the box they take (the total N is fixed) and by their perimeter.  Following
+the small-system method (Schnell et al., J. Phys. Chem. B 115, 10911, 2011), each sub-box
+side ``L`` gives ``Gamma(L) = (<dN^2>/<N>) / (1 - f)``, which is linear in ``1/L``; the
+weighted line through the sides is extrapolated to ``1/L = 0`` (:func:`extrapolate`).
+Sub-boxes are squares in the lab frame tiling the box (x periodic at any height, also in the
+tilted Lees-Edwards box, so only the y range must lie inside the box); errors are block
+errors over the frames (:data:`N_BLOCKS` contiguous blocks, jackknife).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .green_kubo import block_jackknife
+from .readers import TYPE_FLOW, iter_atom_frames
+
+#: Sub-box sides [d_m]: from a few diameters (where the perimeter term is still linear in
+#: 1/L) to a third of the shorter side of a 200-disk box at nu = 0.86.
+SUBBOX_SIDES = (2.0, 2.5, 3.0, 3.5, 4.0)
+#: Contiguous frame blocks of the error.
+N_BLOCKS = 10
+
+
+def subbox_counts(x: np.ndarray, y: np.ndarray, box: np.ndarray, side: float) -> np.ndarray:
+    """Particle counts of the square sub-boxes of side ``side`` tiling the box (one frame).
+
+    Parameters
+    ----------
+    x, y : ndarray
+        Particle positions [d_m] (x wrapped into ``[xlo, xhi)`` at the particle's height).
+    box : ndarray, shape (>= 2, 2)
+        ``[[xlo, xhi], [ylo, yhi], ...]`` [d_m].
+    side : float
+        Sub-box side [d_m]; ``floor(L_x/side) * floor(L_y/side)`` sub-boxes are counted.
+
+    Raises
+    ------
+    ValueError
+        If not even one sub-box fits.
+    """
+    (xlo, xhi), (ylo, yhi) = box[0], box[1]
+    n_x, n_y = int((xhi - xlo) // side), int((yhi - ylo) // side)
+    if n_x < 1 or n_y < 1:
+        raise ValueError(f"no sub-box of side {side} fits in a box of {xhi - xlo} x {yhi - ylo}")
+    i = np.floor(((x - xlo) % (xhi - xlo)) / side).astype(np.int64)
+    j = np.floor((y - ylo) / side).astype(np.int64)
+    inside = (i < n_x) & (j >= 0) & (j < n_y)
+    return np.bincount(i[inside] * n_y + j[inside], minlength=n_x * n_y)
+
+
+def frame_moments(frames, sides=SUBBOX_SIDES) -> np.ndarray:
+    """Per frame and side: the sum of the counts, of their squares, and the number of
+    sub-boxes, with each side's box share ``f``; shape ``(n_frames, n_sides, 4)``."""
+    rows = []
+    for frame in frames:
+        flow = frame.type == TYPE_FLOW
+        x, y = frame.x[flow], frame.y[flow]
+        area = (frame.box[0, 1] - frame.box[0, 0]) * (frame.box[1, 1] - frame.box[1, 0])
+        per_side = []
+        for side in sides:
+            counts = subbox_counts(x, y, frame.box, side).astype(np.float64)
+            per_side.append([counts.sum(), (counts**2).sum(), len(counts), side**2 / area])
+        rows.append(per_side)
+    if not rows:
+        raise ValueError("no frames to count")
+    return np.asarray(rows)
+
+
+def gamma_of_side(moments: np.ndarray) -> np.ndarray:
+    """``Gamma(L) = (<dN^2>/<N>) / (1 - f)`` per side, from summed frame moments
+    (``moments``: shape ``(n_frames, n_sides, 4)`` as :func:`frame_moments`)."""
+    total = moments.sum(axis=0)
+    n_boxes = total[:, 2]
+    mean = total[:, 0] / n_boxes
+    var = total[:, 1] / n_boxes - mean**2
+    share = moments[0, :, 3]
+    return var / mean / (1.0 - share)
+
+
+def extrapolate(sides, gamma, gamma_err) -> tuple[float, float]:
+    """Intercept at ``1/L = 0`` of the weighted line ``Gamma = Gamma_inf + c / L``, and its
+    error (from the weights)."""
+    inv = 1.0 / np.asarray(sides, dtype=np.float64)
+    w = 1.0 / np.asarray(gamma_err, dtype=np.float64) ** 2
+    design = np.column_stack([np.ones_like(inv), inv])
+    cov = np.linalg.inv(design.T @ (design * w[:, None]))
+    coef = cov @ design.T @ (w * np.asarray(gamma))
+    return float(coef[0]), float(np.sqrt(cov[0, 0]))
+
+
+def number_fluctuations(frames, sides=SUBBOX_SIDES, n_blocks: int = N_BLOCKS) -> pd.DataFrame:
+    """``Gamma(L)`` per sub-box side with block errors, and the extrapolated ``Gamma_inf``.
+
+    Returns a table with one row per side (``side``, ``share``, ``mean_N``, ``Gamma``,
+    ``Gamma_err``) and a last row ``side = inf`` holding ``Gamma_inf`` and its jackknife
+    error (the extrapolation repeated with each block left out).
+
+    Raises
+    ------
+    ValueError
+        If there are fewer frames than blocks.
+    """
+    moments = frame_moments(frames, sides)
+    if len(moments) < n_blocks:
+        raise ValueError(f"{len(moments)} frames cannot make {n_blocks} blocks")
+    size = len(moments) // n_blocks
+    blocks = [moments[j * size : (j + 1) * size] for j in range(n_blocks)]
+    per_block = np.array([gamma_of_side(b) for b in blocks])
+    gamma = gamma_of_side(moments[: n_blocks * size])
+    gamma_err = per_block.std(axis=0, ddof=1) / np.sqrt(n_blocks)
+
+    def limit(parts) -> float:
+        g = gamma_of_side(np.concatenate(parts))
+        return extrapolate(sides, g, gamma_err)[0]
+
+    gamma_inf, gamma_inf_err = block_jackknife(limit, blocks)
+    total = moments.sum(axis=0)
+    table = pd.DataFrame(
+        {
+            "side": np.asarray(sides, dtype=np.float64),
+            "share": moments[0, :, 3],
+            "mean_N": total[:, 0] / total[:, 2],
+            "Gamma": gamma,
+            "Gamma_err": gamma_err,
+        }
+    )
+    limit_row = {"side": np.inf, "share": 0.0, "mean_N": np.nan}
+    limit_row.update(Gamma=gamma_inf, Gamma_err=gamma_inf_err)
+    return pd.concat([table, pd.DataFrame([limit_row])], ignore_index=True)
+
+
+def run_number_fluctuations(meta, sides=SUBBOX_SIDES, n_blocks: int = N_BLOCKS) -> pd.DataFrame:
+    """:func:`number_fluctuations` of a run's per-atom dump (every frame but the first, the
+    start state), with the run's ``nu``, ``v_wall``, ``seed``, ``force_per_pressure`` and
+    mean flow-particle area ``mean_area`` [d_m^2] in every row."""
+    frames = iter_atom_frames(meta.run_dir / meta.atoms_file)
+    next(frames, None)
+    table = number_fluctuations(frames, sides, n_blocks)
+    response = meta.response or {}
+    area = float(meta.raw["A_flow"]) / meta.n_flow
+    for key, value in (
+        ("nu", meta.nu),
+        ("v_wall", meta.v_wall),
+        ("seed", meta.seed),
+        ("force_per_pressure", response.get("force_per_pressure", np.nan)),
+        ("mean_area", area),
+    ):
+        table.insert(len(table.columns), key, value)
+    return table
+
+
+def density_temperature(gamma_inf: float, mean_area: float, dP_dnu: float) -> float:
+    """``T_rho = Gamma_inf <a> dP/dnu`` [m_d d_m^2/tau^2 for P in m_d/tau^2 (2D)]."""
+    return gamma_inf * mean_area * dP_dnu

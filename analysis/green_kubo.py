@@ -1,0 +1,270 @@
+"""The Green-Kubo temperature of a steady sheared run, from its stress series.
+
+In equilibrium the shear viscosity is ``eta = (V / T) int_0^inf <s(t) s(0)> dt`` with
+``s = sigma_xy - <sigma_xy>`` (V the area in 2D, k_B = 1).  A driven steady state defines
+its Green-Kubo temperature by the same relation with the viscosity it has,
+``eta = <sigma_xy> / gamma_dot`` of the same run (Ono et al., PRL 89, 095703, 2002)::
+
+    T_GK = V int_0^inf <s(t) s(0)> dt / eta
+
+Input: the series LAMMPS writes in a response run (``lammps_inputs/stress_series.lmp``):
+each row the mean pressure tensor over an interval ``Delta`` (the stress is ``-P``; the
+contact virial plus the kinetic part about the affine flow).  A mean over contiguous
+samples keeps the integral of the autocorrelation (the zero-frequency spectral density), so
+the rows give it by the trapezoid sum ``Delta (C_0 / 2 + sum_{k>=1} C_k)``.
+
+The plateau rule: the sum runs to the first lag at which the autocovariance of the whole
+series is no longer positive (:func:`first_zero_lag`); past it the estimate only adds
+noise.  The integral is also reported at twice that lag (``integral_2x``), so a reader sees
+whether it has levelled off.  Errors: the series is cut into ``n_blocks`` contiguous blocks,
+each gives its own integral (up to the same lag, about its own mean) and stress, and the
+error of ``T_GK`` is the jackknife over blocks (:func:`block_jackknife`).  The lag must be
+short compared with a block (``resolved``: at most a tenth of it), else the blocks cannot
+hold the correlation and the estimate is flagged.
+"""
+
+from __future__ import annotations
+
+import gzip
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+#: Columns of the stress series after the step (lammps_inputs/stress_series.lmp).
+SERIES_COLUMNS = ("P_xx", "P_yy", "P_xy")
+#: Contiguous blocks of the jackknife error.
+N_BLOCKS = 10
+#: The plateau lag may be at most this fraction of a block for the estimate to count.
+MAX_LAG_PER_BLOCK = 0.1
+
+
+def read_stress_series(path: str | Path) -> pd.DataFrame:
+    """The stress series of a run: ``step`` and the row means ``P_xx, P_yy, P_xy``
+    [m_d/tau^2 in 2D: force per length].
+
+    Raises
+    ------
+    ValueError
+        If the file has no data row, a row has the wrong number of columns, or the steps do
+        not rise by one constant interval (a gap or an overlap where segments were joined).
+    """
+    path = Path(path)
+    opener = gzip.open if path.suffix == ".gz" else open
+    rows = []
+    with opener(path, "rt") as fh:
+        for n, line in enumerate(fh, 1):
+            if line.startswith("#") or not line.strip():
+                continue
+            fields = line.split()
+            if len(fields) != 1 + len(SERIES_COLUMNS):
+                raise ValueError(
+                    f"{path}: line {n} has {len(fields)} columns, expected "
+                    f"{1 + len(SERIES_COLUMNS)} (step {' '.join(SERIES_COLUMNS)})"
+                )
+            rows.append([float(f) for f in fields])
+    if not rows:
+        raise ValueError(f"{path}: no data rows in the stress series")
+    table = pd.DataFrame(rows, columns=("step", *SERIES_COLUMNS))
+    table["step"] = table["step"].astype(np.int64)
+    steps = np.diff(table["step"].to_numpy())
+    if len(steps) and (steps.min() != steps.max() or steps[0] <= 0):
+        raise ValueError(
+            f"{path}: the rows are not evenly spaced in steps (intervals {steps.min()} to "
+            f"{steps.max()}): a gap or overlap in the series"
+        )
+    return table
+
+
+def autocovariance(x: np.ndarray, max_lag: int) -> np.ndarray:
+    """``C_k = <(x_i - xbar)(x_{i+k} - xbar)>`` for ``k = 0 .. max_lag`` (mean over the
+    ``n - k`` pairs of each lag), by FFT."""
+    x = np.asarray(x, dtype=np.float64)
+    n = len(x)
+    if not 0 <= max_lag < n:
+        raise ValueError(f"max_lag must lie in [0, {n}), got {max_lag}")
+    d = x - x.mean()
+    size = 1 << int(np.ceil(np.log2(2 * n)))
+    spectrum = np.fft.rfft(d, size)
+    full = np.fft.irfft(spectrum * np.conj(spectrum), size)[: max_lag + 1]
+    return full / (n - np.arange(max_lag + 1))
+
+
+def first_zero_lag(acov: np.ndarray) -> int:
+    """The first lag ``k >= 1`` with ``C_k <= 0`` (the plateau rule's cut), or the last lag
+    if the autocovariance stays positive."""
+    nonpositive = np.nonzero(acov[1:] <= 0)[0]
+    return int(nonpositive[0]) + 1 if len(nonpositive) else len(acov) - 1
+
+
+def trapezoid_integral(acov: np.ndarray, row_time: float, lag: int) -> float:
+    """``row_time (C_0 / 2 + sum_{k=1}^{lag} C_k)``: the integral of the autocovariance of a
+    series of interval means of length ``row_time`` up to lag ``lag`` rows."""
+    return float(row_time * (0.5 * acov[0] + acov[1 : lag + 1].sum()))
+
+
+def block_jackknife(estimate, blocks: list) -> tuple[float, float]:
+    """Jackknife over blocks: the estimate from all blocks and its standard error.
+
+    ``estimate(parts)`` maps a list of blocks to a number; the error is
+    ``sqrt((M - 1)/M sum_j (theta_(j) - theta_(.))^2)`` over the M leave-one-out estimates.
+    """
+    m = len(blocks)
+    if m < 2:
+        raise ValueError(f"the jackknife needs at least 2 blocks, got {m}")
+    full = float(estimate(blocks))
+    loo = np.array([estimate(blocks[:j] + blocks[j + 1 :]) for j in range(m)])
+    err = float(np.sqrt((m - 1) / m * np.sum((loo - loo.mean()) ** 2)))
+    return full, err
+
+
+@dataclass(frozen=True)
+class GreenKubo:
+    """The Green-Kubo estimate of one run.
+
+    Attributes
+    ----------
+    T_GK, T_GK_err : float
+        Green-Kubo temperature and its jackknife error [m_d d_m^2/tau^2].
+    eta, eta_err : float
+        Viscosity ``<sigma_xy>/gamma_dot`` [m_d/tau in 2D].
+    integral, integral_2x : float
+        ``int_0^t* <s(t) s(0)> dt`` at the plateau lag t* and at 2 t* [(m_d/tau^2)^2 tau].
+    sigma_xy, sigma_xy_sd : float
+        Mean shear stress and the standard deviation of the rows [m_d/tau^2].
+    plateau_time : float
+        t*, the first zero of the autocovariance [tau].
+    row_time : float
+        Interval of one row [tau].
+    n_rows, n_blocks : int
+        Rows used and blocks of the error.
+    resolved : bool
+        t* at most :data:`MAX_LAG_PER_BLOCK` of a block.
+    """
+
+    T_GK: float
+    T_GK_err: float
+    eta: float
+    eta_err: float
+    integral: float
+    integral_2x: float
+    sigma_xy: float
+    sigma_xy_sd: float
+    plateau_time: float
+    row_time: float
+    n_rows: int
+    n_blocks: int
+    resolved: bool
+
+
+def green_kubo(
+    sigma_xy: np.ndarray,
+    row_time: float,
+    area: float,
+    gamma_dot: float,
+    n_blocks: int = N_BLOCKS,
+) -> GreenKubo:
+    """The Green-Kubo temperature of a series of interval-mean shear stresses.
+
+    Parameters
+    ----------
+    sigma_xy : ndarray
+        Shear stress ``-P_xy`` of each row, in time order [m_d/tau^2 in 2D].
+    row_time : float
+        Interval of one row [tau].
+    area : float
+        Box area (volume in 3D) [d_m^2].
+    gamma_dot : float
+        Shear rate [1/tau], > 0.
+    n_blocks : int
+        Contiguous blocks of the jackknife error (at least 2).
+
+    Raises
+    ------
+    ValueError
+        If the series is shorter than ``20 n_blocks`` rows or the rate is not positive.
+    """
+    s = np.asarray(sigma_xy, dtype=np.float64)
+    if gamma_dot <= 0:
+        raise ValueError(f"gamma_dot must be > 0, got {gamma_dot}")
+    if len(s) < 20 * n_blocks:
+        raise ValueError(
+            f"a Green-Kubo estimate with {n_blocks} blocks needs at least {20 * n_blocks} rows, "
+            f"got {len(s)}"
+        )
+    block_len = len(s) // n_blocks
+    max_lag = block_len - 1
+    lag = first_zero_lag(autocovariance(s, max_lag))
+    lag2 = min(2 * lag, max_lag)
+    blocks = [s[j * block_len : (j + 1) * block_len] for j in range(n_blocks)]
+    # per block: its integral (about its own mean) and its mean stress; the estimates pool
+    # the blocks' integrals and stresses, so a leave-one-out estimate drops one of each
+    per_block = [
+        (trapezoid_integral(autocovariance(b, lag), row_time, lag), float(b.mean())) for b in blocks
+    ]
+
+    def temperature(parts) -> float:
+        integral = np.mean([p[0] for p in parts])
+        eta = np.mean([p[1] for p in parts]) / gamma_dot
+        return area * integral / eta
+
+    T, T_err = block_jackknife(temperature, per_block)
+    eta, eta_err = block_jackknife(
+        lambda parts: np.mean([p[1] for p in parts]) / gamma_dot, per_block
+    )
+    integral_2x = float(
+        np.mean([trapezoid_integral(autocovariance(b, lag2), row_time, lag2) for b in blocks])
+    )
+    return GreenKubo(
+        T_GK=T,
+        T_GK_err=T_err,
+        eta=eta,
+        eta_err=eta_err,
+        integral=float(np.mean([p[0] for p in per_block])),
+        integral_2x=integral_2x,
+        sigma_xy=float(s[: n_blocks * block_len].mean()),
+        sigma_xy_sd=float(s.std()),
+        plateau_time=lag * row_time,
+        row_time=float(row_time),
+        n_rows=n_blocks * block_len,
+        n_blocks=n_blocks,
+        resolved=lag <= MAX_LAG_PER_BLOCK * block_len,
+    )
+
+
+def run_green_kubo(meta, n_blocks: int = N_BLOCKS) -> pd.DataFrame:
+    """The Green-Kubo row of a response run (one row, the fields of :class:`GreenKubo` and
+    the run's ``nu``, ``v_wall``, ``seed``, ``force_per_pressure``).
+
+    ``meta``: the run's :class:`analysis.runmeta.RunMeta`; its series is the file its
+    ``meta.json`` names (``files.stress``), its rows ``stress_every`` steps apart.
+
+    Raises
+    ------
+    ValueError
+        If the run wrote no stress series.
+    """
+    if meta.stress_file is None:
+        raise ValueError(
+            f"{meta.run_dir}: the run wrote no stress series (response.stress_every_tc)"
+        )
+    series = read_stress_series(meta.run_dir / meta.stress_file)
+    every = int(series["step"].iloc[1] - series["step"].iloc[0])
+    depth = meta.L_z if meta.dimension == 3 else 1.0
+    estimate = green_kubo(
+        -series["P_xy"].to_numpy(),
+        row_time=every * meta.dt,
+        area=meta.L_x * meta.H * depth,
+        # the Lees-Edwards box: v_wall = gamma_dot L_y, and H is L_y
+        gamma_dot=meta.v_wall / meta.H,
+        n_blocks=n_blocks,
+    )
+    row = {
+        "nu": meta.nu,
+        "v_wall": meta.v_wall,
+        "seed": meta.seed,
+        "force_per_pressure": meta.response["force_per_pressure"],
+        **estimate.__dict__,
+    }
+    return pd.DataFrame([row])

@@ -1,0 +1,169 @@
+"""Several effective temperatures at the same state points: the test the paper names.
+
+Per volume fraction and speed of a response study, one row with every temperature the
+project measures there, in m_d (d_m/tau)^2 and in units of ``P d_m^2`` (P the field-free
+continuations' pressure):
+
+* ``T_k``, ``T_g`` of the field-free continuations, and ``T_m`` of the sweep table (the
+  model temperature of the energy fluctuations; NaN where the study has no sweep there);
+* ``T_ER`` per tracer species (``all``, ``light``, ``heavy``): the Einstein relation in its
+  linear regime (:mod:`analysis.einstein_linear`; NaN unless D and mu are both linear);
+* ``T_GK``: the Green-Kubo temperature (:mod:`analysis.green_kubo`) of the field-free
+  continuations (of every response run where there is none), seed mean;
+* ``T_rho``: the density temperature (:mod:`analysis.density_fluctuations`),
+  ``Gamma_inf <a> dP/dnu`` with ``dP/dnu`` at the same wall-equivalent speed from the
+  pressures of the study's volume fractions (second-order finite differences,
+  ``numpy.gradient``; NaN with a single volume fraction).  At the same *speed*, not the
+  same shear rate: ``gamma_dot = v / L_y`` differs by the ratio of the heights (about 7 %
+  between nu = 0.80 and 0.86), which the derivative does not correct.
+
+Seed means and errors: :func:`analysis.einstein.combine_seeds` (the scatter of the seeds, or
+each run's own error where there is one seed).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from . import einstein
+from .density_fluctuations import density_temperature
+from .effective import MODEL_TEMPERATURES, _sweep_point
+
+#: The sweep table's model temperature (the configured energy-fluctuation definition's).
+MODEL_TEMPERATURE = MODEL_TEMPERATURES[0]
+
+#: Columns of the per-run tables this module reads (an empty table stands for none).
+GREEN_KUBO_COLUMNS = ("nu", "v_wall", "force_per_pressure", "T_GK", "T_GK_err", "resolved")
+DENSITY_COLUMNS = ("nu", "v_wall", "force_per_pressure", "side", "Gamma", "Gamma_err", "mean_area")
+#: Tracer selections of the Einstein-relation columns.
+SPECIES = ("all", "light", "heavy")
+
+
+def _field_free(table: pd.DataFrame) -> pd.DataFrame:
+    """The field-free rows of a per-run table, or every row where there are none."""
+    free = table[table["force_per_pressure"] == 0.0]
+    return free if not free.empty else table
+
+
+def _mean(values, errors=None) -> tuple[float, float]:
+    return einstein.combine_seeds(pd.Series(values), None if errors is None else pd.Series(errors))
+
+
+def compare(
+    runs: pd.DataFrame,
+    linear: pd.DataFrame,
+    green_kubo: pd.DataFrame,
+    density: pd.DataFrame,
+    sweep: pd.DataFrame,
+) -> pd.DataFrame:
+    """One row per (nu, v_wall): the temperatures of the module docstring.
+
+    Parameters
+    ----------
+    runs : DataFrame
+        Per-run Einstein estimates with the runs' T_k, T_g and P
+        (:func:`analysis.effective.response_runs`).
+    linear : DataFrame
+        :func:`analysis.einstein_linear.linear_regime` of the same runs.
+    green_kubo, density : DataFrame
+        The runs' Green-Kubo rows and number-fluctuation tables, concatenated.
+    sweep : DataFrame
+        The study's sweep table (T_m); may be empty.
+    """
+    if runs.empty:
+        return pd.DataFrame()
+    if green_kubo.empty:
+        green_kubo = pd.DataFrame(columns=GREEN_KUBO_COLUMNS)
+    if density.empty:
+        density = pd.DataFrame(columns=DENSITY_COLUMNS)
+    runs = runs[runs["species"] == "all"]
+    out = []
+    for (nu, v), grp in runs.groupby([runs["nu"].round(6), runs["v_wall"]], sort=True):
+        free = _field_free(grp)
+        row = {"nu": nu, "v_wall": v, "n_seeds": int(free["seed"].nunique())}
+        for q in ("P", "T_k", "T_g", "I"):
+            row[q], row[f"{q}_err"] = _mean(free[q])
+        point = _sweep_point(sweep, nu, v)
+        found = point is not None and MODEL_TEMPERATURE in point
+        row["T_m"] = float(point[MODEL_TEMPERATURE]) if found else math.nan
+        row["T_m_err"] = float(point[f"{MODEL_TEMPERATURE}_err"]) if found else math.nan
+        for species in SPECIES:
+            here = (
+                np.isclose(linear["nu"], nu)
+                & np.isclose(linear["v_wall"], v)
+                & (linear["species"] == species)
+                if not linear.empty
+                else np.zeros(0, bool)
+            )
+            found = bool(np.any(here))
+            row[f"T_ER_{species}"] = float(linear[here]["T_ER"].iloc[0]) if found else math.nan
+            row[f"T_ER_{species}_err"] = (
+                float(linear[here]["T_ER_err"].iloc[0]) if found else math.nan
+            )
+        gk = green_kubo[np.isclose(green_kubo["nu"], nu) & np.isclose(green_kubo["v_wall"], v)]
+        gk = _field_free(gk) if not gk.empty else gk
+        row["T_GK"], row["T_GK_err"] = (
+            _mean(gk["T_GK"], gk["T_GK_err"]) if not gk.empty else (math.nan, math.nan)
+        )
+        row["gk_resolved"] = bool(gk["resolved"].all()) if not gk.empty else False
+        limit = density[
+            np.isinf(density["side"])
+            & np.isclose(density["nu"], nu)
+            & np.isclose(density["v_wall"], v)
+        ]
+        limit = _field_free(limit) if not limit.empty else limit
+        row["Gamma_inf"], row["Gamma_inf_err"] = (
+            _mean(limit["Gamma"], limit["Gamma_err"]) if not limit.empty else (math.nan, math.nan)
+        )
+        row["mean_area"] = float(limit["mean_area"].mean()) if not limit.empty else math.nan
+        out.append(row)
+    table = pd.DataFrame(out)
+    table["dP_dnu"], table["dP_dnu_err"] = pressure_slopes(table, _pressure_points(table, sweep))
+    table["T_rho"] = density_temperature(table["Gamma_inf"], table["mean_area"], table["dP_dnu"])
+    table["T_rho_err"] = table["T_rho"].abs() * np.hypot(
+        table["Gamma_inf_err"] / table["Gamma_inf"], table["dP_dnu_err"] / table["dP_dnu"]
+    )
+    for q in ("T_k", "T_g", "T_m", *(f"T_ER_{s}" for s in SPECIES), "T_GK", "T_rho"):
+        table[f"{q}_over_P"] = table[q] / table["P"]
+        table[f"{q}_over_P_err"] = table[f"{q}_err"] / table["P"]
+    return table
+
+
+def _pressure_points(table: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFrame:
+    """The pressures ``dP/dnu`` is taken from: the comparison's own state points, and the
+    sweep table's runs at volume fractions without response runs (a study can add rungs at
+    neighbouring nu only for the slope)."""
+    own = table[["nu", "v_wall", "P", "P_err"]]
+    if sweep.empty or "P" not in sweep:
+        return own
+    other = sweep[["nu", "v_wall", "P", "P_err"]]
+    new = ~other.apply(
+        lambda r: bool(
+            np.any(np.isclose(own["nu"], r["nu"]) & np.isclose(own["v_wall"], r["v_wall"]))
+        ),
+        axis=1,
+    )
+    return pd.concat([own, other[new]], ignore_index=True)
+
+
+def pressure_slopes(table: pd.DataFrame, points: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
+    """``dP/dnu`` at each row of ``table`` (its ``nu`` and ``v_wall``), from the pressures
+    ``points`` (``nu, v_wall, P, P_err``) at the same speed: second-order differences on the
+    uneven grid (``numpy.gradient``), with the error propagated from the pressures' errors
+    through the same linear stencil; NaN where a speed has one volume fraction."""
+    slope = np.full(len(table), np.nan)
+    err = np.full(len(table), np.nan)
+    for i, (nu, v) in enumerate(zip(table["nu"], table["v_wall"])):
+        grp = points[np.isclose(points["v_wall"], v)].sort_values("nu")
+        if len(grp) < 2:
+            continue
+        grid, P = grp["nu"].to_numpy(), grp["P"].to_numpy()
+        at = int(np.argmin(np.abs(grid - nu)))
+        # the stencil is linear in P: its weights are the gradient of each unit vector
+        weights = np.gradient(np.eye(len(P)), grid, axis=1)[:, at]
+        slope[i] = float(weights @ P)
+        err[i] = float(np.sqrt(weights**2 @ grp["P_err"].to_numpy() ** 2))
+    return slope, err
