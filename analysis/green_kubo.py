@@ -1,26 +1,29 @@
 """The Green-Kubo temperature of a steady sheared run, from its stress series.
 
 In equilibrium the shear viscosity is ``eta = (V / T) int_0^inf <s(t) s(0)> dt`` with
-``s = sigma_xy - <sigma_xy>`` (V the area in 2D, k_B = 1).  A driven steady state defines
-its Green-Kubo temperature by the same relation with the viscosity it has,
-``eta = <sigma_xy> / gamma_dot`` of the same run (Ono et al., PRL 89, 095703, 2002)::
+``s = tau - <tau>``, ``tau = -sigma_xy`` the shear stress (positive under a positive shear
+rate; the project's sigma is compressive positive), V the area in 2D, k_B = 1.  A driven
+steady state defines its Green-Kubo temperature by the same relation with the viscosity it
+has, ``eta = <tau> / gamma_dot`` of the same run (Ono et al., PRL 89, 095703, 2002)::
 
     T_GK = V int_0^inf <s(t) s(0)> dt / eta
 
 Input: the series LAMMPS writes in a response run (``lammps_inputs/stress_series.lmp``):
-each row the mean pressure tensor over an interval ``Delta`` (the stress is ``-P``; the
-contact virial plus the kinetic part about the affine flow).  A mean over contiguous
-samples keeps the integral of the autocorrelation (the zero-frequency spectral density), so
-the rows give it by the trapezoid sum ``Delta (C_0 / 2 + sum_{k>=1} C_k)``.
+each row the mean pressure tensor over an interval ``Delta`` (``P_ab`` is the project's
+stress ``sigma_ab``: the contact virial plus the kinetic part about the affine flow).  A
+mean over contiguous samples keeps the integral of the autocorrelation (the zero-frequency
+spectral density), so the rows give it by the trapezoid sum
+``Delta (C_0 / 2 + sum_{k>=1} C_k)``.
 
-The plateau rule: the sum runs to the first lag at which the autocovariance of the whole
-series is no longer positive (:func:`first_zero_lag`); past it the estimate only adds
-noise.  The integral is also reported at twice that lag (``integral_2x``), so a reader sees
-whether it has levelled off.  Errors: the series is cut into ``n_blocks`` contiguous blocks,
-each gives its own integral (up to the same lag, about its own mean) and stress, and the
-error of ``T_GK`` is the jackknife over blocks (:func:`block_jackknife`).  The lag must be
-short compared with a block (``resolved``: at most a tenth of it), else the blocks cannot
-hold the correlation and the estimate is flagged.
+The plateau rule: the sum runs to the first lag ``k`` at which the autocovariance of the
+whole series, averaged over the lags ``k`` to ``1.5 k``, is no longer positive
+(:func:`plateau_lag`); past it the estimate only adds noise.  The integral is also
+reported at twice that lag (``integral_2x``), so a reader sees whether it has levelled off.
+Errors: the series is cut into ``n_blocks`` contiguous blocks, each gives its own integral
+(up to the same lag, about the mean of the whole series) and stress, and the error of
+``T_GK`` is the jackknife over blocks (:func:`block_jackknife`).  The lag must be short
+compared with a block (``resolved``: at most a tenth of it), else the blocks cannot hold
+the correlation and the estimate is flagged.
 """
 
 from __future__ import annotations
@@ -34,6 +37,9 @@ import pandas as pd
 
 #: Columns of the stress series after the step (lammps_inputs/stress_series.lmp).
 SERIES_COLUMNS = ("P_xx", "P_yy", "P_xy")
+#: Width of the window the plateau rule averages the autocovariance over, as a fraction of
+#: the lag (:func:`plateau_lag`).
+PLATEAU_WINDOW = 0.5
 #: Contiguous blocks of the jackknife error.
 N_BLOCKS = 10
 #: The plateau lag may be at most this fraction of a block for the estimate to count.
@@ -77,25 +83,33 @@ def read_stress_series(path: str | Path) -> pd.DataFrame:
     return table
 
 
-def autocovariance(x: np.ndarray, max_lag: int) -> np.ndarray:
+def autocovariance(x: np.ndarray, max_lag: int, mean: float | None = None) -> np.ndarray:
     """``C_k = <(x_i - xbar)(x_{i+k} - xbar)>`` for ``k = 0 .. max_lag`` (mean over the
-    ``n - k`` pairs of each lag), by FFT."""
+    ``n - k`` pairs of each lag), by FFT; ``xbar`` is ``mean`` if given, else the mean of
+    ``x``."""
     x = np.asarray(x, dtype=np.float64)
     n = len(x)
     if not 0 <= max_lag < n:
         raise ValueError(f"max_lag must lie in [0, {n}), got {max_lag}")
-    d = x - x.mean()
+    d = x - (x.mean() if mean is None else mean)
     size = 1 << int(np.ceil(np.log2(2 * n)))
     spectrum = np.fft.rfft(d, size)
     full = np.fft.irfft(spectrum * np.conj(spectrum), size)[: max_lag + 1]
     return full / (n - np.arange(max_lag + 1))
 
 
-def first_zero_lag(acov: np.ndarray) -> int:
-    """The first lag ``k >= 1`` with ``C_k <= 0`` (the plateau rule's cut), or the last lag
-    if the autocovariance stays positive."""
-    nonpositive = np.nonzero(acov[1:] <= 0)[0]
-    return int(nonpositive[0]) + 1 if len(nonpositive) else len(acov) - 1
+def plateau_lag(acov: np.ndarray) -> int:
+    """The plateau rule's cut: the first lag ``k >= 1`` at which the mean of the
+    autocovariance over the lags ``k .. k + max(1, PLATEAU_WINDOW k)`` is no longer positive
+    (the last lag if there is none).  The mean over a window that widens with the lag keeps a
+    single noisy crossing from cutting a positive tail."""
+    acov = np.asarray(acov, dtype=np.float64)
+    sums = np.concatenate([[0.0], np.cumsum(acov)])
+    for k in range(1, len(acov) - 1):
+        hi = min(len(acov), k + max(1, int(PLATEAU_WINDOW * k)) + 1)
+        if sums[hi] - sums[k] <= 0:
+            return k
+    return len(acov) - 1
 
 
 def trapezoid_integral(acov: np.ndarray, row_time: float, lag: int) -> float:
@@ -128,13 +142,14 @@ class GreenKubo:
     T_GK, T_GK_err : float
         Green-Kubo temperature and its jackknife error [m_d d_m^2/tau^2].
     eta, eta_err : float
-        Viscosity ``<sigma_xy>/gamma_dot`` [m_d/tau in 2D].
+        Viscosity ``<tau>/gamma_dot``, ``tau = -sigma_xy`` [m_d/tau in 2D].
     integral, integral_2x : float
         ``int_0^t* <s(t) s(0)> dt`` at the plateau lag t* and at 2 t* [(m_d/tau^2)^2 tau].
-    sigma_xy, sigma_xy_sd : float
-        Mean shear stress and the standard deviation of the rows [m_d/tau^2].
+    shear_stress, shear_stress_sd : float
+        Mean shear stress ``tau = -sigma_xy`` and the standard deviation of the rows
+        [m_d/tau^2].
     plateau_time : float
-        t*, the first zero of the autocovariance [tau].
+        t*, the plateau rule's cut (:func:`plateau_lag`) [tau].
     row_time : float
         Interval of one row [tau].
     n_rows, n_blocks : int
@@ -149,8 +164,8 @@ class GreenKubo:
     eta_err: float
     integral: float
     integral_2x: float
-    sigma_xy: float
-    sigma_xy_sd: float
+    shear_stress: float
+    shear_stress_sd: float
     plateau_time: float
     row_time: float
     n_rows: int
@@ -159,7 +174,7 @@ class GreenKubo:
 
 
 def green_kubo(
-    sigma_xy: np.ndarray,
+    shear_stress: np.ndarray,
     row_time: float,
     area: float,
     gamma_dot: float,
@@ -169,8 +184,8 @@ def green_kubo(
 
     Parameters
     ----------
-    sigma_xy : ndarray
-        Shear stress ``-P_xy`` of each row, in time order [m_d/tau^2 in 2D].
+    shear_stress : ndarray
+        Shear stress ``tau = -sigma_xy = -P_xy`` of each row, in time order [m_d/tau^2 in 2D].
     row_time : float
         Interval of one row [tau].
     area : float
@@ -185,7 +200,7 @@ def green_kubo(
     ValueError
         If the series is shorter than ``20 n_blocks`` rows or the rate is not positive.
     """
-    s = np.asarray(sigma_xy, dtype=np.float64)
+    s = np.asarray(shear_stress, dtype=np.float64)
     if gamma_dot <= 0:
         raise ValueError(f"gamma_dot must be > 0, got {gamma_dot}")
     if len(s) < 20 * n_blocks:
@@ -195,13 +210,18 @@ def green_kubo(
         )
     block_len = len(s) // n_blocks
     max_lag = block_len - 1
-    lag = first_zero_lag(autocovariance(s, max_lag))
+    lag = plateau_lag(autocovariance(s, max_lag))
     lag2 = min(2 * lag, max_lag)
     blocks = [s[j * block_len : (j + 1) * block_len] for j in range(n_blocks)]
-    # per block: its integral (about its own mean) and its mean stress; the estimates pool
-    # the blocks' integrals and stresses, so a leave-one-out estimate drops one of each
+    # per block: its integral and its mean stress; the estimates pool the blocks' integrals
+    # and stresses, so a leave-one-out estimate drops one of each.  The fluctuations are
+    # taken about the mean of the whole series: about each block's own mean the
+    # autocovariance would be biased low by the variance of a block mean, about 2 I / T_block
+    # at every lag, and the integral by the fraction 2 t* / T_block
+    mean = float(s[: n_blocks * block_len].mean())
     per_block = [
-        (trapezoid_integral(autocovariance(b, lag), row_time, lag), float(b.mean())) for b in blocks
+        (trapezoid_integral(autocovariance(b, lag, mean), row_time, lag), float(b.mean()))
+        for b in blocks
     ]
 
     def temperature(parts) -> float:
@@ -214,7 +234,7 @@ def green_kubo(
         lambda parts: np.mean([p[1] for p in parts]) / gamma_dot, per_block
     )
     integral_2x = float(
-        np.mean([trapezoid_integral(autocovariance(b, lag2), row_time, lag2) for b in blocks])
+        np.mean([trapezoid_integral(autocovariance(b, lag2, mean), row_time, lag2) for b in blocks])
     )
     return GreenKubo(
         T_GK=T,
@@ -223,8 +243,8 @@ def green_kubo(
         eta_err=eta_err,
         integral=float(np.mean([p[0] for p in per_block])),
         integral_2x=integral_2x,
-        sigma_xy=float(s[: n_blocks * block_len].mean()),
-        sigma_xy_sd=float(s.std()),
+        shear_stress=mean,
+        shear_stress_sd=float(s.std()),
         plateau_time=lag * row_time,
         row_time=float(row_time),
         n_rows=n_blocks * block_len,

@@ -55,7 +55,9 @@ class ThermalFluid:
     nu, d_nu : float
         Volume fraction of the measured state, and the step to its neighbours (dP/dnu).
     n_flow : int
-        Disks; the box is ``16 sqrt(n_flow/200)`` d_m wide.
+        Disks; the box is ``16 sqrt(n_flow/200)`` d_m wide.  The density temperature needs
+        the larger box: with 200 disks (sub-boxes up to 4 d_m in a box of 16 x 20) its
+        extrapolation comes out 18 % high, with 800 (32 x 40) within 5 %.
     gamma_dot : float
         Shear rate [1/tau]: weak, a few percent of the inverse collision time.
     bath_damp : float
@@ -73,10 +75,10 @@ class ThermalFluid:
     T: float = 100.0
     nu: float = 0.5
     d_nu: float = 0.04
-    n_flow: int = 200
+    n_flow: int = 800
     gamma_dot: float = 0.5
     bath_damp: float = 0.1
-    strain: float = 40.0
+    strain: float = 20.0
     field: float = 0.2
     seed: int = 1
 
@@ -178,11 +180,12 @@ def check(fluid: ThermalFluid, base: str | Path) -> pd.DataFrame:
         run_state(fluid, fluid.nu + s * fluid.d_nu, fluid.strain / 4, 0.0, base) for s in (-1, 1)
     ]
     settings = fluid.config()["analysis"]
-    systems = {p: runpass.analyze(p, settings) for p in (centre, field, *sides)}
+    systems = {p: runpass.analyze(p, settings) for p in (centre, field)}
+    # the neighbours give their pressure only: the cell table and the system row
+    pressures = [runpass.analyze_run(p, settings)[1].iloc[0] for p in sides]
     meta = RunMeta.read(centre)
     gk = green_kubo.run_green_kubo(meta).iloc[0]
     density = density_fluctuations.run_number_fluctuations(meta).iloc[-1]
-    pressures = [systems[p].system.iloc[0] for p in sides]
     dP_dnu = (pressures[1]["P"] - pressures[0]["P"]) / (2 * fluid.d_nu)
     dP_err = math.hypot(*(float(p.get("P_err", 0.0)) for p in pressures)) / (2 * fluid.d_nu)
     T_rho = density_fluctuations.density_temperature(density["Gamma"], density["mean_area"], dP_dnu)

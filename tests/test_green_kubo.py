@@ -35,12 +35,16 @@ def test_autocovariance_matches_the_direct_sum():
     assert green_kubo.autocovariance(x, 2) == pytest.approx(direct, rel=1e-12)
 
 
-def test_first_zero_lag_and_trapezoid_by_hand():
+def test_plateau_lag_and_trapezoid_by_hand():
     acov = np.array([4.0, 2.0, 1.0, -0.5, 0.3])
-    assert green_kubo.first_zero_lag(acov) == 3
+    # k = 1, 2: the means over (k, k + 1) are 1.5 and 0.25; k = 3: (-0.5 + 0.3)/2 < 0
+    assert green_kubo.plateau_lag(acov) == 3
     # 0.1 (4/2 + 2 + 1 - 0.5)
     assert green_kubo.trapezoid_integral(acov, 0.1, 3) == pytest.approx(0.45)
-    assert green_kubo.first_zero_lag(np.array([1.0, 0.5, 0.2])) == 2
+    assert green_kubo.plateau_lag(np.array([1.0, 0.5, 0.2])) == 2
+    # a single noisy crossing at k = 2 does not cut the positive tail at 3 and 4; at k = 4
+    # the window widens to (4, 5, 6), whose mean (0.5 - 1 - 1)/3 is negative
+    assert green_kubo.plateau_lag(np.array([4.0, 2.0, -0.1, 1.0, 0.5, -1.0, -1.0])) == 4
 
 
 def test_jackknife_of_a_mean_is_the_standard_error():

@@ -151,3 +151,24 @@ def test_the_run_meta_reads_the_response(response_run):
     meta = RunMeta.read(response_run)
     assert meta.protocol == "response"
     assert meta.response["force_per_pressure"] == FORCE
+
+
+def test_the_run_writes_its_stress_series(response_run, response_config):
+    """One row per contact time over the whole run, the mean stress of the series that of the
+    analysis pass (the contact virial and the kinetic part), and a Green-Kubo estimate."""
+    from analysis import green_kubo
+
+    meta = RunMeta.read(response_run)
+    variables = meta.raw["lammps_variables"]
+    assert meta.stress_file == rundir.STRESS_SERIES
+    assert variables["stress_every"] == 10 * variables["stress_sample_every"]
+    assert variables["stress_every"] * meta.dt == pytest.approx(meta.raw["t_c"], rel=0.05)
+    series = green_kubo.read_stress_series(response_run / meta.stress_file)
+    assert series["step"].iloc[0] == variables["stress_every"]
+    assert len(series) == meta.raw["n_steps"] // variables["stress_every"]
+    system = runpass.analyze(response_run, response_config["analysis"]).system.iloc[0]
+    pressure = 0.5 * (series["P_xx"] + series["P_yy"]).mean()
+    assert abs(pressure - system["P"]) < 3 * system["P_err"]
+    assert abs(series["P_xy"].mean() - system["sigma_xy"]) < 3 * system["sigma_xy_err"]
+    row = green_kubo.run_green_kubo(meta).iloc[0]
+    assert row["eta"] > 0 and np.isfinite(row["T_GK"])
