@@ -21,7 +21,7 @@ Modules, by job:
   a run);
 - a study: ``stationarity`` (steady-state test), ``thermo`` (sweep fits, c_v, T_m),
   ``estimates`` (R_E), ``aggregate``, ``distributions``, ``shapes`` (distribution shapes),
-  ``einstein`` (Einstein-relation estimators), ``effective`` (T_E against T_k, T_g, T_m),
+  ``einstein`` (Einstein-relation estimators), ``effective`` (T_ER against T_k, T_g, T_m),
   ``studytables``, ``claims``, ``reproduction``;
 - pictures: ``figures``, ``figure_files``, ``snapshot`` (packing and force-chain pictures).
 """

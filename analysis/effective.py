@@ -1,4 +1,4 @@
-"""Which temperature is a temperature: the Einstein-relation T_E against T_k, T_g and T_m.
+"""Which temperature is a temperature: the Einstein-relation T_ER against T_k, T_g and T_m.
 
 From the response runs' per-run tables (``einstein.csv`` and ``system.csv``, written by
 the one pass, :mod:`analysis.tracers`) and the study's sweep table (``T_m``):
@@ -15,16 +15,16 @@ the one pass, :mod:`analysis.tracers`) and the study's sweep table (``T_m``):
     smallest whose mobility is resolved),
     the linear-response check against each other amplitude: ``status`` is ``ok`` where
     ``mu`` and ``D`` agree within :data:`analysis.einstein.LINEAR_SIGMA` standard errors,
-    ``nonlinear`` (no ``T_E_reported``) where ``mu`` does not, and ``D extrapolated``
+    ``nonlinear`` (no ``T_ER_reported``) where ``mu`` does not, and ``D extrapolated``
     where ``mu`` agrees but ``D`` grows with the field (the two colours driven through
-    each other spread along it): ``T_E_reported`` is then ``T_E_0 = D_0 / mu`` with the
+    each other spread along it): ``T_ER_reported`` is then ``T_ER_0 = D_0 / mu`` with the
     zero-field ``D_0`` of :func:`zero_field`; where the study has a field-free continuation
     (amplitude 0), ``D_0`` is its measured ``D`` instead, and the status ``ok`` (the
-    reference's ``D`` agrees with it) or ``D field-free`` (``T_E_0`` with the field-free
+    reference's ``D`` agrees with it) or ``D field-free`` (``T_ER_0`` with the field-free
     ``D``); ``unchecked`` where no other amplitude
     resolves the mobility, ``unresolved`` where none does; the sweep's ``T_m`` (and
     ``T_m_<d>`` of each δU² definition ``d``) at that ``nu`` and ``v_wall`` where the
-    study has one, and the ratios of ``T_E_reported`` to each candidate temperature and to
+    study has one, and the ratios of ``T_ER_reported`` to each candidate temperature and to
     the pressure scale ``P d_m^2``.
 
 Units: temperatures [m_d (d_m/tau)^2], ``P`` [m_d/tau^2], ``d_m = 1``.
@@ -56,8 +56,8 @@ SYSTEM_COLUMNS = (
     "fourier_share_T_k",
 )
 #: Estimates averaged over seeds in :func:`effective_temperatures`.
-SEED_MEANS = ("D", "mu", "T_E", "T_slope", "T_ky", "T_k2", *SYSTEM_COLUMNS)
-#: Candidate temperatures T_E is compared with (ratio columns ``T_E_over_<name>``).
+SEED_MEANS = ("D", "mu", "T_ER", "T_slope", "T_ky", "T_k2", *SYSTEM_COLUMNS)
+#: Candidate temperatures T_ER is compared with (ratio columns ``T_ER_over_<name>``).
 #: ``T_m`` is the configured δU² definition's, ``T_m_<d>`` each definition's.
 MODEL_TEMPERATURES = ("T_m", *(f"T_m_{d}" for d in DU2_DEFINITIONS))
 CANDIDATES = ("T_k2", "T_ky", "T_k", "T_g", *MODEL_TEMPERATURES)
@@ -114,7 +114,7 @@ def effective_temperatures(runs: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFr
         field_free = at.pop(0.0, None)  # a continuation without field: the unperturbed D
         forces = [f for f in everything if f > 0]
         # the reference: the smallest amplitude whose mobility is resolved (else the smallest)
-        resolved = [f for f in forces if np.isfinite(seed_mean(at[f], "T_E")[0])]
+        resolved = [f for f in forces if np.isfinite(seed_mean(at[f], "T_ER")[0])]
         reference = resolved[0] if resolved else forces[0]
         ref = at[reference]
         row = {"nu": nu, "v_wall": v, "species": species, "n_seeds": int(ref["seed"].nunique())}
@@ -155,8 +155,8 @@ def effective_temperatures(runs: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFr
             row["z_D_at_0"] = z
             if row["status"] in ("ok", "D extrapolated"):
                 row["status"] = "ok" if agree else "D field-free"
-        row["T_E_0"] = row["D_0"] / row["mu"]
-        row["T_E_0_err"] = abs(row["T_E_0"]) * np.hypot(
+        row["T_ER_0"] = row["D_0"] / row["mu"]
+        row["T_ER_0_err"] = abs(row["T_ER_0"]) * np.hypot(
             row["D_0_err"] / row["D_0"], row["mu_err"] / row["mu"]
         )
         point = _sweep_point(sweep, nu, v, grp["geometry"].iloc[0] if "geometry" in grp else None)
@@ -164,16 +164,16 @@ def effective_temperatures(runs: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFr
             found = point is not None and name in point
             row[name] = float(point[name]) if found else np.nan
             row[f"{name}_err"] = float(point[f"{name}_err"]) if found else np.nan
-        # linear response: the reference's T_E; a D raised by the field: its zero-field value
-        T_E, T_E_err = {
-            "ok": (row["T_E"], row["T_E_err"]),
-            "D extrapolated": (row["T_E_0"], row["T_E_0_err"]),
-            "D field-free": (row["T_E_0"], row["T_E_0_err"]),
+        # linear response: the reference's T_ER; a D raised by the field: its zero-field value
+        T_ER, T_ER_err = {
+            "ok": (row["T_ER"], row["T_ER_err"]),
+            "D extrapolated": (row["T_ER_0"], row["T_ER_0_err"]),
+            "D field-free": (row["T_ER_0"], row["T_ER_0_err"]),
         }.get(row["status"], (np.nan, np.nan))
-        row["T_E_reported"], row["T_E_reported_err"] = T_E, T_E_err
+        row["T_ER_reported"], row["T_ER_reported_err"] = T_ER, T_ER_err
         for name in CANDIDATES:
-            row[f"T_E_over_{name}"] = T_E / row[name] if row[name] else np.nan
-        row["T_E_over_P"] = T_E / row["P"] if row["P"] else np.nan
+            row[f"T_ER_over_{name}"] = T_ER / row[name] if row[name] else np.nan
+        row["T_ER_over_P"] = T_ER / row["P"] if row["P"] else np.nan
         out.append(row)
     return pd.DataFrame(out)
 

@@ -2,7 +2,7 @@
 
 Kondic and Behringer name the Einstein relation as an untried test of their
 generalised temperature ("other possible tests of the generalization, as in sheared
-foams").  This module turns dumps of a colour-field run into ``T_E = D_y / mu_y`` and
+foams").  This module turns dumps of a colour-field run into ``T_ER = D_y / mu_y`` and
 the kinetic temperatures it is compared with.  Everything is numpy in, numpy out.
 
 Units (LAMMPS lj, mean diameter ``d_m = 1``, mean disk mass ``m_d = 1``, time ``tau``):
@@ -68,7 +68,7 @@ Response, diffusion, temperature (:func:`einstein_estimate`)
 steady.  ``MSD(t)`` is the drift-free MSD of the coloured disks of the selection.  The
 long-time slopes give
 
-``MSD ~ 2 D t + c``, ``chi ~ mu t + c'``, ``T_E = D / mu``,
+``MSD ~ 2 D t + c``, ``chi ~ mu t + c'``, ``T_ER = D / mu``,
 
 from unweighted least-squares lines over the same lags ``t_min <= t <= t_max``.  The
 second estimator, ``T_slope``, is the least-squares slope of ``MSD`` against ``2 chi``
@@ -96,27 +96,27 @@ every block.
 
 Errors.  The origins are split into ``B`` consecutive blocks (default 10).  ``D`` and
 ``mu`` are the means of the blocks' own estimates.  Their errors are the standard error
-of that mean, ``s_B / sqrt(B)``.  ``T_E`` and ``T_slope`` are ratios, and a ratio of two
+of that mean, ``s_B / sqrt(B)``.  ``T_ER`` and ``T_slope`` are ratios, and a ratio of two
 noisy block estimates is biased.  They are therefore computed from the block-mean
 curves, and their errors come from the delete-one-block jackknife, which gives
 ``s_B / sqrt(B)`` for the linear ``D`` and ``mu``.  Where the mobility is not resolved,
-``|mu| < 3 sigma_mu``, ``T_E`` and ``T_slope`` are NaN and ``mobility_resolved`` is
+``|mu| < 3 sigma_mu``, ``T_ER`` and ``T_slope`` are NaN and ``mobility_resolved`` is
 False.  Independent seeds are combined by :func:`combine_seeds` (mean over seeds,
 standard error ``s / sqrt(n_seeds)``).
 
-Linear response (:func:`linear_response`).  ``T_E`` is only defined in linear
+Linear response (:func:`linear_response`).  ``T_ER`` is only defined in linear
 response, where ``mu`` does not depend on ``f``.  Two independent runs at ``f`` and
 ``2f`` give ``z = (mu_2 - mu_1) / sqrt(err_1^2 + err_2^2)``.  They agree when
 ``|z| <= sigma`` (default 2); otherwise a table writes "nonlinear" rather than a
-``T_E``.
+``T_ER``.
 The check is on ``mu`` alone.  ``D_y`` along the field can grow with ``f`` while ``mu``
 is still linear: collisions between disks driven in opposite directions spread them
-along the field.  Compare ``D`` at ``f`` and ``2f`` too before quoting ``T_E`` at the
+along the field.  Compare ``D`` at ``f`` and ``2f`` too before quoting ``T_ER`` at the
 percent level.
 
 Kinetic temperatures (:func:`kinetic_temperature_y`, :func:`translational_temperature`)
 ---------------------------------------------------------------------------------------
-Along y, ``T_E`` compares with ``T_k,s = <m (v_y - <v_y>)^2>`` over species ``s``.
+Along y, ``T_ER`` compares with ``T_k,s = <m (v_y - <v_y>)^2>`` over species ``s``.
 The 2D translational temperature is ``(1/2) <m (u'^2 + v'^2)>``.  Both take fluctuating
 velocities, e.g. from :func:`group_fluctuations` (minus the mean of the disk's colour
 and species cell, which removes the colour drift ``c mu f``), or, for x in a shear,
@@ -635,7 +635,7 @@ class EinsteinEstimate:
         Diffusion coefficient along y and its standard error [d_m^2/tau].
     mu, mu_err : float
         Mobility along y and its standard error [tau/m_d].
-    T_E, T_E_err : float
+    T_ER, T_ER_err : float
         ``D / mu`` and its jackknife error [m_d (d_m/tau)^2]; NaN if not resolved.
     T_slope, T_slope_err : float
         Slope of ``MSD`` against ``2 chi`` and its jackknife error [m_d (d_m/tau)^2].
@@ -649,7 +649,7 @@ class EinsteinEstimate:
     mobility_resolved : bool
         ``|mu| >= resolve_sigma * mu_err``.
     flag : str
-        Empty if all is well, else why ``T_E`` is NaN ("no fit range", "too few
+        Empty if all is well, else why ``T_ER`` is NaN ("no fit range", "too few
         blocks", "mobility not resolved").
     """
 
@@ -657,8 +657,8 @@ class EinsteinEstimate:
     D_err: float
     mu: float
     mu_err: float
-    T_E: float
-    T_E_err: float
+    T_ER: float
+    T_ER_err: float
     T_slope: float
     T_slope_err: float
     t_min: float
@@ -685,7 +685,7 @@ def einstein_estimate(
     span: float = LOCAL_SPAN,
     resolve_sigma: float = RESOLVE_SIGMA,
 ) -> EinsteinEstimate:
-    """``D_y``, ``mu_y``, ``T_E = D_y/mu_y`` and ``T_slope`` with block errors.
+    """``D_y``, ``mu_y``, ``T_ER = D_y/mu_y`` and ``T_slope`` with block errors.
 
     Parameters
     ----------
@@ -702,7 +702,7 @@ def einstein_estimate(
     slope_tol, t_max, min_points, span
         Parameters of :func:`fit_range`.
     resolve_sigma : float, optional
-        ``T_E`` is NaN unless ``|mu| >= resolve_sigma * mu_err`` (default 3).
+        ``T_ER`` is NaN unless ``|mu| >= resolve_sigma * mu_err`` (default 3).
 
     Returns
     -------
@@ -726,7 +726,9 @@ def einstein_estimate(
     t = lag[sel]
     D, D_err = _jackknife(lambda m: _slope(t, m[sel]) / 2.0, msd)
     mu, mu_err = _jackknife(lambda c: _slope(t, c[sel]), chi)
-    T_E, T_E_err = _jackknife(lambda m, c: _slope(t, m[sel]) / (2.0 * _slope(t, c[sel])), msd, chi)
+    T_ER, T_ER_err = _jackknife(
+        lambda m, c: _slope(t, m[sel]) / (2.0 * _slope(t, c[sel])), msd, chi
+    )
     T_slope, T_slope_err = _jackknife(lambda m, c: _slope(2.0 * c[sel], m[sel]), msd, chi)
     flag = ""
     if blocks.n_blocks < 2:
@@ -738,9 +740,9 @@ def einstein_estimate(
     if not flag and not resolved:
         flag = "mobility not resolved"
     if flag:
-        T_E = T_E_err = T_slope = T_slope_err = nan
+        T_ER = T_ER_err = T_slope = T_slope_err = nan
     return EinsteinEstimate(
-        D, D_err, mu, mu_err, T_E, T_E_err, T_slope, T_slope_err,
+        D, D_err, mu, mu_err, T_ER, T_ER_err, T_slope, T_slope_err,
         float(t[0]), float(t[-1]), n_fit, blocks.n_blocks, resolved, flag,
     )  # fmt: skip
 

@@ -837,13 +837,13 @@ CANDIDATE_STYLE = {
 def effective_temperatures(eff: pd.DataFrame):
     """The Einstein-relation temperature against the inertial number, beside T_k, T_g, T_m.
 
-    Left: per nu, the reported ``T_E`` of all coloured disks (filled circles: linear
-    response, or ``D`` extrapolated to zero field), ``T_E`` at the reference amplitude
-    (open circles: an upper bound where ``D`` grows with the field), the reported ``T_E`` of
+    Left: per nu, the reported ``T_ER`` of all coloured disks (filled circles: linear
+    response, or ``D`` extrapolated to zero field), ``T_ER`` at the reference amplitude
+    (open circles: an upper bound where ``D`` grows with the field), the reported ``T_ER`` of
     the light and heavy tracers (small markers), and the candidate temperatures
     (:data:`CANDIDATE_STYLE`: open markers, dashed; ``T_m`` of each δU² definition).
-    Middle: ``T_E / (P d_m^2)`` (circles, as on the left) and ``T_E / T_g`` at the
-    reference amplitude (squares): what T_E scales with.  Right: the heat flux's Fourier
+    Middle: ``T_ER / (P d_m^2)`` (circles, as on the left) and ``T_ER / T_g`` at the
+    reference amplitude (squares): what T_ER scales with.  Right: the heat flux's Fourier
     verdict, the share of strips where ``q_y`` runs down the gradient of ``T_g`` (filled)
     and of ``T_k`` (open); 0.5 is a coin toss.  Values that are not positive (an
     extrapolation lost in its error) are not drawn on the log axes.
@@ -866,23 +866,23 @@ def effective_temperatures(eff: pd.DataFrame):
     for nu, grp in eff.groupby("nu"):
         c = colours[nu]
         both = grp[grp["species"] == "all"].sort_values("I")
-        ok = both["T_E_reported"] > 0
-        left.errorbar(both["I"][ok], both["T_E_reported"][ok], yerr=both["T_E_reported_err"][ok],
-                      fmt="o", color=c, ms=6, capsize=2, label=f"T_E, ν = {nu:.3g}")  # fmt: skip
-        ref = both["T_E"] > 0
-        left.errorbar(both["I"][ref], both["T_E"][ref], yerr=both["T_E_err"][ref], fmt="o",
+        ok = both["T_ER_reported"] > 0
+        left.errorbar(both["I"][ok], both["T_ER_reported"][ok], yerr=both["T_ER_reported_err"][ok],
+                      fmt="o", color=c, ms=6, capsize=2, label=f"T_ER, ν = {nu:.3g}")  # fmt: skip
+        ref = both["T_ER"] > 0
+        left.errorbar(both["I"][ref], both["T_ER"][ref], yerr=both["T_ER_err"][ref], fmt="o",
                       mfc="none", color=c, ms=7, capsize=2,
-                      label="T_E at the reference f" if nu == first else None)  # fmt: skip
+                      label="T_ER at the reference f" if nu == first else None)  # fmt: skip
         for species, marker in (("light", "<"), ("heavy", ">")):
-            sp = grp[(grp["species"] == species) & (grp["T_E_reported"] > 0)].sort_values("I")
-            left.plot(sp["I"], sp["T_E_reported"], marker, color=c, ms=4,
-                      label=f"T_E {species}" if nu == first else None)  # fmt: skip
+            sp = grp[(grp["species"] == species) & (grp["T_ER_reported"] > 0)].sort_values("I")
+            left.plot(sp["I"], sp["T_ER_reported"], marker, color=c, ms=4,
+                      label=f"T_ER {species}" if nu == first else None)  # fmt: skip
         for name, (marker, label) in candidates.items():
             left.plot(both["I"], both[name], marker + "--", mfc="none", color=c, ms=4, lw=0.6,
                       label=label if nu == first else None)  # fmt: skip
-        right.plot(both["I"][ok], both["T_E_over_P"][ok], "o-", color=c, label=f"ν = {nu:.3g}")
-        right.plot(both["I"][ref], both["T_E"][ref] / both["P"][ref], "o", mfc="none", color=c)
-        right.plot(both["I"][ref], both["T_E"][ref] / both["T_g"][ref], "s--", mfc="none", color=c)
+        right.plot(both["I"][ok], both["T_ER_over_P"][ok], "o-", color=c, label=f"ν = {nu:.3g}")
+        right.plot(both["I"][ref], both["T_ER"][ref] / both["P"][ref], "o", mfc="none", color=c)
+        right.plot(both["I"][ref], both["T_ER"][ref] / both["T_g"][ref], "s--", mfc="none", color=c)
         fourier.plot(both["I"], both["fourier_share_T_g"], "o-", color=c, label=f"ν = {nu:.3g}")
         fourier.plot(both["I"], both["fourier_share_T_k"], "o--", mfc="none", color=c)
     fourier.axhline(0.5, color="0.6", lw=0.8)
@@ -891,15 +891,15 @@ def effective_temperatures(eff: pd.DataFrame):
     fourier.set_xlabel(r"inertial number $I$")
     fourier.set_ylabel(r"strips with $q_y$ down $\nabla T_g$ (filled), $\nabla T_k$ (open)")
     fourier.legend(fontsize=6)
-    for ax, values in ((left, eff[["T_E", *candidates]]), (right, eff["T_E"] / eff["P"])):
+    for ax, values in ((left, eff[["T_ER", *candidates]]), (right, eff["T_ER"] / eff["P"])):
         ax.set_xscale("log")
         if np.any(np.asarray(values, dtype=float) > 0):  # log needs a positive value
             ax.set_yscale("log")
         ax.set_xlabel(r"inertial number $I = \dot\gamma d_m / \sqrt{P/\rho}$")
-    if not (eff["T_E"] > 0).any():
-        right.text(0.5, 0.5, "no resolved T_E", ha="center", transform=right.transAxes)
+    if not (eff["T_ER"] > 0).any():
+        right.text(0.5, 0.5, "no resolved T_ER", ha="center", transform=right.transAxes)
     left.set_ylabel("temperature [" + ENERGY_UNIT + "]")
-    right.set_ylabel(r"$T_E / (P d_m^2)$ (circles), $T_E / T_g$ (squares)")
+    right.set_ylabel(r"$T_ER / (P d_m^2)$ (circles), $T_ER / T_g$ (squares)")
     left.legend(fontsize=6)
     right.legend(fontsize=6)
     return fig

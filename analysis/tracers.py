@@ -7,7 +7,7 @@ heights ``y + iy L_y`` to a :class:`analysis.einstein.DisplacementAccumulator`, 
 each disk's colour (from the dump) and species (light, or heavy where its areal
 density is ``heavy_mass_ratio`` times the light disks'), and collects the kinetic
 temperatures per species.  Its result is the run's ``einstein.csv``: one row for all
-coloured disks and one per species, with ``D_y``, ``mu_y``, ``T_E = D_y/mu_y`` and
+coloured disks and one per species, with ``D_y``, ``mu_y``, ``T_ER = D_y/mu_y`` and
 ``T_slope`` (:func:`analysis.einstein.einstein_estimate`) beside
 
 - ``T_ky``: ``<m v_y'^2>``, the kinetic temperature along the field direction, and

@@ -1,13 +1,13 @@
 """The Einstein-relation estimators of analysis.einstein on known trajectories.
 
 * Overdamped Brownian disks with known ``D`` and drift ``+-mu f`` (two species, a
-  common random drift of the whole packing, shuffled ids): ``D``, ``mu`` and ``T_E =
+  common random drift of the whole packing, shuffled ids): ``D``, ``mu`` and ``T_ER =
   D/mu`` come back within their reported errors, and those errors match the scatter
   over independent seeds.
 * Underdamped Langevin disks (exact Ornstein-Uhlenbeck steps): the short-lag MSD is
   ballistic, the fit rule starts after it, and the fitted ``D`` is right.
 * A real LAMMPS run (slow): an elastic, frictionless disk fluid in a Langevin bath at
-  ``T`` under a colour field gives ``T_E = T`` and ``T_k = T``.
+  ``T`` under a colour field gives ``T_ER = T`` and ``T_k = T``.
 
 Numbers quoted in comments were measured with LAMMPS 22Jul2025.
 """
@@ -86,7 +86,12 @@ def _field(estimates, key, name) -> tuple[np.ndarray, np.ndarray]:
 def test_brownian_recovers_D_mu_and_T_per_species(brownian_estimates):
     """Each seed within 4 sigma of the truth; the seed mean within 4 of its error."""
     for species, mu_true in MOBILITY.items():
-        truth = {"D": T_BROWNIAN * mu_true, "mu": mu_true, "T_E": T_BROWNIAN, "T_slope": T_BROWNIAN}
+        truth = {
+            "D": T_BROWNIAN * mu_true,
+            "mu": mu_true,
+            "T_ER": T_BROWNIAN,
+            "T_slope": T_BROWNIAN,
+        }
         for name, value in truth.items():
             v, err = _field(brownian_estimates, species, name)
             assert np.all(np.abs(v - value) < 4.0 * err), (species, name, v, err)
@@ -106,11 +111,11 @@ def test_brownian_recovers_D_mu_and_T_per_species(brownian_estimates):
 def test_brownian_errors_match_the_scatter_over_seeds(brownian_estimates):
     """The block errors are within a factor 2 of the seed-to-seed standard deviation.
 
-    Measured (30 seeds): scatter / reported error 0.76 .. 0.96 over D, mu, T_E of
+    Measured (30 seeds): scatter / reported error 0.76 .. 0.96 over D, mu, T_ER of
     both species.
     """
     for species in MOBILITY:
-        for name in ("D", "mu", "T_E", "T_slope"):
+        for name in ("D", "mu", "T_ER", "T_slope"):
             v, err = _field(brownian_estimates, species, name)
             ratio = v.std(ddof=1) / np.sqrt(np.mean(err**2))
             assert 0.5 < ratio < 2.0, (species, name, ratio)
@@ -176,7 +181,7 @@ def test_fit_rule_excludes_the_ballistic_part():
     """MSD ~ t^2 at short lags; the rule starts near 10/gamma and D = T/gamma.
 
     Measured (seed 0): alpha = 1.91 at t = 0.2/gamma, t_min = 15.8/gamma, D = 0.978(9),
-    mu = 0.993(8), T_E = 0.985(13) (truth 1); over 12 seeds T_E = 0.9986(53), scatter
+    mu = 0.993(8), T_ER = 0.985(13) (truth 1); over 12 seeds T_ER = 0.9986(53), scatter
     0.018 for a mean reported error of 0.021.
     """
     gamma, temperature, force = 1.0, 1.0, 0.2
@@ -193,8 +198,8 @@ def test_fit_rule_excludes_the_ballistic_part():
     D_true, mu_true = temperature / gamma, 1.0 / gamma
     assert abs(est.D - D_true) < 4.0 * est.D_err
     assert abs(est.mu - mu_true) < 4.0 * est.mu_err
-    assert abs(est.T_E - temperature) < 4.0 * est.T_E_err
-    assert est.T_E_err < 0.1 * temperature
+    assert abs(est.T_ER - temperature) < 4.0 * est.T_ER_err
+    assert est.T_ER_err < 0.1 * temperature
     # the exact MSD of the bath, 2 D (t - (1 - exp(-gamma t))/gamma), ~ T t^2 at short lags
     t = pooled.lag_time
     exact = 2.0 * D_true * (t - (1.0 - np.exp(-gamma * t)) / gamma)
@@ -224,7 +229,7 @@ def test_unresolved_mobility_gives_nan_with_a_flag():
     blocks = brownian_run(1, n_frames=600, force=weak_force).results(n_blocks=5)
     weak = einstein.einstein_estimate(blocks, weak_force, "light")
     assert not weak.mobility_resolved and weak.flag == "mobility not resolved"
-    assert math.isnan(weak.T_E) and math.isnan(weak.T_slope) and math.isfinite(weak.D)
+    assert math.isnan(weak.T_ER) and math.isnan(weak.T_slope) and math.isfinite(weak.D)
 
 
 def test_a_field_free_run_gives_the_unperturbed_diffusion_alone():
@@ -233,7 +238,7 @@ def test_a_field_free_run_gives_the_unperturbed_diffusion_alone():
     for species, mu_true in MOBILITY.items():
         est = einstein.einstein_estimate(blocks, 0.0, species)
         assert est.flag == "field-free" and not est.mobility_resolved
-        assert math.isnan(est.mu) and math.isnan(est.T_E) and math.isnan(est.T_slope)
+        assert math.isnan(est.mu) and math.isnan(est.T_ER) and math.isnan(est.T_slope)
         assert abs(est.D - T_BROWNIAN * mu_true) < 4.0 * est.D_err, (species, est.D, est.D_err)
 
 
@@ -411,13 +416,13 @@ def colour_field_estimate(frames, L_y: float, force: float):
 
 @pytest.mark.slow
 def test_langevin_disk_fluid_obeys_the_einstein_relation(tmp_path):
-    """T_E = T and T_k = T for an elastic disk fluid in a Langevin bath (two runs, ~15 s).
+    """T_ER = T and T_k = T for an elastic disk fluid in a Langevin bath (two runs, ~15 s).
 
-    Measured (seed 1, f = 0.4): D = 0.1250(11), mu = 0.1199(17), T_E = 1.043(18),
+    Measured (seed 1, f = 0.4): D = 0.1250(11), mu = 0.1199(17), T_ER = 1.043(18),
     T_k,y = 0.9965(21), 2D T = 0.9936(19) (each frame's cell means removed: a factor
     1 - 1/128 from the 128 disks of a colour); at 2f: mu = 0.1186(9) (linear, z = -0.7) but
-    T_E = 1.089(16).  D along the field grows with f (field-induced dispersion), so the
-    tolerance on T_E is 6%; free disks (k_n -> 0) give T_E = 1.011(17).
+    T_ER = 1.089(16).  D along the field grows with f (field-induced dispersion), so the
+    tolerance on T_ER is 6%; free disks (k_n -> 0) give T_ER = 1.011(17).
     """
     T, f = LANGEVIN["T"], LANGEVIN["force"]
     start = time.perf_counter()
@@ -430,7 +435,7 @@ def test_langevin_disk_fluid_obeys_the_einstein_relation(tmp_path):
     print(f"wall {wall:.1f} s: {est}, T_k,y = {t_y:.4f}({t_y_err:.4f}), T_2D = {t_2d:.4f}")
     assert worst < 1e-6  # yu is written with 10 digits
     assert est.flag == "" and est.mobility_resolved
-    assert abs(est.T_E / T - 1.0) < 0.06 and est.T_E_err / T < 0.04
+    assert abs(est.T_ER / T - 1.0) < 0.06 and est.T_ER_err / T < 0.04
     assert abs(est.T_slope / T - 1.0) < 0.06
     assert abs(t_y / T - 1.0) < 0.02 and abs(t_2d / T - 1.0) < 0.02
     est_2f = results[2 * f][0]

@@ -1,5 +1,5 @@
 """The Einstein-relation response protocol with real LAMMPS runs: the colour field, the heavy
-tracers, the dump columns, and the pass that turns them into T_E (tiny Lees-Edwards box)."""
+tracers, the dump columns, and the pass that turns them into T_ER (tiny Lees-Edwards box)."""
 
 from __future__ import annotations
 

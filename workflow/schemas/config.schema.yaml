@@ -399,7 +399,7 @@ properties:
     additionalProperties: false
     default: {}
     description: >
-      The Einstein-relation temperature T_E = D_y / mu_y (Lees-Edwards geometry only): each
+      The Einstein-relation temperature T_ER = D_y / mu_y (Lees-Edwards geometry only): each
       chosen run is continued at its own speed with a colour field along the gradient
       direction y (odd ids pulled by +f, even ids by -f, net force zero) and a heavy tracer
       species, once per force amplitude; the mobility of the two colours and the spread of
@@ -417,7 +417,7 @@ properties:
         default: [0.02, 0.04]
         description: >
           Force amplitudes f / (P d_m), P the pressure measured in the continued run, at
-          least two of them positive. The smallest resolved one gives the reported T_E;
+          least two of them positive. The smallest resolved one gives the reported T_ER;
           the others check linear response (their mobilities must agree with its within
           errors). An amplitude 0 adds a field-free continuation: the unperturbed D_y,
           which then replaces the zero-field extrapolation of D.

@@ -17,8 +17,8 @@ linear = einstein_linear.linear_regime(runs)
 tables.write_table(linear, snakemake.output.linear)
 for row in table.to_dict("records"):
     log.info(
-        "nu=%g v=%g %s: T_E=%.4g (%s), T_k=%.4g T_g=%.4g",
-        *(row[q] for q in ("nu", "v_wall", "species", "T_E", "status", "T_k2", "T_g")),
+        "nu=%g v=%g %s: T_ER=%.4g (%s), T_k=%.4g T_g=%.4g",
+        *(row[q] for q in ("nu", "v_wall", "species", "T_ER", "status", "T_k2", "T_g")),
     )
 # the other members at the same state points: Green-Kubo, density, beside T_k, T_g, T_m, T_ER
 green_kubo = tables.concat_tables(snakemake.input.green_kubo)
