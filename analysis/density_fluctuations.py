@@ -13,11 +13,12 @@ fractions at the same shear rate::
 use the pressure fluctuations instead; at fixed volume those are not T times a
 compressibility (a Born term enters), while the number fluctuations of open sub-volumes are.
 
-``Gamma_inf``: finite sub-boxes hold fewer fluctuations than the thermodynamic limit, by the
-share ``f`` of the box they take (the total N is fixed) and by their perimeter.  Following
-the small-system method (Schnell et al., J. Phys. Chem. B 115, 10911, 2011), each sub-box
-side ``L`` gives ``Gamma(L) = (<dN^2>/<N>) / (1 - f)``, which is linear in ``1/L``; the
-weighted line through the sides is extrapolated to ``1/L = 0`` (:func:`extrapolate`).
+``Gamma_inf``: finite sub-boxes differ from the thermodynamic limit by their perimeter and
+by the share ``f`` of the box they take (the total N is fixed).  Following the small-system
+method (Schnell et al., J. Phys. Chem. B 115, 10911, 2011), the open sub-box has
+``Gamma(L) = Gamma_inf + c / L``, and in the closed box a sub-box measures
+``<dN^2>/<N> = Gamma(L) - f Gamma_inf``; the weighted fit of
+``Gamma_inf (1 - f) + c / L`` over the sides gives ``Gamma_inf`` (:func:`extrapolate`).
 Sub-boxes are squares in the lab frame tiling the box (x periodic at any height, also in the
 tilted Lees-Edwards box, so only the y range must lie inside the box); errors are block
 errors over the frames (:data:`N_BLOCKS` contiguous blocks, jackknife).
@@ -25,17 +26,41 @@ errors over the frames (:data:`N_BLOCKS` contiguous blocks, jackknife).
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pandas as pd
 
 from .green_kubo import block_jackknife
 from .readers import TYPE_FLOW, iter_atom_frames
 
-#: Sub-box sides [d_m]: from a few diameters (where the perimeter term is still linear in
-#: 1/L) to a third of the shorter side of a 200-disk box at nu = 0.86.
-SUBBOX_SIDES = (2.0, 2.5, 3.0, 3.5, 4.0)
+#: Smallest sub-box side [d_m]: below about 3 d_m a sub-box lies within the correlation length
+#: of a dense fluid and Gamma(L) is not yet linear in 1/L (the exact check's Gamma_inf moves
+#: by 15 % between sides 2-4 and 3-8 in a 200-disk box, and agrees with 800 disks from 3 up).
+MIN_SIDE = 3.0
+#: Step between sub-box sides [d_m]; the largest is half the shorter side of the box.
+SIDE_STEP = 0.5
 #: Contiguous frame blocks of the error.
 N_BLOCKS = 10
+
+
+def subbox_sides(box: np.ndarray) -> tuple[float, ...]:
+    """Sub-box sides for a box ``[[xlo, xhi], [ylo, yhi], ...]``: from :data:`MIN_SIDE` to half
+    its shorter side in steps of :data:`SIDE_STEP` [d_m].
+
+    Raises
+    ------
+    ValueError
+        If the box is too small for three sides (shorter side below 2 (MIN_SIDE + SIDE_STEP)).
+    """
+    shorter = min(box[0, 1] - box[0, 0], box[1, 1] - box[1, 0])
+    sides = tuple(float(s) for s in np.arange(MIN_SIDE, shorter / 2 + 1e-9, SIDE_STEP))
+    if len(sides) < 3:
+        raise ValueError(
+            f"a box of shorter side {shorter:.3g} d_m holds fewer than three sub-box sides "
+            f"from {MIN_SIDE} to half of it: too small for the density temperature"
+        )
+    return sides
 
 
 def subbox_counts(x: np.ndarray, y: np.ndarray, box: np.ndarray, side: float) -> np.ndarray:
@@ -65,7 +90,7 @@ def subbox_counts(x: np.ndarray, y: np.ndarray, box: np.ndarray, side: float) ->
     return np.bincount(i[inside] * n_y + j[inside], minlength=n_x * n_y)
 
 
-def frame_moments(frames, sides=SUBBOX_SIDES) -> np.ndarray:
+def frame_moments(frames, sides) -> np.ndarray:
     """Per frame and side: the sum of the counts, of their squares, and the number of
     sub-boxes, with each side's box share ``f``; shape ``(n_frames, n_sides, 4)``."""
     rows = []
@@ -83,70 +108,84 @@ def frame_moments(frames, sides=SUBBOX_SIDES) -> np.ndarray:
     return np.asarray(rows)
 
 
-def gamma_of_side(moments: np.ndarray) -> np.ndarray:
-    """``Gamma(L) = (<dN^2>/<N>) / (1 - f)`` per side, from summed frame moments
-    (``moments``: shape ``(n_frames, n_sides, 4)`` as :func:`frame_moments`)."""
+def count_ratio(moments: np.ndarray) -> np.ndarray:
+    """``<dN^2>/<N>`` per side, from summed frame moments (``moments``: shape
+    ``(n_frames, n_sides, 4)`` as :func:`frame_moments`)."""
     total = moments.sum(axis=0)
     n_boxes = total[:, 2]
     mean = total[:, 0] / n_boxes
     var = total[:, 1] / n_boxes - mean**2
-    share = moments[0, :, 3]
-    return var / mean / (1.0 - share)
+    return var / mean
 
 
-def extrapolate(sides, gamma, gamma_err) -> tuple[float, float]:
-    """Intercept at ``1/L = 0`` of the weighted line ``Gamma = Gamma_inf + c / L``, and its
-    error (from the weights)."""
+def extrapolate(sides, shares, ratio, ratio_err) -> tuple[float, float, float]:
+    """``Gamma_inf`` and its error (from the weights), and ``c``, of the weighted fit
+    ``<dN^2>/<N> = Gamma_inf (1 - f) + c / L`` over the sides.
+
+    The sub-box of an open system has ``Gamma(L) = Gamma_inf + c / L`` (the perimeter term);
+    in a box of fixed N a sub-box of share f loses ``f Gamma_inf`` of it (the particles it
+    gains come from the rest of the box), so the measured ratio is ``Gamma(L) - f Gamma_inf``.
+    """
     inv = 1.0 / np.asarray(sides, dtype=np.float64)
-    w = 1.0 / np.asarray(gamma_err, dtype=np.float64) ** 2
-    design = np.column_stack([np.ones_like(inv), inv])
+    w = 1.0 / np.asarray(ratio_err, dtype=np.float64) ** 2
+    design = np.column_stack([1.0 - np.asarray(shares, dtype=np.float64), inv])
     cov = np.linalg.inv(design.T @ (design * w[:, None]))
-    coef = cov @ design.T @ (w * np.asarray(gamma))
-    return float(coef[0]), float(np.sqrt(cov[0, 0]))
+    coef = cov @ design.T @ (w * np.asarray(ratio))
+    return float(coef[0]), float(np.sqrt(cov[0, 0])), float(coef[1])
 
 
-def number_fluctuations(frames, sides=SUBBOX_SIDES, n_blocks: int = N_BLOCKS) -> pd.DataFrame:
+def number_fluctuations(frames, sides=None, n_blocks: int = N_BLOCKS) -> pd.DataFrame:
     """``Gamma(L)`` per sub-box side with block errors, and the extrapolated ``Gamma_inf``.
 
-    Returns a table with one row per side (``side``, ``share``, ``mean_N``, ``Gamma``,
-    ``Gamma_err``) and a last row ``side = inf`` holding ``Gamma_inf`` and its jackknife
-    error (the extrapolation repeated with each block left out).
+    ``sides`` [d_m]: default :func:`subbox_sides` of the first frame's box.
+
+    Returns a table with one row per side (``side``, ``share`` f, ``mean_N``, the measured
+    ``ratio`` ``<dN^2>/<N>`` with its block error, and ``Gamma = ratio + f Gamma_inf``, the
+    open sub-box's value) and a last row ``side = inf`` holding ``Gamma_inf`` and its
+    jackknife error (the fit of :func:`extrapolate` repeated with each block left out).
 
     Raises
     ------
     ValueError
         If there are fewer frames than blocks.
     """
-    moments = frame_moments(frames, sides)
+    frames = iter(frames)
+    first = next(frames, None)
+    if first is None:
+        raise ValueError("no frames to count")
+    sides = subbox_sides(first.box) if sides is None else tuple(sides)
+    moments = frame_moments(itertools.chain([first], frames), sides)
     if len(moments) < n_blocks:
         raise ValueError(f"{len(moments)} frames cannot make {n_blocks} blocks")
     size = len(moments) // n_blocks
     blocks = [moments[j * size : (j + 1) * size] for j in range(n_blocks)]
-    per_block = np.array([gamma_of_side(b) for b in blocks])
-    gamma = gamma_of_side(moments[: n_blocks * size])
-    gamma_err = per_block.std(axis=0, ddof=1) / np.sqrt(n_blocks)
+    shares = moments[0, :, 3]
+    ratio = count_ratio(moments[: n_blocks * size])
+    ratio_err = np.array([count_ratio(b) for b in blocks]).std(axis=0, ddof=1) / np.sqrt(n_blocks)
 
     def limit(parts) -> float:
-        g = gamma_of_side(np.concatenate(parts))
-        return extrapolate(sides, g, gamma_err)[0]
+        return extrapolate(sides, shares, count_ratio(np.concatenate(parts)), ratio_err)[0]
 
     gamma_inf, gamma_inf_err = block_jackknife(limit, blocks)
     total = moments.sum(axis=0)
     table = pd.DataFrame(
         {
             "side": np.asarray(sides, dtype=np.float64),
-            "share": moments[0, :, 3],
+            "share": shares,
             "mean_N": total[:, 0] / total[:, 2],
-            "Gamma": gamma,
-            "Gamma_err": gamma_err,
+            "ratio": ratio,
+            "ratio_err": ratio_err,
+            # the open sub-box's Gamma(L): the measured ratio with the fixed-N loss put back
+            "Gamma": ratio + shares * gamma_inf,
+            "Gamma_err": ratio_err,
         }
     )
-    limit_row = {"side": np.inf, "share": 0.0, "mean_N": np.nan}
-    limit_row.update(Gamma=gamma_inf, Gamma_err=gamma_inf_err)
+    limit_row = {"side": np.inf, "share": 0.0, "mean_N": np.nan, "ratio": np.nan}
+    limit_row.update(ratio_err=np.nan, Gamma=gamma_inf, Gamma_err=gamma_inf_err)
     return pd.concat([table, pd.DataFrame([limit_row])], ignore_index=True)
 
 
-def run_number_fluctuations(meta, sides=SUBBOX_SIDES, n_blocks: int = N_BLOCKS) -> pd.DataFrame:
+def run_number_fluctuations(meta, sides=None, n_blocks: int = N_BLOCKS) -> pd.DataFrame:
     """:func:`number_fluctuations` of a run's per-atom dump (every frame but the first, the
     start state), with the run's ``nu``, ``v_wall``, ``seed``, ``force_per_pressure`` and
     mean flow-particle area ``mean_area`` [d_m^2] in every row."""

@@ -19,9 +19,10 @@ The plateau rule: the sum runs to the first lag ``k`` at which the autocovarianc
 whole series, averaged over the lags ``k`` to ``1.5 k``, is no longer positive
 (:func:`plateau_lag`); past it the estimate only adds noise.  The integral is also
 reported at twice that lag (``integral_2x``), so a reader sees whether it has levelled off.
-Errors: the series is cut into ``n_blocks`` contiguous blocks, each gives its own integral
-(up to the same lag, about the mean of the whole series) and stress, and the error of
-``T_GK`` is the jackknife over blocks (:func:`block_jackknife`).  The lag must be short
+Errors: the series is cut into ``n_blocks`` contiguous blocks, each gives its own
+autocovariance (about the mean of the whole series) and stress; the estimate uses their
+means, and its error is the jackknife over blocks (:func:`block_jackknife`), the plateau lag
+picked again from each leave-one-out set.  The lag must be short
 compared with a block (``resolved``: at most a tenth of it), else the blocks cannot hold
 the correlation and the estimate is flagged.
 """
@@ -210,39 +211,36 @@ def green_kubo(
         )
     block_len = len(s) // n_blocks
     max_lag = block_len - 1
-    lag = plateau_lag(autocovariance(s, max_lag))
-    lag2 = min(2 * lag, max_lag)
     blocks = [s[j * block_len : (j + 1) * block_len] for j in range(n_blocks)]
-    # per block: its integral and its mean stress; the estimates pool the blocks' integrals
-    # and stresses, so a leave-one-out estimate drops one of each.  The fluctuations are
-    # taken about the mean of the whole series: about each block's own mean the
-    # autocovariance would be biased low by the variance of a block mean, about 2 I / T_block
-    # at every lag, and the integral by the fraction 2 t* / T_block
+    # per block: its autocovariance and its mean stress.  The fluctuations are taken about
+    # the mean of the whole series: about each block's own mean the autocovariance would be
+    # biased low by the variance of a block mean, about 2 I / T_block at every lag, and the
+    # integral by the fraction 2 t* / T_block
     mean = float(s[: n_blocks * block_len].mean())
-    per_block = [
-        (trapezoid_integral(autocovariance(b, lag, mean), row_time, lag), float(b.mean()))
-        for b in blocks
-    ]
+    per_block = [(autocovariance(b, max_lag, mean), float(b.mean())) for b in blocks]
+
+    def pooled(parts) -> tuple[np.ndarray, int, float]:
+        """The blocks' mean autocovariance, its plateau lag and the viscosity."""
+        acov = np.mean([p[0] for p in parts], axis=0)
+        return acov, plateau_lag(acov), float(np.mean([p[1] for p in parts])) / gamma_dot
 
     def temperature(parts) -> float:
-        integral = np.mean([p[0] for p in parts])
-        eta = np.mean([p[1] for p in parts]) / gamma_dot
-        return area * integral / eta
+        # the plateau lag is picked again from every leave-one-out set: with it held fixed
+        # the jackknife misses the scatter of the lag itself (about a third of the error)
+        acov, lag, eta = pooled(parts)
+        return area * trapezoid_integral(acov, row_time, lag) / eta
 
     T, T_err = block_jackknife(temperature, per_block)
-    eta, eta_err = block_jackknife(
-        lambda parts: np.mean([p[1] for p in parts]) / gamma_dot, per_block
-    )
-    integral_2x = float(
-        np.mean([trapezoid_integral(autocovariance(b, lag2, mean), row_time, lag2) for b in blocks])
-    )
+    eta, eta_err = block_jackknife(lambda parts: pooled(parts)[2], per_block)
+    acov, lag, _ = pooled(per_block)
+    lag2 = min(2 * lag, max_lag)
     return GreenKubo(
         T_GK=T,
         T_GK_err=T_err,
         eta=eta,
         eta_err=eta_err,
-        integral=float(np.mean([p[0] for p in per_block])),
-        integral_2x=integral_2x,
+        integral=trapezoid_integral(acov, row_time, lag),
+        integral_2x=trapezoid_integral(acov, row_time, lag2),
         shear_stress=mean,
         shear_stress_sd=float(s.std()),
         plateau_time=lag * row_time,

@@ -12,10 +12,12 @@ continuations' pressure):
   continuations (of every response run where there is none), seed mean;
 * ``T_rho``: the density temperature (:mod:`analysis.density_fluctuations`),
   ``Gamma_inf <a> dP/dnu`` with ``dP/dnu`` at the same wall-equivalent speed from the
-  pressures of the study's volume fractions (second-order finite differences,
-  ``numpy.gradient``; NaN with a single volume fraction).  At the same *speed*, not the
+  pressures of the study's volume fractions (``numpy.gradient``: central differences
+  inside, one-sided at the ends; NaN with a single volume fraction).  At the same *speed*, not the
   same shear rate: ``gamma_dot = v / L_y`` differs by the ratio of the heights (about 7 %
-  between nu = 0.80 and 0.86), which the derivative does not correct.
+  between nu = 0.80 and 0.86), which the derivative does not correct; at fixed v it picks
+  up ``(gamma_dot/nu) dP/dgamma_dot``, 2-10 % of dP/dnu where P grows as gamma_dot^2 (Bagnold)
+  and less in the quasi-static regime.
 
 Seed means and errors: :func:`analysis.einstein.combine_seeds` (the scatter of the seeds, or
 each run's own error where there is one seed).
@@ -146,14 +148,22 @@ def _pressure_points(table: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFrame:
         ),
         axis=1,
     )
-    return pd.concat([own, other[new]], ignore_index=True)
+    points = pd.concat([own, other[new]], ignore_index=True)
+    # one pressure per (nu, speed): a sweep table may hold a point twice (two geometries or
+    # protocols); their mean, with the root-mean-square error over the square root of n
+    keys = [points["nu"].round(6), points["v_wall"]]
+    grouped = points.groupby(keys)
+    merged = grouped["P"].mean().to_frame()
+    merged["P_err"] = grouped["P_err"].apply(lambda e: float(np.sqrt(np.mean(e**2) / len(e))))
+    return merged.reset_index()
 
 
 def pressure_slopes(table: pd.DataFrame, points: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:
     """``dP/dnu`` at each row of ``table`` (its ``nu`` and ``v_wall``), from the pressures
-    ``points`` (``nu, v_wall, P, P_err``) at the same speed: second-order differences on the
-    uneven grid (``numpy.gradient``), with the error propagated from the pressures' errors
-    through the same linear stencil; NaN where a speed has one volume fraction."""
+    ``points`` (``nu, v_wall, P, P_err``) at the same speed: ``numpy.gradient`` on the uneven
+    grid (second-order central differences inside, first-order one-sided at the ends), with
+    the error propagated from the pressures' errors through the same linear stencil; NaN
+    where a speed has one volume fraction."""
     slope = np.full(len(table), np.nan)
     err = np.full(len(table), np.nan)
     for i, (nu, v) in enumerate(zip(table["nu"], table["v_wall"])):

@@ -16,6 +16,7 @@ input it ran.
 
 from __future__ import annotations
 
+import importlib
 import logging
 import os
 import re
@@ -71,6 +72,9 @@ def _wheel_binary(executable: str) -> tuple[str, dict] | None:
     try:  # the module sets LD_LIBRARY_PATH (and plugin paths) in os.environ on import
         import lammps.executable as wheel
 
+        # imported before (a second run in this process): run it again, or it sets nothing
+        # and the binary would start without its MPI library
+        wheel = importlib.reload(wheel) if os.environ == saved else wheel
         env = {k: v for k, v in os.environ.items() if saved.get(k) != v}
     finally:
         os.environ.clear()
@@ -301,7 +305,9 @@ def run_lammps(
     wheel = _wheel_binary(executable)
     if wheel is not None:  # the binary itself, not the Python launcher in front of it
         binary, extra = wheel
-        cmd = [binary if arg == executable else arg for arg in cmd]
+        # build_command resolved the executable to its path on PATH: replace that
+        launchers = {executable, resolve_executable(executable)}
+        cmd = [binary if arg in launchers else arg for arg in cmd]
         env.update(extra)  # LD_LIBRARY_PATH as the launcher sets it (its old value included)
     stdout_path = run_dir / "lammps.stdout"
     reporter = ProgressReporter(_label(run_dir), log.info, progress_interval)

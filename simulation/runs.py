@@ -22,6 +22,7 @@ LAMMPS is given), :func:`run_key` (what the run is, for resuming),
 from __future__ import annotations
 
 import hashlib
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -298,6 +299,11 @@ def shear_variables(
         variables["colour_field"] = 0
     variables.update(_template_dir_variable(cfg, spec.template))
     variables.update(spec.variables)
+    if writes_stress_series(variables) and checkpoint_every > 0:
+        # a resumed fix ave/time writes its first row a whole row after the checkpoint, so a
+        # checkpoint between two rows would leave a gap in the merged series
+        step = math.lcm(length.sample_every, int(variables["stress_every"]))
+        variables["checkpoint_every"] = step * max(1, round(checkpoint_every / step))
     return variables, length, contact
 
 

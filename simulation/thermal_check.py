@@ -55,9 +55,7 @@ class ThermalFluid:
     nu, d_nu : float
         Volume fraction of the measured state, and the step to its neighbours (dP/dnu).
     n_flow : int
-        Disks; the box is ``16 sqrt(n_flow/200)`` d_m wide.  The density temperature needs
-        the larger box: with 200 disks (sub-boxes up to 4 d_m in a box of 16 x 20) its
-        extrapolation comes out 18 % high, with 800 (32 x 40) within 5 %.
+        Disks; the box is ``16 sqrt(n_flow/200)`` d_m wide.
     gamma_dot : float
         Shear rate [1/tau]: weak, a few percent of the inverse collision time.
     bath_damp : float
@@ -75,10 +73,10 @@ class ThermalFluid:
     T: float = 100.0
     nu: float = 0.5
     d_nu: float = 0.04
-    n_flow: int = 800
+    n_flow: int = 200
     gamma_dot: float = 0.5
     bath_damp: float = 0.1
-    strain: float = 20.0
+    strain: float = 40.0
     field: float = 0.2
     seed: int = 1
 

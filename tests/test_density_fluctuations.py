@@ -45,6 +45,7 @@ def test_an_ideal_gas_has_gamma_one_at_every_side():
     Gamma(L) = 1 at every side and the extrapolation gives 1."""
     table = dens.number_fluctuations(ideal_gas_frames(400, 500, 20.0, seed=1), (2.0, 4.0, 5.0))
     finite, limit = table.iloc[:-1], table.iloc[-1]
+    assert np.all(np.abs(finite["ratio"] - (1.0 - finite["share"])) < 3 * finite["ratio_err"])
     assert np.all(np.abs(finite["Gamma"] - 1.0) < 3 * finite["Gamma_err"])
     assert finite["share"].tolist() == pytest.approx([0.01, 0.04, 0.0625])
     assert np.isinf(limit["side"])
@@ -52,11 +53,15 @@ def test_an_ideal_gas_has_gamma_one_at_every_side():
     assert limit["Gamma_err"] < 0.1
 
 
-def test_extrapolation_of_an_exact_line():
+def test_extrapolation_of_an_exact_closed_box_ratio():
+    """<dN^2>/<N> = Gamma(L) - f Gamma_inf with Gamma(L) = 0.3 + 0.4/L: the fit returns 0.3
+    and 0.4 (dividing by 1 - f instead would not)."""
     sides = np.array([2.0, 4.0, 8.0])
-    gamma = 0.3 + 0.4 / sides
-    value, err = dens.extrapolate(sides, gamma, np.full(3, 0.01))
+    shares = sides**2 / 400.0
+    ratio = 0.3 + 0.4 / sides - shares * 0.3
+    value, err, c = dens.extrapolate(sides, shares, ratio, np.full(3, 0.01))
     assert value == pytest.approx(0.3, rel=1e-12)
+    assert c == pytest.approx(0.4, rel=1e-12)
     assert err > 0
 
 

@@ -40,6 +40,20 @@ def _alive(pid: int) -> bool:
     return state != "Z"  # a zombie has exited (its reaper has not yet looked)
 
 
+def _processes_in(run_dir: Path) -> list[int]:
+    """Live processes whose command line names ``run_dir`` (LAMMPS runs with its input there)."""
+    needle = str(run_dir).encode()
+    found = []
+    for proc in Path("/proc").iterdir():
+        if proc.name.isdigit() and int(proc.name) != os.getpid():
+            try:
+                if needle in (proc / "cmdline").read_bytes() and _alive(int(proc.name)):
+                    found.append(int(proc.name))
+            except OSError:
+                continue
+    return found
+
+
 def _wait_for(predicate, timeout: float) -> bool:
     end = time.monotonic() + timeout
     while time.monotonic() < end:
@@ -59,11 +73,15 @@ def test_killing_the_runner_kills_lammps(prepared_packing, tmp_path):
         pid = int((run_dir / WRITER_FILE).read_text())
         assert _alive(pid)
         assert b"lmp" in Path(f"/proc/{pid}/cmdline").read_bytes()
-        # the binary itself is the runner's child: no launcher process between them
+        # the binary itself is the runner's child: no launcher process between them (the
+        # wheel's launcher is a Python script, whose process image is the interpreter)
+        assert "python" not in os.path.basename(os.readlink(f"/proc/{pid}/exe"))
         assert int(Path(f"/proc/{pid}/stat").read_text().split()[3]) == runner.pid
         os.kill(runner.pid, signal.SIGKILL)
         runner.wait(timeout=10)
         assert _wait_for(lambda: not _alive(pid), 10), f"LAMMPS {pid} outlived its runner"
+        # and no process of any kind is left running in the run directory
+        assert _wait_for(lambda: not _processes_in(run_dir), 10), _processes_in(run_dir)
     finally:
         if runner.poll() is None:
             runner.kill()

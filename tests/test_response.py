@@ -163,6 +163,11 @@ def test_the_run_writes_its_stress_series(response_run, response_config):
     assert meta.stress_file == rundir.STRESS_SERIES
     assert variables["stress_every"] == 10 * variables["stress_sample_every"]
     assert variables["stress_every"] * meta.dt == pytest.approx(meta.raw["t_c"], rel=0.05)
+    # checkpoints on a row boundary (a resume continues the series without a gap)
+    assert response_config["output"]["checkpoints"] > 0
+    assert variables["checkpoint_every"] > 0
+    assert variables["checkpoint_every"] % variables["stress_every"] == 0
+    assert variables["checkpoint_every"] % meta.sample_every == 0
     series = green_kubo.read_stress_series(response_run / meta.stress_file)
     assert series["step"].iloc[0] == variables["stress_every"]
     assert len(series) == meta.raw["n_steps"] // variables["stress_every"]
