@@ -1,10 +1,11 @@
 """Exact checks of the effective temperatures with real LAMMPS runs: an elastic,
 frictionless disk fluid in a Langevin bath at T, weakly sheared in the Lees-Edwards box, through
-the project's response template and estimators (simulation.thermal_check, about a minute).
+the project's response template and estimators (simulation.thermal_check, a minute or two).
 
-Measured (seed 1, 800 disks, nu = 0.5, T = 100, gamma_dot = 0.5, bath time 0.1 tau, strain 20):
-T_k = 0.999 T, T_GK = 0.94(8) T, T_rho = 1.05(4) T, T_ER = 1.08(5) T (D of the field-free run,
-mu at f = 0.2 T/d_m).
+Measured (seed 1, 200 disks, nu = 0.5, T = 100, gamma_dot = 0.5, bath time 0.1 tau, strain
+40): T_k = 1.002 T, T_GK = 0.92(7) T, T_rho = 1.07(6) T, T_ER = 1.02(8) T (D of the
+field-free run, mu at f = 0.2 T/d_m); with 800 disks and strain 20: 0.999, 0.94(8), 1.06(3),
+1.08(5).
 """
 
 from __future__ import annotations
