@@ -21,3 +21,16 @@ def test_scalings():
     assert base == 1.0
     assert elastic_kinetic_ratio(8.0, 1.0, 1.0, 1.0) == pytest.approx(8.0 ** (5 / 3))
     assert elastic_kinetic_ratio(1.0, 1.0, 1.0, 2.0, C=3.0) == pytest.approx(0.75)
+
+
+def test_the_papers_R_E_arithmetic():
+    """The introduction's two cases with C = 1: Howell's photoelastic disks (E_y = 5 MPa,
+    P ~ 160 Pa, rho = 1.2 g/cm^3, v = 6e-4 ... 2e-2 m/s) give 0.3 <= R_E <= 4e2, and glass
+    spheres (E_y 5000x larger, rho ~ 2 g/cm^3, P at the base of a 10 cm column) give
+    R_E ~ 1 at a few mm/s."""
+    howell = elastic_kinetic_ratio(160.0, 5e6, 1200.0, np.array([2e-2, 6e-4]))
+    assert howell[0] == pytest.approx(0.33, rel=0.02)
+    assert howell[1] == pytest.approx(370.0, rel=0.02)
+    column = 2000.0 * 9.81 * 0.1  # rho g h [Pa]
+    glass = elastic_kinetic_ratio(column, 5000 * 5e6, 2000.0, np.array([2e-3, 5e-3]))
+    assert 0.5 < glass[1] < 1.0 < glass[0] < 5.0
