@@ -837,69 +837,104 @@ CANDIDATE_STYLE = {
 def effective_temperatures(eff: pd.DataFrame):
     """The Einstein-relation temperature against the inertial number, beside T_k, T_g, T_m.
 
-    Left: per nu, the reported ``T_ER`` of all coloured disks (filled circles: linear
+    Colour: the volume fraction (one legend); marker: the quantity (another legend, in
+    black).  Panel 1: the reported ``T_ER`` of all coloured disks (filled circles: linear
     response, or ``D`` extrapolated to zero field), ``T_ER`` at the reference amplitude
     (open circles: an upper bound where ``D`` grows with the field), the reported ``T_ER`` of
-    the light and heavy tracers (small markers), and the candidate temperatures
-    (:data:`CANDIDATE_STYLE`: open markers, dashed; ``T_m`` of each δU² definition).
-    Middle: ``T_ER / (P d_m^2)`` (circles, as on the left) and ``T_ER / T_g`` at the
-    reference amplitude (squares): what T_ER scales with.  Right: the heat flux's Fourier
-    verdict, the share of strips where ``q_y`` runs down the gradient of ``T_g`` (filled)
-    and of ``T_k`` (open); 0.5 is a coin toss.  Values that are not positive (an
-    extrapolation lost in its error) are not drawn on the log axes.
+    the light and heavy tracers, and the candidate temperatures (:data:`CANDIDATE_STYLE`,
+    open markers, dashed).  Panel 2: ``T_ER / (P d_m^2)``; panel 3: ``T_ER / T_g``: what T_ER
+    scales with.  Panel 4: the heat flux's Fourier verdict, the share of strips where ``q_y``
+    runs down the gradient of ``T_g`` (filled) and of ``T_k`` (open); 0.5 is a coin toss.
+    A value that is not positive (an extrapolation lost in its error) cannot sit on a log
+    axis: it is drawn as an open triangle at the bottom of its panel and counted in the panel.
 
     Parameters
     ----------
     eff : DataFrame
         :func:`analysis.effective.effective_temperatures`.
     """
-    fig = Figure(figsize=(14.0, 4.2), layout="constrained")
-    left, right, fourier = fig.subplots(1, 3)
+    from matplotlib.lines import Line2D
+
+    fig = Figure(figsize=(17.0, 4.2), layout="constrained")
+    left, over_p, over_g, fourier = fig.subplots(1, 4)
     if eff.empty:
-        for ax in (left, right, fourier):
+        for ax in (left, over_p, over_g, fourier):
             _empty(ax, "response runs (config section response)")
         return fig
     candidates = {q: style for q, style in CANDIDATE_STYLE.items() if q in eff}
     nus = sorted(eff["nu"].unique())
     colours = dict(zip(nus, matplotlib.colormaps["viridis"](np.linspace(0.0, 0.85, len(nus)))))
-    first = nus[0]
+    lost = {left: 0, over_p: 0, over_g: 0}
+    floors = {}
+    for ax, values in (
+        (left, eff[["T_ER_reported", "T_ER", *candidates]].to_numpy(dtype=float)),
+        (over_p, (eff["T_ER_reported"] / eff["P"]).to_numpy(dtype=float)),
+        (over_g, (eff["T_ER"] / eff["T_g"]).to_numpy(dtype=float)),
+    ):
+        positive = values[values > 0]
+        floors[ax] = positive.min() / 3.0 if positive.size else 1.0
+
+    def draw(ax, x, y, err, fmt, colour, **kw):
+        y = np.asarray(y, dtype=float)
+        good = y > 0
+        if good.any():
+            yerr = None if err is None else np.asarray(err, dtype=float)[good]
+            ax.errorbar(np.asarray(x)[good], y[good], yerr=yerr, fmt=fmt, color=colour,
+                        capsize=2, **kw)  # fmt: skip
+        bad = np.isfinite(y) & ~good
+        if bad.any():
+            ax.plot(np.asarray(x)[bad], np.full(int(bad.sum()), floors[ax]), "v", mfc="none",
+                    color=colour, ms=6)  # fmt: skip
+            lost[ax] += int(bad.sum())
+
     for nu, grp in eff.groupby("nu"):
         c = colours[nu]
         both = grp[grp["species"] == "all"].sort_values("I")
-        ok = both["T_ER_reported"] > 0
-        left.errorbar(both["I"][ok], both["T_ER_reported"][ok], yerr=both["T_ER_reported_err"][ok],
-                      fmt="o", color=c, ms=6, capsize=2, label=f"T_ER, ν = {nu:.3g}")  # fmt: skip
-        ref = both["T_ER"] > 0
-        left.errorbar(both["I"][ref], both["T_ER"][ref], yerr=both["T_ER_err"][ref], fmt="o",
-                      mfc="none", color=c, ms=7, capsize=2,
-                      label="T_ER at the reference f" if nu == first else None)  # fmt: skip
+        draw(left, both["I"], both["T_ER_reported"], both["T_ER_reported_err"], "o", c, ms=6)
+        draw(left, both["I"], both["T_ER"], both["T_ER_err"], "o", c, mfc="none", ms=8)
         for species, marker in (("light", "<"), ("heavy", ">")):
-            sp = grp[(grp["species"] == species) & (grp["T_ER_reported"] > 0)].sort_values("I")
-            left.plot(sp["I"], sp["T_ER_reported"], marker, color=c, ms=4,
-                      label=f"T_ER {species}" if nu == first else None)  # fmt: skip
-        for name, (marker, label) in candidates.items():
-            left.plot(both["I"], both[name], marker + "--", mfc="none", color=c, ms=4, lw=0.6,
-                      label=label if nu == first else None)  # fmt: skip
-        right.plot(both["I"][ok], both["T_ER_over_P"][ok], "o-", color=c, label=f"ν = {nu:.3g}")
-        right.plot(both["I"][ref], both["T_ER"][ref] / both["P"][ref], "o", mfc="none", color=c)
-        right.plot(both["I"][ref], both["T_ER"][ref] / both["T_g"][ref], "s--", mfc="none", color=c)
-        fourier.plot(both["I"], both["fourier_share_T_g"], "o-", color=c, label=f"ν = {nu:.3g}")
+            sp = grp[grp["species"] == species].sort_values("I")
+            draw(left, sp["I"], sp["T_ER_reported"], None, marker, c, ms=4)
+        for name, (marker, _) in candidates.items():
+            left.plot(both["I"], both[name], marker + "--", mfc="none", color=c, ms=4, lw=0.6)
+        draw(over_p, both["I"], both["T_ER_reported"] / both["P"],
+             both["T_ER_reported_err"] / both["P"], "o-", c, ms=6)  # fmt: skip
+        draw(over_g, both["I"], both["T_ER"] / both["T_g"], both["T_ER_err"] / both["T_g"],
+             "s--", c, mfc="none", ms=6)  # fmt: skip
+        fourier.plot(both["I"], both["fourier_share_T_g"], "o-", color=c)
         fourier.plot(both["I"], both["fourier_share_T_k"], "o--", mfc="none", color=c)
     fourier.axhline(0.5, color="0.6", lw=0.8)
     fourier.set_ylim(0.0, 1.0)
-    fourier.set_xscale("log")
-    fourier.set_xlabel(r"inertial number $I$")
-    fourier.set_ylabel(r"strips with $q_y$ down $\nabla T_g$ (filled), $\nabla T_k$ (open)")
-    fourier.legend(fontsize=6)
-    for ax, values in ((left, eff[["T_ER", *candidates]]), (right, eff["T_ER"] / eff["P"])):
+    fourier.set_ylabel(
+        r"share of strips with $q_y$ down $\nabla T_g$ (filled), $\nabla T_k$ (open)"
+    )
+    for ax in (left, over_p, over_g, fourier):
         ax.set_xscale("log")
-        if np.any(np.asarray(values, dtype=float) > 0):  # log needs a positive value
-            ax.set_yscale("log")
         ax.set_xlabel(r"inertial number $I = \dot\gamma d_m / \sqrt{P/\rho}$")
-    if not (eff["T_ER"] > 0).any():
-        right.text(0.5, 0.5, "no resolved T_ER", ha="center", transform=right.transAxes)
+    for ax in (left, over_p, over_g):
+        ax.set_yscale("log")
+        if lost[ax]:
+            ax.text(0.02, 0.02, f"{lost[ax]} not positive (open triangles)", fontsize=6,
+                    transform=ax.transAxes)  # fmt: skip
     left.set_ylabel("temperature [" + ENERGY_UNIT + "]")
-    right.set_ylabel(r"$T_ER / (P d_m^2)$ (circles), $T_ER / T_g$ (squares)")
-    left.legend(fontsize=6)
-    right.legend(fontsize=6)
+    over_p.set_ylabel(r"$T_{ER} / (P d_m^2)$ (reported)")
+    over_g.set_ylabel(r"$T_{ER} / T_g$ (at the reference amplitude)")
+    k = "k"
+    quantities = [
+        Line2D([], [], color=k, marker="o", ls="", label=r"$T_{ER}$ reported"),
+        Line2D(
+            [], [], color=k, marker="o", mfc="none", ls="", label=r"$T_{ER}$ at the reference f"
+        ),
+        Line2D([], [], color=k, marker="<", ls="", label=r"$T_{ER}$ light tracers"),
+        Line2D([], [], color=k, marker=">", ls="", label=r"$T_{ER}$ heavy tracers"),
+        *(
+            Line2D([], [], color=k, marker=marker, mfc="none", ls="--", lw=0.6, label=label)
+            for marker, label in candidates.values()
+        ),
+    ]
+    left.legend(handles=quantities, fontsize=6, loc="upper left")
+    volume = [
+        Line2D([], [], color=colours[nu], marker="s", ls="", label=f"ν = {nu:.3g}") for nu in nus
+    ]
+    fourier.legend(handles=volume, fontsize=6, title="colour", title_fontsize=6)
     return fig
