@@ -932,9 +932,11 @@ def effective_temperatures(eff: pd.DataFrame):
             for marker, label in candidates.values()
         ),
     ]
-    left.legend(handles=quantities, fontsize=6, loc="upper left")
     volume = [
         Line2D([], [], color=colours[nu], marker="s", ls="", label=f"ν = {nu:.3g}") for nu in nus
     ]
-    fourier.legend(handles=volume, fontsize=6, title="colour", title_fontsize=6)
+    # outside the panels, so that no key covers data: the quantities (marker), then the
+    # volume fractions (colour)
+    fig.legend(handles=quantities, fontsize=6, loc="outside right upper", title="marker")
+    fig.legend(handles=volume, fontsize=6, loc="outside right lower", title="colour")
     return fig

@@ -63,6 +63,11 @@ def temperature_comparison(table: pd.DataFrame):
         if lost:
             ax.text(0.02, 0.02, "not positive (open, at the bottom): " + ", ".join(lost),
                     transform=ax.transAxes, fontsize=6, va="bottom")  # fmt: skip
+        if not np.isfinite(here[[f"T_ER_{s}_over_P" for s in ("all", "light", "heavy")]]).any(
+            axis=None
+        ):
+            ax.text(0.02, 0.98, r"no $T_{ER}$ in its linear regime at this ν", fontsize=6,
+                    transform=ax.transAxes, va="top")  # fmt: skip
     handles, labels = axes[0].get_legend_handles_labels()
     for ax in axes[1:]:
         for h, lab in zip(*ax.get_legend_handles_labels()):
