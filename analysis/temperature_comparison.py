@@ -12,7 +12,8 @@ continuations' pressure):
   continuations (of every response run where there is none), seed mean;
 * ``T_rho``: the density temperature (:mod:`analysis.density_fluctuations`),
   ``Gamma_inf <a> dP/dnu`` with ``dP/dnu`` at the same wall-equivalent speed from the
-  pressures of the study's volume fractions (``numpy.gradient``: central differences
+  pressures of the study's volume fractions, the response points' and the sweep runs'
+  (``numpy.gradient``: central differences
   inside, one-sided at the ends; NaN with a single volume fraction).  At the same *speed*, not the
   same shear rate: ``gamma_dot = v / L_y`` differs by the ratio of the heights (about 7 %
   between nu = 0.80 and 0.86), which the derivative does not correct; at fixed v it picks
@@ -60,6 +61,7 @@ def compare(
     green_kubo: pd.DataFrame,
     density: pd.DataFrame,
     sweep: pd.DataFrame,
+    sweep_runs: pd.DataFrame | None = None,
 ) -> pd.DataFrame:
     """One row per (nu, v_wall): the temperatures of the module docstring.
 
@@ -74,6 +76,9 @@ def compare(
         The runs' Green-Kubo rows and number-fluctuation tables, concatenated.
     sweep : DataFrame
         The study's sweep table (T_m); may be empty.
+    sweep_runs : DataFrame, optional
+        The study's sweep runs (``sweep_runs.csv``): their seed-mean pressures at volume
+        fractions without response runs join the points of ``dP/dnu``.
     """
     if runs.empty:
         return pd.DataFrame()
@@ -123,7 +128,8 @@ def compare(
         row["mean_area"] = float(limit["mean_area"].mean()) if not limit.empty else math.nan
         out.append(row)
     table = pd.DataFrame(out)
-    table["dP_dnu"], table["dP_dnu_err"] = pressure_slopes(table, _pressure_points(table, sweep))
+    points = _pressure_points(table, sweep_runs)
+    table["dP_dnu"], table["dP_dnu_err"] = pressure_slopes(table, points)
     table["T_rho"] = density_temperature(table["Gamma_inf"], table["mean_area"], table["dP_dnu"])
     table["T_rho_err"] = table["T_rho"].abs() * np.hypot(
         table["Gamma_inf_err"] / table["Gamma_inf"], table["dP_dnu_err"] / table["dP_dnu"]
@@ -134,28 +140,20 @@ def compare(
     return table
 
 
-def _pressure_points(table: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFrame:
-    """The pressures ``dP/dnu`` is taken from: the comparison's own state points, and the
-    sweep table's runs at volume fractions without response runs (a study can add rungs at
-    neighbouring nu only for the slope)."""
+def _pressure_points(table: pd.DataFrame, sweep_runs: pd.DataFrame | None) -> pd.DataFrame:
+    """The pressures ``dP/dnu`` is taken from: the comparison's own state points, and the seed
+    means of the sweep runs at the (nu, speed) points without response runs (a study can add
+    rungs at neighbouring nu only for the slope)."""
     own = table[["nu", "v_wall", "P", "P_err"]]
-    if sweep.empty or "P" not in sweep:
+    if sweep_runs is None or sweep_runs.empty or "P" not in sweep_runs:
         return own
-    other = sweep[["nu", "v_wall", "P", "P_err"]]
-    new = ~other.apply(
-        lambda r: bool(
-            np.any(np.isclose(own["nu"], r["nu"]) & np.isclose(own["v_wall"], r["v_wall"]))
-        ),
-        axis=1,
-    )
-    points = pd.concat([own, other[new]], ignore_index=True)
-    # one pressure per (nu, speed): a sweep table may hold a point twice (two geometries or
-    # protocols); their mean, with the root-mean-square error over the square root of n
-    keys = [points["nu"].round(6), points["v_wall"]]
-    grouped = points.groupby(keys)
-    merged = grouped["P"].mean().to_frame()
-    merged["P_err"] = grouped["P_err"].apply(lambda e: float(np.sqrt(np.mean(e**2) / len(e))))
-    return merged.reset_index()
+    rows = []
+    for (nu, v), grp in sweep_runs.groupby([sweep_runs["nu"].round(6), sweep_runs["v_wall"]]):
+        if np.any(np.isclose(own["nu"], nu) & np.isclose(own["v_wall"], v)):
+            continue
+        P, P_err = _mean(grp["P"], grp["P_err"])
+        rows.append({"nu": nu, "v_wall": v, "P": P, "P_err": P_err})
+    return pd.concat([own, pd.DataFrame(rows)], ignore_index=True) if rows else own
 
 
 def pressure_slopes(table: pd.DataFrame, points: pd.DataFrame) -> tuple[np.ndarray, np.ndarray]:

@@ -7,6 +7,9 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
+#: Each member's markers are shifted along I by this factor per member, so that members
+#: measured at the same state do not overprint one another.
+DODGE = 1.04
 #: Each temperature's column, marker, colour and legend label (one key per definition).
 MEMBERS = (
     ("T_k", "v", "tab:blue", r"$T_k$ (kinetic)"),
@@ -22,9 +25,11 @@ MEMBERS = (
 
 def temperature_comparison(table: pd.DataFrame):
     """Every temperature in units of ``P d_m^2`` against the inertial number, one panel per
-    volume fraction, with seed errors.  A member that is missing at a point (not measured,
-    or not in its linear regime) is not drawn; one that is not positive (an estimate lost in
-    its error) is marked by an open marker at the bottom of the axis and named in the panel.
+    volume fraction, with seed errors; the members of one state are spread along I by
+    :data:`DODGE` per member so that they do not overprint.  A member that is missing at a
+    point (not measured, or not in its linear regime) is not drawn; one that is not positive
+    (an estimate lost in its error) is marked by an open marker at the bottom of the axis and
+    named in the panel.
 
     Parameters
     ----------
@@ -44,20 +49,21 @@ def temperature_comparison(table: pd.DataFrame):
         lost = []
         positive = here[[f"{q}_over_P" for q, *_ in MEMBERS]].to_numpy()
         floor = np.nanmin(np.where(positive > 0, positive, np.nan)) / 3.0
-        for q, marker, colour, label in MEMBERS:
+        for k, (q, marker, colour, label) in enumerate(MEMBERS):
             ratio, err = here[f"{q}_over_P"], here[f"{q}_over_P_err"]
+            x = here["I"] * DODGE ** (k - (len(MEMBERS) - 1) / 2)
             good = ratio > 0
             if good.any():
-                ax.errorbar(here["I"][good], ratio[good], yerr=err[good], fmt=marker,
+                ax.errorbar(x[good], ratio[good], yerr=err[good], fmt=marker,
                             color=colour, ms=6, capsize=2, label=label)  # fmt: skip
             bad = ratio.notna() & ~good
             if bad.any():
-                ax.plot(here["I"][bad], np.full(int(bad.sum()), floor), marker, mfc="none",
+                ax.plot(x[bad], np.full(int(bad.sum()), floor), marker, mfc="none",
                         color=colour, ms=6)  # fmt: skip
                 lost.append(label)
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_xlabel(r"inertial number $I$")
+        ax.set_xlabel(rf"inertial number $I$ (members offset by {DODGE - 1:.0%} each)")
         ax.set_ylabel(r"$T\,/\,(P d_m^2)$")
         ax.set_title(f"ν = {nu:.3g}")
         if lost:

@@ -171,6 +171,7 @@ rule aggregate_response:
         green_kubo=run_tables(PLAN.responses, "green_kubo"),
         density=run_tables(PLAN.responses, "density_fluctuations"),
         sweep=f"{RESULTS}/tables/sweep.csv",
+        sweep_runs=f"{RESULTS}/tables/sweep_runs.csv",
     output:
         runs=f"{RESULTS}/tables/response_runs.csv",
         table=f"{RESULTS}/tables/effective_temperatures.csv",

@@ -26,7 +26,12 @@ density = tables.concat_tables(snakemake.input.density)
 tables.write_table(green_kubo, snakemake.output.green_kubo)
 tables.write_table(density, snakemake.output.density)
 comparison = temperature_comparison.compare(
-    runs, linear, green_kubo, density, tables.read_table(snakemake.input.sweep)
+    runs,
+    linear,
+    green_kubo,
+    density,
+    tables.read_table(snakemake.input.sweep),
+    tables.read_table(snakemake.input.sweep_runs),
 )
 tables.write_table(comparison, snakemake.output.comparison)
 for row in comparison.to_dict("records"):
