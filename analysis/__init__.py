@@ -22,6 +22,10 @@ Modules, by job:
 - a study: ``stationarity`` (steady-state test), ``thermo`` (sweep fits, c_v, T_m),
   ``estimates`` (R_E), ``aggregate``, ``distributions``, ``shapes`` (distribution shapes),
   ``einstein`` (Einstein-relation estimators), ``effective`` (T_ER against T_k, T_g, T_m),
-  ``studytables``, ``claims``, ``reproduction``;
-- pictures: ``figures``, ``figure_files``, ``snapshot`` (packing and force-chain pictures).
+  ``einstein_linear`` (T_ER in its linear regime), ``green_kubo`` (T_GK of a stress series),
+  ``density_fluctuations`` (T_rho from sub-box counts), ``temperature_comparison`` (every
+  temperature at the same states), ``drift_null``, ``lnv_model``, ``verdicts``,
+  ``robustness``, ``studytables``, ``claims``, ``reproduction``;
+- pictures: ``figures``, ``temperature_figure``, ``figure_files``, ``snapshot`` (packing and
+  force-chain pictures).
 """
