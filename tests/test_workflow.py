@@ -136,6 +136,19 @@ def test_reproduction_report_from_the_tables(tiny_study):
     assert len(tr) == 2 and (tr["T_m/T_g (sqrt_ratio)"] > 0).all()
 
 
+def test_finished_tables_of_a_finished_study_are_its_sweep_tables(tiny_study, tmp_path):
+    """simulation.finished_tables on a study whose every rung has finished gives the tables
+    the workflow's aggregate_sweeps wrote, byte for byte."""
+    from simulation import finished_tables
+
+    results = tiny_study / "results" / load_config(TINY_CONFIG)["study"]
+    finished_tables.main([str(results), str(tmp_path), "--config", str(TINY_CONFIG)])
+    for name in ("sweep_runs", "sweep", "sweep_fits"):
+        mine = (tmp_path / "tables" / f"{name}.csv").read_bytes()
+        assert mine == (results / "tables" / f"{name}.csv").read_bytes(), name
+    assert not (tmp_path / "runs").exists()  # every rung had the workflow's system.csv
+
+
 def test_configfile_is_used_alone_not_laid_over_the_quick_study(tmp_path):
     """A key a study config leaves out takes the schema's default, not the quick study's value
     (config/config.yaml sets analysis.steady_only: false; the schema default is true)."""
