@@ -1,0 +1,55 @@
+"""The report's statements about the shipped tables (docs/results/) follow from those tables:
+a change of the analysis that changes a verdict fails here, and so does a stale sentence."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+from conftest import REPO_ROOT
+
+from analysis import robustness
+from analysis.claims import lnv_law_test
+from analysis.studytables import StudyTables
+
+SHIPPED = REPO_ROOT / "docs" / "results"
+
+
+def _study(name: str) -> StudyTables:
+    path = SHIPPED / name
+    if not (path / "tables").is_dir():
+        pytest.fail(f"{path}: the shipped tables are missing (docs/results/README.md)")
+    return StudyTables(path)
+
+
+def test_the_viscous_law_refutes_the_ln_v_line_and_the_spring_law_has_no_rate_dependence():
+    viscous = lnv_law_test(_study("robust_viscous")).set_index("quantity")
+    spring = lnv_law_test(_study("robust_spring")).set_index("quantity")
+    # docs/reproduction.md, Robustness: refuted for the viscous law (line p < 0.01, levelling
+    # off accepted); the spring law's ln v slope of U is consistent with zero
+    assert viscous.loc["U", "verdict"] == "refuted"
+    assert viscous.loc["U", "p_line"] < 0.01 <= viscous.loc["U", "p_broken"]
+    assert abs(spring.loc["U", "slope"]) < 2 * spring.loc["U", "slope_err"]
+
+
+def test_the_softer_spring_is_a_detail_and_the_tangential_spring_is_not():
+    base = _study("robust_viscous")
+    soft = robustness.compare_at_equal_I(_study("robust_soft"), base)
+    spring = robustness.compare_at_equal_I(_study("robust_spring"), base)
+    for observable in ("U/(P d^2)", "T_g/(P d^2)"):
+        rows = soft[soft["observable"] == observable]
+        assert len(rows) >= 3 and (rows["verdict"] == "reproduced").all(), rows
+        ratio = spring[spring["observable"] == observable]["ratio"]
+        assert (ratio > 3.0).all() and (ratio < 7.0).all(), ratio
+
+
+def test_green_kubo_and_einstein_temperatures_agree_at_the_weak_field_point():
+    table = pd.read_csv(SHIPPED / "einstein_weak" / "tables" / "temperature_comparison.csv")
+    row = table.iloc[0]
+    assert (row["nu"], row["v_wall"], row["n_seeds"]) == (pytest.approx(0.86), 1.0, 3)
+    gk, er = row["T_GK_over_P"], row["T_ER_all_over_P"]
+    err = np.hypot(row["T_GK_over_P_err"], row["T_ER_all_over_P_err"])
+    assert abs(gk - er) < err  # docs: ratio 1.07 +- 0.32
+    assert min(gk, er) > 10 * row["T_g_over_P"] > 10 * row["T_k_over_P"]
+    # the density temperature is not resolved there (its error about its value)
+    assert row["T_rho_over_P_err"] > 0.5 * row["T_rho_over_P"]
