@@ -185,7 +185,7 @@ def check(fluid: ThermalFluid, base: str | Path) -> pd.DataFrame:
     gk = green_kubo.run_green_kubo(meta).iloc[0]
     density = density_fluctuations.run_number_fluctuations(meta).iloc[-1]
     dP_dnu = (pressures[1]["P"] - pressures[0]["P"]) / (2 * fluid.d_nu)
-    dP_err = math.hypot(*(float(p.get("P_err", 0.0)) for p in pressures)) / (2 * fluid.d_nu)
+    dP_err = math.hypot(*(float(p["P_err"]) for p in pressures)) / (2 * fluid.d_nu)
     T_rho = density_fluctuations.density_temperature(density["Gamma"], density["mean_area"], dP_dnu)
     T_rho_err = abs(T_rho) * math.hypot(
         density["Gamma_err"] / density["Gamma"], dP_err / dP_dnu if dP_dnu else 0.0
