@@ -38,17 +38,27 @@ from .effective import MODEL_TEMPERATURES, _sweep_point
 #: The sweep table's model temperature (the configured energy-fluctuation definition's).
 MODEL_TEMPERATURE = MODEL_TEMPERATURES[0]
 
-#: Columns of the per-run tables this module reads (an empty table stands for none).
-GREEN_KUBO_COLUMNS = ("nu", "v_wall", "force_per_pressure", "T_GK", "T_GK_err", "resolved")
-DENSITY_COLUMNS = ("nu", "v_wall", "force_per_pressure", "side", "Gamma", "Gamma_err", "mean_area")
 #: Tracer selections of the Einstein-relation columns.
 SPECIES = ("all", "light", "heavy")
 
 
 def _field_free(table: pd.DataFrame) -> pd.DataFrame:
     """The field-free rows of a per-run table, or every row where there are none."""
+    if table.empty:
+        return table
     free = table[table["force_per_pressure"] == 0.0]
     return free if not free.empty else table
+
+
+def _at(table: pd.DataFrame, nu: float, v_wall: float, **columns) -> pd.DataFrame:
+    """The rows of ``table`` at ``nu`` and ``v_wall`` (and the given column values); the
+    table itself if it is empty (a study without such rows)."""
+    if table.empty:
+        return table
+    here = np.isclose(table["nu"], nu) & np.isclose(table["v_wall"], v_wall)
+    for name, value in columns.items():
+        here &= table[name] == value
+    return table[here]
 
 
 def _mean(values, errors=None) -> tuple[float, float]:
@@ -82,10 +92,6 @@ def compare(
     """
     if runs.empty:
         return pd.DataFrame()
-    if green_kubo.empty:
-        green_kubo = pd.DataFrame(columns=GREEN_KUBO_COLUMNS)
-    if density.empty:
-        density = pd.DataFrame(columns=DENSITY_COLUMNS)
     runs = runs[runs["species"] == "all"]
     out = []
     for (nu, v), grp in runs.groupby([runs["nu"].round(6), runs["v_wall"]], sort=True):
@@ -98,30 +104,15 @@ def compare(
         row["T_m"] = float(point[MODEL_TEMPERATURE]) if found else math.nan
         row["T_m_err"] = float(point[f"{MODEL_TEMPERATURE}_err"]) if found else math.nan
         for species in SPECIES:
-            here = (
-                np.isclose(linear["nu"], nu)
-                & np.isclose(linear["v_wall"], v)
-                & (linear["species"] == species)
-                if not linear.empty
-                else np.zeros(0, bool)
-            )
-            found = bool(np.any(here))
-            row[f"T_ER_{species}"] = float(linear[here]["T_ER"].iloc[0]) if found else math.nan
-            row[f"T_ER_{species}_err"] = (
-                float(linear[here]["T_ER_err"].iloc[0]) if found else math.nan
-            )
-        gk = green_kubo[np.isclose(green_kubo["nu"], nu) & np.isclose(green_kubo["v_wall"], v)]
-        gk = _field_free(gk) if not gk.empty else gk
+            er = _at(linear, nu, v, species=species)
+            row[f"T_ER_{species}"] = float(er["T_ER"].iloc[0]) if not er.empty else math.nan
+            row[f"T_ER_{species}_err"] = float(er["T_ER_err"].iloc[0]) if not er.empty else math.nan
+        gk = _field_free(_at(green_kubo, nu, v))
         row["T_GK"], row["T_GK_err"] = (
             _mean(gk["T_GK"], gk["T_GK_err"]) if not gk.empty else (math.nan, math.nan)
         )
         row["gk_resolved"] = bool(gk["resolved"].all()) if not gk.empty else False
-        limit = density[
-            np.isinf(density["side"])
-            & np.isclose(density["nu"], nu)
-            & np.isclose(density["v_wall"], v)
-        ]
-        limit = _field_free(limit) if not limit.empty else limit
+        limit = _field_free(_at(density, nu, v, side=np.inf))
         row["Gamma_inf"], row["Gamma_inf_err"] = (
             _mean(limit["Gamma"], limit["Gamma_err"]) if not limit.empty else (math.nan, math.nan)
         )
