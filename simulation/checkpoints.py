@@ -126,12 +126,8 @@ def merge_series(run_dir: str | Path, out_name: str, keep: bool = False) -> None
     run_dir = Path(run_dir)
     segments = read_segments(run_dir)
     paths = [run_dir / series_segment_name(s["index"]) for s in segments]
-    with (
-        atomic_write(run_dir / out_name, "wb") as raw,
-        gzip.GzipFile(
-            filename="", fileobj=raw, mode="wb", compresslevel=MERGE_GZIP_LEVEL, mtime=0
-        ) as dst,
-    ):
+
+    def write(dst) -> None:
         with open(paths[0], "rb") as first:
             for line in first:
                 if not line.startswith(b"#"):
@@ -143,6 +139,20 @@ def merge_series(run_dir: str | Path, out_name: str, keep: bool = False) -> None
                 if stop is not None and step > stop:
                     break
                 dst.write(line)
+
+    _write_merged(run_dir / out_name, paths, write, keep)
+
+
+def _write_merged(out: Path, paths: list[Path], write, keep: bool) -> None:
+    """Write merged segments into the gzip file ``out`` atomically (``write(dst)`` fills the
+    stream), then delete the segment files ``paths`` unless ``keep``."""
+    with (
+        atomic_write(out, "wb") as raw,
+        gzip.GzipFile(
+            filename="", fileobj=raw, mode="wb", compresslevel=MERGE_GZIP_LEVEL, mtime=0
+        ) as dst,
+    ):
+        write(dst)
     if keep:
         return
     for path in paths:
@@ -202,26 +212,20 @@ def merge(run_dir: str | Path, kind: str, out_name: str, keep: bool = False) -> 
     run_dir = Path(run_dir)
     segments = read_segments(run_dir)
     paths = [run_dir / segment_name(kind, s["index"]) for s in segments]
-    with (
-        atomic_write(run_dir / out_name, "wb") as raw,
-        gzip.GzipFile(
-            filename="", fileobj=raw, mode="wb", compresslevel=MERGE_GZIP_LEVEL, mtime=0
-        ) as dst,
-    ):
+
+    def write(dst) -> None:
         if len(paths) == 1:
             with open(paths[0], "rb") as src:
                 shutil.copyfileobj(src, dst, 1 << 20)
-        else:
-            for nxt, path in zip(segments[1:] + [None], paths):
-                stop = nxt["start"] if nxt else None
-                for step, text in iter_complete_frames(path):
-                    if stop is not None and step >= stop:
-                        break
-                    dst.write(text)
-    if keep:
-        return
-    for path in paths:
-        path.unlink(missing_ok=True)
+            return
+        for nxt, path in zip(segments[1:] + [None], paths):
+            stop = nxt["start"] if nxt else None
+            for step, text in iter_complete_frames(path):
+                if stop is not None and step >= stop:
+                    break
+                dst.write(text)
+
+    _write_merged(run_dir / out_name, paths, write, keep)
 
 
 def choose_resume(
