@@ -30,10 +30,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import readers, shapes
+from . import readers, rundir, shapes
 from .histograms import energy_bins, window_energies
 from .runmeta import RunLayout
-from .stream import Window
+from .stream import Window, WrittenObserver
 
 #: Most blocks of consecutive analysed windows the run is cut into (fewer windows: one
 #: block each).
@@ -59,7 +59,7 @@ def window_forces(window: Window) -> np.ndarray:
     return np.concatenate(out) if out else np.zeros(0)
 
 
-class FluctuationHistograms:
+class FluctuationHistograms(WrittenObserver):
     """Observer of the one pass: per-block histograms of ``u', v', f_n`` and power sums.
 
     Only the analysed windows are taken.
@@ -72,7 +72,11 @@ class FluctuationHistograms:
         Most blocks (:data:`N_BLOCKS`).
     """
 
-    transient = False
+    name = "fluctuations"
+    files = {
+        "fluctuation_histograms": rundir.FLUCTUATION_HISTOGRAMS_TABLE,
+        "fluctuation_moments": rundir.FLUCTUATION_MOMENTS_TABLE,
+    }
 
     def __init__(self, layout: RunLayout, n_blocks: int = N_BLOCKS):
         self.law = layout.meta.contact

@@ -33,9 +33,9 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 
-from . import energies
+from . import energies, rundir
 from .runmeta import RunLayout
-from .stream import Window
+from .stream import Window, WrittenObserver
 
 
 @dataclass
@@ -178,7 +178,7 @@ N_BINS = 60
 DECADES = (-4.0, 2.0)
 
 
-class EnergyHistograms:
+class EnergyHistograms(WrittenObserver):
     """Observer of the one pass: histograms and moments of per-particle energies.
 
     Only the analysed windows are taken.
@@ -199,7 +199,8 @@ class EnergyHistograms:
         Span of the default log bins around the first window's mean.
     """
 
-    transient = False
+    name = "energy_histograms"
+    files = {"histograms": rundir.HISTOGRAMS_TABLE, "moments": rundir.MOMENTS_TABLE}
 
     def __init__(
         self,

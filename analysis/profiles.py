@@ -16,10 +16,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import stream
+from . import rundir, stream
 from .runmeta import RunLayout, RunMeta
 from .settings import AnalysisSettings
-from .stream import Window
+from .stream import Window, WrittenObserver
 
 
 def _strip_rows(df: pd.DataFrame, quantities) -> pd.DataFrame:
@@ -64,7 +64,7 @@ def gap_profile(cells_df: pd.DataFrame, quantities) -> pd.DataFrame:
     return _strip_rows(df, [q for q in quantities if q in df])
 
 
-class VelocityProfile:
+class VelocityProfile(WrittenObserver):
     """Observer of the one pass: the mean flow velocity per y-strip over the analysed windows.
 
     The mean velocity of a strip in a window is the mass-weighted one (its
@@ -72,7 +72,8 @@ class VelocityProfile:
     profile averages it over windows, weighted by the disks in the strip.
     """
 
-    transient = False
+    name = "profile"
+    files = {"profile": rundir.PROFILE_TABLE}
 
     def __init__(self, layout: RunLayout):
         self.grid = layout.grid
@@ -133,5 +134,5 @@ def velocity_profile(
         See :meth:`VelocityProfile.result`.
     """
     layout = RunMeta.read(run_dir).layout(settings)
-    (profile,) = stream.run_pass(layout, [VelocityProfile(layout)], backend)
+    profile = stream.run_pass(layout, [VelocityProfile(layout)], backend)[VelocityProfile.name]
     return profile

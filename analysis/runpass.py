@@ -1,28 +1,28 @@
 """The analysis of a run as the workflow does it: one pass over its dumps, every per-run result.
 
-:func:`analyze` streams a run's dumps once (:func:`analysis.stream.run_pass`)
-with the observers of every per-run result the workflow uses, and
-:func:`write_results` writes them beside the dumps (names in
-:mod:`analysis.rundir`):
+:func:`analyze` streams a run's dumps once (:func:`analysis.stream.run_pass`) with the
+observers of :data:`OBSERVERS`, and :func:`write_results` writes their outputs beside the
+dumps.  Each observer declares its files (:class:`analysis.stream.WrittenObserver`):
 
-- ``cells.csv``: the cell-window table (:class:`analysis.windows.CellTable`);
-- ``system.csv``: the system row (:func:`analysis.summary.system_summary`);
-- ``energy_histograms.csv``, ``energy_moments.csv``: per-particle energy histograms and
-  their moments (:class:`analysis.histograms.EnergyHistograms`);
-- ``velocity_profile.csv``: the mean flow per strip (:class:`analysis.profiles.VelocityProfile`);
-- ``snapshot_frames.npz``: the frames a snapshot draws
-  (:class:`analysis.snapshot_data.SnapshotFrames`);
-- ``fluctuation_histograms.csv``, ``fluctuation_moments.csv``: per-block histograms of the
-  velocity fluctuations and contact forces, and power sums
-  (:class:`analysis.fluctuations.FluctuationHistograms`);
-- ``einstein.csv``, of a colour-field (response) run only: the Einstein-relation
-  temperature and the kinetic temperatures per species (:class:`analysis.tracers.TracerResponse`).
+- :class:`analysis.summary.SystemTable`: ``cells.csv``, the cell-window table, and
+  ``system.csv``, the system row (:func:`analysis.summary.system_summary`);
+- :class:`analysis.histograms.EnergyHistograms`: ``energy_histograms.csv`` and
+  ``energy_moments.csv``, per-particle energy histograms and their moments;
+- :class:`analysis.profiles.VelocityProfile`: ``velocity_profile.csv``, the mean flow per strip;
+- :class:`analysis.snapshot_data.SnapshotFrames`: ``snapshot_frames.npz``, the frames a
+  snapshot draws;
+- :class:`analysis.fluctuations.FluctuationHistograms`: ``fluctuation_histograms.csv`` and
+  ``fluctuation_moments.csv``, per-block histograms of the velocity fluctuations and
+  contact forces, and power sums;
+- :class:`analysis.tracers.TracerResponse`, of a colour-field (response) run only:
+  ``einstein.csv``, the Einstein-relation temperature and the kinetic temperatures per species.
 
-A new per-run observable is one more observer here; the dumps are still read
-once.  :func:`analyze_run` is the same pass with the cell table alone (the two
-tables ``cells.csv`` and ``system.csv``), for a notebook or a re-analysis with
-other settings.  From the shell: ``python -m analysis.runpass <run_dir> [<run_dir> ...]``
-analyses finished runs with the default settings.
+A new per-run observable is its observer's module and one line in :data:`OBSERVERS`; the
+analysis rules' outputs (:func:`output_files`) follow, and the dumps are still read once.
+:func:`analyze_run` is the same pass with the cell table alone (the two tables
+``cells.csv`` and ``system.csv``), for a notebook or a re-analysis with other settings.
+From the shell: ``python -m analysis.runpass <run_dir> [<run_dir> ...]`` analyses finished
+runs with the default settings.
 """
 
 from __future__ import annotations
@@ -33,52 +33,76 @@ from pathlib import Path
 
 import pandas as pd
 
-from . import rundir, stream
+from . import stream
 from .fluctuations import FluctuationHistograms
 from .histograms import EnergyHistograms
 from .profiles import VelocityProfile
 from .runmeta import RunMeta
 from .settings import AnalysisSettings
 from .snapshot_data import SnapshotFrames, save_snapshots
-from .summary import system_summary
+from .summary import SystemTable, system_summary
 from .tables import write_table
 from .tracers import TracerResponse
 from .windows import CellTable
 
+#: The observers of the workflow's per-run pass, in the order they see each window.
+OBSERVERS: tuple[type[stream.WrittenObserver], ...] = (
+    SystemTable,
+    EnergyHistograms,
+    VelocityProfile,
+    SnapshotFrames,
+    FluctuationHistograms,
+    TracerResponse,
+)
+
+
+def _write(result, path: Path) -> None:
+    """Write one output: snapshot frames as ``.npz``, any other as a CSV table."""
+    if path.suffix == ".npz":
+        save_snapshots(path, result)
+    else:
+        write_table(result, path)
+
+
+def observers_of(protocol: str) -> tuple[type[stream.WrittenObserver], ...]:
+    """The observers of :data:`OBSERVERS` that a run of ``protocol`` (``meta.json``) has."""
+    return tuple(o for o in OBSERVERS if o.applies_to(protocol))
+
+
+def output_files(protocol: str) -> dict[str, str]:
+    """Output key -> file name of every per-run result of a run of ``protocol``: what
+    :func:`write_results` writes and the analysis rules declare."""
+    files: dict[str, str] = {}
+    for observer in observers_of(protocol):
+        clash = set(files) & set(observer.files)
+        if clash:
+            raise ValueError(f"{observer.__name__} declares output keys {sorted(clash)} twice")
+        files.update(observer.files)
+    return files
+
 
 @dataclass(frozen=True)
 class RunResults:
-    """Every per-run result of the one pass.
+    """Every per-run result of the one pass, keyed as :func:`output_files`.
 
     Attributes
     ----------
     meta : RunMeta
         The run.
-    cells, system : DataFrame
-        Cell-window table and system row.
-    histograms, moments : DataFrame
-        Per-particle energy histograms and moments over the analysed windows.
-    profile : DataFrame
-        Mean flow velocity per strip over the analysed windows.
-    snapshots : dict
-        The first and last analysed frame, both colour quantities
-        (:meth:`analysis.snapshot_data.SnapshotFrames.result`).
-    fluctuation_histograms, fluctuation_moments : DataFrame
-        Per-block histograms of ``u', v', f_n`` and power sums over the analysed windows.
-    einstein : DataFrame or None
-        The Einstein-relation estimates of a response run (None for any other run).
+    outputs : dict
+        Output key -> result: a DataFrame, or for ``snapshots`` the first and last analysed
+        frame (:meth:`analysis.snapshot_data.SnapshotFrames.result`).  ``results[key]`` reads
+        one.
+    files : dict
+        Output key -> file name in the run directory.
     """
 
     meta: RunMeta
-    cells: pd.DataFrame
-    system: pd.DataFrame
-    histograms: pd.DataFrame
-    moments: pd.DataFrame
-    profile: pd.DataFrame
-    snapshots: dict
-    fluctuation_histograms: pd.DataFrame
-    fluctuation_moments: pd.DataFrame
-    einstein: pd.DataFrame | None = None
+    outputs: dict[str, object]
+    files: dict[str, str]
+
+    def __getitem__(self, key: str):
+        return self.outputs[key]
 
 
 def analyze(
@@ -101,23 +125,12 @@ def analyze(
         On truncated or inconsistent dumps.
     """
     layout = RunMeta.read(run_dir).layout(settings)
-    observers = [
-        CellTable(layout),
-        EnergyHistograms(layout),
-        VelocityProfile(layout),
-        SnapshotFrames(layout),
-        FluctuationHistograms(layout),
-    ]
-    if layout.meta.response is not None:
-        observers.append(TracerResponse(layout))
-    cells, (hist, moments), profile, snaps, fluct, *response = stream.run_pass(
-        layout, observers, backend
-    )
-    system = system_summary(cells, layout.meta, layout.settings)
-    einstein = response[0] if response else None
-    return RunResults(
-        layout.meta, cells, system, hist, moments, profile, snaps, *fluct, einstein=einstein
-    )
+    observers = [cls(layout) for cls in observers_of(layout.meta.protocol)]
+    results = stream.run_pass(layout, observers, backend)
+    outputs: dict[str, object] = {}
+    for observer in observers:
+        outputs.update(observer.outputs(results[observer.name]))
+    return RunResults(layout.meta, outputs, output_files(layout.meta.protocol))
 
 
 def analyze_run(
@@ -163,22 +176,8 @@ def cells_and_system(
     """:func:`analyze_run` of a run described by ``meta`` (read or not from its meta.json:
     a run continued to a power target checks its dumps before its meta.json exists)."""
     layout = meta.layout(settings)
-    (cells_df,) = stream.run_pass(layout, [CellTable(layout)], backend)
+    cells_df = stream.run_pass(layout, [CellTable(layout)], backend)[CellTable.name]
     return cells_df, system_summary(cells_df, layout.meta, layout.settings)
-
-
-#: Where :func:`write_results` puts each result, by attribute of :class:`RunResults`.
-RESULT_FILES = {
-    "cells": rundir.CELLS_TABLE,
-    "system": rundir.SYSTEM_TABLE,
-    "histograms": rundir.HISTOGRAMS_TABLE,
-    "moments": rundir.MOMENTS_TABLE,
-    "profile": rundir.PROFILE_TABLE,
-    "snapshots": rundir.SNAPSHOT_DATA,
-    "fluctuation_histograms": rundir.FLUCTUATION_HISTOGRAMS_TABLE,
-    "fluctuation_moments": rundir.FLUCTUATION_MOMENTS_TABLE,
-    "einstein": rundir.EINSTEIN_TABLE,
-}
 
 
 def write_results(results: RunResults, out_dir: str | Path | None = None) -> dict[str, Path]:
@@ -193,20 +192,12 @@ def write_results(results: RunResults, out_dir: str | Path | None = None) -> dic
     Returns
     -------
     dict
-        The path written for each result (keys of :data:`RESULT_FILES`; ``einstein``
-        for a response run only).
+        The path written for each result (keys of :func:`output_files`).
     """
     out_dir = Path(results.meta.run_dir if out_dir is None else out_dir)
-    paths = {
-        key: out_dir / name
-        for key, name in RESULT_FILES.items()
-        if getattr(results, key) is not None  # einstein.csv: response runs only
-    }
+    paths = {key: out_dir / name for key, name in results.files.items()}
     for key, path in paths.items():
-        if key == "snapshots":
-            save_snapshots(path, results.snapshots)
-        else:
-            write_table(getattr(results, key), path)
+        _write(results[key], path)
     return paths
 
 
@@ -219,7 +210,7 @@ def main(argv: list[str]) -> int:
     for run_dir in argv:
         results = analyze(run_dir)
         write_results(results)
-        row = results.system.iloc[0]
+        row = results["system"].iloc[0]
         print(f"{run_dir}: {int(row['n_windows'])} windows, T_k={row['T_k']:.4g} U={row['U']:.4g}")
     return 0
 

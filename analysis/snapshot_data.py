@@ -29,7 +29,7 @@ import numpy as np
 
 from . import contact_law, contacts, energies, readers, rundir
 from .runmeta import RunLayout, RunMeta
-from .stream import Window, run_pass
+from .stream import Window, WrittenObserver, run_pass
 
 #: Per-disk colour quantities.
 QUANTITIES = ("kinetic", "elastic")
@@ -163,14 +163,15 @@ def window_snapshots(window: Window, quantity: str = DEFAULT_QUANTITY) -> list[S
 DRAWN = ("first", "last")
 
 
-class SnapshotFrames:
+class SnapshotFrames(WrittenObserver):
     """Observer of the one pass: the first and the last analysed frame, both quantities.
 
     They are the first frame of the first analysed window and the last frame of the last
     one (the transient windows of a steady or sweep run are skipped).
     """
 
-    transient = False
+    name = "snapshots"
+    files = {"snapshots": rundir.SNAPSHOT_DATA}
 
     def __init__(self, layout: RunLayout):
         self.layout = layout
@@ -277,5 +278,5 @@ def analysed_snapshots(
     """
     check_quantity(quantity)
     layout = RunMeta.read(run_dir).layout(settings)
-    (frames,) = run_pass(layout, [SnapshotFrames(layout)], backend)
+    frames = run_pass(layout, [SnapshotFrames(layout)], backend)[SnapshotFrames.name]
     return [frames[which][quantity] for which in DRAWN]

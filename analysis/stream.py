@@ -14,9 +14,12 @@ frame / conclude) but as small classes with two methods,
 - ``observe(window)``: take what it needs from one window;
 - ``result()``: the observable, once every window has been seen;
 
-and one attribute, ``transient``: whether it wants the transient windows of a
-steady or sweep run too (the cell table does, to show the approach to the
-steady state; the distributions do not).
+and two attributes: ``name``, the key of its result in what :func:`run_pass` returns, and
+``transient``, whether it wants the transient windows of a steady or sweep run too (the cell
+table does, to show the approach to the steady state; the distributions do not).  An
+observer whose result the workflow writes beside the dumps derives from
+:class:`WrittenObserver` and declares its files there (the workflow's list of them is
+:data:`analysis.runpass.OBSERVERS`).
 
 The cell-window table (:class:`analysis.windows.CellTable`), the energy
 histograms (:class:`analysis.histograms.EnergyHistograms`), the velocity
@@ -36,7 +39,7 @@ in ``tau``.
 from __future__ import annotations
 
 from functools import cached_property
-from typing import Iterator, Protocol, Sequence
+from typing import ClassVar, Iterator, Mapping, Protocol, Sequence
 
 import numpy as np
 
@@ -330,6 +333,8 @@ def iter_windows(
 class Observer(Protocol):
     """What :func:`run_pass` drives: one observable of a run."""
 
+    #: Key of its result in what :func:`run_pass` returns (unique among the observers).
+    name: str
     #: Whether the transient windows are handed to :meth:`observe` as well.
     transient: bool
 
@@ -340,7 +345,41 @@ class Observer(Protocol):
         """The observable, after the last window."""
 
 
-def run_pass(layout: RunLayout, observers: Sequence[Observer], backend: str = "numpy") -> list:
+class WrittenObserver:
+    """Base of an observer whose result the workflow writes beside the run's dumps.
+
+    A subclass declares its :attr:`name`, its :attr:`files` (output key -> file name in the
+    run directory, the names of :mod:`analysis.rundir`) and, if it applies to some
+    protocols only, :attr:`protocols`; :meth:`outputs` keys its result by the files.  The
+    analysis rules' outputs are built from these declarations, so a file name is typed once.
+    """
+
+    #: Key of the result in what :func:`run_pass` returns.
+    name: ClassVar[str]
+    #: Output key -> file name: one file holds the result, several the parts of a tuple
+    #: result in order.
+    files: ClassVar[Mapping[str, str]]
+    #: The ``meta.json`` protocols of the runs it observes (None: every shear run).
+    protocols: ClassVar[frozenset[str] | None] = None
+    #: Whether the transient windows are handed to ``observe`` as well.
+    transient: ClassVar[bool] = False
+
+    @classmethod
+    def applies_to(cls, protocol: str) -> bool:
+        """Whether a run of ``protocol`` has this observable."""
+        return cls.protocols is None or protocol in cls.protocols
+
+    def outputs(self, result) -> dict[str, object]:
+        """``result`` (what :meth:`result` returned) keyed by the output keys of :attr:`files`."""
+        keys = tuple(self.files)
+        if len(keys) == 1:
+            return {keys[0]: result}
+        return dict(zip(keys, result, strict=True))
+
+
+def run_pass(
+    layout: RunLayout, observers: Sequence[Observer], backend: str = "numpy"
+) -> dict[str, object]:
     """Stream a run's dumps once and hand every window to every observer.
 
     Parameters
@@ -348,25 +387,31 @@ def run_pass(layout: RunLayout, observers: Sequence[Observer], backend: str = "n
     layout : RunLayout
         The run and its cells and windows (``RunMeta.read(run_dir).layout(settings)``).
     observers : sequence
-        Objects with ``observe(window)``, ``result()`` and ``transient``
-        (:class:`Observer`), usually built from the same ``layout``.
+        Objects with ``observe(window)``, ``result()``, ``name`` and ``transient``
+        (:class:`Observer`), usually built from the same ``layout``; no two of one name.
     backend : {"numpy", "mdanalysis"}
         Per-atom dump parser (identical results).
 
     Returns
     -------
-    list
-        ``observer.result()`` of each observer, in order.
+    dict
+        ``observer.result()`` of each observer, keyed by its ``name`` (in the observers'
+        order).
 
     Raises
     ------
+    ValueError
+        If two observers have one name.
     analysis.readers.DumpError
         On truncated or inconsistent dumps.
     """
+    names = [o.name for o in observers]
+    if len(set(names)) != len(names):
+        raise ValueError(f"observers must have distinct names, got {names}")
     # transient frames are sampled only if an observer asks for them
     with_transient = any(o.transient for o in observers)
     for window in iter_windows(layout, backend, include_transient=with_transient):
         for observer in observers:
             if observer.transient or not window.transient:
                 observer.observe(window)
-    return [observer.result() for observer in observers]
+    return {observer.name: observer.result() for observer in observers}

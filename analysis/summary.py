@@ -14,11 +14,11 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import band, energies, estimates, heat, stationarity
+from . import band, energies, estimates, heat, rundir, stationarity
 from . import stress as stress_
 from .runmeta import RunMeta
 from .settings import AnalysisSettings, resolve
-from .windows import WINDOW_COLUMNS, WINDOW_MECHANICS
+from .windows import WINDOW_COLUMNS, WINDOW_MECHANICS, CellTable
 
 #: Quantities averaged to system values (particle-weighted over cells) with block errors.
 #: ``dU2`` and ``U_cv`` are the fluctuation and its matching energy of the ``du2`` setting.
@@ -241,3 +241,14 @@ def energy_closure(ts: pd.DataFrame) -> dict[str, float]:
         "energy_closure": (p_in - d_rate - dE_dt) / p_in,
         "energy_closure_err": float(err),
     }
+
+
+class SystemTable(CellTable):
+    """Observer of the one pass: the cell-window table and the system row drawn from it
+    (``cells.csv`` and ``system.csv``), as the workflow writes them."""
+
+    files = {"cells": rundir.CELLS_TABLE, "system": rundir.SYSTEM_TABLE}
+
+    def outputs(self, result: pd.DataFrame) -> dict[str, pd.DataFrame]:
+        """The cell table ``result`` and its :func:`system_summary`."""
+        return {"cells": result, "system": system_summary(result, self.layout.meta, self.layout.settings)}

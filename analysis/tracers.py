@@ -42,10 +42,10 @@ import math
 import numpy as np
 import pandas as pd
 
-from . import einstein, readers
+from . import einstein, readers, rundir
 from .dimension import require_2d
 from .runmeta import RunLayout
-from .stream import Window
+from .stream import Window, WrittenObserver
 
 #: Species labels of a response run.
 LIGHT, HEAVY = "light", "heavy"
@@ -69,7 +69,7 @@ def species_of(mass: np.ndarray, radius: np.ndarray, heavy_mass_ratio: float) ->
     return np.where(density > threshold, HEAVY, LIGHT).astype(object)
 
 
-class TracerResponse:
+class TracerResponse(WrittenObserver):
     """Observer of the one pass: displacements and kinetic temperatures of a colour-field run.
 
     Parameters
@@ -83,7 +83,9 @@ class TracerResponse:
         If the run has no colour field.
     """
 
-    transient = False
+    name = "einstein"
+    files = {"einstein": rundir.EINSTEIN_TABLE}
+    protocols = frozenset({"response"})
 
     def __init__(self, layout: RunLayout):
         meta = layout.meta

@@ -15,11 +15,11 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import budget, energies, heat, stream
+from . import budget, energies, heat, rundir, stream
 from . import stress as stress_
 from .dimension import grain_measure
 from .runmeta import RunLayout
-from .stream import Window
+from .stream import Window, WrittenObserver
 
 #: Window-identifying columns of the cells table.
 WINDOW_COLUMNS = ("window", "t_start", "t_end", "strain", "nu", "H")
@@ -150,7 +150,7 @@ def window_rows(window: Window, law, beta: float, v_wall: float) -> dict:
     }
 
 
-class CellTable:
+class CellTable(WrittenObserver):
     """Observer of the one pass: the run's cell-window table (``cells.csv``).
 
     Every window is taken, the transient ones too (flagged in the ``transient``
@@ -162,6 +162,8 @@ class CellTable:
         The run's cells and windows; ``beta`` from its settings.
     """
 
+    name = "cells"
+    files = {"cells": rundir.CELLS_TABLE}
     transient = True
 
     def __init__(self, layout: RunLayout):

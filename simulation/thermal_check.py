@@ -190,13 +190,13 @@ def check(fluid: ThermalFluid, base: str | Path) -> pd.DataFrame:
     T_rho_err = abs(T_rho) * math.hypot(
         density["Gamma_err"] / density["Gamma"], dP_err / dP_dnu if dP_dnu else 0.0
     )
-    free = systems[centre].einstein
+    free = systems[centre]["einstein"]
     free = free[free["species"] == "all"].iloc[0]
-    pulled = systems[field].einstein
+    pulled = systems[field]["einstein"]
     pulled = pulled[pulled["species"] == "all"].iloc[0]
     T_ER = free["D"] / pulled["mu"]
     T_ER_err = abs(T_ER) * math.hypot(free["D_err"] / free["D"], pulled["mu_err"] / pulled["mu"])
-    system = systems[centre].system.iloc[0]
+    system = systems[centre]["system"].iloc[0]
     rows = [
         ("T_k", system["T_k"], math.nan),
         ("T_GK", gk["T_GK"], gk["T_GK_err"]),

@@ -134,7 +134,7 @@ def test_one_pass_writes_fluctuation_tables_that_scale_exactly(sheared_run, tiny
     for key in ("fluctuation_histograms", "fluctuation_moments"):
         assert paths[key].exists()
     sums = tables.read_table(paths["fluctuation_moments"])
-    moments = results.moments.set_index("quantity")
+    moments = results["moments"].set_index("quantity")
     per_q = sums.groupby("quantity")[["n", "s1", "s2"]].sum()
     for q in ("u", "v", "e_kin", "e_el"):
         assert per_q.loc[q, "n"] == moments.loc[q, "n"]
@@ -167,9 +167,9 @@ def test_one_pass_writes_fluctuation_tables_that_scale_exactly(sheared_run, tiny
         1.0, abs=w.max() / 2 + 0.05
     )
     shape = dist["shapes"].iloc[0]
-    assert shape["n_blocks"] == min(fluctuations.N_BLOCKS, int(results.system["n_windows"].iloc[0]))
+    assert shape["n_blocks"] == min(fluctuations.N_BLOCKS, int(results["system"]["n_windows"].iloc[0]))
     for col in ("flatness_u", "flatness_v", "k_kin", "k_el"):
         assert np.isfinite(shape[col]) and shape[col] > 0, col
     # the energy histograms keep their columns: the new observer leaves them alone
-    assert list(results.histograms.columns) == ["quantity", "bin_lo", "bin_hi", "count", "pdf"]
+    assert list(results["histograms"].columns) == ["quantity", "bin_lo", "bin_hi", "count", "pdf"]
     assert isinstance(dist["energies"], pd.DataFrame) and not dist["energies"].empty

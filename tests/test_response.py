@@ -122,7 +122,7 @@ def test_unwrapped_heights_are_continuous(response_run):
 
 def test_the_pass_gives_einstein_estimates_per_species(response_run, response_config):
     results = runpass.analyze(response_run, response_config["analysis"])
-    table = results.einstein.set_index("species")
+    table = results["einstein"].set_index("species")
     assert set(table.index) == {tracers.ALL, tracers.LIGHT, tracers.HEAVY}
     assert (table["n_disks"][[tracers.LIGHT, tracers.HEAVY]].sum()) == table["n_disks"][tracers.ALL]
     # the diffusion coefficient is resolved (the MSD grows) even where the mobility is not
@@ -135,7 +135,7 @@ def test_the_pass_gives_einstein_estimates_per_species(response_run, response_co
         meta.response["max_lag_strain"], rel=0.02
     )
     # the system values of the run are those of an ordinary shear run
-    assert results.system.iloc[0]["P"] > 0
+    assert results["system"].iloc[0]["P"] > 0
     paths = runpass.write_results(results, response_run.parent / "out")
     assert paths["einstein"].name == rundir.EINSTEIN_TABLE
 
@@ -171,7 +171,7 @@ def test_the_run_writes_its_stress_series(response_run, response_config):
     series = green_kubo.read_stress_series(response_run / meta.stress_file)
     assert series["step"].iloc[0] == variables["stress_every"]
     assert len(series) == meta.raw["n_steps"] // variables["stress_every"]
-    system = runpass.analyze(response_run, response_config["analysis"]).system.iloc[0]
+    system = runpass.analyze(response_run, response_config["analysis"])["system"].iloc[0]
     pressure = 0.5 * (series["P_xx"] + series["P_yy"]).mean()
     assert abs(pressure - system["P"]) < 3 * system["P_err"]
     assert abs(series["P_xy"].mean() - system["sigma_xy"]) < 3 * system["sigma_xy_err"]

@@ -135,25 +135,27 @@ def test_one_pass_tables_equal_the_cell_table_alone(one_pass, analysed):
     """The observers do not disturb each other: the cell table and system row of the full
     pass are those of a pass with the cell table alone, to the last digit."""
     results, _ = one_pass
-    pd.testing.assert_frame_equal(results.cells, analysed[0], check_exact=True)
-    pd.testing.assert_frame_equal(results.system, analysed[1], check_exact=True)
+    pd.testing.assert_frame_equal(results["cells"], analysed[0], check_exact=True)
+    pd.testing.assert_frame_equal(results["system"], analysed[1], check_exact=True)
 
 
 def test_one_pass_writes_every_result_atomically(one_pass, tmp_path):
     results, _ = one_pass
     paths = runpass.write_results(results, tmp_path)
-    # einstein.csv belongs to colour-field runs only
-    expected = {k: v for k, v in runpass.RESULT_FILES.items() if k != "einstein"}
-    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(expected.values())
+    # the files every observer declares; einstein.csv belongs to colour-field runs only
+    written = sorted(p.name for p in tmp_path.iterdir())
+    assert written == sorted(runpass.output_files("steady").values())
+    assert rundir.EINSTEIN_TABLE not in written
+    assert rundir.EINSTEIN_TABLE in runpass.output_files("response").values()
     pd.testing.assert_frame_equal(
-        tables.read_table(paths["histograms"]), results.histograms, check_exact=True
+        tables.read_table(paths["histograms"]), results["histograms"], check_exact=True
     )
 
 
 def test_distribution_means_equal_table_values(one_pass, analysed, sheared_run, tiny_config):
     """Mean fluctuating kinetic energy per disk is T_k (beta = 1/2); mean e_el is E_e."""
     results, _ = one_pass
-    hist, mom = results.histograms, results.moments
+    hist, mom = results["histograms"], results["moments"]
     mom = mom.set_index("quantity")
     sys_row = analysed[1].iloc[0]
     assert mom.loc["e_kin", "mean"] == pytest.approx(sys_row["T_k"], rel=1e-9)
@@ -213,6 +215,7 @@ def test_run_pass_skips_transient_windows_unless_asked(sheared_run, tiny_config)
     class Seen:
         def __init__(self, transient):
             self.transient, self.seen = transient, []
+            self.name = f"seen_{transient}"
 
         def observe(self, window):
             self.seen.append(window.index)
@@ -222,11 +225,13 @@ def test_run_pass_skips_transient_windows_unless_asked(sheared_run, tiny_config)
 
     layout = RunMeta.read(sheared_run).layout(tiny_config["analysis"])
     every = list(range(len(layout.windows)))
-    assert stream.run_pass(layout, [Seen(False)]) == [every[layout.n_transient :]]
-    assert stream.run_pass(layout, [Seen(True), Seen(False)]) == [
-        every,
-        every[layout.n_transient :],
-    ]
+    assert stream.run_pass(layout, [Seen(False)]) == {"seen_False": every[layout.n_transient :]}
+    assert stream.run_pass(layout, [Seen(True), Seen(False)]) == {
+        "seen_True": every,
+        "seen_False": every[layout.n_transient :],
+    }
+    with pytest.raises(ValueError, match="distinct names"):
+        stream.run_pass(layout, [Seen(True), Seen(True)])
 
 
 def test_written_tables_honour_the_umask(tmp_path):

@@ -311,7 +311,7 @@ def test_one_pass_over_a_3d_run(tmp_path):
     volume = L_X * L_Z * H_GAP
     assert window.frames[0].cell_area == pytest.approx(volume)
     results = runpass.analyze(run, settings)
-    cells, system = results.cells, results.system.iloc[0]
+    cells, system = results["cells"], results["system"].iloc[0]
     row = cells.iloc[0]
     # solid fraction: two spheres of radius 0.3 in the gap's volume
     assert row["nu"] == pytest.approx(2 * 4 / 3 * np.pi * 0.3**3 / volume)

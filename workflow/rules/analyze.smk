@@ -1,23 +1,28 @@
 # Stage 3: every per-run result from one pass over a run's dumps (analysis.runpass): the cells x
-# windows table, the system row, the energy histograms and moments, the velocity profile and
-# the frames a snapshot draws.
+# windows table, the system row, the energy histograms and moments, the velocity profile, the
+# frames a snapshot draws and, of a response run, its Einstein estimates.  The output files are
+# those the observers declare (analysis.runpass.OBSERVERS), so no file name is typed here.
 # Stage 4: aggregate tables across runs (steady series, sweeps with fits and T_m, ramp profiles).
+
+
+def per_run_outputs(protocol):
+    """The outputs of the one pass over a run of `protocol`: every file its observers declare."""
+    files = runpass.output_files(protocol)
+    return {key: f"{RESULTS}/{{run}}/{name}" for key, name in files.items()}
+
+
+def run_tables(runs, name):
+    """The file `name` (of analysis.rundir) of every run of `runs`."""
+    return [f"{RESULTS}/{r.path}/{name}" for r in runs]
 
 
 rule analyze:
     input:
-        meta=f"{RESULTS}/{{run}}/meta.json",
-        atoms=f"{RESULTS}/{{run}}/atoms.dump.gz",
-        contacts=f"{RESULTS}/{{run}}/contacts.dump.gz",
+        meta=f"{RESULTS}/{{run}}/{rundir.META}",
+        atoms=f"{RESULTS}/{{run}}/{rundir.ATOMS_DUMP}",
+        contacts=f"{RESULTS}/{{run}}/{rundir.CONTACTS_DUMP}",
     output:
-        cells=f"{RESULTS}/{{run}}/cells.csv",
-        system=f"{RESULTS}/{{run}}/system.csv",
-        histograms=f"{RESULTS}/{{run}}/energy_histograms.csv",
-        moments=f"{RESULTS}/{{run}}/energy_moments.csv",
-        profile=f"{RESULTS}/{{run}}/velocity_profile.csv",
-        snapshot=f"{RESULTS}/{{run}}/snapshot_frames.npz",
-        fluctuation_histograms=f"{RESULTS}/{{run}}/fluctuation_histograms.csv",
-        fluctuation_moments=f"{RESULTS}/{{run}}/fluctuation_moments.csv",
+        **per_run_outputs("sweep"),
     wildcard_constraints:
         run=rf"(steady|sweep|ramp){OTHER_GEOMETRY}/[^/]+/[^/]+/seed~[0-9]+",
     params:
@@ -32,27 +37,14 @@ rule analyze:
         "../scripts/analyze.py"
 
 
-def run_tables(runs, name):
-    ext = "json" if name == "meta" else "csv"
-    return [f"{RESULTS}/{r.path}/{name}.{ext}" for r in runs]
-
-
 rule analyze_response:
     """The one pass over a response run: the same results, and its Einstein estimates."""
     input:
-        meta=f"{RESULTS}/{{run}}/meta.json",
-        atoms=f"{RESULTS}/{{run}}/atoms.dump.gz",
-        contacts=f"{RESULTS}/{{run}}/contacts.dump.gz",
+        meta=f"{RESULTS}/{{run}}/{rundir.META}",
+        atoms=f"{RESULTS}/{{run}}/{rundir.ATOMS_DUMP}",
+        contacts=f"{RESULTS}/{{run}}/{rundir.CONTACTS_DUMP}",
     output:
-        cells=f"{RESULTS}/{{run}}/cells.csv",
-        system=f"{RESULTS}/{{run}}/system.csv",
-        histograms=f"{RESULTS}/{{run}}/energy_histograms.csv",
-        moments=f"{RESULTS}/{{run}}/energy_moments.csv",
-        profile=f"{RESULTS}/{{run}}/velocity_profile.csv",
-        snapshot=f"{RESULTS}/{{run}}/snapshot_frames.npz",
-        fluctuation_histograms=f"{RESULTS}/{{run}}/fluctuation_histograms.csv",
-        fluctuation_moments=f"{RESULTS}/{{run}}/fluctuation_moments.csv",
-        einstein=f"{RESULTS}/{{run}}/einstein.csv",
+        **per_run_outputs("response"),
     wildcard_constraints:
         run=rf"response{OTHER_GEOMETRY}/[^/]+/[^/]+/f~[^/]+/seed~[0-9]+",
     params:
@@ -71,8 +63,8 @@ rule fluctuation_temperatures:
     """A response run's Green-Kubo estimate (its stress series) and sub-box number
     fluctuations (its per-atom dump)."""
     input:
-        meta=f"{RESULTS}/{{run}}/meta.json",
-        atoms=f"{RESULTS}/{{run}}/atoms.dump.gz",
+        meta=f"{RESULTS}/{{run}}/{rundir.META}",
+        atoms=f"{RESULTS}/{{run}}/{rundir.ATOMS_DUMP}",
         stress=f"{RESULTS}/{{run}}/{rundir.STRESS_SERIES}",
     output:
         green_kubo=f"{RESULTS}/{{run}}/{rundir.GREEN_KUBO_TABLE}",
@@ -93,9 +85,9 @@ rule fluctuation_temperatures:
 
 rule aggregate_steady:
     input:
-        system=run_tables(PLAN.steady, "system"),
-        cells=run_tables(PLAN.steady, "cells"),
-        meta=run_tables(PLAN.steady, "meta"),
+        system=run_tables(PLAN.steady, rundir.SYSTEM_TABLE),
+        cells=run_tables(PLAN.steady, rundir.CELLS_TABLE),
+        meta=run_tables(PLAN.steady, rundir.META),
     output:
         runs=f"{RESULTS}/tables/steady_runs.csv",
         timeseries=f"{RESULTS}/tables/steady_timeseries.csv",
@@ -110,7 +102,7 @@ rule aggregate_steady:
 
 rule aggregate_sweeps:
     input:
-        system=run_tables(PLAN.sweeps, "system"),
+        system=run_tables(PLAN.sweeps, rundir.SYSTEM_TABLE),
     output:
         runs=f"{RESULTS}/tables/sweep_runs.csv",
         sweep=f"{RESULTS}/tables/sweep.csv",
@@ -125,7 +117,7 @@ rule aggregate_sweeps:
 
 rule aggregate_ramp:
     input:
-        cells=run_tables(PLAN.ramps, "cells"),
+        cells=run_tables(PLAN.ramps, rundir.CELLS_TABLE),
     output:
         profiles=f"{RESULTS}/tables/ramp_profiles.csv",
     params:
@@ -138,15 +130,15 @@ rule aggregate_ramp:
 
 rule energy_distributions:
     input:
-        meta=[f"{RESULTS}/{r.path}/meta.json" for r in PLAN.steady],
-        histograms=run_tables(PLAN.steady, "energy_histograms"),
-        moments=run_tables(PLAN.steady, "energy_moments"),
+        meta=run_tables(PLAN.steady, rundir.META),
+        histograms=run_tables(PLAN.steady, rundir.HISTOGRAMS_TABLE),
+        moments=run_tables(PLAN.steady, rundir.MOMENTS_TABLE),
         # the distribution shapes: every steady and sweep run
-        shape_meta=run_tables(PLAN.shear_runs, "meta"),
-        shape_histograms=run_tables(PLAN.shear_runs, "energy_histograms"),
-        shape_moments=run_tables(PLAN.shear_runs, "energy_moments"),
-        fluctuation_histograms=run_tables(PLAN.shear_runs, "fluctuation_histograms"),
-        fluctuation_moments=run_tables(PLAN.shear_runs, "fluctuation_moments"),
+        shape_meta=run_tables(PLAN.shear_runs, rundir.META),
+        shape_histograms=run_tables(PLAN.shear_runs, rundir.HISTOGRAMS_TABLE),
+        shape_moments=run_tables(PLAN.shear_runs, rundir.MOMENTS_TABLE),
+        fluctuation_histograms=run_tables(PLAN.shear_runs, rundir.FLUCTUATION_HISTOGRAMS_TABLE),
+        fluctuation_moments=run_tables(PLAN.shear_runs, rundir.FLUCTUATION_MOMENTS_TABLE),
     output:
         table=f"{RESULTS}/tables/energy_distributions.csv",
         moments=f"{RESULTS}/tables/energy_moments.csv",
@@ -165,11 +157,11 @@ rule energy_distributions:
 rule aggregate_response:
     """The Einstein-relation temperatures of the response runs, against T_k, T_g and T_m."""
     input:
-        meta=run_tables(PLAN.responses, "meta"),
-        einstein=run_tables(PLAN.responses, "einstein"),
-        system=run_tables(PLAN.responses, "system"),
-        green_kubo=run_tables(PLAN.responses, "green_kubo"),
-        density=run_tables(PLAN.responses, "density_fluctuations"),
+        meta=run_tables(PLAN.responses, rundir.META),
+        einstein=run_tables(PLAN.responses, rundir.EINSTEIN_TABLE),
+        system=run_tables(PLAN.responses, rundir.SYSTEM_TABLE),
+        green_kubo=run_tables(PLAN.responses, rundir.GREEN_KUBO_TABLE),
+        density=run_tables(PLAN.responses, rundir.DENSITY_TABLE),
         sweep=f"{RESULTS}/tables/sweep.csv",
         sweep_runs=f"{RESULTS}/tables/sweep_runs.csv",
     output:

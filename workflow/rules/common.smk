@@ -37,7 +37,7 @@ def analysis_inputs(script):
 
 # A run in a geometry other than the study's has it in its protocol's directory
 # (sweep-lees_edwards, prepare-walls, ...: simulation.study, "Geometry per protocol").
-from analysis import rundir
+from analysis import rundir, runpass
 from analysis.cells import LEES_EDWARDS, WALLS
 
 OTHER_GEOMETRY = rf"(-({WALLS}|{LEES_EDWARDS}))?"

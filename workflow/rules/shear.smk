@@ -94,8 +94,8 @@ def response_source(wildcards):
         wildcards.nu, wildcards.v, wildcards.f, wildcards.seed, wildcards.response
     )
     return {
-        "start": f"{RESULTS}/{run.source.path}/meta.json",
-        "system": ancient(f"{RESULTS}/{run.source.path}/system.csv"),
+        "start": f"{RESULTS}/{run.source.path}/{rundir.META}",
+        "system": ancient(f"{RESULTS}/{run.source.path}/{rundir.SYSTEM_TABLE}"),
     }
 
 

@@ -24,7 +24,7 @@ def snapshot_outputs():
 def snapshot_run_files(wildcards):
     """meta.json and the frames the analysis pass kept of the run a snapshot file names."""
     run = f"{RESULTS}/{SNAPSHOT_RUNS[wildcards.run_name]}"
-    return {"meta": f"{run}/meta.json", "frames": f"{run}/snapshot_frames.npz"}
+    return {"meta": f"{run}/{rundir.META}", "frames": f"{run}/{rundir.SNAPSHOT_DATA}"}
 
 
 def animation_run_files(wildcards):

@@ -10,7 +10,7 @@ log = setup_logging(snakemake)
 run_dir = Path(snakemake.input.meta).parent
 results = runpass.analyze(run_dir, snakemake.config["analysis"])
 runpass.write_results(results)
-row = results.system.iloc[0]
+row = results["system"].iloc[0]
 log.info(
     "%s: %d windows; T_k=%.4g T_e=%.4g E_e=%.4g U=%.4g",
     run_dir,
