@@ -26,6 +26,7 @@ Modules, by job:
   ``density_fluctuations`` (T_rho from sub-box counts), ``temperature_comparison`` (every
   temperature at the same states), ``drift_null``, ``lnv_model``, ``verdicts``,
   ``robustness``, ``studytables``, ``claims``, ``reproduction``;
-- pictures: ``figures``, ``temperature_figure``, ``figure_files``, ``snapshot`` (packing and
-  force-chain pictures).
+- pictures: the subpackage ``figures`` (one module per family of study figures, each
+  figure registered with the tables it is drawn from), ``figure_files``, ``snapshot``
+  (packing and force-chain pictures).
 """

@@ -251,4 +251,7 @@ class SystemTable(CellTable):
 
     def outputs(self, result: pd.DataFrame) -> dict[str, pd.DataFrame]:
         """The cell table ``result`` and its :func:`system_summary`."""
-        return {"cells": result, "system": system_summary(result, self.layout.meta, self.layout.settings)}
+        return {
+            "cells": result,
+            "system": system_summary(result, self.layout.meta, self.layout.settings),
+        }

@@ -17,26 +17,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-#: Figures the workflow draws (basename under results/<study>/figures/) and the
-#: aggregate tables each one is drawn from.
-FIGURE_INPUTS = {
-    "fig1_profiles": ("ramp_profiles",),
-    "fig2_timeseries": ("steady_timeseries",),
-    "band_width": ("steady_timeseries",),
-    "fig3_tg_vs_u": ("sweep", "sweep_fits"),
-    "fig4_temperatures": ("sweep",),
-    "energy_distributions": ("energy_distributions",),
-    "velocity_distributions": ("velocity_distributions", "distribution_shapes"),
-    "scaled_energy_distributions": ("scaled_energy_distributions", "force_distributions"),
-    "force_distributions": ("force_distributions", "distribution_shapes"),
-    "elastic_kinetic_ratio": ("steady_runs", "sweep_runs"),
-    "rheology": ("steady_runs", "sweep_runs"),
-    "inertial_number_scaling": ("steady_runs", "sweep_runs"),
-    "heat_profiles": ("heat_profiles",),
-    "effective_temperatures": ("effective_temperatures",),
-    "temperature_comparison": ("temperature_comparison",),
-}
-FIGURES = tuple(FIGURE_INPUTS)
 #: Aggregate tables (basename under results/<study>/tables/).
 TABLES = (
     "steady_runs",

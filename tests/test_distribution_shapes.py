@@ -167,7 +167,9 @@ def test_one_pass_writes_fluctuation_tables_that_scale_exactly(sheared_run, tiny
         1.0, abs=w.max() / 2 + 0.05
     )
     shape = dist["shapes"].iloc[0]
-    assert shape["n_blocks"] == min(fluctuations.N_BLOCKS, int(results["system"]["n_windows"].iloc[0]))
+    assert shape["n_blocks"] == min(
+        fluctuations.N_BLOCKS, int(results["system"]["n_windows"].iloc[0])
+    )
     for col in ("flatness_u", "flatness_v", "k_kin", "k_el"):
         assert np.isfinite(shape[col]) and shape[col] > 0, col
     # the energy histograms keep their columns: the new observer leaves them alone

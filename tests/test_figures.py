@@ -12,7 +12,6 @@ from conftest import REPO_ROOT
 from matplotlib.figure import Figure
 
 from analysis import across, figure_files, figures, tables
-from simulation import study
 
 
 def test_importing_figures_keeps_the_chosen_backend():
@@ -36,8 +35,8 @@ def test_importing_figures_keeps_the_chosen_backend():
 def test_every_workflow_figure_saves_without_pyplot(tmp_path):
     """Each figure the workflow draws is a plain Figure that writes PNG and PDF, here from
     empty tables (the figures say so in the panel)."""
-    for name, inputs in study.FIGURE_INPUTS.items():
-        fig = getattr(figures, name)(*(pd.DataFrame() for _ in inputs))
+    for name, figure in figures.STUDY_FIGURES.items():
+        fig = figure.draw(*(pd.DataFrame() for _ in figure.tables))
         assert isinstance(fig, Figure), name
         png, pdf = tmp_path / f"{name}.png", tmp_path / f"{name}.pdf"
         figure_files.save(fig, png, pdf)

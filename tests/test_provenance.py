@@ -13,20 +13,30 @@ SCRIPTS = REPO_ROOT / "workflow" / "scripts"
 
 
 def names(script: str) -> set[str]:
-    return {p.name for p in provenance.analysis_modules(SCRIPTS / f"{script}.py")}
+    """The analysis modules the rule script uses, as paths inside the package."""
+    root = Path(provenance.analysis.__file__).parent
+    return {
+        p.relative_to(root).as_posix()
+        for p in provenance.analysis_modules(SCRIPTS / f"{script}.py")
+    }
+
+
+#: The modules of the figure families.
+FIGURE_MODULES = {f"figures/{m}.py" for m in ("paper", "distributions", "flow", "temperatures")}
 
 
 def test_the_analysis_pass_covers_its_observers_and_not_the_drawing():
     used = names("analyze")
     assert {"runpass.py", "stream.py", "windows.py", "summary.py", "histograms.py"} <= used
     assert {"snapshot_data.py", "profiles.py", "readers.py", "__init__.py"} <= used
-    assert {"figures.py", "snapshot.py", "distributions.py", "claims.py"}.isdisjoint(used)
+    assert {"figures/__init__.py", "snapshot.py", "distributions.py", "claims.py"}.isdisjoint(used)
+    assert FIGURE_MODULES.isdisjoint(used)
 
 
 def test_figures_and_snapshots_do_not_depend_on_each_other():
     assert "snapshot.py" not in names("figure")
-    assert "figures.py" not in names("snapshot")
-    assert "figures.py" in names("figure") and "snapshot.py" in names("snapshot")
+    assert FIGURE_MODULES.isdisjoint(names("snapshot"))
+    assert FIGURE_MODULES <= names("figure") and "snapshot.py" in names("snapshot")
 
 
 def test_the_distribution_table_does_not_depend_on_the_pass():

@@ -8,8 +8,8 @@ checks which jobs it plans, and why:
 - ``in.prepare.lmp`` -> every job;
 - ``analysis/*.py``  -> the rules whose script uses the module (its import closure) and what
   depends on their outputs, no LAMMPS: a module of the one pass reruns the analysis of every
-  run and everything after it; ``figures.py`` the figures only; ``distributions.py`` the
-  distribution table and its figure; ``snapshot.py`` the snapshots;
+  run and everything after it; a figure family (``figures/*.py``) the figures only;
+  ``distributions.py`` the distribution table and its figure; ``snapshot.py`` the snapshots;
 - a config value: an analysis setting -> the post-processing only; the contact model ->
   every job; one sweep's strain -> that sweep's runs and what depends on them;
 - touching a file, or undoing an edit, -> nothing.
@@ -308,7 +308,7 @@ def test_analysis_edit_reruns_postprocessing_only(study):
     [
         # the aggregates' scripts use the energies (through the system summary)
         ("analysis/energies.py", ["aggregate_steady", "aggregate_sweeps", "aggregate_ramp"]),
-        ("analysis/figures.py", ["figure"]),
+        ("analysis/figures/paper.py", ["figure"]),
     ],
 )
 def test_analysis_edit_reruns_each_postprocessing_rule_by_its_own_params(study, module, rules):
@@ -337,16 +337,16 @@ DISTRIBUTION_TABLES = (
 
 def _figures_reading(tables) -> int:
     """How many figure jobs read one of the aggregate ``tables``."""
-    from simulation import study as plan
+    from analysis.figures import STUDY_FIGURES
 
-    return sum(bool(set(tables) & set(inputs)) for inputs in plan.FIGURE_INPUTS.values())
+    return sum(bool(set(tables) & set(f.tables)) for f in STUDY_FIGURES.values())
 
 
 @pytest.mark.parametrize(
     "module, expected",
     [
         # a figure module: the figures, nothing else (the snapshots are drawn by their own module)
-        ("analysis/figures.py", lambda full: {"figure": full["figure"], "all": 1}),
+        ("analysis/figures/flow.py", lambda full: {"figure": full["figure"], "all": 1}),
         # the distributions across runs: that table and the figures drawn from it
         (
             "analysis/distributions.py",

@@ -10,6 +10,7 @@ import yaml
 from conftest import REPO_ROOT, TINY_CONFIG
 from conftest import run_snakemake as _snakemake
 
+from analysis import figures
 from simulation import study
 from simulation.config import load_config
 
@@ -43,13 +44,13 @@ def test_dry_run_plans_every_figure(configfiles, tmp_path):
     assert counts.get("prepare") == len(plan.packings())
     assert counts.get("shear", 0) + counts.get("ramp", 0) == n_runs
     assert counts.get("analyze") == n_runs
-    assert counts.get("figure") == len(study.FIGURES)
+    assert counts.get("figure") == len(figures.STUDY_FIGURES)
 
 
 def test_tiny_study_makes_every_output(tiny_study):
     cfg = load_config(TINY_CONFIG)
     results = tiny_study / "results" / cfg["study"]
-    for name in study.FIGURES:
+    for name in figures.STUDY_FIGURES:
         for ext in ("png", "pdf"):
             path = results / "figures" / f"{name}.{ext}"
             assert path.stat().st_size > 1000, path

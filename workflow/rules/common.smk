@@ -38,6 +38,7 @@ def analysis_inputs(script):
 # A run in a geometry other than the study's has it in its protocol's directory
 # (sweep-lees_edwards, prepare-walls, ...: simulation.study, "Geometry per protocol").
 from analysis import rundir, runpass
+from analysis.figures import STUDY_FIGURES
 from analysis.cells import LEES_EDWARDS, WALLS
 
 OTHER_GEOMETRY = rf"(-({WALLS}|{LEES_EDWARDS}))?"
@@ -62,7 +63,7 @@ def lammps_threads():
 
 def all_outputs():
     return (
-        [f"{RESULTS}/figures/{name}.{ext}" for name in study.FIGURES for ext in ("png", "pdf")]
+        [f"{RESULTS}/figures/{name}.{ext}" for name in STUDY_FIGURES for ext in ("png", "pdf")]
         + [f"{RESULTS}/tables/{name}.csv" for name in study.TABLES]
         + [f"{RESULTS}/config.json"]
         # defined in snapshots.smk (included after this file, before `all` asks for them)

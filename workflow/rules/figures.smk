@@ -1,8 +1,12 @@
 # Stage 5: the paper's figures (PNG and PDF) from the aggregate tables; all in the --report.
 
+# The figures and the tables each is drawn from: STUDY_FIGURES, the registry of
+# analysis.figures (each figure declares its tables where it is defined).
+
+
 rule figure:
     input:
-        tables=lambda w: [f"{RESULTS}/tables/{t}.csv" for t in study.FIGURE_INPUTS[w.name]],
+        tables=lambda w: [f"{RESULTS}/tables/{t}.csv" for t in STUDY_FIGURES[w.name].tables],
     output:
         png=report(
             f"{RESULTS}/figures/{{name}}.png",
@@ -13,7 +17,7 @@ rule figure:
         ),
         pdf=f"{RESULTS}/figures/{{name}}.pdf",
     wildcard_constraints:
-        name="|".join(study.FIGURES),
+        name="|".join(STUDY_FIGURES),
     params:
         inputs=analysis_inputs("figure"),
     log:
@@ -26,9 +30,9 @@ rule docs_figures:
     """Copy a study's PNG figures to docs/figures/<study>/ (not part of `all`):
     `snakemake all docs_figures --cores 2 --configfile config/paper.yaml`."""
     input:
-        [f"{RESULTS}/figures/{name}.png" for name in study.FIGURES],
+        [f"{RESULTS}/figures/{name}.png" for name in STUDY_FIGURES],
     output:
-        [f"docs/figures/{STUDY}/{name}.png" for name in study.FIGURES],
+        [f"docs/figures/{STUDY}/{name}.png" for name in STUDY_FIGURES],
     run:
         import shutil
 

@@ -2,13 +2,14 @@
 
 import inspect
 
-from analysis import figure_files, figures, tables
+from analysis import figure_files, tables
+from analysis.figures import STUDY_FIGURES
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)
 name = snakemake.wildcards.name
 frames = [tables.read_table(p) for p in snakemake.input.tables]
-draw = getattr(figures, name)
+draw = STUDY_FIGURES[name].draw
 # a figure that labels its axes by the geometry (walls or Lees-Edwards), or draws references
 # of disks or spheres, is told the study's
 options = {"geometry": snakemake.config["geometry"], "dimension": snakemake.config["dimension"]}
