@@ -172,16 +172,17 @@ def ramp_run(tiny_config, tmp_path_factory) -> Path:
 TINY_STUDY_OUTPUT = "snakemake_output.txt"
 
 
-def snakemake_command(workdir: Path, *args: str) -> tuple[list[str], dict]:
-    """The command line and environment of this project's Snakefile run in ``workdir``
-    (results go there), with the venv's tools on PATH: the one place the tests build it."""
+def snakemake_command(workdir: Path, *args: str, repo: Path = REPO_ROOT) -> tuple[list[str], dict]:
+    """The command line and environment of the Snakefile of ``repo`` (this project, or a copy
+    of it) run in ``workdir`` (results go there), with the venv's tools on PATH: the one place
+    the tests build it."""
     env = dict(os.environ, PATH=f"{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}")
     cmd = [
         sys.executable,
         "-m",
         "snakemake",
         "--snakefile",
-        str(REPO_ROOT / "Snakefile"),
+        str(repo / "Snakefile"),
         "--directory",
         str(workdir),
         *args,

@@ -32,7 +32,7 @@ from pathlib import Path
 
 import pytest
 import yaml
-from conftest import REPO_ROOT, TINY_CONFIG
+from conftest import REPO_ROOT, TINY_CONFIG, snakemake_command
 
 pytestmark = pytest.mark.slow
 
@@ -76,26 +76,16 @@ class Study:
 
     def snakemake(self, *args: str) -> str:
         """Run the copy's Snakefile in the copy; return stdout + stderr."""
-        proc = subprocess.run(
-            [
-                sys.executable,
-                "-m",
-                "snakemake",
-                "--snakefile",
-                str(self.root / "Snakefile"),
-                "--directory",
-                str(self.root),
-                "--cores",
-                "2",
-                "--configfile",
-                str(self.root / TINY_CONFIG.relative_to(REPO_ROOT)),
-                *args,
-            ],
-            cwd=self.root,
-            env=self.env,
-            capture_output=True,
-            text=True,
+        cmd, _ = snakemake_command(
+            self.root,
+            "--cores",
+            "2",
+            "--configfile",
+            str(self.root / TINY_CONFIG.relative_to(REPO_ROOT)),
+            *args,
+            repo=self.root,
         )
+        proc = subprocess.run(cmd, cwd=self.root, env=self.env, capture_output=True, text=True)
         out = proc.stdout + proc.stderr
         assert proc.returncode == 0, f"snakemake {' '.join(args)} failed:\n{out[-6000:]}"
         return out
