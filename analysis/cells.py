@@ -1,9 +1,7 @@
 """Space-time cells: y-strips (optionally x-bins) and windows of frames.
 
-The gap is measured in every frame from the wall disks themselves:
-bottom inner edge = mean y of the bottom-wall disks + d_wall/2, top inner
-edge = mean y of the top-wall disks - d_wall/2, ``H_frame`` their difference
-[d_m].  Strips are defined on the normalised coordinate
+The gap is measured in every frame (:mod:`analysis.gap`), ``H_frame`` [d_m].  Strips are
+defined on the normalised coordinate
 ``s = (y - bottom_inner) / H_frame`` in [0, 1], so that when the gap shrinks
 (``ramp``) the same cells follow the material; their number is
 ``max(1, round(H_min / cell_width))`` with ``H_min`` the smallest gap of the
@@ -15,7 +13,7 @@ In a 3D run (spheres, periodic in x and z) a strip is a slab of constant y over 
 ``L_x L_z`` cross-section, cut into x-bins alike; z is not binned.
 
 In the Lees-Edwards geometry (bulk shear in a periodic box, no walls) the gap
-is the box height: ``s = (y - ylo) / L_y`` (:func:`gap_edges`).
+is the box height: ``s = (y - ylo) / L_y``.
 """
 
 from __future__ import annotations
@@ -25,57 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .dimension import grain_measure
-from .readers import TYPE_BOTTOM, TYPE_FLOW, TYPE_TOP, AtomFrame
-
-
-def wall_edges(atoms: AtomFrame, d_wall: float) -> tuple[float, float]:
-    """Inner edges of the bottom and top wall rows in this frame [d_m].
-
-    Returns
-    -------
-    bottom_inner, top_inner : float
-        ``mean y(type 2) + d_wall/2`` and ``mean y(type 3) - d_wall/2``.
-    """
-    bottom = atoms.y[atoms.type == TYPE_BOTTOM]
-    top = atoms.y[atoms.type == TYPE_TOP]
-    if bottom.size == 0 or top.size == 0:
-        raise ValueError(
-            f"timestep {atoms.timestep}: no wall disks of type {TYPE_BOTTOM} or {TYPE_TOP}"
-        )
-    return float(bottom.mean() + 0.5 * d_wall), float(top.mean() - 0.5 * d_wall)
-
-
 #: Geometries of a run (``meta["geometry"]``; a run without that key has walls).
 WALLS, LEES_EDWARDS = "walls", "lees_edwards"
-
-
-def gap_edges(atoms: AtomFrame, meta) -> tuple[float, float]:
-    """Bottom and top of the sheared layer in this frame [d_m].
-
-    Walls: :func:`wall_edges` (the inner edges of the wall rows).  Lees-Edwards: the box's
-    ``ylo`` and ``yhi``, so the gap is the box height ``L_y`` and ``s = (y - ylo) / L_y``.
-
-    Parameters
-    ----------
-    atoms : AtomFrame
-    meta : analysis.runmeta.RunMeta
-        The run (``is_lees_edwards``, ``d_wall``).
-    """
-    if meta.is_lees_edwards:
-        return float(atoms.box[1, 0]), float(atoms.box[1, 1])
-    return wall_edges(atoms, meta.d_wall)
-
-
-def flow_area(atoms: AtomFrame) -> float:
-    """Sum of flow-disk areas ``pi r^2`` [d_m^2]."""
-    r = atoms.radius[atoms.type == TYPE_FLOW]
-    return float(np.pi * np.sum(r * r))
-
-
-def flow_volume(atoms: AtomFrame) -> float:
-    """Sum of flow-sphere volumes ``(4/3) pi r^3`` of a 3D frame [d_m^3]."""
-    return float(np.sum(grain_measure(atoms.radius[atoms.type == TYPE_FLOW], 3)))
 
 
 def n_strips(H_min: float, cell_width: float) -> int:

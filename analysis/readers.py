@@ -49,6 +49,8 @@ from typing import Iterator
 import numpy as np
 import pandas as pd
 
+from .runmeta import RunMeta
+
 #: Columns the analysis needs from the per-atom dump (z, vz are ignored in 2D).
 ATOM_COLUMNS = ("id", "type", "radius", "mass", "x", "y", "vx", "vy", "omegaz")
 #: Per-atom columns of a colour-field run (the Einstein relation): the image flag along y and
@@ -658,8 +660,6 @@ def iter_run_frames(run, backend: str = "numpy") -> Iterator[tuple[AtomFrame, Co
     DumpError
         On the first inconsistency, naming the file and timestep.
     """
-    from .runmeta import RunMeta  # runmeta -> cells -> readers: imported here, not at the top
-
     meta = run if isinstance(run, RunMeta) else RunMeta.read(run)
     a_path, c_path = meta.atoms_path, meta.contacts_path
     every, n_expected = meta.sample_every, meta.n_frames

@@ -43,7 +43,7 @@ from typing import ClassVar, Iterator, Mapping, Protocol, Sequence
 
 import numpy as np
 
-from . import budget, cells, contacts, energies, mechanics, readers
+from . import budget, contacts, energies, gap, mechanics, readers
 from . import stress as stress_
 from .runmeta import RunLayout, RunMeta
 
@@ -109,9 +109,9 @@ class FrameSamples:
         self.atom_s = (atoms.y - bottom) / H
         self.atom_cell = grid.assign(self.atom_s, atoms.x)
         if meta.dimension == 2:
-            self.nu = cells.flow_area(atoms) / (meta.L_x * H)
+            self.nu = gap.flow_area(atoms) / (meta.L_x * H)
         else:
-            self.nu = cells.flow_volume(atoms) / (meta.cross_section * H)
+            self.nu = gap.flow_volume(atoms) / (meta.cross_section * H)
         self.cell = self.atom_cell[flow]
         self.mass = atoms.mass[flow]
         self.radius = atoms.radius[flow]
@@ -195,7 +195,7 @@ def iter_samples(
     meta = layout.meta
     strain, prev = 0.0, None
     for k, (af, cf) in enumerate(readers.iter_run_frames(meta, backend)):
-        bottom, top = cells.gap_edges(af, meta)
+        bottom, top = gap.gap_edges(af, meta)
         H = top - bottom
         t = af.timestep * meta.dt
         if prev is not None:  # trapezoid rule: exact for constant H, second order for a ramp

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from conftest import REPO_ROOT
 
-from analysis import budget, cells, estimates, mechanics, readers, rundir, stress
+from analysis import budget, cells, estimates, gap, mechanics, readers, rundir, stress
 from analysis.runmeta import RunMeta
 from simulation.lammps_runner import included_templates, run_lammps
 
@@ -133,7 +133,7 @@ def _first_frame(run, analysis_settings):
     grid = RunMeta.read(run).layout(analysis_settings).grid
     af, cf = next(readers.iter_run_frames(run))
     mech = mechanics.contact_mechanics(af, cf, float(meta["k_n"]))
-    bottom, top = cells.wall_edges(af, float(meta["d_wall"]))
+    bottom, top = gap.wall_edges(af, float(meta["d_wall"]))
     return meta, grid, af, mech, (af.y - bottom) / (top - bottom)
 
 
