@@ -192,13 +192,15 @@ def run_number_fluctuations(meta, sides=None, n_blocks: int = N_BLOCKS) -> pd.Da
     frames = iter_atom_frames(meta.run_dir / meta.atoms_file)
     next(frames, None)
     table = number_fluctuations(frames, sides, n_blocks)
-    response = meta.response or {}
     area = float(meta.raw["A_flow"]) / meta.n_flow
     for key, value in (
         ("nu", meta.nu),
         ("v_wall", meta.v_wall),
         ("seed", meta.seed),
-        ("force_per_pressure", response.get("force_per_pressure", np.nan)),
+        (
+            "force_per_pressure",
+            np.nan if meta.response is None else meta.response.force_per_pressure,
+        ),
         ("mean_area", area),
     ):
         table.insert(len(table.columns), key, value)

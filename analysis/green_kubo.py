@@ -282,7 +282,7 @@ def run_green_kubo(meta, n_blocks: int = N_BLOCKS) -> pd.DataFrame:
         "nu": meta.nu,
         "v_wall": meta.v_wall,
         "seed": meta.seed,
-        "force_per_pressure": meta.response["force_per_pressure"],
+        "force_per_pressure": meta.response.force_per_pressure,
         **estimate.__dict__,
     }
     return pd.DataFrame([row])

@@ -58,6 +58,66 @@ class PowerRecord:
         )
 
 
+@dataclass(frozen=True)
+class ResponseRecord:
+    """The colour field of a response run (``meta["response"]``): written by the simulation
+    stage through :meth:`to_dict` and read back by :meth:`from_dict`, one schema for both.
+
+    Attributes
+    ----------
+    force : float
+        Force on a tracer of colour +1 along x [m_d d_m/tau^2].
+    force_per_pressure : float
+        ``force / (P_source d_m)``: the amplitude in units of the state's force scale.
+    P_source : float
+        Pressure the analysis measured in the source run [m_d/tau^2 in 2D].
+    source : str
+        The run this one continues.
+    heavy_fraction, heavy_mass_ratio : float
+        Share of the tracers made heavier, and by how much.
+    max_lag_strain, fit_from_strain : float
+        Longest lag of the displacement statistics and the start of the fit range [strain].
+    stress_every, stress_sample_every : int or None
+        Steps between rows of the stress series and between the samples a row averages
+        (None: a run without a series).
+    """
+
+    force: float
+    force_per_pressure: float
+    P_source: float
+    source: str
+    heavy_fraction: float
+    heavy_mass_ratio: float
+    max_lag_strain: float
+    fit_from_strain: float
+    stress_every: int | None = None
+    stress_sample_every: int | None = None
+
+    @classmethod
+    def from_dict(cls, response: Mapping) -> "ResponseRecord":
+        """The record of a ``meta.json``'s ``response`` entry (KeyError names a missing key)."""
+        series = response.get("stress_every")
+        return cls(
+            force=float(response["force"]),
+            force_per_pressure=float(response["force_per_pressure"]),
+            P_source=float(response["P_source"]),
+            source=str(response["source"]),
+            heavy_fraction=float(response["heavy_fraction"]),
+            heavy_mass_ratio=float(response["heavy_mass_ratio"]),
+            max_lag_strain=float(response["max_lag_strain"]),
+            fit_from_strain=float(response["fit_from_strain"]),
+            stress_every=None if series is None else int(series),
+            stress_sample_every=(None if series is None else int(response["stress_sample_every"])),
+        )
+
+    def to_dict(self) -> dict:
+        """The ``response`` entry of ``meta.json`` (the stress-series keys only if set)."""
+        out = dataclasses.asdict(self)
+        if self.stress_every is None:
+            del out["stress_every"], out["stress_sample_every"]
+        return out
+
+
 @dataclass(frozen=True, eq=False)
 class RunMeta:
     """The parameters of one finished shear or ramp run (its ``meta.json``).
@@ -110,10 +170,8 @@ class RunMeta:
         Shear the packing had seen before this run.
     atoms_file, contacts_file : str
         Dump names inside ``run_dir``.
-    response : Mapping or None
-        The colour field of a response run (``force`` [m_d d_m/tau^2],
-        ``force_per_pressure``, ``P_source`` [m_d/tau^2], ``heavy_fraction``,
-        ``heavy_mass_ratio``, ``max_lag_strain``, ``source``); None for any other run.
+    response : ResponseRecord or None
+        The colour field of a response run; None for any other run.
     raw : Mapping
         The whole file, read-only (provenance: LAMMPS version, variables, ...).
     power : PowerRecord or None
@@ -146,7 +204,7 @@ class RunMeta:
     strain_before: float
     atoms_file: str
     contacts_file: str
-    response: Mapping | None = field(repr=False)
+    response: ResponseRecord | None = field(repr=False)
     raw: Mapping = field(repr=False)
     dimension: int = 2
     L_z: float = math.nan
@@ -203,7 +261,9 @@ class RunMeta:
                 strain_before=float(meta.get("strain_before", 0.0)),
                 atoms_file=str(meta["files"]["atoms"]),
                 contacts_file=str(meta["files"]["contacts"]),
-                response=MappingProxyType(dict(meta["response"])) if "response" in meta else None,
+                response=(
+                    ResponseRecord.from_dict(meta["response"]) if "response" in meta else None
+                ),
                 raw=MappingProxyType(dict(meta)),
                 dimension=dim,
                 L_z=float(meta["L_z"]) if dim == 3 else math.nan,

@@ -99,13 +99,13 @@ class TracerResponse(WrittenObserver):
         if meta.response is None:
             raise ValueError(f"{meta.run_dir}: not a response run (no 'response' in meta.json)")
         self.layout = layout
-        self.force = float(meta.response["force"])
-        self.heavy_mass_ratio = float(meta.response["heavy_mass_ratio"])
+        self.force = meta.response.force
+        self.heavy_mass_ratio = meta.response.heavy_mass_ratio
         frame_time = meta.sample_every * meta.dt
         shear_rate = meta.v_wall / meta.H
-        self.max_lag = max(1, round(meta.response["max_lag_strain"] / shear_rate / frame_time))
+        self.max_lag = max(1, round(meta.response.max_lag_strain / shear_rate / frame_time))
         t_from, _ = einstein.strain_lag_range(
-            meta.response["fit_from_strain"], meta.response["max_lag_strain"], shear_rate
+            meta.response.fit_from_strain, meta.response.max_lag_strain, shear_rate
         )
         # up to the longest lag itself: max_lag frames can be a hair longer than
         # max_lag_strain (2.0003 for 2), and a bound in strain then dropped it from the fit;
@@ -200,9 +200,8 @@ class TracerResponse(WrittenObserver):
             )
             rows.append(row)
         table = pd.DataFrame(rows)
-        response = self.layout.meta.response
         table.insert(1, "force", self.force)
-        table.insert(2, "force_per_pressure", float(response["force_per_pressure"]))
+        table.insert(2, "force_per_pressure", self.layout.meta.response.force_per_pressure)
         table["max_lag"] = self._acc.max_lag * self._acc.frame_interval
         return table
 

@@ -36,6 +36,7 @@ from analysis.rundir import (
     STRESS_SERIES,
     read_meta,
 )
+from analysis.runmeta import ResponseRecord
 
 from . import checkpoints, params, study
 from .config import contact_model, template_dir, template_name
@@ -678,20 +679,19 @@ def response(
         "stress_every": stress_every,
         "stress_sample_every": stress_sample_every,
     }
-    info = {
-        "response": {
-            "force": force,
-            "force_per_pressure": run.force_per_pressure,
-            "P_source": pressure,
-            "source": str(source_dir),
-            "heavy_fraction": colour["heavy_fraction"],
-            "heavy_mass_ratio": colour["heavy_mass_ratio"],
-            "max_lag_strain": float(rs["max_lag_strain"]),
-            "fit_from_strain": float(rs["fit_from_strain"]),
-            "stress_every": stress_every,
-            "stress_sample_every": stress_sample_every,
-        }
-    }
+    record = ResponseRecord(
+        force=force,
+        force_per_pressure=run.force_per_pressure,
+        P_source=pressure,
+        source=str(source_dir),
+        heavy_fraction=colour["heavy_fraction"],
+        heavy_mass_ratio=colour["heavy_mass_ratio"],
+        max_lag_strain=float(rs["max_lag_strain"]),
+        fit_from_strain=float(rs["fit_from_strain"]),
+        stress_every=stress_every,
+        stress_sample_every=stress_sample_every,
+    )
+    info = {"response": record.to_dict()}
     spec = ShearSpec(
         "response",
         float(run.v_wall),

@@ -132,7 +132,7 @@ def test_the_pass_gives_einstein_estimates_per_species(response_run, response_co
     meta = RunMeta.read(response_run)
     assert table["t_max"].to_numpy() == pytest.approx(table["max_lag"].to_numpy(), rel=1e-9)
     assert (table["t_max"] * meta.v_wall / meta.H).to_numpy() == pytest.approx(
-        meta.response["max_lag_strain"], rel=0.02
+        meta.response.max_lag_strain, rel=0.02
     )
     # the system values of the run are those of an ordinary shear run
     assert results["system"].iloc[0]["P"] > 0
@@ -150,7 +150,11 @@ def test_without_the_response_block_the_plan_has_no_response_run(response_config
 def test_the_run_meta_reads_the_response(response_run):
     meta = RunMeta.read(response_run)
     assert meta.protocol == "response"
-    assert meta.response["force_per_pressure"] == FORCE
+    assert meta.response.force_per_pressure == FORCE
+    # one schema: the record the simulation wrote is the record read back, key for key
+    written = rundir.read_meta(response_run)["response"]
+    assert meta.response.to_dict() == written
+    assert meta.response.stress_every > 0
 
 
 def test_the_run_writes_its_stress_series(response_run, response_config):
