@@ -70,6 +70,24 @@ def test_tiny_study_makes_every_output(tiny_study):
             assert (run_dir / f).exists(), run_dir / f
 
 
+def test_every_figure_of_the_tiny_study_is_labelled_and_its_legends_draw(tiny_study):
+    """Each study figure, drawn again from the tiny study's tables, has a label on every axis
+    that shows data and no legend entry without a drawn point (tests/figure_checks.py)."""
+    from figure_checks import figure_defects
+
+    from analysis import tables as table_io
+
+    cfg = load_config(TINY_CONFIG)
+    table_dir = tiny_study / "results" / cfg["study"] / "tables"
+    defects = {}
+    for name, figure in figures.STUDY_FIGURES.items():
+        frames = [table_io.read_table(table_dir / f"{t}.csv") for t in figure.tables]
+        found = figure_defects(figure.draw(*frames))
+        if found:
+            defects[name] = found
+    assert defects == {}
+
+
 def test_tiny_study_tables_are_sane(tiny_study):
     cfg = load_config(TINY_CONFIG)
     tables = tiny_study / "results" / cfg["study"] / "tables"
