@@ -15,7 +15,9 @@ The Mindlin tangential spring of Hertz contacts (stiffness ``k_t a``, ``k_t = 8 
 radius ``a = sqrt(R_eff x)``) stores about ``|F_t|^2 / (2 k_t a)``: an estimate, because the
 dumped tangential force holds the tangential dashpot's part too, and because ``k_t a``
 changed while the spring was stretched (:meth:`HertzSpring.tangential_energy`).  Linear
-springs here have no tangential spring.
+springs have a tangential spring only with ``tangential: spring`` (gran/hooke/history, stiffness
+``k_t``), which stores about ``|F_t|^2 / (2 k_t)``, the same kind of estimate; the paper's
+viscous law (gran/hooke) has none.
 
 Every law gives, per contact, a *pair factor* (the part of the stiffness set by the pair's
 radii: none for linear springs, ``K`` for Hertz), so that energies and forces are
@@ -69,9 +71,14 @@ class ContactLaw(Protocol):
 
 @dataclass(frozen=True)
 class LinearSpring:
-    """``F = k_n x`` (LAMMPS ``gran/hooke``); ``k_n`` [m_d/tau^2]."""
+    """``F = k_n x`` (LAMMPS ``gran/hooke``); ``k_n`` [m_d/tau^2].
+
+    ``k_t`` [m_d/tau^2]: the tangential spring of ``gran/hooke/history`` (``meta.json``'s
+    ``tangential: spring``); NaN for the viscous tangential force, which stores nothing.
+    """
 
     k_n: float
+    k_t: float = math.nan
     name = "hooke"
 
     def pair_factor(self, r_i, r_j) -> None:
@@ -102,8 +109,12 @@ class LinearSpring:
         return np.asarray(radius, dtype=float)
 
     def tangential_energy(self, ft, x, pair=None) -> np.ndarray:
-        """gran/hooke's tangential force is a dashpot: no spring, no energy."""
-        return np.zeros(np.shape(ft))
+        """``|F_t|^2 / (2 k_t)`` with a tangential spring (an estimate: the dumped force holds
+        the tangential dashpot's part too); zero for gran/hooke's viscous force, a dashpot."""
+        if not math.isfinite(self.k_t):
+            return np.zeros(np.shape(ft))
+        ft = np.asarray(ft, dtype=float)
+        return ft * ft / (2.0 * self.k_t)
 
 
 @dataclass(frozen=True)
@@ -182,7 +193,12 @@ def from_meta(meta: Mapping) -> ContactLaw:
         k_n = float(meta["k_n"])
         if not k_n > 0:
             raise ValueError(f"k_n must be > 0, got {k_n}")
-        return LinearSpring(k_n)
+        if meta.get("tangential", "viscous") != "spring":
+            return LinearSpring(k_n)
+        k_t = float(meta["k_t"])
+        if not (k_t > 0 and math.isfinite(k_t)):
+            raise ValueError(f"k_t must be > 0, got {k_t}")
+        return LinearSpring(k_n, k_t)
     if law == "hertz":
         e_eff = float(meta["E_eff"])
         if not (e_eff > 0 and math.isfinite(e_eff)):

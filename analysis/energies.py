@@ -54,8 +54,10 @@ Hertz contacts (``F = K x^(3/2)``, ``K`` per pair)
     ``<e_kin>``: the full kinetic energy, mean flow and rotation included.
 ``E_e_t``
     Energy of the tangential springs per particle, each contact's counted like ``E_e``'s:
-    0 for linear springs (gran/hooke has none), an estimate ``|F_t|^2 / (2 k_t a)`` for the
-    Mindlin springs of Hertz contacts (:mod:`analysis.contact_law`).  Not part of ``E_e``,
+    0 for the paper's viscous tangential force (gran/hooke has no spring), an estimate
+    ``|F_t|^2 / (2 k_t)`` for the linear law's tangential spring (``tangential: spring``) and
+    ``|F_t|^2 / (2 k_t a)`` for the Mindlin springs of Hertz contacts
+    (:mod:`analysis.contact_law`).  Not part of ``E_e``,
     ``T_e`` or ``U``: the paper's elastic energy is the normal compressions'.
 ``U``
     ``E_kin + E_e_mean`` (the paper's ``U = E_kin + <E_e>``).

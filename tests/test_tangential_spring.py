@@ -13,8 +13,17 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from lammps_snippets import Disk, Snippet, _f, read_atom_frames, read_final
+from lammps_snippets import (
+    CONTACT_COLUMNS,
+    Disk,
+    Snippet,
+    _f,
+    read_atom_frames,
+    read_final,
+    read_local_frames,
+)
 
+from analysis import contact_law
 from simulation import config, params
 
 pytestmark = pytest.mark.slow
@@ -37,9 +46,9 @@ def law_lines(m: params.ContactModel) -> list[str]:
     return [f"pair_style {style}", "pair_coeff * *"]
 
 
-def pulled(tmp_path, m: params.ContactModel, f_x: float, steps: int = STEPS):
+def pulled(tmp_path, m: params.ContactModel, f_x: float, steps: int = STEPS, ft=False):
     """t, x(t), vx(t) and the contact's tilt angle theta(t) from y of the pulled disk (atom 2)
-    resting on the frozen atom 1."""
+    resting on the frozen atom 1 (and, with ``ft``, the dumped tangential force |F_t|(t))."""
     disks = [Disk(0.0, 0.0, frozen=True), Disk(0.0, 1.0 - LOAD / m.k_n)]
     run = Snippet(
         disks,
@@ -61,18 +70,30 @@ def pulled(tmp_path, m: params.ContactModel, f_x: float, steps: int = STEPS):
     x = np.array([a["x"][1] for _, a in frames])
     vx = np.array([a["vx"][1] for _, a in frames])
     theta = np.arctan2(x, np.array([a["y"][1] for _, a in frames]))
+    if ft:
+        column = CONTACT_COLUMNS.index("ft")
+        contacts = read_local_frames(run / "contacts.dump")
+        return t, x, vx, theta, np.array([rows[0, column] for _, rows in contacts])
     return t, x, vx, theta
 
 
 def test_spring_holds_below_the_cap_where_the_viscous_law_creeps(tmp_path):
     f_x = 0.4 * model("spring").mu * LOAD  # 40 % of the cap
     spring = model("spring")
-    t, x, vx, _ = pulled(tmp_path / "spring", spring, f_x)
+    t, x, vx, _, ft = pulled(tmp_path / "spring", spring, f_x, ft=True)
     static = f_x / spring.k_t  # the spring's stretch at rest
     late = t > 0.5 * t[-1]
     assert np.max(np.abs(x)) < 3.0 * static  # bounded (overshoot of the start included)
     assert np.mean(x[late]) == pytest.approx(static, rel=0.25)
     assert np.max(np.abs(vx[late])) < 0.05 * f_x / (spring.gamma_t * 1.0)
+    # the energy the analysis gives the held spring (from the dumped |F_t|) is the work the
+    # pull did on it, k_t xi^2 / 2 with xi the stretch F_x / k_t (the contact at rest: no
+    # dashpot part in F_t)
+    law = contact_law.from_meta({"k_n": spring.k_n, "tangential": "spring", "k_t": spring.k_t})
+    stored = law.tangential_energy(ft[late], np.zeros(late.sum()))
+    np.testing.assert_allclose(stored, 0.5 * spring.k_t * static**2, rtol=0.02)
+    viscous_law = contact_law.from_meta({"k_n": spring.k_n})
+    assert not np.any(viscous_law.tangential_energy(ft[late], np.zeros(late.sum())))
 
     viscous = model("viscous")
     t, x, vx, theta = pulled(tmp_path / "viscous", viscous, f_x)
