@@ -21,7 +21,9 @@ Modules, by job:
   a run);
 - a study: ``stationarity`` (steady-state test), ``thermo`` (sweep fits, c_v, T_m),
   ``estimates`` (R_E), ``aggregate``, ``distributions``, ``shapes`` (distribution shapes),
-  ``einstein`` (Einstein-relation estimators), ``effective`` (T_ER against T_k, T_g, T_m),
+  ``displacements`` (tracer displacements by block of origins), ``einstein``
+  (Einstein-relation estimators), ``kinetic`` (the species' kinetic temperatures),
+  ``means`` (means over seeds and blocks, the linear-response test), ``effective`` (T_ER against T_k, T_g, T_m),
   ``einstein_linear`` (T_ER in its linear regime), ``green_kubo`` (T_GK of a stress series),
   ``density_fluctuations`` (T_rho from sub-box counts), ``temperature_comparison`` (every
   temperature at the same states), ``drift_null``, ``lnv_model``, ``verdicts``,

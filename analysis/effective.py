@@ -10,11 +10,11 @@ the one pass, :mod:`analysis.tracers`) and the study's sweep table (``T_m``):
     ``E_e``), with the run's heat-flux Fourier shares.
 :func:`effective_temperatures`
     One row per ``nu``, ``v_wall`` and selection: the seed means (errors ``s/sqrt(n)``
-    over seeds with the seeds' own errors as a floor, :func:`analysis.einstein.combine_seeds`;
+    over seeds with the seeds' own errors as a floor, :func:`analysis.means.combine_seeds`;
     a single seed keeps its block error) at the reference amplitude (the
     smallest whose mobility is resolved),
     the linear-response check against each other amplitude: ``status`` is ``ok`` where
-    ``mu`` and ``D`` agree within :data:`analysis.einstein.LINEAR_SIGMA` standard errors,
+    ``mu`` and ``D`` agree within :data:`analysis.means.LINEAR_SIGMA` standard errors,
     ``nonlinear`` (no ``T_ER_reported``) where ``mu`` does not, and ``D extrapolated``
     where ``mu`` agrees but ``D`` grows with the field (the two colours driven through
     each other spread along it): ``T_ER_reported`` is then ``T_ER_0 = D_0 / mu`` with the
@@ -37,7 +37,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from . import einstein, rundir
+from . import einstein, means, rundir
 from .runmeta import RunMeta
 from .settings import DU2_DEFINITIONS
 from .tables import read_table
@@ -87,9 +87,9 @@ def response_runs(run_dirs) -> pd.DataFrame:
 
 def seed_mean(grp: pd.DataFrame, q: str) -> tuple[float, float]:
     """Seed mean of column ``q`` of the runs ``grp`` and its error
-    (:func:`analysis.einstein.combine_seeds`, with the runs' ``q_err`` where the table has it)."""
+    (:func:`analysis.means.combine_seeds`, with the runs' ``q_err`` where the table has it)."""
     errors = grp[f"{q}_err"] if f"{q}_err" in grp else None
-    return einstein.combine_seeds(grp[q], errors)
+    return means.combine_seeds(grp[q], errors)
 
 
 def effective_temperatures(runs: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFrame:
@@ -132,7 +132,7 @@ def effective_temperatures(runs: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFr
             agree = {}
             for q in ("mu", "D"):
                 value, err = seed_mean(at[f], q)
-                agree[q], z = einstein.linear_response(row[q], row[f"{q}_err"], value, err)
+                agree[q], z = means.linear_response(row[q], row[f"{q}_err"], value, err)
                 row[f"{q}_at_{f:g}"], row[f"{q}_at_{f:g}_err"] = value, err
                 row[f"z_{q}_at_{f:g}"] = z
             if resolved and checked:
@@ -151,7 +151,7 @@ def effective_temperatures(runs: pd.DataFrame, sweep: pd.DataFrame) -> pd.DataFr
         if field_free is not None:
             # the field-free D is the unperturbed one the Einstein relation pairs with mu
             row["D_0"], row["D_0_err"] = seed_mean(field_free, "D")
-            agree, z = einstein.linear_response(row["D"], row["D_err"], row["D_0"], row["D_0_err"])
+            agree, z = means.linear_response(row["D"], row["D_err"], row["D_0"], row["D_0_err"])
             row["z_D_at_0"] = z
             if row["status"] in ("ok", "D extrapolated"):
                 row["status"] = "ok" if agree else "D field-free"

@@ -7,7 +7,7 @@ nu = 0.86, v = 1 on 200 disks D_y doubles at 0.05-0.1 P d_m while the mobility s
 linear), so a temperature from one amplitude's own D is biased high, and a check of the
 mobility alone does not see it.  Here, per volume fraction, speed and selection of disks:
 
-* ``D_0``: the field-free continuation's D (seed mean, :func:`analysis.einstein.combine_seeds`);
+* ``D_0``: the field-free continuation's D (seed mean, :func:`analysis.means.combine_seeds`);
 * ``mu``: the weighted mean of the seed-mean mobilities of the amplitudes at or below
   ``f_max`` (default :data:`F_MAX`, 0.02 P d_m), with its error;
 * the linear-response criterion on **both**: the mobilities of the amplitudes agree with one
@@ -29,7 +29,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from . import einstein, verdicts
+from . import means, verdicts
 from .effective import seed_mean
 
 #: Largest amplitude (in units of P d_m) counted as a weak field.
@@ -80,7 +80,7 @@ def linear_regime(runs: pd.DataFrame, f_max: float = F_MAX) -> pd.DataFrame:
         else:
             row["D_0"], row["D_0_err"] = seed_mean(free, "D")
             for q in ("P", "T_k", "T_g"):
-                mean, err = einstein.combine_seeds(free[q])
+                mean, err = means.combine_seeds(free[q])
                 row[q], row[f"{q}_err"] = mean, err
         if amplitudes:
             mus = np.array(

@@ -20,7 +20,7 @@ continuations' pressure):
   up ``(gamma_dot/nu) dP/dgamma_dot``, 2-10 % of dP/dnu where P grows as gamma_dot^2 (Bagnold)
   and less in the quasi-static regime.
 
-Seed means and errors: :func:`analysis.einstein.combine_seeds` (the scatter of the seeds, or
+Seed means and errors: :func:`analysis.means.combine_seeds` (the scatter of the seeds, or
 each run's own error where there is one seed).
 """
 
@@ -31,7 +31,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from . import einstein
+from . import means
 from .density_fluctuations import density_temperature
 from .effective import MODEL_TEMPERATURES, _sweep_point
 
@@ -62,7 +62,7 @@ def _at(table: pd.DataFrame, nu: float, v_wall: float, **columns) -> pd.DataFram
 
 
 def _mean(values, errors=None) -> tuple[float, float]:
-    return einstein.combine_seeds(pd.Series(values), None if errors is None else pd.Series(errors))
+    return means.combine_seeds(pd.Series(values), None if errors is None else pd.Series(errors))
 
 
 def compare(

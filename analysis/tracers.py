@@ -3,7 +3,7 @@
 :class:`TracerResponse` is the observer of :func:`analysis.stream.run_pass` for a
 response run (``meta.json`` has a ``response`` entry; template
 ``in.le_response.lmp``): in the analysed windows it feeds every frame's unwrapped
-heights ``y + iy L_y`` to a :class:`analysis.einstein.DisplacementAccumulator`, with
+heights ``y + iy L_y`` to a :class:`analysis.displacements.DisplacementAccumulator`, with
 each disk's colour (from the dump) and species (light, or heavy where its areal
 density is ``heavy_mass_ratio`` times the light disks'), and collects the kinetic
 temperatures per species.  Its result is the run's ``einstein.csv``: one row for all
@@ -21,7 +21,7 @@ Lags and origins: the longest lag is ``max_lag_strain`` (meta ``response``) of s
 ``max_lag_strain / gamma_dot``, rounded to whole frames; time origins are that far apart
 (independent windows), so the analysed span holds about
 ``strain_analysed / max_lag_strain`` origins, grouped into at most
-:data:`analysis.einstein.DEFAULT_BLOCKS` blocks for the errors.
+:data:`analysis.means.DEFAULT_BLOCKS` blocks for the errors.
 
 Fit range: the lags from ``fit_from_strain`` to ``max_lag_strain`` of strain (a strain
 range, :func:`analysis.einstein.strain_lag_range`, the same for every selection).  In a
@@ -42,7 +42,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from . import einstein, readers, rundir
+from . import displacements, einstein, kinetic, means, readers, rundir
 from .dimension import require_2d
 from .runmeta import RunLayout
 from .stream import Window, WrittenObserver
@@ -111,7 +111,7 @@ class TracerResponse(WrittenObserver):
         # max_lag_strain (2.0003 for 2), and a bound in strain then dropped it from the fit;
         # half a frame more keeps it whatever the round-off of the dumped times
         self.t_range = (t_from, (self.max_lag + 0.5) * frame_time)
-        self._acc: einstein.DisplacementAccumulator | None = None
+        self._acc: displacements.DisplacementAccumulator | None = None
         self._temperatures: list[dict] = []
 
     def _start(self, atoms: readers.AtomFrame) -> None:
@@ -125,12 +125,12 @@ class TracerResponse(WrittenObserver):
         self._flow_ids = atoms.id[flow]
         self._colour = atoms.colour[flow]
         self._species = species_of(atoms.mass[flow], atoms.radius[flow], self.heavy_mass_ratio)
-        self._acc = einstein.DisplacementAccumulator(
+        self._acc = displacements.DisplacementAccumulator(
             self._flow_ids,
             self._colour,
             species=self._species.astype(str),
             mass=atoms.mass[flow],
-            lags=einstein.default_lags(self.max_lag),
+            lags=displacements.default_lags(self.max_lag),
         )
 
     def observe(self, window: Window) -> None:
@@ -152,13 +152,13 @@ class TracerResponse(WrittenObserver):
         colour = np.tile(self._colour, n_frames)
         species = np.tile(self._species.astype(str), n_frames)
         groups = np.unique(np.char.add(species, colour.astype(str)), return_inverse=True)[1]
-        v = einstein.group_fluctuations(v, mass, groups)
+        v = kinetic.group_fluctuations(v, mass, groups)
         out = {
-            f"T_ky_{ALL}": einstein.kinetic_temperature_y(mass, v),
-            f"T_k2_{ALL}": einstein.translational_temperature(mass, u, v),
+            f"T_ky_{ALL}": kinetic.kinetic_temperature_y(mass, v),
+            f"T_k2_{ALL}": kinetic.translational_temperature(mass, u, v),
         }
-        out |= {f"T_ky_{s}": t for s, t in einstein.kinetic_temperature_y(mass, v, species).items()}
-        by_species = einstein.translational_temperature(mass, u, v, species)
+        out |= {f"T_ky_{s}": t for s, t in kinetic.kinetic_temperature_y(mass, v, species).items()}
+        by_species = kinetic.translational_temperature(mass, u, v, species)
         out |= {f"T_k2_{s}": t for s, t in by_species.items()}
         return out
 
@@ -173,18 +173,18 @@ class TracerResponse(WrittenObserver):
                 f"{self._acc.max_lag} frames in the analysed windows; a block error needs 2 "
                 "or more: raise response.strain or lower response.max_lag_strain"
             )
-        blocks = self._acc.results(min(einstein.DEFAULT_BLOCKS, n_origins))
+        blocks = self._acc.results(min(means.DEFAULT_BLOCKS, n_origins))
         # the fit range ends at the longest lag held (the rounding to whole frames)
         t_range = (self.t_range[0], min(self.t_range[1], blocks.lag_time[-1]))
         estimates = einstein.einstein_by_species(blocks, self.force, t_range=t_range)
         pooled = blocks.pooled()
         temps = pd.DataFrame(self._temperatures)
-        n_blocks = min(einstein.DEFAULT_BLOCKS, len(temps))
+        n_blocks = min(means.DEFAULT_BLOCKS, len(temps))
 
         def windows_mean(values) -> tuple[float, float]:
             if n_blocks < 2:  # one window: no error from blocks
                 return float(np.mean(values)), math.nan
-            return einstein.block_mean(values, n_blocks)
+            return means.block_mean(values, n_blocks)
 
         rows = []
         for key, est in estimates.items():
@@ -206,7 +206,7 @@ class TracerResponse(WrittenObserver):
         return table
 
 
-def msd_slope(pooled: einstein.DisplacementBlocks, species, t_range) -> float:
+def msd_slope(pooled: displacements.DisplacementBlocks, species, t_range) -> float:
     """Log-log slope of the pooled MSD of ``species`` (None: all) over the lags in
     ``t_range`` [tau]: 1 where the motion is diffusive, > 1 superdiffusive."""
     lag = pooled.lag_time

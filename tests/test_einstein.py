@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 from lammps_snippets import read_atom_frames
 
-from analysis import einstein
+from analysis import displacements, einstein, kinetic, means
 from simulation import params
 from simulation.lammps_runner import run_lammps
 
@@ -40,7 +40,7 @@ N_SEEDS = 12
 
 def brownian_run(
     seed: int, n_frames: int = 3000, dt: float = 0.1, max_lag: int = 50, force=F_BROWNIAN
-) -> einstein.DisplacementAccumulator:
+) -> displacements.DisplacementAccumulator:
     """Overdamped disks ``dy = c mu f dt + sqrt(2 D dt) xi`` fed frame by frame.
 
     Half the disks are light, half heavy; each species is half +1, half -1.  Every
@@ -55,8 +55,8 @@ def brownian_run(
     mu = np.array([MOBILITY[s] for s in species])
     diff = T_BROWNIAN * mu
     mass = np.where(species == "heavy", HEAVY_MASS, 1.0)
-    acc = einstein.DisplacementAccumulator(
-        ids, colour, species, mass, lags=einstein.default_lags(max_lag)
+    acc = displacements.DisplacementAccumulator(
+        ids, colour, species, mass, lags=displacements.default_lags(max_lag)
     )
     y = rng.uniform(0.0, 20.0, N_DISKS)
     for frame in range(n_frames):
@@ -95,7 +95,7 @@ def test_brownian_recovers_D_mu_and_T_per_species(brownian_estimates):
         for name, value in truth.items():
             v, err = _field(brownian_estimates, species, name)
             assert np.all(np.abs(v - value) < 4.0 * err), (species, name, v, err)
-            mean, sem = einstein.combine_seeds(v, err)
+            mean, sem = means.combine_seeds(v, err)
             assert abs(mean - value) < 4.0 * sem, (species, name, mean, sem)
         for e in brownian_estimates:
             est = e[species]
@@ -168,7 +168,9 @@ def langevin_run(
     drift = colour * force / gamma
     u = math.sqrt(temperature) * rng.standard_normal(n_disks)  # v - drift, equilibrium
     y = np.zeros(n_disks)
-    acc = einstein.DisplacementAccumulator(ids, colour, lags=einstein.default_lags(max_lag))
+    acc = displacements.DisplacementAccumulator(
+        ids, colour, lags=displacements.default_lags(max_lag)
+    )
     for frame in range(n_frames):
         acc.add_frame(frame * dt, ids, y)
         xi = chol @ rng.standard_normal((2, n_disks))
@@ -243,17 +245,17 @@ def test_a_field_free_run_gives_the_unperturbed_diffusion_alone():
 
 
 def test_linear_response_and_seed_combination():
-    agrees, z = einstein.linear_response(1.0, 0.02, 1.03, 0.02)
+    agrees, z = means.linear_response(1.0, 0.02, 1.03, 0.02)
     assert agrees and z == pytest.approx(0.03 / math.hypot(0.02, 0.02))
-    agrees, z = einstein.linear_response(1.0, 0.01, 0.9, 0.02)
+    agrees, z = means.linear_response(1.0, 0.01, 0.9, 0.02)
     assert not agrees and z < -2.0
-    mean, err = einstein.combine_seeds([1.0, 2.0, np.nan, 3.0])
+    mean, err = means.combine_seeds([1.0, 2.0, np.nan, 3.0])
     assert mean == 2.0 and err == pytest.approx(1.0 / math.sqrt(3.0))
-    assert einstein.combine_seeds([1.5], [0.1]) == (1.5, 0.1)
+    assert means.combine_seeds([1.5], [0.1]) == (1.5, 0.1)
     # two seeds that happen to agree: their own errors set the floor, sqrt(0.3^2+0.4^2)/2
-    assert einstein.combine_seeds([2.0, 2.0], [0.3, 0.4]) == (2.0, 0.25)
+    assert means.combine_seeds([2.0, 2.0], [0.3, 0.4]) == (2.0, 0.25)
     # seeds that scatter more than their errors say: the scatter
-    assert einstein.combine_seeds([1.0, 3.0], [0.1, 0.1])[1] == pytest.approx(1.0)
+    assert means.combine_seeds([1.0, 3.0], [0.1, 0.1])[1] == pytest.approx(1.0)
 
 
 def test_kinetic_temperatures_per_species():
@@ -266,21 +268,21 @@ def test_kinetic_temperatures_per_species():
     vy = np.sqrt(temperature / mass) * rng.standard_normal(n) + colour * 0.3 / mass
     vx = np.sqrt(temperature / mass) * rng.standard_normal(n) + 5.0
     cell = 10 * colour + (species == "heavy")  # the (colour, species) cells
-    v_prime = einstein.group_fluctuations(vy, mass, cell)
-    u_prime = einstein.group_fluctuations(vx, mass, cell)
-    t_y = einstein.kinetic_temperature_y(mass, v_prime, species)
-    t_2d = einstein.translational_temperature(mass, u_prime, v_prime, species)
+    v_prime = kinetic.group_fluctuations(vy, mass, cell)
+    u_prime = kinetic.group_fluctuations(vx, mass, cell)
+    t_y = kinetic.kinetic_temperature_y(mass, v_prime, species)
+    t_2d = kinetic.translational_temperature(mass, u_prime, v_prime, species)
     for s in ("light", "heavy"):
         assert t_y[s] == pytest.approx(temperature, rel=0.015)
         assert t_2d[s] == pytest.approx(temperature, rel=0.015)
-    assert einstein.kinetic_temperature_y(mass, v_prime) == pytest.approx(temperature, rel=0.01)
-    mean, err = einstein.block_mean(np.arange(100.0), 4)
+    assert kinetic.kinetic_temperature_y(mass, v_prime) == pytest.approx(temperature, rel=0.01)
+    mean, err = means.block_mean(np.arange(100.0), 4)
     assert mean == pytest.approx(49.5) and err > 0
 
 
 def test_accumulator_checks_its_input():
     ids = np.arange(4)
-    acc = einstein.DisplacementAccumulator(ids, [1, -1, 1, -1], lags=[1, 2])
+    acc = displacements.DisplacementAccumulator(ids, [1, -1, 1, -1], lags=[1, 2])
     acc.add_frame(0.0, ids, np.zeros(4))
     acc.add_frame(0.5, ids, np.zeros(4))
     with pytest.raises(ValueError, match="evenly spaced"):
@@ -288,7 +290,7 @@ def test_accumulator_checks_its_input():
     with pytest.raises(ValueError, match="ids differ"):
         acc.add_frame(1.0, [0, 1, 2, 7], np.zeros(4))
     with pytest.raises(ValueError, match="colour"):
-        einstein.DisplacementAccumulator(ids, [1, -1, 2, 0])
+        displacements.DisplacementAccumulator(ids, [1, -1, 2, 0])
     with pytest.raises(ValueError, match="fewer than"):
         acc.results()
 
@@ -299,8 +301,8 @@ def test_block_memory_is_bounded():
     colour = [1, -1, 1, -1, 0, 0]
     rng = np.random.default_rng(5)
     ys = np.cumsum(rng.standard_normal((400, 6)), axis=0)
-    small = einstein.DisplacementAccumulator(ids, colour, lags=[1, 3], max_blocks=4)
-    big = einstein.DisplacementAccumulator(ids, colour, lags=[1, 3], max_blocks=1000)
+    small = displacements.DisplacementAccumulator(ids, colour, lags=[1, 3], max_blocks=4)
+    big = displacements.DisplacementAccumulator(ids, colour, lags=[1, 3], max_blocks=1000)
     for k, y in enumerate(ys):
         small.add_frame(k * 0.1, ids, y)
         big.add_frame(k * 0.1, ids, y)
@@ -395,9 +397,9 @@ def colour_field_estimate(frames, L_y: float, force: float):
     (with errors) of the per-frame ``T_k,y`` and 2D translational temperature.
     """
     first = frames[0][1]
-    colour = np.where(first["type"] == 1, *einstein.COLOURS)
-    acc = einstein.DisplacementAccumulator(
-        first["id"], colour, mass=first["mass"], lags=einstein.default_lags(MAX_LAG)
+    colour = np.where(first["type"] == 1, *displacements.COLOURS)
+    acc = displacements.DisplacementAccumulator(
+        first["id"], colour, mass=first["mass"], lags=displacements.default_lags(MAX_LAG)
     )
     worst = 0.0
     t_y, t_2d = [], []
@@ -406,12 +408,12 @@ def colour_field_estimate(frames, L_y: float, force: float):
         worst = max(worst, float(np.max(np.abs(a["y"] + a["iy"] * L_y - a["yu"]))))
         acc.add_frame(step * LANGEVIN["dt"], a["id"], a["yu"])
         # each frame's own colour-cell means removed (the colour drift c mu f)
-        v = einstein.group_fluctuations(a["vy"], a["mass"], a["type"])
-        u = einstein.group_fluctuations(a["vx"], a["mass"], a["type"])
-        t_y.append(einstein.kinetic_temperature_y(a["mass"], v))
-        t_2d.append(einstein.translational_temperature(a["mass"], u, v))
+        v = kinetic.group_fluctuations(a["vy"], a["mass"], a["type"])
+        u = kinetic.group_fluctuations(a["vx"], a["mass"], a["type"])
+        t_y.append(kinetic.kinetic_temperature_y(a["mass"], v))
+        t_2d.append(kinetic.translational_temperature(a["mass"], u, v))
     est = einstein.einstein_estimate(acc.results(), force)
-    return est, worst, einstein.block_mean(t_y), einstein.block_mean(t_2d)
+    return est, worst, means.block_mean(t_y), means.block_mean(t_2d)
 
 
 @pytest.mark.slow
@@ -439,5 +441,5 @@ def test_langevin_disk_fluid_obeys_the_einstein_relation(tmp_path):
     assert abs(est.T_slope / T - 1.0) < 0.06
     assert abs(t_y / T - 1.0) < 0.02 and abs(t_2d / T - 1.0) < 0.02
     est_2f = results[2 * f][0]
-    agrees, z = einstein.linear_response(est.mu, est.mu_err, est_2f.mu, est_2f.mu_err)
+    agrees, z = means.linear_response(est.mu, est.mu_err, est_2f.mu, est_2f.mu_err)
     assert agrees, z
