@@ -210,13 +210,64 @@ def green_kubo(
             f"got {len(s)}"
         )
     block_len = len(s) // n_blocks
-    max_lag = block_len - 1
     blocks = [s[j * block_len : (j + 1) * block_len] for j in range(n_blocks)]
+    # the rows' scatter is that of the whole series, the rows past the last block included
+    return _pooled_estimate(blocks, row_time, area, gamma_dot, rows_sd=float(s.std()))
+
+
+def pooled_green_kubo(
+    series, row_time: float, area: float, gamma_dot: float, min_rows: int = 20
+) -> GreenKubo:
+    """The Green-Kubo temperature of one state from several independent runs of it.
+
+    Each run is one block: its autocovariance is taken about the mean of all the runs'
+    rows (the runs share the state's mean stress; about each run's own mean the integral
+    would be biased low by ``2 t* / T_run``, about the common mean by ``2 t* / sum T_run``,
+    as for one run of their total length), the estimate uses the runs' mean autocovariance
+    and stress, and its error is the jackknife over runs with the plateau lag picked again
+    each time.  ``resolved``: t* at most :data:`MAX_LAG_PER_BLOCK` of the shortest run.
+
+    Parameters
+    ----------
+    series : sequence of ndarray
+        The shear stress ``tau = -sigma_xy`` of each run's rows, in time order (the runs
+        may differ in length by a few rows; the lags go to the shortest one's length).
+    row_time, area, gamma_dot : float
+        As :func:`green_kubo`, the same for every run.
+    min_rows : int
+        Fewest rows of a run.
+
+    Raises
+    ------
+    ValueError
+        With fewer than two runs, a run shorter than ``min_rows`` rows, or a rate that is not
+        positive.
+    """
+    runs = [np.asarray(x, dtype=np.float64) for x in series]
+    if len(runs) < 2:
+        raise ValueError(f"a pooled Green-Kubo estimate needs at least 2 runs, got {len(runs)}")
+    if gamma_dot <= 0:
+        raise ValueError(f"gamma_dot must be > 0, got {gamma_dot}")
+    short = min(len(x) for x in runs)
+    if short < min_rows:
+        raise ValueError(f"a run of {short} rows is too short (at least {min_rows})")
+    return _pooled_estimate(runs, row_time, area, gamma_dot)
+
+
+def _pooled_estimate(
+    blocks, row_time: float, area: float, gamma_dot: float, rows_sd: float | None = None
+) -> GreenKubo:
+    """:class:`GreenKubo` from blocks of rows that share one mean stress: the contiguous
+    blocks of one run (:func:`green_kubo`) or independent runs (:func:`pooled_green_kubo`);
+    ``rows_sd``: the standard deviation reported for the rows (default: the blocks')."""
+    block_len = min(len(b) for b in blocks)
+    max_lag = block_len - 1
     # per block: its autocovariance and its mean stress.  The fluctuations are taken about
-    # the mean of the whole series: about each block's own mean the autocovariance would be
+    # the mean of all the rows: about each block's own mean the autocovariance would be
     # biased low by the variance of a block mean, about 2 I / T_block at every lag, and the
     # integral by the fraction 2 t* / T_block
-    mean = float(s[: n_blocks * block_len].mean())
+    rows = np.concatenate(blocks)
+    mean = float(rows.mean())
     per_block = [(autocovariance(b, max_lag, mean), float(b.mean())) for b in blocks]
 
     def pooled(parts) -> tuple[np.ndarray, int, float]:
@@ -242,11 +293,11 @@ def green_kubo(
         integral=trapezoid_integral(acov, row_time, lag),
         integral_2x=trapezoid_integral(acov, row_time, lag2),
         shear_stress=mean,
-        shear_stress_sd=float(s.std()),
+        shear_stress_sd=float(rows.std()) if rows_sd is None else rows_sd,
         plateau_time=lag * row_time,
         row_time=float(row_time),
-        n_rows=n_blocks * block_len,
-        n_blocks=n_blocks,
+        n_rows=len(rows),
+        n_blocks=len(blocks),
         resolved=lag <= MAX_LAG_PER_BLOCK * block_len,
     )
 
@@ -286,3 +337,67 @@ def run_green_kubo(meta, n_blocks: int = N_BLOCKS) -> pd.DataFrame:
         **estimate.__dict__,
     }
     return pd.DataFrame([row])
+
+
+#: The run sets of a state that :func:`state_green_kubo` pools: every run with a stress series,
+#: and the field-free continuations alone (the weak colour fields leave the shear stress alone
+#: to first order; the two rows show it).
+STATE_RUNS = ("all", "field-free")
+
+
+def state_green_kubo(metas) -> pd.DataFrame:
+    """The pooled Green-Kubo estimate of each state point of a set of response runs.
+
+    Parameters
+    ----------
+    metas : iterable of analysis.runmeta.RunMeta
+        Response runs; those without a stress series are left out.
+
+    Returns
+    -------
+    DataFrame
+        Per ``(nu, v_wall)`` and run set of :data:`STATE_RUNS` with at least two runs: ``nu,
+        v_wall, runs, n_runs`` and the fields of :class:`GreenKubo`
+        (:func:`pooled_green_kubo`; area and shear rate the runs' means, which differ by the
+        packings' roundoff only).
+
+    Raises
+    ------
+    ValueError
+        If the runs of one state have different row intervals.
+    """
+    runs = [m for m in metas if m.stress_file is not None]
+    groups: dict[tuple[float, float], list] = {}
+    for meta in runs:
+        groups.setdefault((round(meta.nu, 6), meta.v_wall), []).append(meta)
+    rows = []
+    for (nu, v_wall), members in sorted(groups.items()):
+        loaded = []
+        for meta in members:
+            series = read_stress_series(meta.run_dir / meta.stress_file)
+            every = int(series["step"].iloc[1] - series["step"].iloc[0])
+            depth = meta.L_z if meta.dimension == 3 else 1.0
+            loaded.append(
+                (meta, -series["P_xy"].to_numpy(), every * meta.dt, meta.L_x * meta.H * depth)
+            )
+        row_times = np.array([r[2] for r in loaded])
+        if not np.allclose(row_times, row_times[0], rtol=1e-9):
+            raise ValueError(
+                f"state nu={nu:g}, v={v_wall:g}: the runs' stress rows are {sorted(set(row_times))}"
+                " tau apart; a pooled estimate needs one interval"
+            )
+        for name in STATE_RUNS:
+            chosen = [r for r in loaded if name == "all" or r[0].response.force_per_pressure == 0]
+            if len(chosen) < 2:
+                continue
+            estimate = pooled_green_kubo(
+                [r[1] for r in chosen],
+                row_time=float(row_times[0]),
+                area=float(np.mean([r[3] for r in chosen])),
+                gamma_dot=float(np.mean([r[0].v_wall / r[0].H for r in chosen])),
+            )
+            rows.append(
+                {"nu": nu, "v_wall": v_wall, "runs": name, "n_runs": len(chosen)}
+                | estimate.__dict__
+            )
+    return pd.DataFrame(rows)

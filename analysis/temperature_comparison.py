@@ -8,8 +8,12 @@ continuations' pressure):
   model temperature of the energy fluctuations; NaN where the study has no sweep there);
 * ``T_ER`` per tracer species (``all``, ``light``, ``heavy``): the Einstein relation in its
   linear regime (:mod:`analysis.einstein_linear`; NaN unless D and mu are both linear);
-* ``T_GK``: the Green-Kubo temperature (:mod:`analysis.green_kubo`) of the field-free
-  continuations (of every response run where there is none), seed mean;
+* ``T_GK``: the Green-Kubo temperature (:mod:`analysis.green_kubo`) pooled over every run of
+  the state with a stress series, each run a block of the jackknife
+  (:func:`analysis.green_kubo.state_green_kubo`; a run of ten correlation times is too short
+  for an estimate of its own), with ``T_GK_free`` pooled over the field-free continuations
+  alone beside it; without the pooled table, the seed mean of the field-free runs' own
+  estimates;
 * ``T_rho``: the density temperature (:mod:`analysis.density_fluctuations`),
   ``Gamma_inf <a> dP/dnu`` with ``dP/dnu`` at the same wall-equivalent speed from the
   pressures of the study's volume fractions, the response points' and the sweep runs'
@@ -27,6 +31,8 @@ each run's own error where there is one seed).
 from __future__ import annotations
 
 import math
+import sys
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -34,6 +40,7 @@ import pandas as pd
 from . import means
 from .density_fluctuations import density_temperature
 from .effective import MODEL_TEMPERATURES, _sweep_point
+from .tables import read_table, write_table
 
 #: The sweep table's model temperature (the configured energy-fluctuation definition's).
 MODEL_TEMPERATURE = MODEL_TEMPERATURES[0]
@@ -65,6 +72,34 @@ def _mean(values, errors=None) -> tuple[float, float]:
     return means.combine_seeds(pd.Series(values), None if errors is None else pd.Series(errors))
 
 
+def _green_kubo_at(per_run: pd.DataFrame, states: pd.DataFrame | None, nu, v) -> dict:
+    """``T_GK``, its error, ``gk_resolved``, ``gk_runs`` (runs pooled; 0 for the seed mean)
+    and ``T_GK_free`` with its error at one state (module docstring)."""
+    pooled = _at(states, nu, v) if states is not None else pd.DataFrame()
+    if not pooled.empty:
+        out = {}
+        for name, key in (("all", "T_GK"), ("field-free", "T_GK_free")):
+            row = pooled[pooled["runs"] == name]
+            found = not row.empty
+            out[key] = float(row["T_GK"].iloc[0]) if found else math.nan
+            out[f"{key}_err"] = float(row["T_GK_err"].iloc[0]) if found else math.nan
+            if name == "all":
+                out["gk_resolved"] = bool(row["resolved"].iloc[0]) if found else False
+                out["gk_runs"] = int(row["n_runs"].iloc[0]) if found else 0
+        return out
+    gk = _field_free(_at(per_run, nu, v))
+    T, T_err = _mean(gk["T_GK"], gk["T_GK_err"]) if not gk.empty else (math.nan, math.nan)
+    resolved = bool(gk["resolved"].all()) if not gk.empty else False
+    return {
+        "T_GK": T,
+        "T_GK_err": T_err,
+        "gk_resolved": resolved,
+        "gk_runs": 0,
+        "T_GK_free": T,
+        "T_GK_free_err": T_err,
+    }
+
+
 def compare(
     runs: pd.DataFrame,
     linear: pd.DataFrame,
@@ -72,6 +107,7 @@ def compare(
     density: pd.DataFrame,
     sweep: pd.DataFrame,
     sweep_runs: pd.DataFrame | None = None,
+    green_kubo_states: pd.DataFrame | None = None,
 ) -> pd.DataFrame:
     """One row per (nu, v_wall): the temperatures of the module docstring.
 
@@ -89,6 +125,8 @@ def compare(
     sweep_runs : DataFrame, optional
         The study's sweep runs (``sweep_runs.csv``): their seed-mean pressures at volume
         fractions without response runs join the points of ``dP/dnu``.
+    green_kubo_states : DataFrame, optional
+        :func:`analysis.green_kubo.state_green_kubo` of the same runs: T_GK pooled per state.
     """
     if runs.empty:
         return pd.DataFrame()
@@ -107,11 +145,7 @@ def compare(
             er = _at(linear, nu, v, species=species)
             row[f"T_ER_{species}"] = float(er["T_ER"].iloc[0]) if not er.empty else math.nan
             row[f"T_ER_{species}_err"] = float(er["T_ER_err"].iloc[0]) if not er.empty else math.nan
-        gk = _field_free(_at(green_kubo, nu, v))
-        row["T_GK"], row["T_GK_err"] = (
-            _mean(gk["T_GK"], gk["T_GK_err"]) if not gk.empty else (math.nan, math.nan)
-        )
-        row["gk_resolved"] = bool(gk["resolved"].all()) if not gk.empty else False
+        row |= _green_kubo_at(green_kubo, green_kubo_states, nu, v)
         limit = _field_free(_at(density, nu, v, side=np.inf))
         row["Gamma_inf"], row["Gamma_inf_err"] = (
             _mean(limit["Gamma"], limit["Gamma_err"]) if not limit.empty else (math.nan, math.nan)
@@ -125,7 +159,7 @@ def compare(
     table["T_rho_err"] = table["T_rho"].abs() * np.hypot(
         table["Gamma_inf_err"] / table["Gamma_inf"], table["dP_dnu_err"] / table["dP_dnu"]
     )
-    for q in ("T_k", "T_g", "T_m", *(f"T_ER_{s}" for s in SPECIES), "T_GK", "T_rho"):
+    for q in ("T_k", "T_g", "T_m", *(f"T_ER_{s}" for s in SPECIES), "T_GK", "T_GK_free", "T_rho"):
         table[f"{q}_over_P"] = table[q] / table["P"]
         table[f"{q}_over_P_err"] = table[f"{q}_err"] / table["P"]
     return table
@@ -166,3 +200,60 @@ def pressure_slopes(table: pd.DataFrame, points: pd.DataFrame) -> tuple[np.ndarr
         slope[i] = float(weights @ P)
         err[i] = float(np.sqrt(weights**2 @ grp["P_err"].to_numpy() ** 2))
     return slope, err
+
+
+#: The study tables :func:`compare_study` reads (basenames under ``<study>/tables/``); the
+#: pooled Green-Kubo table is optional.
+INPUT_TABLES = (
+    "response_runs",
+    "einstein_linear",
+    "green_kubo",
+    "density_fluctuations",
+    "sweep",
+    "sweep_runs",
+)
+
+
+def compare_study(study_dir) -> pd.DataFrame:
+    """:func:`compare` from a study's tables (``results/<study>`` or ``docs/results/<study>``):
+    the comparison regenerated without the runs.
+
+    Raises
+    ------
+    FileNotFoundError
+        If one of :data:`INPUT_TABLES` is missing (naming it).
+    """
+    tables_dir = Path(study_dir) / "tables"
+    frames = {}
+    for name in INPUT_TABLES:
+        path = tables_dir / f"{name}.csv"
+        if not path.exists():
+            raise FileNotFoundError(f"{path}: the comparison needs this table")
+        frames[name] = read_table(path)
+    states = tables_dir / "green_kubo_states.csv"
+    return compare(
+        frames["response_runs"],
+        frames["einstein_linear"],
+        frames["green_kubo"],
+        frames["density_fluctuations"],
+        frames["sweep"],
+        frames["sweep_runs"],
+        read_table(states) if states.exists() else None,
+    )
+
+
+def main(argv: list[str] | None = None) -> int:
+    """``python -m analysis.temperature_comparison STUDY_DIR``: rewrite the study's
+    ``temperature_comparison.csv`` from its other tables."""
+    args = sys.argv[1:] if argv is None else argv
+    if len(args) != 1:
+        print("usage: python -m analysis.temperature_comparison STUDY_DIR", file=sys.stderr)
+        return 2
+    out = Path(args[0]) / "tables" / "temperature_comparison.csv"
+    write_table(compare_study(args[0]), out)
+    print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

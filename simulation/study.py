@@ -36,6 +36,7 @@ TABLES = (
     "effective_temperatures",
     "einstein_linear",
     "green_kubo",
+    "green_kubo_states",
     "density_fluctuations",
     "temperature_comparison",
 )

@@ -49,7 +49,20 @@ def test_green_kubo_and_einstein_temperatures_agree_at_the_weak_field_point():
     assert (row["nu"], row["v_wall"], row["n_seeds"]) == (pytest.approx(0.86), 1.0, 3)
     gk, er = row["T_GK_over_P"], row["T_ER_all_over_P"]
     err = np.hypot(row["T_GK_over_P_err"], row["T_ER_all_over_P_err"])
-    assert abs(gk - er) < err  # docs: ratio 1.07 +- 0.32
+    assert abs(gk - er) < err  # docs: ratio 1.15 +- 0.33
     assert min(gk, er) > 10 * row["T_g_over_P"] > 10 * row["T_k_over_P"]
     # the density temperature is not resolved there (its error about its value)
     assert row["T_rho_over_P_err"] > 0.5 * row["T_rho_over_P"]
+
+
+def test_the_shipped_comparison_is_what_its_tables_give():
+    """temperature_comparison.csv of einstein_weak is regenerated, to the last digit, from the
+    study's other shipped tables (python -m analysis.temperature_comparison)."""
+    from analysis import temperature_comparison
+
+    study = SHIPPED / "einstein_weak"
+    shipped = pd.read_csv(study / "tables" / "temperature_comparison.csv")
+    again = temperature_comparison.compare_study(study)
+    pd.testing.assert_frame_equal(
+        again.reset_index(drop=True), shipped, check_exact=False, rtol=1e-12
+    )

@@ -162,6 +162,7 @@ rule aggregate_response:
         system=run_tables(PLAN.responses, rundir.SYSTEM_TABLE),
         green_kubo=run_tables(PLAN.responses, rundir.GREEN_KUBO_TABLE),
         density=run_tables(PLAN.responses, rundir.DENSITY_TABLE),
+        stress=run_tables(PLAN.responses, rundir.STRESS_SERIES),
         sweep=f"{RESULTS}/tables/sweep.csv",
         sweep_runs=f"{RESULTS}/tables/sweep_runs.csv",
     output:
@@ -169,6 +170,7 @@ rule aggregate_response:
         table=f"{RESULTS}/tables/effective_temperatures.csv",
         linear=f"{RESULTS}/tables/einstein_linear.csv",
         green_kubo=f"{RESULTS}/tables/green_kubo.csv",
+        green_kubo_states=f"{RESULTS}/tables/green_kubo_states.csv",
         density=f"{RESULTS}/tables/density_fluctuations.csv",
         comparison=f"{RESULTS}/tables/temperature_comparison.csv",
     params:

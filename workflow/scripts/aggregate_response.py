@@ -4,7 +4,8 @@ temperatures; and in the linear regime, ``einstein_linear.csv``)."""
 
 from pathlib import Path
 
-from analysis import effective, einstein_linear, tables, temperature_comparison
+from analysis import effective, einstein_linear, green_kubo, tables, temperature_comparison
+from analysis.runmeta import RunMeta
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)
@@ -21,17 +22,22 @@ for row in table.to_dict("records"):
         *(row[q] for q in ("nu", "v_wall", "species", "T_ER", "status", "T_k2", "T_g")),
     )
 # the other members at the same state points: Green-Kubo, density, beside T_k, T_g, T_m, T_ER
-green_kubo = tables.concat_tables(snakemake.input.green_kubo)
+per_run_gk = tables.concat_tables(snakemake.input.green_kubo)
 density = tables.concat_tables(snakemake.input.density)
-tables.write_table(green_kubo, snakemake.output.green_kubo)
+tables.write_table(per_run_gk, snakemake.output.green_kubo)
 tables.write_table(density, snakemake.output.density)
+# T_GK of each state pooled over its runs (one run is a block)
+metas = [RunMeta.read(Path(p).parent) for p in snakemake.input.meta]
+states = green_kubo.state_green_kubo(metas)
+tables.write_table(states, snakemake.output.green_kubo_states)
 comparison = temperature_comparison.compare(
     runs,
     linear,
-    green_kubo,
+    per_run_gk,
     density,
     tables.read_table(snakemake.input.sweep),
     tables.read_table(snakemake.input.sweep_runs),
+    states,
 )
 tables.write_table(comparison, snakemake.output.comparison)
 for row in comparison.to_dict("records"):
