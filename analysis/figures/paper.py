@@ -220,7 +220,7 @@ def fig4_temperatures(sweep: pd.DataFrame):
     sweep : DataFrame
         Columns ``nu, v_wall, T_g, T_k, T_m, E_kin, E_e_mean`` and ``*_err``.
     """
-    fig, axes, keys = panels_per_key(sweep, "speed sweeps", 4.2, 3.8)
+    fig, axes, keys = panels_per_key(sweep, "speed sweeps", 5.0, 3.8)
     if not keys:
         return fig
     for ax, key in zip(axes, keys):
@@ -250,12 +250,13 @@ def fig4_temperatures(sweep: pd.DataFrame):
         ax.set_xlabel(r"wall speed $v$ [$d_m/\tau$]")
         ax.set_ylabel("temperature [" + ENERGY_UNIT + "]")
         ax.set_title(key)
-        ax.legend(fontsize=7, loc="upper left", framealpha=0.6)
-        ins = ax.inset_axes([0.62, 0.1, 0.35, 0.3])
+        # outside the axes: inside it covered the slow points, where T_g and T_m lie
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
+        ins = ax.inset_axes([0.62, 0.16, 0.35, 0.3])
         ins.loglog(grp["v_wall"], grp["E_kin"], "o-", ms=3, label=r"$E_{kin}$")
         ins.loglog(grp["v_wall"], grp["E_e_mean"], "s-", ms=3, label=r"$\langle E_e\rangle$")
         ins.set_xlabel(r"$v$ [$d_m/\tau$]", fontsize=6)
-        ins.set_ylabel("energy", fontsize=6)
+        ins.set_ylabel("energy [" + ENERGY_UNIT + "]", fontsize=6)
         ins.tick_params(labelsize=6)
         ins.legend(fontsize=6)
     return fig
