@@ -137,3 +137,19 @@ def test_the_checker_finds_an_unlabelled_axis_and_an_empty_legend_entry():
         "axes 0: no y label",
         "axes 0: legend entry 'nothing' draws nothing",
     ]
+
+
+def test_a_shipped_study_draws_its_figures_from_its_tables(tmp_path):
+    """python -m analysis.figures: every figure the shipped tables allow, none without them,
+    and a named figure whose table is missing refused by name."""
+    from analysis.figures import draw
+
+    study = REPO_ROOT / "docs" / "results" / "einstein_weak"
+    written = draw.draw_study(study, tmp_path)
+    names = {p.stem for p in written}
+    assert {"temperature_comparison", "fig3_tg_vs_u", "fig4_temperatures"} <= names
+    assert "fig1_profiles" not in names  # no ramp_profiles table shipped
+    for png in written:
+        assert png.read_bytes().startswith(b"\x89PNG") and png.with_suffix(".pdf").exists()
+    with pytest.raises(FileNotFoundError, match="ramp_profiles.csv"):
+        draw.draw_study(study, tmp_path, ["fig1_profiles"])
