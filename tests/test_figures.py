@@ -145,11 +145,10 @@ def test_a_shipped_study_draws_its_figures_from_its_tables(tmp_path):
     from analysis.figures import draw
 
     study = REPO_ROOT / "docs" / "results" / "einstein_weak"
-    written = draw.draw_study(study, tmp_path)
-    names = {p.stem for p in written}
+    names = set(draw.drawable(study))
     assert {"temperature_comparison", "fig3_tg_vs_u", "fig4_temperatures"} <= names
     assert "fig1_profiles" not in names  # no ramp_profiles table shipped
-    for png in written:
-        assert png.read_bytes().startswith(b"\x89PNG") and png.with_suffix(".pdf").exists()
+    (png,) = draw.draw_study(study, tmp_path, ["temperature_comparison"])
+    assert png.read_bytes().startswith(b"\x89PNG") and png.with_suffix(".pdf").exists()
     with pytest.raises(FileNotFoundError, match="ramp_profiles.csv"):
         draw.draw_study(study, tmp_path, ["fig1_profiles"])

@@ -28,6 +28,16 @@ def study_options(study_dir: Path) -> dict:
     return {k: config[k] for k in ("geometry", "dimension") if k in config}
 
 
+def drawable(study_dir) -> list[str]:
+    """The registered figures whose tables are all in ``study_dir/tables``."""
+    tables_dir = Path(study_dir) / "tables"
+    return [
+        name
+        for name, figure in STUDY_FIGURES.items()
+        if all((tables_dir / f"{t}.csv").exists() for t in figure.tables)
+    ]
+
+
 def draw_study(study_dir, out_dir, names=None) -> list[Path]:
     """Write the figures of ``names`` (default: every one whose tables exist) of the study in
     ``study_dir`` to ``out_dir``; returns the PNG files written.
@@ -43,15 +53,13 @@ def draw_study(study_dir, out_dir, names=None) -> list[Path]:
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     options = study_options(Path(study_dir))
-    chosen = list(STUDY_FIGURES) if names is None else list(names)
+    chosen = drawable(study_dir) if names is None else list(names)
     written = []
     for name in chosen:
         figure = STUDY_FIGURES[name]
         paths = [tables_dir / f"{t}.csv" for t in figure.tables]
         missing = [p for p in paths if not p.exists()]
         if missing:
-            if names is None:
-                continue  # the study has no such tables: not one of its figures
             raise FileNotFoundError(f"{missing[0]}: figure {name!r} is drawn from it")
         accepted = inspect.signature(figure.draw).parameters
         kwargs = {k: v for k, v in options.items() if k in accepted}
