@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from . import lnv_model, shapes, summary, thermo, verdicts
+from . import estimates, lnv_model, shapes, summary, thermo, verdicts
 from .settings import DU2_DEFINITIONS
 from .studytables import NU_DECIMALS, StudyTables, nominal_nu
 
@@ -100,21 +100,18 @@ def re_crossover(study: StudyTables) -> pd.DataFrame:
     rows = []
     for name, keep in selections.items():
         sel = runs[keep]
-        ratio = sel["E_e"] / sel["T_k"]
-        ok = (sel["R_E"] > 0) & (ratio > 0) & np.isfinite(ratio)
-        if ok.sum() < 3:
+        fit = estimates.power_law_fit(sel["R_E"], sel["E_e"] / sel["T_k"])
+        if fit["n"] < 3:
             continue
-        x, y = np.log(sel["R_E"][ok]), np.log(ratio[ok])
-        (b, log_a), cov = np.polyfit(x, y, 1, cov=True)
         rows.append(
             {
                 "runs": name,
-                "n": int(ok.sum()),
-                "slope_b": b,
-                "slope_b_err": float(np.sqrt(cov[0, 0])),
-                "prefactor_A": float(np.exp(log_a)),
-                "R_E_at_E_e_eq_T_k": float(np.exp(-log_a / b)),
-                "rms_scatter_decades": float(np.std(y - (b * x + log_a)) / np.log(10)),
+                "n": fit["n"],
+                "slope_b": fit["slope_b"],
+                "slope_b_err": fit["slope_b_err"],
+                "prefactor_A": fit["prefactor_A"],
+                "R_E_at_E_e_eq_T_k": fit["x_at_y_eq_1"],
+                "rms_scatter_decades": fit["rms_scatter_decades"],
             }
         )
     return pd.DataFrame(rows)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .dimension import grain_measure
@@ -113,3 +115,32 @@ def elastic_kinetic_ratio_of_run(P, rho, v, meta, d: float = 1.0):
         )
     mass = rho * (np.pi / 4.0 * d * d)  # a disk of diameter d
     return elastic_kinetic_ratio_linear(P, meta.contact.k_n, mass, v, d)
+
+
+def power_law_fit(x, y) -> dict[str, float]:
+    """The least-squares line ``ln y = ln A + b ln x`` over the points where both are positive
+    and finite.
+
+    Returns
+    -------
+    dict
+        ``n`` (points used), ``slope_b`` and its standard error ``slope_b_err``,
+        ``prefactor_A``, ``x_at_y_eq_1`` (``A^(-1/b)``, where the line crosses y = 1) and
+        ``rms_scatter_decades`` (of ``log10 y`` about the line); NaN values with fewer than
+        three points.
+    """
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    ok = (x > 0) & (y > 0) & np.isfinite(x) & np.isfinite(y)
+    out = {"n": int(ok.sum())}
+    if ok.sum() < 3:
+        keys = ("slope_b", "slope_b_err", "prefactor_A", "x_at_y_eq_1", "rms_scatter_decades")
+        return out | dict.fromkeys(keys, math.nan)
+    lx, ly = np.log(x[ok]), np.log(y[ok])
+    (b, log_a), cov = np.polyfit(lx, ly, 1, cov=True)
+    return out | {
+        "slope_b": float(b),
+        "slope_b_err": float(np.sqrt(cov[0, 0])),
+        "prefactor_A": float(np.exp(log_a)),
+        "x_at_y_eq_1": float(np.exp(-log_a / b)),
+        "rms_scatter_decades": float(np.std(ly - (b * lx + log_a)) / np.log(10)),
+    }

@@ -1,8 +1,11 @@
 """The introduction's R_E estimate reproduces the paper's quoted range."""
 
+import math
+
 import numpy as np
 import pytest
 
+from analysis import estimates
 from analysis.estimates import elastic_kinetic_ratio
 
 
@@ -34,3 +37,14 @@ def test_the_papers_R_E_arithmetic():
     column = 2000.0 * 9.81 * 0.1  # rho g h [Pa]
     glass = elastic_kinetic_ratio(column, 5000 * 5e6, 2000.0, np.array([2e-3, 5e-3]))
     assert 0.5 < glass[1] < 1.0 < glass[0] < 5.0
+
+
+def test_power_law_fit_by_hand():
+    x = np.array([1.0, 4.0, 16.0, 64.0, -1.0])  # the negative point is left out
+    fit = estimates.power_law_fit(x, 2.0 * np.sqrt(np.abs(x)))
+    assert fit["n"] == 4
+    assert fit["slope_b"] == pytest.approx(0.5, rel=1e-12)
+    assert fit["prefactor_A"] == pytest.approx(2.0, rel=1e-12)
+    assert fit["x_at_y_eq_1"] == pytest.approx(0.25, rel=1e-12)  # 2 sqrt(x) = 1
+    assert fit["rms_scatter_decades"] == pytest.approx(0.0, abs=1e-12)
+    assert math.isnan(estimates.power_law_fit([1.0, 2.0], [1.0, 2.0])["slope_b"])

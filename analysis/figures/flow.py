@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
+from .. import estimates
 from ..cells import LEES_EDWARDS
 from ..studytables import nominal_nu
 from .common import ENERGY_UNIT, GEOMETRY_NAMES, errorbar_by_steadiness, mark_empty, steady_mask
@@ -82,9 +83,10 @@ def _one_model(runs: pd.DataFrame) -> tuple[str, int] | None:
 def elastic_kinetic_ratio(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame):
     """E_e / T_k against the estimate R_E from the measured pressure and the wall speed.
 
-    One point per run (steady and sweep runs); the dashed line is
-    ``E_e / T_k = R_E``, the dotted lines mark 1 on both axes (the crossover
-    the paper's estimate predicts).
+    One point per run (steady and sweep runs); the solid line is the power law fitted to
+    every run (:func:`analysis.estimates.power_law_fit`, the report's), the dashed line is
+    ``E_e / T_k = R_E``, the dotted lines mark 1 on both axes (the crossover the paper's
+    estimate predicts).
 
     Parameters
     ----------
@@ -103,6 +105,18 @@ def elastic_kinetic_ratio(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame):
     lo = np.nanmin([runs["R_E"].min(), ratio.min(), 0.5])
     hi = np.nanmax([runs["R_E"].max(), ratio.max(), 2.0])
     ax.plot([lo, hi], [lo, hi], "k--", lw=0.8, label=r"$E_e/T_k = R_E$")
+    # the power law the report quotes: every run, a line in log-log (claims.re_crossover)
+    fit = estimates.power_law_fit(runs["R_E"], ratio)
+    if fit["n"] >= 3:
+        line = np.array([lo, hi])
+        law = rf"{fit['prefactor_A']:.3g}\,R_E^{{{fit['slope_b']:.2f}}}"
+        ax.plot(
+            line,
+            fit["prefactor_A"] * line ** fit["slope_b"],
+            "k-",
+            lw=1.0,
+            label=rf"fit to every run: $E_e/T_k = {law}$",
+        )
     ax.axhline(1.0, color="grey", ls=":", lw=0.8)
     ax.axvline(1.0, color="grey", ls=":", lw=0.8)
     ax.set_xscale("log")

@@ -55,8 +55,9 @@ def fig1_profiles(profiles: pd.DataFrame, geometry: str = WALLS):
                 ms=3,
                 label=f"ν={nu:.2f}",
             )
-    axes[0].set_ylabel(r"$E_e / v^2$")
-    axes[1].set_ylabel(r"$T_k / v^2$")
+    # an energy over a speed squared is a mass: m_d (d_m/tau)^2 / (d_m/tau)^2
+    axes[0].set_ylabel(r"$E_e / v^2$ [$m_d$]")
+    axes[1].set_ylabel(r"$T_k / v^2$ [$m_d$]")
     where = "the top of the box" if geometry == LEES_EDWARDS else "the shearing wall"
     for ax in axes:
         ax.set_xlabel(rf"distance from {where} $y$ [$d_m$]")
