@@ -7,7 +7,8 @@ ends.  This analyses every finished sweep rung of the configs' plan (a ``meta.js
 both dumps; its ``system.csv`` if the workflow has not written one, with the study's
 analysis settings) and
 writes ``OUT/tables/sweep_runs.csv``, ``sweep.csv`` and ``sweep_fits.csv`` as the workflow's
-``aggregate_sweeps`` would from those rungs alone, so that
+``aggregate_sweeps`` would from those rungs alone, and ``OUT/config.json`` (the validated
+config, every default filled in, as the workflow's ``study_config`` writes it), so that
 ``python -m simulation.reproduce OUT`` reports on them.  The system rows it computes go to
 ``OUT/runs/`` (reused when newer than the run's ``meta.json``); the study directory is only
 read.
@@ -64,6 +65,7 @@ def main(argv=None) -> None:
     rows, sweep, fits = aggregate.sweeps([str(p) for p in systems], analysis_settings(cfg))
     for name, table in (("sweep_runs", rows), ("sweep", sweep), ("sweep_fits", fits)):
         tables.write_table(table, args.out / "tables" / f"{name}.csv")
+    rundir.write_json(args.out / "config.json", cfg)
     print(f"{len(systems)} finished rungs: {args.out / 'tables'}")
 
 

@@ -166,6 +166,9 @@ def test_finished_tables_of_a_finished_study_are_its_sweep_tables(tiny_study, tm
         mine = (tmp_path / "tables" / f"{name}.csv").read_bytes()
         assert mine == (results / "tables" / f"{name}.csv").read_bytes(), name
     assert not (tmp_path / "runs").exists()  # every rung had the workflow's system.csv
+    # and the config the workflow recorded for the study
+    recorded = json.loads((results / "config.json").read_text())
+    assert json.loads((tmp_path / "config.json").read_text()) == recorded
 
 
 def test_configfile_is_used_alone_not_laid_over_the_quick_study(tmp_path):
