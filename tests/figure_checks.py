@@ -1,8 +1,9 @@
 """What a referee checks in a figure, as code: labelled axes, legends whose entries are drawn.
 
 :func:`figure_defects` lists, for every axes of a figure (insets included), an x or y axis
-without a label where the axes shows data, and a legend entry whose artist draws nothing (no
-finite point); an empty list is a figure without these defects.
+without a label where the axes shows data (an axis shared with a labelled one, as in a column
+of panels, counts as labelled), and a legend entry whose artist draws nothing (no finite
+point); an empty list is a figure without these defects.
 """
 
 from __future__ import annotations
@@ -32,6 +33,14 @@ def _draws(artist) -> bool:
     return True  # patches, texts: drawn as they are
 
 
+def _labelled_by_a_sibling(ax, which: str) -> bool:
+    """Whether an axes sharing this one's x (or y) axis carries the label (the bottom panel
+    of a column, the left one of a row)."""
+    shared = ax.get_shared_x_axes() if which == "x" else ax.get_shared_y_axes()
+    get = "get_xlabel" if which == "x" else "get_ylabel"
+    return any(getattr(s, get)().strip() for s in shared.get_siblings(ax) if s is not ax)
+
+
 def figure_defects(fig) -> list[str]:
     """The labelling and legend defects of ``fig`` (module docstring)."""
     problems = []
@@ -41,7 +50,7 @@ def figure_defects(fig) -> list[str]:
         if not has_data:
             continue
         for which, label in (("x", ax.get_xlabel()), ("y", ax.get_ylabel())):
-            if not label.strip():
+            if not label.strip() and not _labelled_by_a_sibling(ax, which):
                 problems.append(f"{name}: no {which} label")
         handles, labels = ax.get_legend_handles_labels()
         if ax.get_legend() is not None:

@@ -160,6 +160,9 @@ def scaled_energy_distributions(energies: pd.DataFrame, forces: pd.DataFrame, di
             mark_empty(kin, f"{protocol} runs with energy distributions")
             mark_empty(el, f"{protocol} runs with energy distributions")
             continue
+        # the single-contact curves are dotted in each run's colour; the first one drawn
+        # carries their legend entry (none if no run has them)
+        contact_key = r"one contact, $f_n^2/\langle f_n^2\rangle$ (dotted, each run's colour)"
         for colour, style, label, grp in runs:
             for ax, kind in ((kin, "kinetic"), (el, "elastic")):
                 x, pdf = _centres(grp[grp["kind"] == kind], log=True)
@@ -167,13 +170,14 @@ def scaled_energy_distributions(energies: pd.DataFrame, forces: pd.DataFrame, di
             if label in contact:
                 c = contact[label]
                 x, pdf = _centres(c[c["quantity"] == "e_contact"], log=False)
-                el.loglog(x, pdf, ":", color=colour, lw=0.8)
+                if np.isfinite(pdf).any() and len(x):
+                    el.loglog(x, pdf, ":", color=colour, lw=0.8, label=contact_key)
+                    contact_key = "_one contact"  # a leading "_" keeps it out of the legend
         for shape, style, name in (
             (all_dof, "k--", f"Gamma({all_dof:g}): equilibrium, {grains}"),
             (translations, "k:", f"Gamma({translations:g}): equilibrium, translations alone"),
         ):
             kin.loglog(grid, gamma_pdf(grid, shape), style, lw=0.8, label=name)
-        el.plot([], [], "k:", lw=1.0, label=r"one contact, $f_n^2/\langle f_n^2\rangle$")
         kin.set_xlabel(rf"$e_{{kin}}' / \langle e_{{kin}}' \rangle$ ({protocol} runs)")
         el.set_xlabel(rf"$e_{{el}} / \langle e_{{el}} \rangle$ ({protocol} runs)")
         for ax in row:
