@@ -43,6 +43,14 @@ def test_the_softer_spring_is_a_detail_and_the_tangential_spring_is_not():
         assert (ratio > 3.0).all() and (ratio < 7.0).all(), ratio
 
 
+def test_the_coarser_time_step_is_a_detail_for_the_quasi_static_energies():
+    base = _study("robust_viscous")
+    coarse = robustness.compare_at_equal_I(_study("robust_dt_coarse"), base)
+    for observable in ("U/(P d^2)", "T_g/(P d^2)", "mu_eff"):
+        rows = coarse[coarse["observable"] == observable]
+        assert len(rows) >= 3 and (rows["verdict"] == "reproduced").all(), rows
+
+
 def test_green_kubo_and_einstein_temperatures_agree_at_the_weak_field_point():
     table = pd.read_csv(SHIPPED / "einstein_weak" / "tables" / "temperature_comparison.csv")
     row = table.iloc[0]
