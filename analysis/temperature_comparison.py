@@ -8,12 +8,14 @@ continuations' pressure):
   model temperature of the energy fluctuations; NaN where the study has no sweep there);
 * ``T_ER`` per tracer species (``all``, ``light``, ``heavy``): the Einstein relation in its
   linear regime (:mod:`analysis.einstein_linear`; NaN unless D and mu are both linear);
-* ``T_GK``: the Green-Kubo temperature (:mod:`analysis.green_kubo`) pooled over every run of
-  the state with a stress series, each run a block of the jackknife
+* ``T_GK``: the Green-Kubo temperature (:mod:`analysis.green_kubo`) of the field-free
+  continuations pooled, each run a block of the jackknife
   (:func:`analysis.green_kubo.state_green_kubo`; a run of ten correlation times is too short
-  for an estimate of its own), with ``T_GK_free`` pooled over the field-free continuations
-  alone beside it; without the pooled table, the seed mean of the field-free runs' own
-  estimates;
+  for an estimate of its own); without a pooled row, the seed mean of the field-free runs'
+  own estimates.  ``T_GK_all``, pooled over every run of the state (the weak-field ones
+  too), is beside it as a check only: below jamming the colour field raises the stress
+  fluctuations' integral (at nu = 0.80 by 2-6x at 0.01-0.02 P d_m) while it leaves the mean
+  stress alone, so the fields are not weak for T_GK there;
 * ``T_rho``: the density temperature (:mod:`analysis.density_fluctuations`),
   ``Gamma_inf <a> dP/dnu`` with ``dP/dnu`` at the same wall-equivalent speed from the
   pressures of the study's volume fractions, the response points' and the sweep runs'
@@ -73,31 +75,32 @@ def _mean(values, errors=None) -> tuple[float, float]:
 
 
 def _green_kubo_at(per_run: pd.DataFrame, states: pd.DataFrame | None, nu, v) -> dict:
-    """``T_GK``, its error, ``gk_resolved``, ``gk_runs`` (runs pooled; 0 for the seed mean)
-    and ``T_GK_free`` with its error at one state (module docstring)."""
+    """``T_GK`` (field-free), its error, ``gk_resolved``, ``gk_runs`` (runs pooled; 0 for
+    the seed mean of the runs' own estimates) and ``T_GK_all`` with its error at one state
+    (module docstring)."""
     pooled = _at(states, nu, v) if states is not None else pd.DataFrame()
-    if not pooled.empty:
-        out = {}
-        for name, key in (("all", "T_GK"), ("field-free", "T_GK_free")):
-            row = pooled[pooled["runs"] == name]
-            found = not row.empty
-            out[key] = float(row["T_GK"].iloc[0]) if found else math.nan
-            out[f"{key}_err"] = float(row["T_GK_err"].iloc[0]) if found else math.nan
-            if name == "all":
-                out["gk_resolved"] = bool(row["resolved"].iloc[0]) if found else False
-                out["gk_runs"] = int(row["n_runs"].iloc[0]) if found else 0
-        return out
+    rows = {
+        name: pooled[pooled["runs"] == name] if not pooled.empty else pooled
+        for name in ("field-free", "all")
+    }
+    out = {}
+    everything = rows["all"]
+    out["T_GK_all"] = float(everything["T_GK"].iloc[0]) if not everything.empty else math.nan
+    out["T_GK_all_err"] = (
+        float(everything["T_GK_err"].iloc[0]) if not everything.empty else math.nan
+    )
+    free = rows["field-free"]
+    if not free.empty:
+        return out | {
+            "T_GK": float(free["T_GK"].iloc[0]),
+            "T_GK_err": float(free["T_GK_err"].iloc[0]),
+            "gk_resolved": bool(free["resolved"].iloc[0]),
+            "gk_runs": int(free["n_runs"].iloc[0]),
+        }
     gk = _field_free(_at(per_run, nu, v))
     T, T_err = _mean(gk["T_GK"], gk["T_GK_err"]) if not gk.empty else (math.nan, math.nan)
     resolved = bool(gk["resolved"].all()) if not gk.empty else False
-    return {
-        "T_GK": T,
-        "T_GK_err": T_err,
-        "gk_resolved": resolved,
-        "gk_runs": 0,
-        "T_GK_free": T,
-        "T_GK_free_err": T_err,
-    }
+    return out | {"T_GK": T, "T_GK_err": T_err, "gk_resolved": resolved, "gk_runs": 0}
 
 
 def compare(
@@ -159,7 +162,7 @@ def compare(
     table["T_rho_err"] = table["T_rho"].abs() * np.hypot(
         table["Gamma_inf_err"] / table["Gamma_inf"], table["dP_dnu_err"] / table["dP_dnu"]
     )
-    for q in ("T_k", "T_g", "T_m", *(f"T_ER_{s}" for s in SPECIES), "T_GK", "T_GK_free", "T_rho"):
+    for q in ("T_k", "T_g", "T_m", *(f"T_ER_{s}" for s in SPECIES), "T_GK", "T_GK_all", "T_rho"):
         table[f"{q}_over_P"] = table[q] / table["P"]
         table[f"{q}_over_P_err"] = table[f"{q}_err"] / table["P"]
     return table

@@ -81,12 +81,12 @@ def test_the_jackknife_error_is_the_scatter_of_independent_series():
 POOL_PHI = 0.9
 
 
-def _pooled_states(run_rows: int, n_runs: int, n_states: int = 30):
+def _pooled_states(run_rows: int, n_runs: int, n_states: int = 30, first_seed: int = 7):
     """Pooled estimates of ``n_states`` independent states of ``n_runs`` AR(1) runs each
     (mean 10, area and rate 1, so the exact T_GK is the integral over 10)."""
     return [
         green_kubo.pooled_green_kubo(
-            [ar1(run_rows, POOL_PHI, 1000 * k + j + 7, mean=10.0) for j in range(n_runs)],
+            [ar1(run_rows, POOL_PHI, 1000 * k + j + first_seed, mean=10.0) for j in range(n_runs)],
             1.0,
             1.0,
             1.0,
@@ -96,26 +96,31 @@ def _pooled_states(run_rows: int, n_runs: int, n_states: int = 30):
 
 
 @pytest.mark.parametrize(
-    "run_rows, bias, error_ratio",
+    "run_rows, n_runs, bias, error_ratio",
     [
-        # 12 runs of 16 correlation times (the 2000-disk response runs' regime): the plateau
-        # rule keeps positive noise, +9 % (one series of the same length: +22 %), and the
-        # jackknife over runs gives 0.6 of the scatter
-        (300, (0.0, 0.15), (0.45, 0.75)),
+        # 12 runs of 16 correlation times: the plateau rule keeps positive noise, +9 % (one
+        # series of the same length: +22 %), and the jackknife over runs gives 0.6 of the
+        # scatter
+        (300, 12, (0.0, 0.15), (0.45, 0.75)),
         # 12 runs of 53 correlation times: +4 %, 0.84 of the scatter
-        (1000, (-0.03, 0.08), (0.65, 1.05)),
+        (1000, 12, (-0.03, 0.08), (0.65, 1.05)),
+        # 3 runs of 53 correlation times (three field-free seeds, the 2000-disk study's
+        # regime): here +4 %, scatter 28 % of the value, the 3-block jackknife 0.66 of it;
+        # another 60 states (other seeds) gave +20 %, 56 % and 0.38: heavy tails (a few
+        # long plateau lags), so only loose bounds hold
+        (1000, 3, (-0.05, 0.3), (0.3, 0.8)),
     ],
 )
-def test_pooled_short_runs_are_calibrated_on_a_known_integral(run_rows, bias, error_ratio):
-    """Over 30 independent states of 12 runs each: the mean of the pooled estimates against
+def test_pooled_short_runs_are_calibrated_on_a_known_integral(run_rows, n_runs, bias, error_ratio):
+    """Over independent states of a few runs each: the mean of the pooled estimates against
     the exact integral (its bias), and their jackknife error against their scatter."""
     exact = ar1_integral(POOL_PHI, 1.0) / 10.0
-    states = _pooled_states(run_rows, 12)
+    states = _pooled_states(run_rows, n_runs, n_states=60 if n_runs < 12 else 30)
     values = np.array([e.T_GK for e in states])
     assert bias[0] < values.mean() / exact - 1.0 < bias[1]
     ratio = np.median([e.T_GK_err for e in states]) / values.std(ddof=1)
     assert error_ratio[0] < ratio < error_ratio[1]
-    assert states[0].n_blocks == 12 and states[0].n_rows == 12 * run_rows
+    assert states[0].n_blocks == n_runs and states[0].n_rows == n_runs * run_rows
 
 
 def test_a_short_run_alone_is_flagged_and_pooling_needs_two_runs():
