@@ -12,6 +12,7 @@ import copy
 import re
 from pathlib import Path
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -78,6 +79,7 @@ def _overlay(base: dict, path: str, value) -> dict:
     return cfg
 
 
+@pytest.mark.slow  # seconds of work, not LAMMPS (the fast tier stays an inner loop)
 @settings(
     max_examples=80,
     deadline=None,

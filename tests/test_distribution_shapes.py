@@ -34,6 +34,7 @@ def symmetric_stretched(rng, alpha: float, size) -> np.ndarray:
     return magnitude * rng.choice([-1.0, 1.0], size=size)
 
 
+@pytest.mark.slow  # seconds of work, not LAMMPS (the fast tier stays an inner loop)
 def test_gaussian_velocities_give_alpha_two_and_flatness_three():
     rng = np.random.default_rng(1)
     sigma = 0.37  # any rms: the fit is on the scaled histogram
@@ -48,6 +49,7 @@ def test_gaussian_velocities_give_alpha_two_and_flatness_three():
     assert abs(flat - shapes.GAUSSIAN_FLATNESS) < SIGMAS * err
 
 
+@pytest.mark.slow  # seconds of work, not LAMMPS (the fast tier stays an inner loop)
 @pytest.mark.parametrize("alpha", [0.8, 1.3])
 def test_stretched_exponential_tails_give_their_exponent(alpha):
     rng = np.random.default_rng(int(alpha * 10))

@@ -14,6 +14,7 @@ from matplotlib.figure import Figure
 from analysis import across, figure_files, figures, tables
 
 
+@pytest.mark.slow  # seconds of work, not LAMMPS (the fast tier stays an inner loop)
 def test_importing_figures_keeps_the_chosen_backend():
     """A notebook or an application that chose a backend keeps it after importing figures."""
     # a backend that is neither matplotlib's automatic choice nor the Agg the module once forced
@@ -32,6 +33,7 @@ def test_importing_figures_keeps_the_chosen_backend():
     assert proc.stdout.split() == ["False", chosen], proc.stdout + proc.stderr
 
 
+@pytest.mark.slow  # seconds of work, not LAMMPS (the fast tier stays an inner loop)
 def test_every_workflow_figure_saves_without_pyplot(tmp_path):
     """Each figure the workflow draws is a plain Figure that writes PNG and PDF, here from
     empty tables (the figures say so in the panel)."""

@@ -17,6 +17,7 @@ def run_module(module: str, *args: str) -> subprocess.CompletedProcess:
     )
 
 
+@pytest.mark.slow  # seconds of work, not LAMMPS (the fast tier stays an inner loop)
 def test_cost_names_the_bad_file(tmp_path):
     bad = tmp_path / "list.yaml"
     bad.write_text("- 1\n- 2\n")
@@ -31,6 +32,7 @@ def test_cost_names_the_bad_file(tmp_path):
     assert "Traceback" not in proc.stderr + missing.stderr
 
 
+@pytest.mark.slow  # seconds of work, not LAMMPS (the fast tier stays an inner loop)
 def test_reproduce_refuses_missing_and_empty_results(tmp_path):
     proc = run_module("simulation.reproduce", str(tmp_path / "none"))
     assert proc.returncode == 1 and "no such results directory" in proc.stderr

@@ -14,6 +14,7 @@ from analysis import report_blocks, tables
 REPORT = REPO_ROOT / "docs" / "reproduction.md"
 
 
+@pytest.mark.slow  # seconds of work, not LAMMPS (the fast tier stays an inner loop)
 def test_the_reports_generated_blocks_match_the_shipped_tables():
     text = REPORT.read_text()
     assert text.count("<!-- generated: ") >= 4

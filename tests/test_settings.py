@@ -75,6 +75,7 @@ def test_out_of_range_value_is_refused_by_name(key, value):
         settings.resolve({key: value})
 
 
+@pytest.mark.slow  # seconds of work, not LAMMPS (the fast tier stays an inner loop)
 def test_analysis_imports_no_run_control():
     code = (
         "import sys, analysis.readers, analysis.energies, analysis.thermo, analysis.tables, "

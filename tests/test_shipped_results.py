@@ -22,6 +22,7 @@ def _study(name: str) -> StudyTables:
     return StudyTables(path)
 
 
+@pytest.mark.slow  # seconds of work, not LAMMPS (the fast tier stays an inner loop)
 def test_the_viscous_law_refutes_the_ln_v_line_and_the_spring_law_has_no_rate_dependence():
     viscous = lnv_law_test(_study("robust_viscous")).set_index("quantity")
     spring = lnv_law_test(_study("robust_spring")).set_index("quantity")

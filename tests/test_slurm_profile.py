@@ -23,6 +23,7 @@ def _profile() -> dict:
     importlib.util.find_spec("snakemake_executor_plugin_slurm") is None,
     reason="snakemake-executor-plugin-slurm is not installed (pip install -e '.[slurm]')",
 )
+@pytest.mark.slow  # seconds of work, not LAMMPS (the fast tier stays an inner loop)
 def test_profile_options_are_options_of_the_installed_plugin():
     """Every ``slurm-*`` key is a setting of this plugin version (a typo would be ignored)."""
     from snakemake_executor_plugin_slurm import ExecutorSettings
