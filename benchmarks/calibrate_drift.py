@@ -1,6 +1,6 @@
 """Calibration of the drift test: false-positive rate and power on series with a known answer.
 
-Two sets of series, each tested as :func:`analysis.stationarity.drift_test` tests a run's
+Two sets of series, each tested as :func:`analysis.stats.stationarity.drift_test` tests a run's
 windows (OLS slope against an equally spaced strain, ``|t|`` against the calibrated critical
 value at the default level, 0.27 %):
 
@@ -37,7 +37,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from analysis import drift_null, rundir, runpass, stationarity, summary, tables  # noqa: E402
+from analysis.core import rundir, tables  # noqa: E402
+from analysis.runpass import per_run, summary  # noqa: E402
+from analysis.stats import drift_null, stationarity  # noqa: E402
 
 #: Windows per series, lag-1 correlations and noises of the synthetic set.
 N_WINDOWS = (6, 8, 12, 24)
@@ -105,7 +107,7 @@ def window_series(run_dir: Path, window_frames: int | None) -> dict[str, np.ndar
     if window_frames is None:
         cells = tables.read_table(run_dir / rundir.CELLS_TABLE)
     else:
-        cells, _ = runpass.analyze_run(run_dir, {"window_frames": window_frames})
+        cells, _ = per_run.analyze_run(run_dir, {"window_frames": window_frames})
     ts = summary.system_timeseries(cells)
     if "transient" in ts:
         ts = ts[~ts["transient"].astype(bool)]

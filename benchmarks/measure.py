@@ -32,8 +32,8 @@ from pathlib import Path
 import parallel
 import yaml
 
-from analysis import rundir
-from analysis.runmeta import RunMeta
+from analysis.core import rundir
+from analysis.core.runmeta import RunMeta
 from simulation import config, params, runs
 from simulation.progress import LOOP_RE
 
@@ -149,7 +149,7 @@ else:
     # the snapshot from the frames the pass kept
     from analysis import figure_files, runpass, snapshot
     t0 = time.perf_counter()
-    runpass.write_results(runpass.analyze(run_dir, settings))
+    per_run.write_results(per_run.analyze(run_dir, settings))
     steps["analyze"] = time.perf_counter() - t0
     t1 = time.perf_counter()
     fig = snapshot.saved_snapshot(run_dir, snapshot.DEFAULT_QUANTITY)
@@ -268,16 +268,16 @@ def compare_analysis(
     return rows
 
 
-#: A child process that times :func:`analysis.runpass.analyze` and ``write_results`` on one
+#: A child process that times :func:`analysis.runpass.per_run.analyze` and ``write_results`` on one
 #: run (argv: run directory, analysis settings as JSON, output directory) and prints one JSON
 #: line: seconds, contact records, peak RSS.
 THROUGHPUT = r"""
 import json, resource, sys, time
 from analysis import readers, runpass
-from analysis.runmeta import RunMeta
+from analysis.core.runmeta import RunMeta
 settings = json.loads(sys.argv[2])
 t0 = time.perf_counter()
-runpass.write_results(runpass.analyze(sys.argv[1], settings), sys.argv[3])
+per_run.write_results(per_run.analyze(sys.argv[1], settings), sys.argv[3])
 dt = time.perf_counter() - t0
 contacts = RunMeta.read(sys.argv[1]).contacts_path
 n_contacts = sum(f.n_contacts for f in readers.iter_contact_frames(contacts))
@@ -537,14 +537,14 @@ def backend_run(work: Path, frames: int) -> tuple[Path, float]:
     return run_dir, loop_seconds(run_dir)
 
 
-#: A child process that times the readers alone and :func:`analysis.runpass.analyze` with one
-#: per-atom parser (argv: run directory, backend) and prints one JSON line: frames, contact
+#: A child process that times the readers alone and :func:`analysis.runpass.per_run.analyze`
+#: with one per-atom parser (argv: run directory, backend) and prints one JSON line: frames, contact
 #: records, seconds of the atoms dump read and of the analysis, the tracemalloc peak of the
 #: analysis (a first analysis traced, a second timed) and the peak RSS.
 BACKEND_COST = r"""
 import json, resource, sys, time, tracemalloc
 from analysis import readers, runpass
-from analysis.runmeta import RunMeta
+from analysis.core.runmeta import RunMeta
 from simulation import config
 run_dir, backend = sys.argv[1], sys.argv[2]
 meta = RunMeta.read(run_dir)
@@ -554,11 +554,11 @@ t0 = time.perf_counter()
 n_frames = sum(1 for _ in readers.iter_atom_frames(meta.atoms_path, backend))
 atoms_s = time.perf_counter() - t0
 tracemalloc.start()
-runpass.analyze(run_dir, settings, backend=backend)
+per_run.analyze(run_dir, settings, backend=backend)
 peak = tracemalloc.get_traced_memory()[1]
 tracemalloc.stop()
 t0 = time.perf_counter()
-runpass.analyze(run_dir, settings, backend=backend)
+per_run.analyze(run_dir, settings, backend=backend)
 analyze_s = time.perf_counter() - t0
 print(json.dumps({"frames": n_frames, "contacts": n_contacts, "atoms_read_s": atoms_s,
                   "analyze_s": analyze_s, "tracemalloc_peak_mb": peak / 2**20,

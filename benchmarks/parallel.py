@@ -33,7 +33,7 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from analysis import rundir
+from analysis.core import rundir
 from simulation import config, runs
 from simulation.config import REPO_ROOT
 from simulation.lammps_runner import resolve_executable

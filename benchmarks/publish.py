@@ -258,8 +258,8 @@ def report_workflow(res: dict) -> list[str]:
         "The workflow's analysis of one run, timed in a child process from its imports done "
         "to its last file written: "
         + (f"at revision `{res['after']}`" if res.get("after") else "now")
-        + " (`after`) the rules analyze (`runpass.analyze`, "
-        "`runpass.write_results`) and snapshot (`snapshot.saved_snapshot`, "
+        + " (`after`) the rules analyze (`per_run.analyze`, "
+        "`per_run.write_results`) and snapshot (`snapshot.saved_snapshot`, "
         "`figure_files.save`)"
         + (
             f"; at revision `{res['baseline']}` (`before`) the rules analyze "
@@ -310,7 +310,7 @@ def report_analysis(res: dict) -> list[str]:
     throughput on the section's own runs."""
     lines = [*report_workflow(res), ""] if "workflow" in res else []
     return lines + [
-        "Throughput of `runpass.analyze` and `runpass.write_results` (a child process"
+        "Throughput of `per_run.analyze` and `per_run.write_results` (a child process"
         + (f", revision `{res['after']}`" if res.get("after") else "")
         + ") on the "
         "section's own runs; `analysis / simulation` over the run's LAMMPS loop seconds:",

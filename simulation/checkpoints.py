@@ -31,8 +31,8 @@ import re
 import shutil
 from pathlib import Path
 
-from analysis.readers import iter_complete_frames
-from analysis.rundir import atomic_write
+from analysis.core.rundir import atomic_write
+from analysis.dumps.readers import iter_complete_frames
 
 SEGMENTS_FILE = "segments.json"
 RUN_KEY_FILE = "run_key.json"

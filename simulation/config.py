@@ -16,8 +16,8 @@ from pathlib import Path
 import jsonschema
 import yaml
 
-from analysis.cells import LEES_EDWARDS, WALLS
-from analysis.settings import AnalysisSettings, resolve
+from analysis.core.cells import LEES_EDWARDS, WALLS
+from analysis.core.settings import AnalysisSettings, resolve
 
 from . import params, plan_checks, study
 
@@ -145,7 +145,7 @@ def section_defaults(section: str) -> dict:
 
 
 def analysis_settings(cfg: dict) -> AnalysisSettings:
-    """The :class:`analysis.settings.AnalysisSettings` of a validated config."""
+    """The :class:`analysis.core.settings.AnalysisSettings` of a validated config."""
     return resolve(cfg["analysis"])
 
 

@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from analysis import rundir
+from analysis.core import rundir
 
 from . import config, params, study
 from .config import load_config

@@ -19,7 +19,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from analysis import aggregate, rundir, runpass, tables
+from analysis.core import rundir, tables
+from analysis.runpass import per_run
+from analysis.study import aggregate
 
 from . import study
 from .config import analysis_settings, load_config
@@ -42,7 +44,7 @@ def finished_system_rows(results: Path, out: Path, cfg: dict) -> list[Path]:
             continue
         computed = out / "runs" / planned.path / rundir.SYSTEM_TABLE
         if not computed.exists() or computed.stat().st_mtime < meta.stat().st_mtime:
-            tables.write_table(runpass.analyze_run(run, settings)[1], computed)
+            tables.write_table(per_run.analyze_run(run, settings)[1], computed)
         paths.append(computed)
     return paths
 

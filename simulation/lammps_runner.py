@@ -26,7 +26,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from analysis.rundir import atomic_write
+from analysis.core.rundir import atomic_write
 
 from .progress import DEFAULT_INTERVAL, ProgressReporter
 

@@ -20,10 +20,10 @@ import math
 from dataclasses import asdict, dataclass
 
 # the analysis's Hertz law, so that the time step and the energies use one K
-from analysis.contact_law import hertz_prefactor
+from analysis.core.contact_law import hertz_prefactor
 
 # the analysis's list of dimensions and its check (the templates build both)
-from analysis.dimension import check as check_dimension
+from analysis.core.dimension import check as check_dimension
 
 #: Areal density that gives a disk of diameter 1 the mass 1 (``set density/disc``).
 DISK_DENSITY = 4.0 / math.pi

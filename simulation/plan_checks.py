@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from collections import Counter
 
-from analysis import cells
+from analysis.core import cells
 
 from . import study
 

@@ -1,4 +1,4 @@
-"""Command line: print a study's reproduction numbers (:func:`analysis.reproduction.report`).
+"""Command line: print a study's reproduction numbers (:func:`analysis.study.reproduction.report`).
 
 ``python -m simulation.reproduce results/paper [--compare results/other ...]
 [--robustness results/variant ...] [--reanalyze config/paper.yaml]``.  It lives here, not
@@ -11,7 +11,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from analysis import reproduction
+from analysis.study import reproduction
 
 from .config import analysis_settings, load_config
 

@@ -4,7 +4,7 @@ Each stage turns a validated config into LAMMPS variables with
 :mod:`simulation.params`, runs a template with :mod:`simulation.lammps_runner`
 in its run directory and writes ``meta.json`` last (atomically), so a run
 directory with a ``meta.json`` is complete and one without it is not
-(:mod:`analysis.rundir`).
+(:mod:`analysis.core.rundir`).
 
 A shear run starts from a *start state*: a prepared packing at rest, or the
 final state of another shear run at the same nu and seed (a rung of a
@@ -26,9 +26,9 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from analysis import rundir, tables
-from analysis.cells import LEES_EDWARDS, WALLS
-from analysis.rundir import (
+from analysis.core import rundir, tables
+from analysis.core.cells import LEES_EDWARDS, WALLS
+from analysis.core.rundir import (
     ATOMS_DUMP,
     CONTACTS_DUMP,
     FINAL_RESTART,
@@ -36,7 +36,7 @@ from analysis.rundir import (
     STRESS_SERIES,
     read_meta,
 )
-from analysis.runmeta import ResponseRecord
+from analysis.core.runmeta import ResponseRecord
 
 from . import checkpoints, params, study
 from .config import contact_model, template_dir, template_name
@@ -570,9 +570,10 @@ def power_check(meta: dict, run_dir: Path, settings: dict) -> dict:
     """The stationarity test on everything a run has dumped so far (its merged dumps and the
     meta it would have now): the strain run and ``detectable_drift`` (the relative drift in U
     or T_g found with 80 % probability), ``steady`` and the number of windows."""
-    from analysis import runmeta, runpass
+    from analysis.core import runmeta
+    from analysis.runpass import per_run
 
-    row = runpass.cells_and_system(runmeta.RunMeta.from_dict(meta, run_dir), settings)[1].iloc[0]
+    row = per_run.cells_and_system(runmeta.RunMeta.from_dict(meta, run_dir), settings)[1].iloc[0]
     return {
         "strain": float(meta["strain"]),
         "n_windows": int(row["n_windows"]),

@@ -8,11 +8,11 @@ relative to the affine flow), weakly sheared in the Lees-Edwards box, is in (or,
 rate, next to) equilibrium at ``T``.  Every effective temperature the project measures must
 give ``T`` there, through the same templates and estimators as the granular runs:
 
-* ``T_GK`` (:mod:`analysis.green_kubo`) of the field-free run at ``nu``;
-* ``T_rho = Gamma_inf <a> dP/dnu`` (:mod:`analysis.density_fluctuations`), ``Gamma_inf`` of the
-  field-free run at ``nu``, ``dP/dnu`` the central difference of the pressures of runs at
-  ``nu -/+ d_nu``;
-* ``T_ER = D_0 / mu`` (:mod:`analysis.einstein`): D of the field-free run, mu of a run with a
+* ``T_GK`` (:mod:`analysis.stats.green_kubo`) of the field-free run at ``nu``;
+* ``T_rho = Gamma_inf <a> dP/dnu`` (:mod:`analysis.study.density_fluctuations`),
+  ``Gamma_inf`` of the field-free run at ``nu``, ``dP/dnu`` the central difference of the
+  pressures of runs at ``nu -/+ d_nu``;
+* ``T_ER = D_0 / mu`` (:mod:`analysis.stats.einstein`): D of the field-free run, mu of a run with a
   colour field ``f = field T / d_m``;
 * ``T_k`` of the field-free run (the kinetic temperature; the bath's by construction).
 
@@ -32,8 +32,11 @@ from pathlib import Path
 import pandas as pd
 import yaml
 
-from analysis import density_fluctuations, green_kubo, runpass, tables
-from analysis.runmeta import RunMeta
+from analysis.core import tables
+from analysis.core.runmeta import RunMeta
+from analysis.runpass import per_run
+from analysis.stats import green_kubo
+from analysis.study import density_fluctuations
 
 from . import config, params, runs
 
@@ -178,9 +181,9 @@ def check(fluid: ThermalFluid, base: str | Path) -> pd.DataFrame:
         run_state(fluid, fluid.nu + s * fluid.d_nu, fluid.strain / 4, 0.0, base) for s in (-1, 1)
     ]
     settings = fluid.config()["analysis"]
-    systems = {p: runpass.analyze(p, settings) for p in (centre, field)}
+    systems = {p: per_run.analyze(p, settings) for p in (centre, field)}
     # the neighbours give their pressure only: the cell table and the system row
-    pressures = [runpass.analyze_run(p, settings)[1].iloc[0] for p in sides]
+    pressures = [per_run.analyze_run(p, settings)[1].iloc[0] for p in sides]
     meta = RunMeta.read(centre)
     gk = green_kubo.run_green_kubo(meta).iloc[0]
     density = density_fluctuations.run_number_fluctuations(meta).iloc[-1]

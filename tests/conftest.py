@@ -154,9 +154,9 @@ def mechanics_run(default_config, tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def mechanics_tables(mechanics_run, default_config):
     """``analyze_run`` of :func:`mechanics_run`: (cells, system)."""
-    from analysis import runpass
+    from analysis.runpass import per_run
 
-    return runpass.analyze_run(mechanics_run, default_config["analysis"])
+    return per_run.analyze_run(mechanics_run, default_config["analysis"])
 
 
 @pytest.fixture(scope="session")

@@ -279,9 +279,10 @@ def energy_budget_closure(meta) -> tuple[float, float]:
     """``(E_end - E_start - int (P_in - D) dt) / scale`` of a densely dumped run, with
     ``scale = int |P_in| dt + int D dt`` (the walls' work can have either sign while the flow
     starts; the dissipation cannot); returns (closure, int D dt).  ``meta`` is the run's
-    :class:`analysis.runmeta.RunMeta`; every frame's budget is
-    :func:`analysis.budget.frame_budget`."""
-    from analysis import budget, mechanics, readers
+    :class:`analysis.core.runmeta.RunMeta`; every frame's budget is
+    :func:`analysis.frame.budget.frame_budget`."""
+    from analysis.dumps import readers
+    from analysis.frame import budget, mechanics
 
     t, p_in, d_rate, energy = [], [], [], []
     for af, cf in readers.iter_run_frames(meta):

@@ -1,6 +1,6 @@
 """Run directories written by hand, as the shear stage leaves them: gzipped dumps and meta.json.
 
-For analysis tests that need a whole run (``runpass.analyze_run``) but no LAMMPS: each test
+For analysis tests that need a whole run (``per_run.analyze_run``) but no LAMMPS: each test
 module gives its own box, wall rows and dump columns; this module writes the files.
 """
 

@@ -8,7 +8,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import band
+from analysis.stats import band
 
 H = 20.0
 Y = np.arange(1.0, 20.0, 2.0)  # strip centres of ten 2 d_m strips

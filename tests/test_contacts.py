@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from analysis import contacts, readers, rundir
-from analysis.readers import AtomFrame, ContactFrame
+from analysis.core import rundir
+from analysis.dumps import readers
+from analysis.dumps.readers import AtomFrame, ContactFrame
+from analysis.frame import contacts
 
 
 def frame(x, y, r, types):

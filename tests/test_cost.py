@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 from conftest import TINY_CONFIG, TINY_STUDY_OUTPUT, run_snakemake
 
-from analysis import rundir
+from analysis.core import rundir
 from simulation import cost, params, study
 from simulation.config import load_config
 

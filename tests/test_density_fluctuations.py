@@ -9,9 +9,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import density_fluctuations as dens
-from analysis import temperature_comparison
-from analysis.readers import TYPE_FLOW
+from analysis.dumps.readers import TYPE_FLOW
+from analysis.study import density_fluctuations as dens
+from analysis.study import temperature_comparison
 
 
 def test_subbox_counts_by_hand():

@@ -7,7 +7,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import distributions, fluctuations, rundir, runpass, shapes, tables
+from analysis.core import rundir, tables
+from analysis.runpass import fluctuations, per_run
+from analysis.stats import shapes
+from analysis.study import distributions
 
 #: Synthetic run: blocks and samples per block (the tail holds ~ 10^4 samples).
 N_BLOCKS, PER_BLOCK = 10, 20_000
@@ -128,11 +131,11 @@ def test_one_block_has_no_error():
 def test_one_pass_writes_fluctuation_tables_that_scale_exactly(sheared_run, tiny_config, tmp_path):
     """The run's fluctuation tables: blocks add up to the analysed samples, the scaled
     velocity histogram is a density of unit second moment, the force one of unit mean."""
-    results = runpass.analyze(sheared_run, tiny_config["analysis"])
+    results = per_run.analyze(sheared_run, tiny_config["analysis"])
     run = tmp_path / "run"
     run.mkdir()
     (run / rundir.META).write_text((sheared_run / rundir.META).read_text())
-    paths = runpass.write_results(results, run)
+    paths = per_run.write_results(results, run)
     for key in ("fluctuation_histograms", "fluctuation_moments"):
         assert paths[key].exists()
     sums = tables.read_table(paths["fluctuation_moments"])

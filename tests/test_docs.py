@@ -79,7 +79,7 @@ def test_the_scan_covers_the_docs_and_code():
         "README.md",
         "docs/analysis.md",
         "docs/reproduction.md",
-        "analysis/settings.py",
+        "analysis/core/settings.py",
         "simulation/runs.py",
         "lammps_inputs/in.shear.lmp",
         "workflow/schemas/config.schema.yaml",

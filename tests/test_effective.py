@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import effective
+from analysis.study import effective
 
 
 def runs_table(mu_2f=2.0, D_2f=4.0, T_ER=2.0) -> pd.DataFrame:

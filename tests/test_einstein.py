@@ -1,4 +1,4 @@
-"""The Einstein-relation estimators of analysis.einstein on known trajectories.
+"""The Einstein-relation estimators of analysis.stats.einstein on known trajectories.
 
 * Overdamped Brownian disks with known ``D`` and drift ``+-mu f`` (two species, a
   common random drift of the whole packing, shuffled ids): ``D``, ``mu`` and ``T_ER =
@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 from lammps_snippets import read_atom_frames
 
-from analysis import displacements, einstein, kinetic, means
+from analysis.stats import displacements, einstein, kinetic, means
 from simulation import params
 from simulation.lammps_runner import run_lammps
 

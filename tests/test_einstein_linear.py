@@ -7,7 +7,7 @@ import math
 import pandas as pd
 import pytest
 
-from analysis import einstein_linear
+from analysis.study import einstein_linear
 
 
 def runs(mu_of_f, D_of_f, seeds=(1, 2, 3), forces=(0.0, 0.005, 0.01, 0.02), err=0.01):

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from analysis import cells, energies
+from analysis.core import cells
+from analysis.frame import energies
 
 
 def stats(cell, m, r, vx, vy, w, inst_sample, inst_x, n_frames, n_cells, k_n=2.0, beta=0.5):

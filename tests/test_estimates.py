@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from analysis import estimates
-from analysis.estimates import elastic_kinetic_ratio
+from analysis.core import estimates
+from analysis.core.estimates import elastic_kinetic_ratio
 
 
 def test_photoelastic_range_from_the_paper():

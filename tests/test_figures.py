@@ -11,7 +11,9 @@ import pytest
 from conftest import REPO_ROOT
 from matplotlib.figure import Figure
 
-from analysis import across, figure_files, figures, tables
+from analysis.core import tables
+from analysis.figures import across, figure_files, flow, paper
+from analysis.figures.study_figures import STUDY_FIGURES
 
 
 @pytest.mark.slow  # seconds of work, not LAMMPS (the fast tier stays an inner loop)
@@ -22,7 +24,7 @@ def test_importing_figures_keeps_the_chosen_backend():
     code = (
         "import sys, matplotlib; "
         f"matplotlib.use({chosen!r}); "
-        "import analysis.figures; "
+        "import analysis.figures.study_figures; "
         "print('matplotlib.pyplot' in sys.modules, matplotlib.get_backend())"
     )
     env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
@@ -37,7 +39,7 @@ def test_importing_figures_keeps_the_chosen_backend():
 def test_every_workflow_figure_saves_without_pyplot(tmp_path):
     """Each figure the workflow draws is a plain Figure that writes PNG and PDF, here from
     empty tables (the figures say so in the panel)."""
-    for name, figure in figures.STUDY_FIGURES.items():
+    for name, figure in STUDY_FIGURES.items():
         fig = figure.draw(*(pd.DataFrame() for _ in figure.tables))
         assert isinstance(fig, Figure), name
         png, pdf = tmp_path / f"{name}.png", tmp_path / f"{name}.pdf"
@@ -74,9 +76,9 @@ def test_the_inertial_number_scaling_tells_the_studies_systems_apart(tmp_path):
     drawn = sorted(y for line in points for y in line.get_ydata())
     assert drawn == [0.1, 0.1, 0.2, 0.2]  # U / P of each run, both studies
     # rows of runs analysed before the columns existed are drawn as "this study"
-    old = figures.runs_of(pd.DataFrame(), tables.read_table(walls / "tables/sweep_runs.csv"))
+    old = flow.runs_of(pd.DataFrame(), tables.read_table(walls / "tables/sweep_runs.csv"))
     old.loc[0, ["geometry", "n_flow"]] = [None, float("nan")]
-    fig = figures.inertial_number_scaling(pd.DataFrame(), old)
+    fig = flow.inertial_number_scaling(pd.DataFrame(), old)
     assert "ν=0.86, this study" in fig.axes[0].get_legend_handles_labels()[1]
     with pytest.raises(FileNotFoundError, match="no tables"):
         across.inertial_number_scaling([tmp_path / "missing"])
@@ -122,8 +124,8 @@ def test_sweep_figures_have_labelled_axes_and_drawn_legend_entries(with_t_m):
     from figure_checks import figure_defects
 
     sweep, fits = _sweep(with_t_m)
-    assert figure_defects(figures.fig3_tg_vs_u(sweep, fits)) == []
-    assert figure_defects(figures.fig4_temperatures(sweep)) == []
+    assert figure_defects(paper.fig3_tg_vs_u(sweep, fits)) == []
+    assert figure_defects(paper.fig4_temperatures(sweep)) == []
 
 
 def test_the_checker_finds_an_unlabelled_axis_and_an_empty_legend_entry():

@@ -9,7 +9,7 @@ import pytest
 import yaml
 from conftest import TINY_CONFIG, run_snakemake
 
-from analysis import tables
+from analysis.core import tables
 from simulation import config, provenance, study
 from simulation.config import ConfigError
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy import signal
 
-from analysis import green_kubo
+from analysis.stats import green_kubo
 from simulation import checkpoints
 
 

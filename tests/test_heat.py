@@ -8,8 +8,10 @@ import numpy as np
 import pytest
 from synthetic_runs import walls_meta, write_walls_run
 
-from analysis import heat, readers, runpass, stream
-from analysis.runmeta import RunMeta
+from analysis.core.runmeta import RunMeta
+from analysis.dumps import readers
+from analysis.frame import heat
+from analysis.runpass import per_run, stream
 
 ATOM_HEADER = " ".join(("id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz", "omegaz"))
 CONTACT_HEADER = " ".join(readers.CONTACT_COLUMNS)
@@ -56,7 +58,7 @@ def test_gas_at_rest_has_no_flux(tmp_path):
         )
     run = write_run(tmp_path / "gas", frames, [[] for _ in frames])
     settings = {"cell_width": 2.0, "window_frames": 5, "transient_fraction": 0.0}
-    cells, system = runpass.analyze_run(run, settings)
+    cells, system = per_run.analyze_run(run, settings)
     assert (cells["q_y_coll"] == 0).all() and (cells["q_y_pot"] == 0).all()
     profile = heat.strip_profile(cells)
     # zero within errors in every strip (4 standard errors), and errors that are real
@@ -64,7 +66,7 @@ def test_gas_at_rest_has_no_flux(tmp_path):
     assert (np.abs(profile["q_y"]) < 4 * profile["q_y_err"]).all()
     # a drift upwards (every disk's v_y shifted) is mean flow, not heat: the flux is unchanged
     shifted = [[r[:8] + [r[8] + 3.0] + r[9:] for r in f] for f in frames]
-    cells_s, _ = runpass.analyze_run(
+    cells_s, _ = per_run.analyze_run(
         write_run(tmp_path / "drift", shifted, [[] for _ in frames]), settings
     )
     np.testing.assert_allclose(cells_s["q_y_kin"], cells["q_y_kin"], atol=1e-9)

@@ -27,8 +27,9 @@ from lammps_snippets import (
     read_local_frames,
 )
 
-from analysis import contact_law, energies, rundir
-from analysis.runmeta import RunMeta
+from analysis.core import contact_law, rundir
+from analysis.core.runmeta import RunMeta
+from analysis.frame import energies
 from simulation import config, params, runs
 from simulation.lammps_runner import run_lammps
 

@@ -11,7 +11,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from analysis import readers, rundir
+from analysis.core import rundir
+from analysis.dumps import readers
 from simulation import runs, study
 from simulation.config import validate
 

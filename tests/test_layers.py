@@ -1,5 +1,6 @@
 """The layers of the analysis package hold: import-linter's contracts (pyproject.toml) are kept,
-and every module of the package is in one layer, so that none escapes them."""
+every module of the package lies in a layer's subpackage, so that none escapes them, and no
+two modules import each other, directly or through others."""
 
 from __future__ import annotations
 
@@ -16,9 +17,9 @@ from conftest import REPO_ROOT
 CONFIG = tomllib.loads((REPO_ROOT / "pyproject.toml").read_text())["tool"]["importlinter"]
 
 
-def _layers() -> list[list[str]]:
+def _layers() -> list[str]:
     (contract,) = [c for c in CONFIG["contracts"] if c["type"] == "layers"]
-    return [re.split(r"\s*[:|]\s*", layer.strip()) for layer in contract["layers"]]
+    return [name for layer in contract["layers"] for name in re.split(r"\s*[:|]\s*", layer.strip())]
 
 
 def test_the_import_contracts_are_kept():
@@ -30,11 +31,26 @@ def test_the_import_contracts_are_kept():
     assert f"Contracts: {len(CONFIG['contracts'])} kept, 0 broken." in proc.stdout
 
 
-def test_every_analysis_module_is_in_one_layer():
+def test_every_analysis_module_is_in_a_layer():
     package = REPO_ROOT / "analysis"
-    modules = {f"analysis.{p.stem}" for p in package.glob("*.py") if p.name != "__init__.py"} | {
-        f"analysis.{p.parent.name}" for p in package.glob("*/__init__.py")
-    }
-    placed = [m for layer in _layers() for m in layer]
-    assert len(placed) == len(set(placed)), "a module is in two layers"
-    assert modules == set(placed)
+    flat = sorted(p.name for p in package.glob("*.py") if p.name != "__init__.py")
+    assert flat == [], f"modules outside every layer's subpackage: {flat}"
+    subpackages = {f"analysis.{p.parent.name}" for p in package.glob("*/__init__.py")}
+    layers = _layers()
+    assert len(layers) == len(set(layers)), "a subpackage is in two layers"
+    assert subpackages == set(layers)
+
+
+def test_the_analysis_package_has_no_import_cycle():
+    grimp = pytest.importorskip("grimp")  # import-linter's graph
+    graph = grimp.build_graph("analysis")
+    modules = sorted(m for m in graph.modules if m.startswith("analysis."))
+    cycles = []
+    for module in modules:
+        for imported in graph.find_modules_directly_imported_by(module):
+            # a package's __init__ importing its own modules is not a cycle of modules
+            if imported.startswith("analysis.") and not module.startswith(imported + "."):
+                chain = graph.find_shortest_chain(importer=imported, imported=module)
+                if chain:
+                    cycles.append(" -> ".join((module, *chain)))
+    assert cycles == []

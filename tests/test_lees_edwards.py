@@ -18,8 +18,12 @@ import yaml
 from conftest import REPO_ROOT, TINY_CONFIG
 from lammps_snippets import Disk, Snippet, read_atom_frames, read_local_frames
 
-from analysis import figures, mechanics, readers, rundir, runpass, stress
-from analysis.cells import CellGrid
+from analysis.core import rundir
+from analysis.core.cells import CellGrid
+from analysis.dumps import readers
+from analysis.figures import paper
+from analysis.frame import mechanics, stress
+from analysis.runpass import per_run
 from simulation import config, params, runs
 from simulation.lammps_runner import run_lammps
 
@@ -57,7 +61,7 @@ def le_run(le_config, le_packing, tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def le_tables(le_run, le_config):
-    return runpass.analyze_run(le_run, le_config["analysis"])
+    return per_run.analyze_run(le_run, le_config["analysis"])
 
 
 # ---------------------------------------------------------------------------
@@ -409,7 +413,7 @@ def test_ramp_branches_and_budget(le_ramp, le_config):
         images = mechanics.forces_images(af, cf, meta["v_wall"], meta["vy_wall"], meta["dt"])
         mech = mechanics.contact_mechanics(af, cf, 1.0, images)
         np.testing.assert_allclose(np.hypot(*mech.d.T), cf.dist, rtol=0, atol=1e-12)
-    cells_df, system = runpass.analyze_run(le_ramp, le_config["analysis"])
+    cells_df, system = per_run.analyze_run(le_ramp, le_config["analysis"])
     assert cells_df["nu"].iloc[-1] > cells_df["nu"].iloc[0]
     row = system.iloc[0]
     assert row["P_in"] > 0
@@ -425,5 +429,5 @@ def test_fig1_names_what_y_is_measured_from(geometry, where):
     profiles = pd.DataFrame(
         {"nu_bin": 0.8, "y_from_top": [1.0, 2.0], "E_e": 1.0, "T_k": 2.0, "v_wall": 1.0}
     )
-    fig = figures.fig1_profiles(profiles, geometry)
+    fig = paper.fig1_profiles(profiles, geometry)
     assert {ax.get_xlabel() for ax in fig.axes} == {rf"distance from {where} $y$ [$d_m$]"}

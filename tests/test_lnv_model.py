@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from analysis import lnv_model, verdicts
+from analysis.stats import lnv_model, verdicts
 
 V = np.array([0.001, 0.003, 0.01, 0.03, 0.1, 0.3])
 

@@ -8,7 +8,8 @@ import sys
 
 import pytest
 
-from analysis import readers, rundir
+from analysis.core import rundir
+from analysis.dumps import readers
 
 
 def run_module(module: str, *args: str) -> subprocess.CompletedProcess:

@@ -2,7 +2,7 @@
 
 The column mapping the page documents is the one read here: its tables must list the
 columns of a real run's dumps in order, its MDAnalysis recipe must run on that run and
-give the numbers of :mod:`analysis.readers`, and its OVITO recipe must map the contact
+give the numbers of :mod:`analysis.dumps.readers`, and its OVITO recipe must map the contact
 columns as they are.
 """
 
@@ -16,7 +16,8 @@ import numpy as np
 import pytest
 from conftest import REPO_ROOT
 
-from analysis import readers, rundir
+from analysis.core import rundir
+from analysis.dumps import readers
 
 DOC = REPO_ROOT / "docs" / "visualisation.md"
 

@@ -23,7 +23,8 @@ import pytest
 import yaml
 from conftest import TINY_CONFIG, run_snakemake
 
-from analysis import readers, runpass
+from analysis.dumps import readers
+from analysis.runpass import per_run
 from simulation import runs
 from simulation.lammps_runner import resolve_executable
 
@@ -113,7 +114,7 @@ def serial_and_mpi(tiny_config, tmp_path_factory):
             max_time=MAX_TIME,
             protocol="steady",
         )
-        _, system = runpass.analyze_run(base / f"ranks{ranks}", c["analysis"])
+        _, system = per_run.analyze_run(base / f"ranks{ranks}", c["analysis"])
         out[ranks] = (base / f"ranks{ranks}", system.iloc[0])
     return out
 

@@ -13,7 +13,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from analysis import readers, rundir, runpass
+from analysis.core import rundir
+from analysis.dumps import readers
+from analysis.runpass import per_run
 from simulation import runs
 from simulation.config import ConfigError, validate
 
@@ -59,7 +61,7 @@ def test_checks_record_the_power_of_everything_so_far(capped, tiny_config):
     assert [c["strain"] for c in checks] == pytest.approx([0.5 * meta["strain"], meta["strain"]])
     assert checks[1]["n_windows"] > checks[0]["n_windows"]
     # the last check is the analysis of the finished run
-    _, system = runpass.analyze_run(run_dir, tiny_config["analysis"])
+    _, system = per_run.analyze_run(run_dir, tiny_config["analysis"])
     row = system.iloc[0]
     assert row["detectable_drift"] == pytest.approx(checks[-1]["detectable_drift"])
     assert row["power_target"] == 1e-4 and not row["power_met"] and row["power_chunks"] == 2

@@ -6,8 +6,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import profiles, readers, rundir, runpass
-from analysis.runmeta import RunMeta
+from analysis.core import rundir
+from analysis.core.runmeta import RunMeta
+from analysis.dumps import readers
+from analysis.runpass import per_run, profiles
 
 
 def test_gap_profile_weights_by_particles_and_skips_the_transient():
@@ -46,7 +48,7 @@ def test_velocity_profile_is_the_cell_tables_vx_mean(sheared_run, tiny_config):
     """With one x-bin the dumps' profile and the cells' vx_mean averaged per strip agree."""
     cfg = dict(tiny_config["analysis"], x_bins=1)
     from_dumps = profiles.velocity_profile(sheared_run, cfg)
-    cells, _ = runpass.analyze_run(sheared_run, cfg)
+    cells, _ = per_run.analyze_run(sheared_run, cfg)
     from_cells = profiles.gap_profile(cells, ["vx_mean"])
     np.testing.assert_allclose(from_cells["vx_mean"], from_dumps["vx_mean"], rtol=1e-12)
 

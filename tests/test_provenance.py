@@ -27,22 +27,25 @@ FIGURE_MODULES = {f"figures/{m}.py" for m in ("paper", "distributions", "flow", 
 
 def test_the_analysis_pass_covers_its_observers_and_not_the_drawing():
     used = names("analyze")
-    assert {"runpass.py", "stream.py", "windows.py", "summary.py", "histograms.py"} <= used
-    assert {"snapshot_data.py", "profiles.py", "readers.py", "__init__.py"} <= used
-    assert {"figures/__init__.py", "snapshot.py", "distributions.py", "claims.py"}.isdisjoint(used)
+    runpass = {f"runpass/{m}.py" for m in ("per_run", "stream", "windows", "summary", "histograms")}
+    assert runpass <= used
+    assert {"runpass/snapshot_data.py", "runpass/profiles.py", "dumps/readers.py"} <= used
+    assert {"__init__.py", "runpass/__init__.py"} <= used
+    drawing = {"figures/__init__.py", "figures/snapshot.py", "study/distributions.py"}
+    assert (drawing | {"study/claims.py"}).isdisjoint(used)
     assert FIGURE_MODULES.isdisjoint(used)
 
 
 def test_figures_and_snapshots_do_not_depend_on_each_other():
-    assert "snapshot.py" not in names("figure")
+    assert "figures/snapshot.py" not in names("figure")
     assert FIGURE_MODULES.isdisjoint(names("snapshot"))
-    assert FIGURE_MODULES <= names("figure") and "snapshot.py" in names("snapshot")
+    assert FIGURE_MODULES <= names("figure") and "figures/snapshot.py" in names("snapshot")
 
 
 def test_the_distribution_table_does_not_depend_on_the_pass():
     used = names("energy_distributions")
-    assert "distributions.py" in used
-    assert {"stream.py", "histograms.py", "windows.py"}.isdisjoint(used)
+    assert "study/distributions.py" in used
+    assert {f"runpass/{m}.py" for m in ("stream", "histograms", "windows")}.isdisjoint(used)
 
 
 @pytest.mark.parametrize(

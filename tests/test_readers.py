@@ -11,7 +11,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from analysis import readers, runpass
+from analysis.dumps import readers
+from analysis.runpass import per_run
 
 ATOM_HEADER = "id type radius mass x y z vx vy vz omegaz"
 CONTACT_HEADER = " ".join(readers.CONTACT_COLUMNS)
@@ -298,7 +299,7 @@ def test_real_dump_with_columns_reordered_gives_identical_tables(
         "ENTRIES",
         [2, 1, 8, 4, 0, 6, 3, 7, 5],
     )
-    ref_cells, ref_sys = runpass.analyze_run(sheared_run, tiny_config["analysis"])
-    cells, sys_ = runpass.analyze_run(run, tiny_config["analysis"])
+    ref_cells, ref_sys = per_run.analyze_run(sheared_run, tiny_config["analysis"])
+    cells, sys_ = per_run.analyze_run(run, tiny_config["analysis"])
     assert cells.equals(ref_cells)
     assert sys_.equals(ref_sys)

@@ -23,7 +23,10 @@ import pytest
 import yaml
 from conftest import REPO_ROOT, TINY_CONFIG, run_snakemake, snakemake_command
 
-from analysis import budget, contacts, energies, mechanics, readers, rundir, runpass, tables
+from analysis.core import rundir, tables
+from analysis.dumps import readers
+from analysis.frame import budget, contacts, energies, mechanics
+from analysis.runpass import per_run
 from simulation import checkpoints, config, params, runs
 from simulation.lammps_runner import LammpsError, run_lammps
 
@@ -138,8 +141,8 @@ def _compare_with_reference(reference: Path, resumed: Path, cfg: dict, resume_st
     dx = float(np.abs(ref_a[nxt].y - res_a[nxt].y).max())
     assert dx < 1e-3  # measured 2e-5 d_m (kill after checkpoint 1)
     # ... then chaos makes them independent samples: the tables agree within statistics
-    _, sa = runpass.analyze_run(reference, cfg["analysis"])
-    _, sb = runpass.analyze_run(resumed, cfg["analysis"])
+    _, sa = per_run.analyze_run(reference, cfg["analysis"])
+    _, sb = per_run.analyze_run(resumed, cfg["analysis"])
     out = {"fn_diff": fn_diff, "dy_next_frame": dx}
     for q in QUANTITIES:
         x, y = float(sa[q].iloc[0]), float(sb[q].iloc[0])
@@ -226,7 +229,7 @@ def test_killed_run_resumes_from_newest_checkpoint(
     _kill_group_when(proc, lambda: _n_checkpoints(run_dir) >= after)
     _assert_not_complete(run_dir)
     with pytest.raises(FileNotFoundError, match="no meta.json"):  # never taken as a result
-        runpass.analyze_run(run_dir, long_cfg["analysis"])
+        per_run.analyze_run(run_dir, long_cfg["analysis"])
     newest = checkpoints.list_checkpoints(run_dir)[-1][0]
 
     meta = runs.shear(long_cfg, prepared_packing, run_dir, **LONG)
@@ -350,11 +353,11 @@ def test_same_seed_same_dumps_and_tables_other_seed_differs(tiny_config, sheared
     for seed in (1, 2):
         runs.prepare(tiny_config, 0.82, seed, tmp_path / f"p{seed}")
         runs.shear(tiny_config, tmp_path / f"p{seed}", tmp_path / f"s{seed}", **shear_args)
-        cells_df, system_df = runpass.analyze_run(tmp_path / f"s{seed}", tiny_config["analysis"])
+        cells_df, system_df = per_run.analyze_run(tmp_path / f"s{seed}", tiny_config["analysis"])
         tables.write_table(cells_df, tmp_path / f"s{seed}" / "cells.csv")
         tables.write_table(system_df, tmp_path / f"s{seed}" / "system.csv")
         out[seed] = tmp_path / f"s{seed}"
-    ref_cells, ref_system = runpass.analyze_run(sheared_run, tiny_config["analysis"])
+    ref_cells, ref_system = per_run.analyze_run(sheared_run, tiny_config["analysis"])
     tables.write_table(ref_cells, tmp_path / "ref_cells.csv")
     tables.write_table(ref_system, tmp_path / "ref_system.csv")
     for name in (rundir.ATOMS_DUMP, rundir.CONTACTS_DUMP):
@@ -467,7 +470,7 @@ def test_damaged_real_dumps_are_refused_naming_file_and_frame(tiny_config, shear
     data = (truncated / rundir.ATOMS_DUMP).read_bytes()
     (truncated / rundir.ATOMS_DUMP).write_bytes(data[: int(0.7 * len(data))])
     with pytest.raises(readers.DumpError, match=r"atoms\.dump\.gz"):
-        runpass.analyze_run(truncated, tiny_config["analysis"])
+        per_run.analyze_run(truncated, tiny_config["analysis"])
 
     dropped = tmp_path / "dropped"
     shutil.copytree(sheared_run, dropped)
@@ -476,7 +479,7 @@ def test_damaged_real_dumps_are_refused_naming_file_and_frame(tiny_config, shear
         with gzip.open(dropped / name, "wb") as fh:
             fh.write(b"".join(text for k, (_, text) in enumerate(frames) if k != 3))
     with pytest.raises(readers.DumpError, match=r"frame 3 .*missing"):
-        runpass.analyze_run(dropped, tiny_config["analysis"])
+        per_run.analyze_run(dropped, tiny_config["analysis"])
 
 
 def test_editing_a_template_during_a_run_does_not_touch_the_run(

@@ -9,7 +9,8 @@ import pandas as pd
 import pytest
 from conftest import REPO_ROOT
 
-from analysis import report_blocks, tables
+from analysis.core import tables
+from analysis.study import report_blocks
 
 REPORT = REPO_ROOT / "docs" / "reproduction.md"
 
@@ -19,7 +20,7 @@ def test_the_reports_generated_blocks_match_the_shipped_tables():
     text = REPORT.read_text()
     assert text.count("<!-- generated: ") >= 4
     _, changed = report_blocks.render(text, REPO_ROOT)
-    assert changed == [], "regenerate: python -m analysis.report_blocks docs/reproduction.md"
+    assert changed == [], "regenerate: python -m analysis.study.report_blocks docs/reproduction.md"
 
 
 @pytest.mark.parametrize(

@@ -204,7 +204,7 @@ def edited(study: Study, relpath: str, line: str = MARKER + "\n"):
 def test_undone_edit_plans_nothing(study):
     """An edited template and analysis module, restored to their exact content, plan
     nothing: the digests are of the contents, not of the times."""
-    for relpath in ("lammps_inputs/contact_model.lmp", "analysis/energies.py"):
+    for relpath in ("lammps_inputs/contact_model.lmp", "analysis/frame/energies.py"):
         with edited(study, relpath):
             assert NOTHING not in study.dry_run()
         out = study.dry_run()
@@ -281,7 +281,7 @@ def test_ramp_template_edit_reruns_only_the_ramp_chain(study):
 def test_analysis_edit_reruns_postprocessing_only(study):
     """A module of the one pass (the energies) reruns the analysis of every run, by its own
     digest, and everything downstream of it; no LAMMPS."""
-    with edited(study, "analysis/energies.py"):
+    with edited(study, "analysis/frame/energies.py"):
         out = study.dry_run()
         skipped = LAMMPS_RULES | CONFIG_RULES
         expected = {rule: n for rule, n in study.full.items() if rule not in skipped}
@@ -297,7 +297,7 @@ def test_analysis_edit_reruns_postprocessing_only(study):
     "module, rules",
     [
         # the aggregates' scripts use the energies (through the system summary)
-        ("analysis/energies.py", ["aggregate_steady", "aggregate_sweeps", "aggregate_ramp"]),
+        ("analysis/frame/energies.py", ["aggregate_steady", "aggregate_sweeps", "aggregate_ramp"]),
         ("analysis/figures/paper.py", ["figure"]),
     ],
 )
@@ -327,7 +327,7 @@ DISTRIBUTION_TABLES = (
 
 def _figures_reading(tables) -> int:
     """How many figure jobs read one of the aggregate ``tables``."""
-    from analysis.figures import STUDY_FIGURES
+    from analysis.figures.study_figures import STUDY_FIGURES
 
     return sum(bool(set(tables) & set(f.tables)) for f in STUDY_FIGURES.values())
 
@@ -339,7 +339,7 @@ def _figures_reading(tables) -> int:
         ("analysis/figures/flow.py", lambda full: {"figure": full["figure"], "all": 1}),
         # the distributions across runs: that table and the figures drawn from it
         (
-            "analysis/distributions.py",
+            "analysis/study/distributions.py",
             lambda full: {
                 "energy_distributions": 1,
                 "figure": _figures_reading(DISTRIBUTION_TABLES),
@@ -347,7 +347,7 @@ def _figures_reading(tables) -> int:
             },
         ),
         # the snapshot drawing: the snapshots only (their frames come from the analysis pass)
-        ("analysis/snapshot.py", lambda full: {"snapshot": full["snapshot"], "all": 1}),
+        ("analysis/figures/snapshot.py", lambda full: {"snapshot": full["snapshot"], "all": 1}),
     ],
 )
 def test_module_edit_reruns_what_uses_it_only(study, module, expected):

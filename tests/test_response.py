@@ -9,8 +9,10 @@ import pytest
 import yaml
 from conftest import TINY_CONFIG
 
-from analysis import readers, rundir, runpass, tracers
-from analysis.runmeta import RunMeta
+from analysis.core import rundir
+from analysis.core.runmeta import RunMeta
+from analysis.dumps import readers
+from analysis.runpass import per_run, tracers
 from simulation import config, runs, study
 
 pytestmark = pytest.mark.slow
@@ -49,7 +51,7 @@ def response_source(response_config, tmp_path_factory):
     base = tmp_path_factory.mktemp("response")
     runs.prepare(response_config, NU, 1, base / "packing")
     runs.shear(response_config, base / "packing", base / "run", 1.0, 1.0, 60.0, "steady")
-    runpass.write_results(runpass.analyze(base / "run", response_config["analysis"]))
+    per_run.write_results(per_run.analyze(base / "run", response_config["analysis"]))
     return base / "run"
 
 
@@ -121,7 +123,7 @@ def test_unwrapped_heights_are_continuous(response_run):
 
 
 def test_the_pass_gives_einstein_estimates_per_species(response_run, response_config):
-    results = runpass.analyze(response_run, response_config["analysis"])
+    results = per_run.analyze(response_run, response_config["analysis"])
     table = results["einstein"].set_index("species")
     assert set(table.index) == {tracers.ALL, tracers.LIGHT, tracers.HEAVY}
     assert (table["n_disks"][[tracers.LIGHT, tracers.HEAVY]].sum()) == table["n_disks"][tracers.ALL]
@@ -136,7 +138,7 @@ def test_the_pass_gives_einstein_estimates_per_species(response_run, response_co
     )
     # the system values of the run are those of an ordinary shear run
     assert results["system"].iloc[0]["P"] > 0
-    paths = runpass.write_results(results, response_run.parent / "out")
+    paths = per_run.write_results(results, response_run.parent / "out")
     assert paths["einstein"].name == rundir.EINSTEIN_TABLE
 
 
@@ -160,7 +162,7 @@ def test_the_run_meta_reads_the_response(response_run):
 def test_the_run_writes_its_stress_series(response_run, response_config):
     """One row per contact time over the whole run, the mean stress of the series that of the
     analysis pass (the contact virial and the kinetic part), and a Green-Kubo estimate."""
-    from analysis import green_kubo
+    from analysis.stats import green_kubo
 
     meta = RunMeta.read(response_run)
     variables = meta.raw["lammps_variables"]
@@ -175,7 +177,7 @@ def test_the_run_writes_its_stress_series(response_run, response_config):
     series = green_kubo.read_stress_series(response_run / meta.stress_file)
     assert series["step"].iloc[0] == variables["stress_every"]
     assert len(series) == meta.raw["n_steps"] // variables["stress_every"]
-    system = runpass.analyze(response_run, response_config["analysis"])["system"].iloc[0]
+    system = per_run.analyze(response_run, response_config["analysis"])["system"].iloc[0]
     pressure = 0.5 * (series["P_xx"] + series["P_yy"]).mean()
     assert abs(pressure - system["P"]) < 3 * system["P_err"]
     assert abs(series["P_xy"].mean() - system["sigma_xy"]) < 3 * system["sigma_xy_err"]

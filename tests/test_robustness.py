@@ -8,8 +8,9 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import robustness, tables
-from analysis.studytables import StudyTables
+from analysis.core import tables
+from analysis.study import robustness
+from analysis.study.studytables import StudyTables
 
 
 def study(tmp_path, name, factor=1.0, rel_err=0.01, seeds=(1, 2, 3), spread=0.0):

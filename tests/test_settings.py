@@ -1,6 +1,6 @@
 """Analysis settings: the library's defaults are the schema's, and analysis stands alone.
 
-:mod:`analysis.settings` states the defaults of the analysis library (for
+:mod:`analysis.core.settings` states the defaults of the analysis library (for
 notebooks and re-analyses); the workflow's config schema states them for the
 pipeline.  The two must agree.  The analysis package is a library below the
 run control: it imports no ``simulation``, no YAML, no JSON schema, no
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from analysis import settings
+from analysis.core import settings
 from simulation import config
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
@@ -78,8 +78,9 @@ def test_out_of_range_value_is_refused_by_name(key, value):
 @pytest.mark.slow  # seconds of work, not LAMMPS (the fast tier stays an inner loop)
 def test_analysis_imports_no_run_control():
     code = (
-        "import sys, analysis.readers, analysis.energies, analysis.thermo, analysis.tables, "
-        "analysis.aggregate, analysis.figures, analysis.reproduction; "
+        "import sys, analysis.dumps.readers, analysis.frame.energies, analysis.study.thermo, "
+        "analysis.core.tables, "
+        "analysis.study.aggregate, analysis.figures, analysis.study.reproduction; "
         "print(sorted(m for m in sys.modules "
         "if m.split('.')[0] in ('simulation','jsonschema','yaml','snakemake')))"
     )
@@ -101,10 +102,10 @@ def _imported_modules(path: Path) -> list[tuple[int, str]]:
 
 
 def test_no_analysis_file_imports_run_control():
-    files = sorted(ANALYSIS_DIR.glob("*.py"))
-    assert ANALYSIS_DIR / "settings.py" in files
+    files = sorted(ANALYSIS_DIR.rglob("*.py"))
+    assert ANALYSIS_DIR / "core" / "settings.py" in files
     offending = [
-        f"{path.name}:{line} imports {module}"
+        f"{path.relative_to(ANALYSIS_DIR)}:{line} imports {module}"
         for path in files
         for line, module in _imported_modules(path)
         if module in FORBIDDEN_IMPORTS

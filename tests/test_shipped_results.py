@@ -8,9 +8,9 @@ import pandas as pd
 import pytest
 from conftest import REPO_ROOT
 
-from analysis import robustness
-from analysis.claims import lnv_law_test
-from analysis.studytables import StudyTables
+from analysis.study import robustness
+from analysis.study.claims import lnv_law_test
+from analysis.study.studytables import StudyTables
 
 SHIPPED = REPO_ROOT / "docs" / "results"
 
@@ -66,8 +66,8 @@ def test_green_kubo_and_einstein_temperatures_agree_at_the_weak_field_point():
 
 def test_the_shipped_comparison_is_what_its_tables_give():
     """temperature_comparison.csv of einstein_weak is regenerated, to the last digit, from the
-    study's other shipped tables (python -m analysis.temperature_comparison)."""
-    from analysis import temperature_comparison
+    study's other shipped tables (python -m analysis.study.temperature_comparison)."""
+    from analysis.study import temperature_comparison
 
     study = SHIPPED / "einstein_weak"
     shipped = pd.read_csv(study / "tables" / "temperature_comparison.csv")

@@ -27,7 +27,7 @@ import pytest
 import yaml
 from conftest import REPO_ROOT, TINY_CONFIG, snakemake_command
 
-from analysis import tables
+from analysis.core import tables
 from simulation import study
 from simulation.config import load_config
 

@@ -9,8 +9,11 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import to_rgba
 from PIL import Image
 
-from analysis import readers, rundir, runpass, snapshot, snapshot_data
-from analysis.runmeta import RunMeta
+from analysis.core import rundir
+from analysis.core.runmeta import RunMeta
+from analysis.dumps import readers
+from analysis.figures import snapshot
+from analysis.runpass import per_run, snapshot_data
 from simulation import study
 from simulation.config import load_config
 
@@ -45,8 +48,8 @@ def test_frames_kept_by_the_one_pass_are_the_frames_drawn(
 ):
     """The workflow draws a snapshot from the frames its analysis pass saved: the same atoms,
     contacts and per-disk values, to the last digit, as a pass of the snapshot's own."""
-    results = runpass.analyze(sheared_run, tiny_config["analysis"])
-    paths = runpass.write_results(results, tmp_path)
+    results = per_run.analyze(sheared_run, tiny_config["analysis"])
+    paths = per_run.write_results(results, tmp_path)
     saved = snapshot_data.load_snapshots(paths["snapshots"], quantity)
     fresh = snapshot.analysed_snapshots(sheared_run, tiny_config["analysis"], quantity)
     for a, b in zip(saved, fresh):

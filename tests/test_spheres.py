@@ -19,9 +19,12 @@ from conftest import TESTS_DIR
 from lammps_snippets import energy_budget_closure, read_atom_frames, read_local_frames
 from test_stress import _thermo_rows
 
-from analysis import mechanics, readers, rundir, runpass, stress
-from analysis.readers import TYPE_BOTTOM, TYPE_FLOW, TYPE_TOP
-from analysis.runmeta import RunMeta
+from analysis.core import rundir
+from analysis.core.runmeta import RunMeta
+from analysis.dumps import readers
+from analysis.dumps.readers import TYPE_BOTTOM, TYPE_FLOW, TYPE_TOP
+from analysis.frame import mechanics, stress
+from analysis.runpass import per_run
 from simulation import config, params, runs
 
 TINY_3D = TESTS_DIR / "configs" / "tiny3d.yaml"
@@ -123,7 +126,7 @@ def test_sphere_contact_forces_have_three_components(sphere_run, tmp_path):
 def sphere_tables(sphere_run):
     """``analyze_run`` of :func:`sphere_run`: (cells, system)."""
     cfg, _, run = sphere_run
-    return runpass.analyze_run(run, cfg["analysis"])
+    return per_run.analyze_run(run, cfg["analysis"])
 
 
 @pytest.fixture(scope="module")

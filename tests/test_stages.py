@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from analysis import rundir
+from analysis.core import rundir
 from simulation import config, params, runs
 from simulation.lammps_runner import template_variables
 

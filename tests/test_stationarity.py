@@ -7,8 +7,8 @@ import pandas as pd
 import pytest
 from scipy import stats as scipy_stats
 
-from analysis import drift_null
-from analysis.stationarity import (
+from analysis.stats import drift_null
+from analysis.stats.stationarity import (
     DEFAULT_ALPHA,
     DEFAULT_MAX_CORRELATION,
     DEFAULT_QUANTITIES,

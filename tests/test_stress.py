@@ -9,8 +9,10 @@ import numpy as np
 import pytest
 from conftest import REPO_ROOT
 
-from analysis import budget, cells, estimates, gap, mechanics, readers, rundir, stress
-from analysis.runmeta import RunMeta
+from analysis.core import cells, estimates, rundir
+from analysis.core.runmeta import RunMeta
+from analysis.dumps import readers
+from analysis.frame import budget, gap, mechanics, stress
 from simulation.lammps_runner import included_templates, run_lammps
 
 SHEAR_TEMPLATE = REPO_ROOT / "lammps_inputs" / "in.shear.lmp"

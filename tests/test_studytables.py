@@ -5,8 +5,9 @@ from __future__ import annotations
 import pandas as pd
 import pytest
 
-from analysis import claims, reproduction, tables
-from analysis.studytables import StudyTables
+from analysis.core import tables
+from analysis.study import claims, reproduction
+from analysis.study.studytables import StudyTables
 
 
 def _runs(protocol: str, nus) -> pd.DataFrame:

@@ -8,8 +8,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import contacts, readers, rundir, runpass, stream, summary, tables
-from analysis.runmeta import RunMeta
+from analysis.core import rundir, tables
+from analysis.core.runmeta import RunMeta
+from analysis.dumps import readers
+from analysis.frame import contacts
+from analysis.runpass import per_run, stream, summary
 
 CELL_COLUMNS = [
     "window",
@@ -44,7 +47,7 @@ SYSTEM_ID = ["protocol", "nu", "v_wall", "seed", "strain", "n_windows"]
 
 @pytest.fixture(scope="module")
 def analysed(sheared_run, tiny_config):
-    return runpass.analyze_run(sheared_run, tiny_config["analysis"])
+    return per_run.analyze_run(sheared_run, tiny_config["analysis"])
 
 
 def test_compressions_cross_checked_on_the_real_run(sheared_run):
@@ -103,7 +106,7 @@ def test_system_timeseries_matches_system_row(analysed):
 
 
 def test_mdanalysis_backend_gives_identical_tables(analysed, sheared_run, tiny_config):
-    cells_df, system_df = runpass.analyze_run(
+    cells_df, system_df = per_run.analyze_run(
         sheared_run, tiny_config["analysis"], backend="mdanalysis"
     )
     pd.testing.assert_frame_equal(cells_df, analysed[0])
@@ -122,7 +125,7 @@ def one_pass(sheared_run, tiny_config):
 
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(readers, "open_dump", counting)
-        results = runpass.analyze(sheared_run, tiny_config["analysis"])
+        results = per_run.analyze(sheared_run, tiny_config["analysis"])
     return results, opened
 
 
@@ -141,12 +144,12 @@ def test_one_pass_tables_equal_the_cell_table_alone(one_pass, analysed):
 
 def test_one_pass_writes_every_result_atomically(one_pass, tmp_path):
     results, _ = one_pass
-    paths = runpass.write_results(results, tmp_path)
+    paths = per_run.write_results(results, tmp_path)
     # the files every observer declares; einstein.csv belongs to colour-field runs only
     written = sorted(p.name for p in tmp_path.iterdir())
-    assert written == sorted(runpass.output_files("steady").values())
+    assert written == sorted(per_run.output_files("steady").values())
     assert rundir.EINSTEIN_TABLE not in written
-    assert rundir.EINSTEIN_TABLE in runpass.output_files("response").values()
+    assert rundir.EINSTEIN_TABLE in per_run.output_files("response").values()
     pd.testing.assert_frame_equal(
         tables.read_table(paths["histograms"]), results["histograms"], check_exact=True
     )

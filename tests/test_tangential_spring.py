@@ -23,7 +23,7 @@ from lammps_snippets import (
     read_local_frames,
 )
 
-from analysis import contact_law
+from analysis.core import contact_law
 from simulation import config, params
 
 pytestmark = pytest.mark.slow

@@ -6,8 +6,10 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis import energies, summary, thermo
-from analysis.runmeta import RunMeta
+from analysis.core.runmeta import RunMeta
+from analysis.frame import energies
+from analysis.runpass import summary
+from analysis.study import thermo
 
 
 def ideal_gas_run(T, rng, n_windows=4, n_cells=2, n_per_cell=20_000, n_frames=5):
@@ -247,12 +249,12 @@ def test_steady_only_averages_the_steady_runs_of_a_speed():
 
 def test_figures_draw_one_panel_per_nominal_nu():
     """Seed averages differ in the last digits of nu; the figures still draw one panel per nu."""
-    from analysis import figures
+    from analysis.figures import paper
 
     v = np.array([0.1, 1.0, 10.0])
     sweep, _ = thermo.sweep_table(_rows(v, np.array([1.0, 3.0, 9.0]), np.array([1.0, 2.0, 4.0])))
     sweep["nu"] = 0.86 + np.array([0.0, 1e-13, -1e-13])
-    fig = figures.fig4_temperatures(sweep)
+    fig = paper.fig4_temperatures(sweep)
     assert [ax.get_title() for ax in fig.axes if ax.get_title()] == ["ν = 0.86"]
 
 

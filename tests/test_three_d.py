@@ -12,20 +12,12 @@ import numpy as np
 import pytest
 from synthetic_runs import dump_frame, walls_meta, write_walls_run
 
-from analysis import (
-    budget,
-    contacts,
-    dimension,
-    energies,
-    heat,
-    mechanics,
-    readers,
-    runpass,
-    snapshot,
-    stream,
-    stress,
-)
-from analysis.runmeta import RunMeta
+from analysis.core import dimension
+from analysis.core.runmeta import RunMeta
+from analysis.dumps import readers
+from analysis.figures import snapshot
+from analysis.frame import budget, contacts, energies, heat, mechanics, stress
+from analysis.runpass import per_run, stream
 
 ATOM_HEADER_3D = "id type radius mass x y z vx vy vz omegax omegay omegaz"
 ATOM_HEADER_2D = "id type radius mass x y z vx vy vz omegaz"
@@ -310,7 +302,7 @@ def test_one_pass_over_a_3d_run(tmp_path):
     (window,) = list(stream.iter_windows(layout))
     volume = L_X * L_Z * H_GAP
     assert window.frames[0].cell_area == pytest.approx(volume)
-    results = runpass.analyze(run, settings)
+    results = per_run.analyze(run, settings)
     cells, system = results["cells"], results["system"].iloc[0]
     row = cells.iloc[0]
     # solid fraction: two spheres of radius 0.3 in the gap's volume
@@ -333,7 +325,7 @@ def test_one_pass_over_a_3d_run(tmp_path):
     # the energy budget: no walls touched, so no power in; the friction's power is -F_t . du
     assert system["P_in"] == 0.0 and np.isfinite(system["D_rate"])
     assert np.isfinite(row["q_y"]) and np.isfinite(row["q_y_coll"])
-    paths = runpass.write_results(results)
+    paths = per_run.write_results(results)
     fig = snapshot.saved_snapshot(run)  # spheres drawn as their x-y projections
     assert fig.axes and paths["snapshots"].exists()
 
@@ -345,7 +337,7 @@ def test_spheres_of_unit_diameter_have_density_6_over_pi(tmp_path):
         pos = rng.uniform([0, 1.5, 0], [L_X, Y_TOP - 1.5, L_Z], size=(3, 3))
         frames.append([[0, 1, 0.5, 1.0, *p, *rng.normal(size=6)] for p in pos])
     run = write_run(tmp_path / "gas", frames, [[] for _ in frames])
-    cells, system = runpass.analyze_run(
+    cells, system = per_run.analyze_run(
         run, {"cell_width": 100.0, "window_frames": 2, "transient_fraction": 0.0}
     )
     assert system["rho_grain"].iloc[0] == pytest.approx(6 / np.pi)
@@ -353,11 +345,12 @@ def test_spheres_of_unit_diameter_have_density_6_over_pi(tmp_path):
 
 
 def test_2d_only_parts_refuse_a_3d_run(tmp_path):
-    from analysis.tracers import TracerResponse
+    from analysis.runpass.tracers import TracerResponse
 
     run = _pair_run(tmp_path, n_frames=1)
     layout = RunMeta.read(run).layout({"window_frames": 1, "transient_fraction": 0.0})
-    with pytest.raises(NotImplementedError, match=r"analysis.einstein: .*2D runs only.*= 3\)"):
+    only_2d = r"analysis.stats.einstein: .*2D runs only.*= 3\)"
+    with pytest.raises(NotImplementedError, match=only_2d):
         TracerResponse(layout)
     with pytest.raises(ValueError, match="analysis.beta = 0.3 is a 2D setting"):
         RunMeta.read(run).layout({"beta": 0.3}).beta
@@ -394,7 +387,7 @@ def test_lees_edwards_3d_branch_across_y_and_z(tmp_path):
     mech = mechanics.contact_mechanics(af, cf, K_N, images)
     np.testing.assert_allclose(mech.d, [[-0.1, -0.2, 0.2]], atol=1e-12)
     assert mech.x[0] == pytest.approx(0.1)
-    cells, system = runpass.analyze_run(
+    cells, system = per_run.analyze_run(
         run, {"cell_width": 100.0, "window_frames": 2, "transient_fraction": 0.0}
     )
     volume = L_X * L_Z * L_y
@@ -444,7 +437,7 @@ def test_wall_power_and_energy_of_a_3d_frame():
 
 
 def test_elastic_kinetic_ratio_of_a_3d_run(tmp_path):
-    from analysis import estimates
+    from analysis.core import estimates
 
     meta = RunMeta.read(_pair_run(tmp_path, n_frames=1))
     # linear springs: (P d^2)^2 / (k_n m v^2), m = rho pi d^3 / 6 = 1 for rho = 6/pi
@@ -455,7 +448,7 @@ def test_elastic_kinetic_ratio_of_a_3d_run(tmp_path):
 def test_a_3d_snapshot_draws_the_mid_depth_slice():
     """The spheres within SLAB_HALF_WIDTH_DM of z = L_z/2, the periodic distance counted (a
     sphere at z = 0.1 is 2.9 from the middle of a box 6 deep); every atom of a 2D frame."""
-    from analysis import snapshot
+    from analysis.figures import snapshot
 
     z = np.array([3.0, 3.5, 2.4, 0.1, 5.9])
     af = _atoms(x=np.arange(5.0), y=np.ones(5), z=z)

@@ -10,7 +10,7 @@ import yaml
 from conftest import REPO_ROOT, TINY_CONFIG
 from conftest import run_snakemake as _snakemake
 
-from analysis import figures
+from analysis.figures.study_figures import STUDY_FIGURES
 from simulation import study
 from simulation.config import load_config
 
@@ -44,13 +44,13 @@ def test_dry_run_plans_every_figure(configfiles, tmp_path):
     assert counts.get("prepare") == len(plan.packings())
     assert counts.get("shear", 0) + counts.get("ramp", 0) == n_runs
     assert counts.get("analyze") == n_runs
-    assert counts.get("figure") == len(figures.STUDY_FIGURES)
+    assert counts.get("figure") == len(STUDY_FIGURES)
 
 
 def test_tiny_study_makes_every_output(tiny_study):
     cfg = load_config(TINY_CONFIG)
     results = tiny_study / "results" / cfg["study"]
-    for name in figures.STUDY_FIGURES:
+    for name in STUDY_FIGURES:
         for ext in ("png", "pdf"):
             path = results / "figures" / f"{name}.{ext}"
             assert path.stat().st_size > 1000, path
@@ -75,12 +75,12 @@ def test_every_figure_of_the_tiny_study_is_labelled_and_its_legends_draw(tiny_st
     that shows data and no legend entry without a drawn point (tests/figure_checks.py)."""
     from figure_checks import figure_defects
 
-    from analysis import tables as table_io
+    from analysis.core import tables as table_io
 
     cfg = load_config(TINY_CONFIG)
     table_dir = tiny_study / "results" / cfg["study"] / "tables"
     defects = {}
-    for name, figure in figures.STUDY_FIGURES.items():
+    for name, figure in STUDY_FIGURES.items():
         frames = [table_io.read_table(table_dir / f"{t}.csv") for t in figure.tables]
         found = figure_defects(figure.draw(*frames))
         if found:
@@ -106,7 +106,8 @@ def test_tiny_study_tables_are_sane(tiny_study):
 
 
 def test_every_run_has_the_mechanics_and_heat_columns(tiny_study):
-    from analysis import heat, windows
+    from analysis.frame import heat
+    from analysis.runpass import windows
 
     results = tiny_study / "results" / load_config(TINY_CONFIG)["study"]
     systems = sorted(results.glob("*/*/*/seed~*/system.csv"))
@@ -135,8 +136,8 @@ def test_report_has_the_figures(tiny_study):
 
 
 def test_reproduction_report_from_the_tables(tiny_study):
-    from analysis import claims, reproduction
-    from analysis.studytables import StudyTables
+    from analysis.study import claims, reproduction
+    from analysis.study.studytables import StudyTables
 
     results = tiny_study / "results" / load_config(TINY_CONFIG)["study"]
     text = reproduction.report(results, compare=[results])

@@ -8,8 +8,8 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from ..cells import LEES_EDWARDS, WALLS
-from ..studytables import nominal_nu
+from ..core.cells import LEES_EDWARDS, WALLS
+from ..study.studytables import nominal_nu
 
 ENERGY_UNIT = r"$m_d (d_m/\tau)^2$"
 

@@ -9,8 +9,8 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from ..shapes import EQUILIBRIUM_GAMMA_SHAPES, VELOCITY_COMPONENTS, gamma_pdf, gaussian_pdf
-from ..studytables import nominal_nu
+from ..stats.shapes import EQUILIBRIUM_GAMMA_SHAPES, VELOCITY_COMPONENTS, gamma_pdf, gaussian_pdf
+from ..study.studytables import nominal_nu
 from .common import ENERGY_UNIT, mark_empty
 from .registry import study_figure
 
@@ -97,7 +97,7 @@ def velocity_distributions(vel: pd.DataFrame, shapes: pd.DataFrame):
     Rows: steady runs per nu, sweep runs per wall speed; columns ``u'_x``, ``u'_y``;
     log-linear, with the unit Gaussian (dashed).  Legends give the tail exponent
     ``alpha`` of ``P ~ exp(-c |u/rms|^alpha)`` beyond one rms, with its block-bootstrap
-    error (:func:`analysis.distributions.distribution_tables`).
+    error (:func:`analysis.study.distributions.distribution_tables`).
 
     Parameters
     ----------

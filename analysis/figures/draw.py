@@ -2,9 +2,9 @@
 ``python -m analysis.figures STUDY_DIR OUT_DIR [NAME ...]``.
 
 ``STUDY_DIR`` is a ``results/<study>`` or a shipped ``docs/results/<study>`` directory; every
-registered figure (:data:`analysis.figures.STUDY_FIGURES`) whose tables are all there, or
-the ones named, is written to ``OUT_DIR`` as PNG and PDF.  The geometry and dimension that
-some figures label by come from the study's ``config.json`` where it has one.
+registered figure (:data:`analysis.figures.study_figures.STUDY_FIGURES`) whose tables are
+all there, or the ones named, is written to ``OUT_DIR`` as PNG and PDF.  The geometry and
+dimension that some figures label by come from the study's ``config.json`` where it has one.
 """
 
 from __future__ import annotations
@@ -14,9 +14,9 @@ import inspect
 import json
 from pathlib import Path
 
-from ..figure_files import save
-from ..tables import read_table
-from . import STUDY_FIGURES
+from ..core.tables import read_table
+from .figure_files import save
+from .study_figures import STUDY_FIGURES
 
 
 def study_options(study_dir: Path) -> dict:

@@ -11,9 +11,9 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from .. import estimates
-from ..cells import LEES_EDWARDS
-from ..studytables import nominal_nu
+from ..core import estimates
+from ..core.cells import LEES_EDWARDS
+from ..study.studytables import nominal_nu
 from .common import ENERGY_UNIT, GEOMETRY_NAMES, errorbar_by_steadiness, mark_empty, steady_mask
 from .registry import study_figure
 
@@ -61,7 +61,7 @@ def _scatter_runs(ax, runs: pd.DataFrame, x: str, y, yerr=None, xerr=None) -> No
 
 
 #: The estimate R_E of each contact law and dimension
-#: (analysis.estimates.elastic_kinetic_ratio_of_run): a 2D pressure is a force per length.
+#: (analysis.core.estimates.elastic_kinetic_ratio_of_run): a 2D pressure is a force per length.
 R_E_LABELS = {
     ("hooke", 2): r"$R_E = (P d_m)^2 / (k_n m v^2)$",
     ("hertz", 2): r"$R_E = (P / E_y d_m)^{2/3} P / (\rho v^2)$",
@@ -84,7 +84,7 @@ def elastic_kinetic_ratio(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame):
     """E_e / T_k against the estimate R_E from the measured pressure and the wall speed.
 
     One point per run (steady and sweep runs); the solid line is the power law fitted to
-    every run (:func:`analysis.estimates.power_law_fit`, the report's), the dashed line is
+    every run (:func:`analysis.core.estimates.power_law_fit`, the report's), the dashed line is
     ``E_e / T_k = R_E``, the dotted lines mark 1 on both axes (the crossover the paper's
     estimate predicts).
 
@@ -265,7 +265,7 @@ def heat_profiles(profiles: pd.DataFrame):
     Parameters
     ----------
     profiles : DataFrame
-        :func:`analysis.aggregate.heat_profiles`.
+        :func:`analysis.study.aggregate.heat_profiles`.
     """
     nus = sorted(nominal_nu(profiles).unique()) if not profiles.empty else []
     fig = Figure(figsize=(4.0 * max(1, len(nus)), 6.4), layout="constrained")

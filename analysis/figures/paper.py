@@ -9,8 +9,8 @@ import numpy as np
 import pandas as pd
 from matplotlib.figure import Figure
 
-from ..cells import LEES_EDWARDS, WALLS
-from ..studytables import nominal_nu
+from ..core.cells import LEES_EDWARDS, WALLS
+from ..study.studytables import nominal_nu
 from .common import (
     ENERGY_UNIT,
     column,
@@ -96,7 +96,7 @@ def fig2_timeseries(series: pd.DataFrame):
 def band_width(series: pd.DataFrame):
     """The width of the sheared band against strain, per steady run, with U beside it.
 
-    Top: ``band_width / H`` (:mod:`analysis.band`: the depth below the moving wall where
+    Top: ``band_width / H`` (:mod:`analysis.stats.band`: the depth below the moving wall where
     the mean flow falls to 10 % of the wall speed; 0.9 is a uniform shear across the gap).
     Bottom: ``U`` [energy per particle] of the same windows, to see whether the energy
     settles with the band.  One line per nu and seed; transient windows included.

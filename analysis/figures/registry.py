@@ -4,7 +4,8 @@
 it is drawn from (basenames under ``results/<study>/tables/``, handed to it as positional
 arguments in that order).  :data:`REGISTERED` fills as the family modules of :mod:`analysis.figures`
 are imported; the workflow's ``figure`` rule, the ``all`` target and the figure tests read
-``analysis.figures.STUDY_FIGURES``, the same figures with the families in a fixed order.
+``analysis.figures.study_figures.STUDY_FIGURES``, the same figures with the families in a
+fixed order.
 """
 
 from __future__ import annotations

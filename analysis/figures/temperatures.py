@@ -41,7 +41,7 @@ def effective_temperatures(eff: pd.DataFrame):
     Parameters
     ----------
     eff : DataFrame
-        :func:`analysis.effective.effective_temperatures`.
+        :func:`analysis.study.effective.effective_temperatures`.
     """
     from matplotlib.lines import Line2D
 
@@ -160,7 +160,7 @@ def temperature_comparison(table: pd.DataFrame):
     Parameters
     ----------
     table : DataFrame
-        :func:`analysis.temperature_comparison.compare`.
+        :func:`analysis.study.temperature_comparison.compare`.
     """
     nus = sorted(table["nu"].unique()) if not table.empty else []
     fig = Figure(figsize=(4.6 * max(1, len(nus)) + 2.4, 4.0), layout="constrained")

@@ -1,18 +1,18 @@
-# Stage 3: every per-run result from one pass over a run's dumps (analysis.runpass): the cells x
+# Stage 3: every per-run result from one pass over a run's dumps (analysis.runpass.per_run): the cells x
 # windows table, the system row, the energy histograms and moments, the velocity profile, the
 # frames a snapshot draws and, of a response run, its Einstein estimates.  The output files are
-# those the observers declare (analysis.runpass.OBSERVERS), so no file name is typed here.
+# those the observers declare (analysis.runpass.per_run.OBSERVERS), so no file name is typed here.
 # Stage 4: aggregate tables across runs (steady series, sweeps with fits and T_m, ramp profiles).
 
 
 def per_run_outputs(protocol):
     """The outputs of the one pass over a run of `protocol`: every file its observers declare."""
-    files = runpass.output_files(protocol)
+    files = per_run.output_files(protocol)
     return {key: f"{RESULTS}/{{run}}/{name}" for key, name in files.items()}
 
 
 def run_tables(runs, name):
-    """The file `name` (of analysis.rundir) of every run of `runs`."""
+    """The file `name` (of analysis.core.rundir) of every run of `runs`."""
     return [f"{RESULTS}/{r.path}/{name}" for r in runs]
 
 

@@ -37,9 +37,10 @@ def analysis_inputs(script):
 
 # A run in a geometry other than the study's has it in its protocol's directory
 # (sweep-lees_edwards, prepare-walls, ...: simulation.study, "Geometry per protocol").
-from analysis import rundir, runpass
-from analysis.figures import STUDY_FIGURES
-from analysis.cells import LEES_EDWARDS, WALLS
+from analysis.core import rundir
+from analysis.runpass import per_run
+from analysis.figures.study_figures import STUDY_FIGURES
+from analysis.core.cells import LEES_EDWARDS, WALLS
 
 OTHER_GEOMETRY = rf"(-({WALLS}|{LEES_EDWARDS}))?"
 directory_geometry = study.directory_geometry

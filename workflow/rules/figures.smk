@@ -47,6 +47,6 @@ rule study_config:
     params:
         config=json.dumps(config, sort_keys=True),
     run:
-        from analysis.rundir import write_json
+        from analysis.core.rundir import write_json
 
         write_json(output[0], json.loads(params.config))

@@ -1,4 +1,4 @@
-# Stage 5b: snapshots of the packing and its force chains (analysis.snapshot).
+# Stage 5b: snapshots of the packing and its force chains (analysis.figures.snapshot).
 # The default study draws one per steady run (part of `all`); any run of the plan can be drawn
 # in either colour quantity, and animated, by asking for the file:
 #   snakemake --cores 2 results/<study>/figures/snapshots/<run>_snapshot_elastic.png
@@ -6,7 +6,7 @@
 # where <run> is the run's path with / replaced by _, e.g. steady_nu~0.86_v~1_seed~1.
 import re
 
-from analysis import snapshot_data as _snapshot
+from analysis.runpass import snapshot_data as _snapshot
 
 #: File-name stem of every run of the plan -> its run directory (relative to RESULTS).
 SNAPSHOT_RUNS = {r.path.replace("/", "_"): r.path for r in PLAN.steady + PLAN.sweeps + PLAN.ramps}

@@ -467,7 +467,7 @@ properties:
           Interval between the rows of the stress series every response run writes
           (stress.txt.gz: the mean system stress over each interval, sampled 10 times per
           row), in binary contact times t_c. The Green-Kubo temperature
-          integrates its autocorrelation (analysis.green_kubo); a mean over the interval
+          integrates its autocorrelation (analysis.stats.green_kubo); a mean over the interval
           leaves that integral unchanged, so the interval only needs to be short compared
           with the decay of the correlation (a few t_c to a few inverse shear rates).
       heavy_fraction:

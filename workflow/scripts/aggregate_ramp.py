@@ -1,6 +1,7 @@
 """Rule aggregate_ramp: y-profiles of E_e and T_k at the configured nu bins (Fig. 1)."""
 
-from analysis import aggregate, tables
+from analysis.core import tables
+from analysis.study import aggregate
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)

@@ -4,8 +4,10 @@ temperatures; and in the linear regime, ``einstein_linear.csv``)."""
 
 from pathlib import Path
 
-from analysis import effective, einstein_linear, green_kubo, tables, temperature_comparison
-from analysis.runmeta import RunMeta
+from analysis.core import tables
+from analysis.core.runmeta import RunMeta
+from analysis.stats import green_kubo
+from analysis.study import effective, einstein_linear, temperature_comparison
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)

@@ -1,7 +1,8 @@
 """Rule aggregate_steady: system rows of the steady runs, their per-window series (Fig. 2) and
 their heat-flux profiles."""
 
-from analysis import aggregate, tables
+from analysis.core import tables
+from analysis.study import aggregate
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)

@@ -1,6 +1,7 @@
 """Rule aggregate_sweeps: speed sweeps -> U(T_g) fits, c_v and T_m per speed (Figs. 3, 4)."""
 
-from analysis import aggregate, tables
+from analysis.core import tables
+from analysis.study import aggregate
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)

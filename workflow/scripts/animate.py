@@ -2,7 +2,7 @@
 
 from pathlib import Path
 
-from analysis import snapshot
+from analysis.figures import snapshot
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)

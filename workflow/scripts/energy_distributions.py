@@ -4,7 +4,8 @@ fluctuations, energies and contact forces of every steady and sweep run, with th
 
 from pathlib import Path
 
-from analysis import distributions, tables
+from analysis.core import tables
+from analysis.study import distributions
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)

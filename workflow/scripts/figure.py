@@ -2,8 +2,9 @@
 
 import inspect
 
-from analysis import figure_files, tables
-from analysis.figures import STUDY_FIGURES
+from analysis.core import tables
+from analysis.figures import figure_files
+from analysis.figures.study_figures import STUDY_FIGURES
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)

@@ -3,8 +3,10 @@ series) and its sub-box number fluctuations (its per-atom dump)."""
 
 from pathlib import Path
 
-from analysis import density_fluctuations, green_kubo, tables
-from analysis.runmeta import RunMeta
+from analysis.core import tables
+from analysis.core.runmeta import RunMeta
+from analysis.stats import green_kubo
+from analysis.study import density_fluctuations
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)

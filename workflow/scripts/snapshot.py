@@ -3,7 +3,7 @@ the frames its analysis pass kept (no dump is read)."""
 
 from pathlib import Path
 
-from analysis import figure_files, snapshot
+from analysis.figures import figure_files, snapshot
 from simulation.rulelog import setup_logging
 
 log = setup_logging(snakemake)

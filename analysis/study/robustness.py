@@ -1,0 +1,199 @@
+"""Does a change of force law or parameter "modify only details"?  Variant against baseline.
+
+The paper states that "variation of the parameters or the force model modify only details of
+the results".  A variant study (another tangential law, stiffness, friction coefficient, size
+distribution or time step) is compared with the baseline at the volume fractions and speeds
+both ran, per observable:
+
+* the seed means of each study's sweep runs at that point (:func:`point_means`, the errors
+  of :func:`analysis.study.thermo.seed_mean`, as in the sweep table);
+* the ratio variant / baseline and its error, and ``z``, the difference in combined standard
+  errors;
+* a verdict on "only details" by the report's rule (:mod:`analysis.stats.verdicts`) as an
+  equivalence question on the log ratio: the claim is a change within :data:`DETAIL`
+  (a factor 1.25 either way), the alternative a change of at least :data:`NOT_A_DETAIL`
+  (a factor 2); the p-value of each is that of the log ratio's distance from its interval.
+
+Observables (:data:`OBSERVABLES`) are the quasi-static ones in units of the pressure
+(``U/(P d_m^2)``, ``T_g/(P d_m^2)``), the effective friction, ``T_k/T_g``, ``E_e/T_k`` and
+the inertial number at the same speed.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+from scipy import stats
+
+from ..stats import verdicts
+from . import thermo
+from .studytables import NU_DECIMALS, StudyTables, nominal_nu
+
+#: A change within this factor either way is a detail (the claim).
+DETAIL = 1.25
+#: A change of at least this factor either way is not a detail (the alternative).
+NOT_A_DETAIL = 2.0
+
+
+def _ratio(runs: pd.DataFrame, num: str, den: str) -> tuple[pd.Series, pd.Series]:
+    value = runs[num] / runs[den]
+    rel = np.hypot(runs[f"{num}_err"] / runs[num], runs[f"{den}_err"] / runs[den])
+    return value, np.abs(value) * rel
+
+
+#: Observable name -> function of the sweep runs giving (value, block error) per run.
+OBSERVABLES = {
+    "U/(P d^2)": lambda r: _ratio(r, "U", "P"),
+    "T_g/(P d^2)": lambda r: _ratio(r, "T_g", "P"),
+    "mu_eff": lambda r: (r["mu_eff"], r["mu_eff_err"]),
+    "T_k/T_g": lambda r: _ratio(r, "T_k", "T_g"),
+    "E_e/T_k": lambda r: _ratio(r, "E_e", "T_k"),
+    "I": lambda r: (r["I"], r["I_err"]),
+    "P": lambda r: (r["P"], r["P_err"]),
+}
+
+
+def _points(study: StudyTables):
+    """The sweep runs grouped by nominal nu and speed (none for a study without sweeps)."""
+    runs = study.sweep_runs
+    if runs.empty:
+        return iter(())
+    return iter(runs.assign(nu=nominal_nu(runs)).groupby(["nu", "v_wall"]))
+
+
+def point_means(study: StudyTables, steady_only: bool = True) -> pd.DataFrame:
+    """Per nu and speed: each observable's seed mean, its error and the number of seeds.
+
+    The steady runs of a point only, where it has any (as the sweep fits take them).
+    """
+    rows = []
+    for (nu, v), grp in _points(study):
+        if steady_only and "steady" in grp and grp["steady"].astype(bool).any():
+            grp = grp[grp["steady"].astype(bool)]
+        row = {"nu": nu, "v_wall": v, "seeds": len(grp)}
+        for name, of in OBSERVABLES.items():
+            row[name], row[f"{name}_err"], _, _ = thermo.seed_mean(*of(grp))
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def _interval_p(log_ratio: float, sigma: float, lo: float, hi: float) -> float:
+    """Two-sided Gaussian p-value of ``|log_ratio|`` lying in ``[lo, hi]`` (its distance
+    from the interval in standard errors; 1 inside it)."""
+    a = abs(log_ratio)
+    distance = max(lo - a, a - hi, 0.0)
+    return float(2.0 * stats.norm.sf(distance / sigma)) if sigma > 0 else float(distance == 0)
+
+
+def detail_verdict(ratio: float, ratio_err: float) -> str:
+    """The verdict on "only details" for one ratio variant/baseline (module docstring)."""
+    if not (ratio > 0 and ratio_err > 0):
+        return "not resolved"
+    lr, sigma = math.log(ratio), ratio_err / ratio
+    p_claim = _interval_p(lr, sigma, 0.0, math.log(DETAIL))
+    p_alt = _interval_p(lr, sigma, math.log(NOT_A_DETAIL), math.inf)
+    return verdicts.verdict(p_claim, p_alt)
+
+
+def compare(variant: StudyTables, baseline: StudyTables) -> pd.DataFrame:
+    """Per observable, nu and speed both studies ran: both values, the ratio, z and the
+    verdict on "only details"."""
+    a, b = point_means(variant), point_means(baseline)
+    if a.empty or b.empty:
+        return pd.DataFrame()
+    merged = a.merge(b, on=["nu", "v_wall"], suffixes=("", "_base"))
+    rows = []
+    for _, r in merged.iterrows():
+        for name in OBSERVABLES:
+            value, err = r[name], r[f"{name}_err"]
+            base, base_err = r[f"{name}_base"], r[f"{name}_err_base"]
+            ratio = value / base if base else math.nan
+            ratio_err = abs(ratio) * math.hypot(err / value, base_err / base) if value else math.nan
+            rows.append(
+                {
+                    "study": variant.name,
+                    "observable": name,
+                    "nu": round(float(r["nu"]), NU_DECIMALS),
+                    "v_wall": r["v_wall"],
+                    "seeds": int(r["seeds"]),
+                    "seeds_base": int(r["seeds_base"]),
+                    "value": value,
+                    "value_err": err,
+                    "baseline": base,
+                    "baseline_err": base_err,
+                    "ratio": ratio,
+                    "ratio_err": ratio_err,
+                    "z": (value - base) / math.hypot(err, base_err),
+                    "verdict": detail_verdict(ratio, ratio_err),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+#: Observables compared at equal inertial number (:func:`compare_at_equal_I`): those of the
+#: quasi-static rheology, functions of I alone in the rigid limit.
+AT_EQUAL_I = ("U/(P d^2)", "T_g/(P d^2)", "mu_eff", "T_k/T_g", "E_e/T_k")
+
+
+def compare_at_equal_I(variant: StudyTables, baseline: StudyTables) -> pd.DataFrame:
+    """Per observable of :data:`AT_EQUAL_I` and variant point: the baseline interpolated to the
+    variant's inertial number (linear in log I of the log observable between the baseline's
+    neighbouring speeds at the same nu; its error interpolated alike), the ratio, z and the
+    verdict.  A stiffness variant changes P, and so I at one speed: at equal speed it is
+    compared at another state, at equal I at the same one.  Points outside the baseline's
+    range of I are left out."""
+    a, b = point_means(variant), point_means(baseline)
+    if a.empty or b.empty:
+        return pd.DataFrame()
+    rows = []
+    for _, r in a.iterrows():
+        base = b[np.isclose(b["nu"], r["nu"])].sort_values("I")
+        if len(base) < 2 or not base["I"].min() <= r["I"] <= base["I"].max():
+            continue
+        log_i = np.log(base["I"].to_numpy())
+        for name in AT_EQUAL_I:
+            y, e = base[name].to_numpy(), base[f"{name}_err"].to_numpy()
+            if not (np.all(y > 0) and r[name] > 0):
+                continue
+            ref = float(np.exp(np.interp(math.log(r["I"]), log_i, np.log(y))))
+            ref_err = ref * float(np.interp(math.log(r["I"]), log_i, e / y))
+            ratio = r[name] / ref
+            ratio_err = ratio * math.hypot(r[f"{name}_err"] / r[name], ref_err / ref)
+            rows.append(
+                {
+                    "study": variant.name,
+                    "observable": name,
+                    "nu": round(float(r["nu"]), NU_DECIMALS),
+                    "v_wall": r["v_wall"],
+                    "I": r["I"],
+                    "seeds": int(r["seeds"]),
+                    "value": r[name],
+                    "value_err": r[f"{name}_err"],
+                    "baseline_at_I": ref,
+                    "baseline_at_I_err": ref_err,
+                    "ratio": ratio,
+                    "ratio_err": ratio_err,
+                    "z": (r[name] - ref) / math.hypot(r[f"{name}_err"], ref_err),
+                    "verdict": detail_verdict(ratio, ratio_err),
+                }
+            )
+    return pd.DataFrame(rows)
+
+
+def seed_over_block(study: StudyTables, quantities=("U", "T_g", "T_k", "E_e", "P")) -> pd.DataFrame:
+    """Per nu, speed and quantity of the sweep runs: the seed-to-seed standard deviation over
+    the mean block error of one run (the realisation scatter a single seed's error misses)."""
+    rows = []
+    for (nu, v), grp in _points(study):
+        if len(grp) < 2:
+            continue
+        for q in quantities:
+            if q in grp and f"{q}_err" in grp:
+                sd = float(np.std(grp[q], ddof=1))
+                rows.append(
+                    {"nu": nu, "v_wall": v, "quantity": q, "seeds": len(grp),
+                     "seed_sd_over_block": sd / float(grp[f"{q}_err"].mean())}
+                )  # fmt: skip
+    return pd.DataFrame(rows)
