@@ -32,7 +32,7 @@ import shutil
 from pathlib import Path
 
 from analysis.core.rundir import atomic_write
-from analysis.dumps.readers import iter_complete_frames
+from analysis.dumps.blocks import iter_complete_frames
 
 SEGMENTS_FILE = "segments.json"
 RUN_KEY_FILE = "run_key.json"

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from analysis.core import rundir
-from analysis.dumps import readers
-from analysis.dumps.readers import AtomFrame, ContactFrame
+from analysis.dumps import dumpformat, readers
+from analysis.dumps.dumpformat import AtomFrame, ContactFrame
 from analysis.frame import contacts
 
 
@@ -98,5 +98,5 @@ def test_real_lammps_contacts_agree_with_positions(sheared_run):
         # wall contacts are in the dump
         types = af.type[np.searchsorted(af.id, np.concatenate([cf.id1, cf.id2]))]
         if n_frames == meta["n_frames"]:
-            assert np.any(types != readers.TYPE_FLOW)
+            assert np.any(types != dumpformat.TYPE_FLOW)
     assert n_frames == meta["n_frames"]

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from analysis.dumps.readers import TYPE_FLOW
+from analysis.dumps.dumpformat import TYPE_FLOW
 from analysis.study import density_fluctuations as dens
 from analysis.study import temperature_comparison
 

@@ -9,12 +9,12 @@ import pytest
 from synthetic_runs import walls_meta, write_walls_run
 
 from analysis.core.runmeta import RunMeta
-from analysis.dumps import readers
+from analysis.dumps import dumpformat
 from analysis.frame import heat
 from analysis.runpass import per_run, stream
 
 ATOM_HEADER = " ".join(("id", "type", "radius", "mass", "x", "y", "z", "vx", "vy", "vz", "omegaz"))
-CONTACT_HEADER = " ".join(readers.CONTACT_COLUMNS)
+CONTACT_HEADER = " ".join(dumpformat.CONTACT_COLUMNS)
 L_X, Y_TOP = 10.0, 11.0  # box length; the top wall row's centre height (bottom row at 0)
 BOX = f"ITEM: BOX BOUNDS pp ff pp\n0 {L_X}\n-1 {Y_TOP + 1}\n-0.5 0.5\n"
 META = walls_meta(L_X, Y_TOP - 1.0, k_n=1000.0)

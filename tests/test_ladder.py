@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from analysis.core import rundir
-from analysis.dumps import readers
+from analysis.dumps import dumpformat, readers
 from simulation import runs, study
 from simulation.config import validate
 
@@ -49,9 +49,9 @@ def test_rung_starts_where_the_predecessor_ended(ladder):
     assert first.timestep == 0
     np.testing.assert_array_equal(first.id, last.id)
     for col in ("x", "y", "vx", "vy", "omegaz"):
-        flow = first.type == readers.TYPE_FLOW
+        flow = first.type == dumpformat.TYPE_FLOW
         np.testing.assert_array_equal(getattr(first, col)[flow], getattr(last, col)[flow])
-    top = first.type == readers.TYPE_TOP
+    top = first.type == dumpformat.TYPE_TOP
     np.testing.assert_array_equal(first.x[top], last.x[top])  # no jump of the moving wall
 
 
@@ -59,7 +59,7 @@ def test_rung_moves_the_wall_at_its_own_speed(ladder):
     _, rung = ladder
     meta = rundir.read_meta(rung)
     f0, f1 = _frames(rung)[:2]
-    top = f0.type == readers.TYPE_TOP
+    top = f0.type == dumpformat.TYPE_TOP
     dx = np.mod(f1.x[top] - f0.x[top] + 0.5 * f0.L_x, f0.L_x) - 0.5 * f0.L_x
     expected = 0.3 * (f1.timestep - f0.timestep) * meta["dt"]
     np.testing.assert_allclose(dx, expected, rtol=1e-9)

@@ -20,7 +20,7 @@ from lammps_snippets import Disk, Snippet, read_atom_frames, read_local_frames
 
 from analysis.core import rundir
 from analysis.core.cells import CellGrid
-from analysis.dumps import readers
+from analysis.dumps import blocks, dumpformat, readers
 from analysis.figures import paper
 from analysis.frame import mechanics, stress
 from analysis.runpass import per_run
@@ -86,11 +86,11 @@ def test_triclinic_box_bounds_by_hand():
         bounds = np.array(
             [[0.0 + min(0.0, xy), 10.0 + max(0.0, xy), xy], [1.0, 9.0, 0.0], [-0.5, 0.5, 0.0]]
         )
-        box, tilt = readers.box_and_tilt(bounds)
+        box, tilt = blocks.box_and_tilt(bounds)
         np.testing.assert_array_equal(box, [[0.0, 10.0], [1.0, 9.0], [-0.5, 0.5]])
         assert tilt == xy
     orthogonal = np.array([[0.0, 10.0], [1.0, 9.0], [-0.5, 0.5]])
-    box, tilt = readers.box_and_tilt(orthogonal)
+    box, tilt = blocks.box_and_tilt(orthogonal)
     assert box is orthogonal and tilt == 0.0
 
 
@@ -100,7 +100,7 @@ def test_triclinic_box_bounds_by_hand():
 def test_nu_is_exact_from_the_box(le_packing):
     meta = rundir.read_meta(le_packing)
     (frame,) = readers.iter_atom_frames(le_packing / rundir.PACKING_SNAPSHOT)
-    assert np.all(frame.type == readers.TYPE_FLOW)  # no walls
+    assert np.all(frame.type == dumpformat.TYPE_FLOW)  # no walls
     area = float(np.sum(np.pi * frame.radius**2))
     assert frame.L_x == meta["L_x"]
     assert frame.L_y == pytest.approx(meta["L_y"], rel=1e-15)
@@ -271,9 +271,9 @@ def test_branches_match_the_dumped_distances(le_run):
 # ---------------------------------------------------------------------------
 # the analysis' Lees-Edwards image, by hand
 # ---------------------------------------------------------------------------
-def _frame(x, y, vx, tilt, L=(10.0, 8.0)) -> readers.AtomFrame:
+def _frame(x, y, vx, tilt, L=(10.0, 8.0)) -> dumpformat.AtomFrame:
     n = len(x)
-    return readers.AtomFrame(
+    return dumpformat.AtomFrame(
         timestep=0,
         box=np.array([[0.0, L[0]], [0.0, L[1]], [-0.5, 0.5]]),
         id=np.arange(1, n + 1),
@@ -289,9 +289,9 @@ def _frame(x, y, vx, tilt, L=(10.0, 8.0)) -> readers.AtomFrame:
     )
 
 
-def _contact(id1, id2) -> readers.ContactFrame:
+def _contact(id1, id2) -> dumpformat.ContactFrame:
     one = np.array([1.0])
-    return readers.ContactFrame(
+    return dumpformat.ContactFrame(
         0, np.array([id1]), np.array([id2]), one, one, 0 * one, one, 2 * one, 0 * one, 0 * one
     )
 
@@ -334,7 +334,7 @@ def test_branch_across_the_boundary_is_split_between_edge_strips():
 # ---------------------------------------------------------------------------
 # resuming from a checkpoint: fix deform continues, the statistics too
 # ---------------------------------------------------------------------------
-def _peculiar_kinetic_energy(frame: readers.AtomFrame, gamma_dot: float) -> float:
+def _peculiar_kinetic_energy(frame: dumpformat.AtomFrame, gamma_dot: float) -> float:
     """Kinetic energy of translation about the affine flow gamma_dot (y - ylo) [m_d d_m^2/tau^2]."""
     c_x = frame.vx - gamma_dot * (frame.y - frame.box[1, 0])
     return float(0.5 * np.sum(frame.mass * (c_x**2 + frame.vy**2)))

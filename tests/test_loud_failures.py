@@ -9,7 +9,7 @@ import sys
 import pytest
 
 from analysis.core import rundir
-from analysis.dumps import readers
+from analysis.dumps import dumpformat, readers
 
 
 def run_module(module: str, *args: str) -> subprocess.CompletedProcess:
@@ -56,5 +56,5 @@ def test_dump_truncated_in_its_first_frame_says_so(tmp_path):
     path = tmp_path / "atoms.dump.gz"
     with gzip.open(path, "wt") as fh:
         fh.write("ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n5\n")
-    with pytest.raises(readers.DumpError, match=f"{path}: (at the first frame|timestep 0)"):
+    with pytest.raises(dumpformat.DumpError, match=f"{path}: (at the first frame|timestep 0)"):
         list(readers.iter_atom_frames(path))

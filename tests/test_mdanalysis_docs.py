@@ -17,7 +17,7 @@ import pytest
 from conftest import REPO_ROOT
 
 from analysis.core import rundir
-from analysis.dumps import readers
+from analysis.dumps import dumpformat, readers
 
 DOC = REPO_ROOT / "docs" / "visualisation.md"
 
@@ -63,14 +63,14 @@ def test_the_atom_columns_are_those_of_the_dump_in_order(sheared_run):
     meta = rundir.read_meta(sheared_run)
     header = dump_header(sheared_run / meta["files"]["atoms"], "ATOMS")
     assert names(doc_table("`atoms.dump.gz`")) == header
-    assert set(readers.ATOM_COLUMNS) <= set(header)
+    assert set(dumpformat.ATOM_COLUMNS) <= set(header)
 
 
 def test_the_contact_columns_are_those_of_the_dump_in_order(sheared_run):
     meta = rundir.read_meta(sheared_run)
-    assert names(doc_table("`contacts.dump.gz`")) == list(readers.CONTACT_COLUMNS)
+    assert names(doc_table("`contacts.dump.gz`")) == list(dumpformat.CONTACT_COLUMNS)
     assert dump_header(sheared_run / meta["files"]["contacts"], "ENTRIES") == list(
-        readers.CONTACT_COLUMNS
+        dumpformat.CONTACT_COLUMNS
     )
 
 
@@ -79,19 +79,20 @@ def test_the_atom_types_are_flow_bottom_and_top_in_every_frame(sheared_run):
     documented = {
         int(m.group(1)): m.group(2) for m in re.finditer(r"^\| (\d) \| (.+?) \|$", doc_text(), re.M)
     }
-    assert set(documented) == {readers.TYPE_FLOW, readers.TYPE_BOTTOM, readers.TYPE_TOP}
-    assert documented[readers.TYPE_FLOW].startswith("flow")
-    assert documented[readers.TYPE_BOTTOM].startswith("bottom wall")
-    assert documented[readers.TYPE_TOP].startswith("top wall")
+    assert set(documented) == {dumpformat.TYPE_FLOW, dumpformat.TYPE_BOTTOM, dumpformat.TYPE_TOP}
+    assert documented[dumpformat.TYPE_FLOW].startswith("flow")
+    assert documented[dumpformat.TYPE_BOTTOM].startswith("bottom wall")
+    assert documented[dumpformat.TYPE_TOP].startswith("top wall")
     first_types = None
     for af, _ in readers.iter_run_frames(sheared_run):
         first_types = af.type if first_types is None else first_types
         np.testing.assert_array_equal(af.type, first_types)  # types never change
         mean_y = {t: af.y[af.type == t].mean() for t in documented}
-        assert mean_y[readers.TYPE_BOTTOM] < mean_y[readers.TYPE_FLOW] < mean_y[readers.TYPE_TOP]
-        assert np.all(af.vx[af.type == readers.TYPE_BOTTOM] == 0)
+        bottom, flow, top = dumpformat.TYPE_BOTTOM, dumpformat.TYPE_FLOW, dumpformat.TYPE_TOP
+        assert mean_y[bottom] < mean_y[flow] < mean_y[top]
+        assert np.all(af.vx[af.type == dumpformat.TYPE_BOTTOM] == 0)
         if af.timestep > 0:  # step 0 is written before the drive starts (the start state)
-            top = af.type == readers.TYPE_TOP
+            top = af.type == dumpformat.TYPE_TOP
             assert np.allclose(af.vx[top], rundir.read_meta(sheared_run)["v_wall"])
 
 
@@ -132,7 +133,7 @@ def test_the_mdanalysis_recipe_reads_what_the_readers_read(sheared_run):
     ours = list(readers.iter_run_frames(sheared_run))
     assert len(ns["frames"]) == len(ours) == meta["n_frames"]
     for frame, (af, _) in zip(ns["frames"], ours):
-        flow = af.type == readers.TYPE_FLOW
+        flow = af.type == dumpformat.TYPE_FLOW
         assert frame["time"] == pytest.approx(af.timestep * meta["dt"], rel=1e-12)
         for column in ("x", "y", "radius", "omegaz"):
             got = frame[column]
@@ -149,8 +150,8 @@ def test_the_mdanalysis_recipe_reads_what_the_readers_read(sheared_run):
 def test_the_ovito_recipe_maps_the_contact_columns_as_they_are():
     (code,) = python_blocks("from ovito")
     columns = ast.literal_eval(re.search(r"columns=(\[.*?\])", code, re.S).group(1))
-    assert len(columns) == len(readers.CONTACT_COLUMNS)
-    mapping = dict(zip(readers.CONTACT_COLUMNS, columns))
+    assert len(columns) == len(dumpformat.CONTACT_COLUMNS)
+    mapping = dict(zip(dumpformat.CONTACT_COLUMNS, columns))
     assert mapping["id1"] == "Particle Identifiers.1"
     assert mapping["id2"] == "Particle Identifiers.2"
-    assert columns[2:] == list(readers.CONTACT_COLUMNS[2:])
+    assert columns[2:] == list(dumpformat.CONTACT_COLUMNS[2:])

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from analysis.core import rundir
-from analysis.dumps import readers
+from analysis.dumps import blocks
 from analysis.runpass import per_run
 from simulation import runs
 from simulation.config import ConfigError, validate
@@ -46,10 +46,10 @@ def test_unreachable_target_runs_to_the_cap(capped, tiny_config, prepared_packin
     assert meta["strain"] == pytest.approx(2 * one["strain"])
     assert meta["resumed_at_steps"] == [one["n_steps"]]
     # the first chunk is the run without a target, to the bit (same start, same steps)
-    steps = [s for s, _ in readers.iter_complete_frames(run_dir / rundir.ATOMS_DUMP)]
+    steps = [s for s, _ in blocks.iter_complete_frames(run_dir / rundir.ATOMS_DUMP)]
     assert steps == list(range(0, meta["n_steps"] + 1, meta["sample_every"]))
-    first = [t for s, t in readers.iter_complete_frames(run_dir / rundir.ATOMS_DUMP)]
-    alone = [t for s, t in readers.iter_complete_frames(tmp_path / "one" / rundir.ATOMS_DUMP)]
+    first = [t for s, t in blocks.iter_complete_frames(run_dir / rundir.ATOMS_DUMP)]
+    alone = [t for s, t in blocks.iter_complete_frames(tmp_path / "one" / rundir.ATOMS_DUMP)]
     assert first[: len(alone)] == alone
     # no scratch left behind
     assert not list(run_dir.glob("*.part*.dump")) and not list(run_dir.glob("checkpoint.*"))

@@ -8,7 +8,7 @@ import pytest
 
 from analysis.core import rundir
 from analysis.core.runmeta import RunMeta
-from analysis.dumps import readers
+from analysis.dumps import dumpformat, readers
 from analysis.runpass import per_run, profiles
 
 
@@ -64,9 +64,9 @@ def test_velocity_profile_of_a_strip_by_hand(sheared_run, tiny_config):
         n = 0
         for f in win:
             af = frames[f]
-            bottom = af.y[af.type == readers.TYPE_BOTTOM].mean() + meta["d_wall"] / 2
-            top = af.y[af.type == readers.TYPE_TOP].mean() - meta["d_wall"] / 2
-            flow = af.type == readers.TYPE_FLOW
+            bottom = af.y[af.type == dumpformat.TYPE_BOTTOM].mean() + meta["d_wall"] / 2
+            top = af.y[af.type == dumpformat.TYPE_TOP].mean() - meta["d_wall"] / 2
+            flow = af.type == dumpformat.TYPE_FLOW
             strip = np.clip(np.floor((af.y - bottom) / (top - bottom) * n_y), 0, n_y - 1)
             mine = flow & (strip == n_y - 1)  # the strip at the moving wall
             m += af.mass[mine].sum()

@@ -11,11 +11,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from analysis.dumps import readers
+from analysis.dumps import dumpformat, readers
 from analysis.runpass import per_run
 
 ATOM_HEADER = "id type radius mass x y z vx vy vz omegaz"
-CONTACT_HEADER = " ".join(readers.CONTACT_COLUMNS)
+CONTACT_HEADER = " ".join(dumpformat.CONTACT_COLUMNS)
 EVERY = 10
 
 
@@ -120,7 +120,7 @@ def test_values_round_trip(synthetic_run):
     for (step, atoms, contacts), (af, cf) in zip(frames, got):
         assert af.timestep == cf.timestep == step
         for i, c in enumerate(ATOM_HEADER.split()):
-            if c in readers.ATOM_COLUMNS:
+            if c in dumpformat.ATOM_COLUMNS:
                 np.testing.assert_array_equal(getattr(af, c), atoms[:, i])
         np.testing.assert_array_equal(cf.dist, contacts[:, 2])
         np.testing.assert_array_equal(cf.id2, contacts[:, 1].astype(int))
@@ -139,9 +139,9 @@ def test_reordered_columns_and_plain_text_give_identical_frames(tmp_path, backen
         gz=False,
     )
     for (a1, c1), (a2, c2) in zip(ref, readers.iter_run_frames(perm, backend)):
-        for c in readers.ATOM_COLUMNS:
+        for c in dumpformat.ATOM_COLUMNS:
             np.testing.assert_array_equal(getattr(a1, c), getattr(a2, c))
-        for c in readers.CONTACT_COLUMNS:
+        for c in dumpformat.CONTACT_COLUMNS:
             np.testing.assert_array_equal(getattr(c1, c), getattr(c2, c))
 
 
@@ -150,7 +150,7 @@ def test_mdanalysis_backend_matches_numpy_in_float64(synthetic_run):
         readers.iter_run_frames(synthetic_run, "numpy"),
         readers.iter_run_frames(synthetic_run, "mdanalysis"),
     ):
-        for c in readers.ATOM_COLUMNS:
+        for c in dumpformat.ATOM_COLUMNS:
             assert getattr(a2, c).dtype == getattr(a1, c).dtype
             np.testing.assert_array_equal(getattr(a1, c), getattr(a2, c))
 
@@ -169,10 +169,10 @@ def test_missing_column_is_an_error(tmp_path):
     with gzip.open(path, "wt") as fh:
         fh.write(text)
     with pytest.raises(
-        readers.DumpError, match=r"atoms\.dump\.gz: timestep 0: column\(s\) \['omegaz'\] missing"
+        dumpformat.DumpError, match=r"atoms\.dump\.gz: timestep 0: column\(s\) \['omegaz'\] missing"
     ):
         list(readers.iter_atom_frames(path))
-    with pytest.raises(readers.DumpError, match="omegaz"):
+    with pytest.raises(dumpformat.DumpError, match="omegaz"):
         list(readers.iter_atom_frames(path, "mdanalysis"))
 
 
@@ -182,7 +182,7 @@ def test_truncated_gzip_names_file_and_last_good_timestep(tmp_path, backend):
     path = run / "atoms.dump.gz"
     data = path.read_bytes()
     path.write_bytes(data[: int(0.6 * len(data))])
-    with pytest.raises(readers.DumpError, match=r"atoms\.dump\.gz.*(truncated|timestep)"):
+    with pytest.raises(dumpformat.DumpError, match=r"atoms\.dump\.gz.*(truncated|timestep)"):
         list(readers.iter_run_frames(run, backend))
 
 
@@ -192,7 +192,7 @@ def test_frame_cut_short_in_plain_text(tmp_path):
     lines = path.read_text().splitlines(keepends=True)
     path.write_text("".join(lines[:-1]))  # last frame loses its last row
     with pytest.raises(
-        readers.DumpError, match=r"contacts\.dump: timestep 30: file ends after 2 of 3 rows"
+        dumpformat.DumpError, match=r"contacts\.dump: timestep 30: file ends after 2 of 3 rows"
     ):
         list(readers.iter_contact_frames(path))
 
@@ -204,7 +204,7 @@ def test_row_with_a_missing_value_names_its_timestep(tmp_path):
     k = [i for i, ln in enumerate(lines) if ln.startswith("ITEM: TIMESTEP")][2] + 12
     lines[k] = " ".join(lines[k].split()[:-1]) + "\n"  # a row of frame 2 loses omegaz
     path.write_text("".join(lines))
-    with pytest.raises(readers.DumpError, match=r"atoms\.dump: timestep 20: a row has missing"):
+    with pytest.raises(dumpformat.DumpError, match=r"atoms\.dump: timestep 20: a row has missing"):
         list(readers.iter_atom_frames(path))
 
 
@@ -214,7 +214,7 @@ def test_missing_frame_is_detected(tmp_path):
     meta = json.loads((run / "meta.json").read_text())
     meta["n_frames"] = 5
     (run / "meta.json").write_text(json.dumps(meta))
-    with pytest.raises(readers.DumpError, match=r"frame 2 is timestep 30, expected 20.*missing"):
+    with pytest.raises(dumpformat.DumpError, match=r"frame 2 is timestep 30, expected 20.*missing"):
         list(readers.iter_run_frames(run))
 
 
@@ -223,7 +223,7 @@ def test_fewer_frames_than_meta_announces(tmp_path):
     meta = json.loads((run / "meta.json").read_text())
     meta["n_frames"] = 4
     (run / "meta.json").write_text(json.dumps(meta))
-    with pytest.raises(readers.DumpError, match="3 frames, meta.json announces n_frames=4"):
+    with pytest.raises(dumpformat.DumpError, match="3 frames, meta.json announces n_frames=4"):
         list(readers.iter_run_frames(run))
 
 
@@ -233,7 +233,7 @@ def test_mismatched_timesteps_between_dumps(tmp_path):
     other = write_run(tmp_path / "o", [(s + (5 if s == 20 else 0), a, c) for s, a, c in frames])
     shutil.copy(other / "contacts.dump.gz", run / "contacts.dump.gz")
     with pytest.raises(
-        readers.DumpError, match=r"contacts\.dump\.gz: frame 2 is timestep 25 but .*timestep 20"
+        dumpformat.DumpError, match=r"contacts\.dump\.gz: frame 2 is timestep 25 but .*timestep 20"
     ):
         list(readers.iter_run_frames(run))
 
@@ -244,7 +244,7 @@ def test_one_dump_shorter_than_the_other(tmp_path):
     shutil.copy(
         write_run(tmp_path / "o", frames[:3]) / "contacts.dump.gz", run / "contacts.dump.gz"
     )
-    with pytest.raises(readers.DumpError, match=r"contacts\.dump\.gz: ends before timestep 30"):
+    with pytest.raises(dumpformat.DumpError, match=r"contacts\.dump\.gz: ends before timestep 30"):
         list(readers.iter_run_frames(run))
 
 
@@ -253,7 +253,7 @@ def test_contact_id_not_an_atom(tmp_path):
     frames[1][2][1, 1] = 99
     run = write_run(tmp_path / "r", frames)
     with pytest.raises(
-        readers.DumpError, match=r"contacts\.dump\.gz: timestep 10: contact id\(s\) \[99\]"
+        dumpformat.DumpError, match=r"contacts\.dump\.gz: timestep 10: contact id\(s\) \[99\]"
     ):
         list(readers.iter_run_frames(run))
 

@@ -24,7 +24,7 @@ import yaml
 from conftest import REPO_ROOT, TINY_CONFIG, run_snakemake, snakemake_command
 
 from analysis.core import rundir, tables
-from analysis.dumps import readers
+from analysis.dumps import blocks, dumpformat, readers
 from analysis.frame import budget, contacts, energies, mechanics
 from analysis.runpass import per_run
 from simulation import checkpoints, config, params, runs
@@ -103,7 +103,7 @@ def _n_checkpoints(run_dir: Path) -> int:
 
 
 def _frames(path: Path) -> list[tuple[int, str]]:
-    return list(readers.iter_complete_frames(path))
+    return list(blocks.iter_complete_frames(path))
 
 
 def _assert_not_complete(run_dir: Path) -> None:
@@ -436,7 +436,7 @@ def test_energy_is_conserved_without_damping_and_friction(tiny_config, prepared_
         readers.iter_contact_frames(tmp_path / "contacts.dump"),
     ):
         assert af.timestep == cf.timestep
-        moving = af.type == readers.TYPE_FLOW
+        moving = af.type == dumpformat.TYPE_FLOW
         e_kin = energies.kinetic_energy(
             af.mass[moving], af.radius[moving], af.vx[moving], af.vy[moving], af.omegaz[moving]
         ).sum()
@@ -469,7 +469,7 @@ def test_damaged_real_dumps_are_refused_naming_file_and_frame(tiny_config, shear
     shutil.copytree(sheared_run, truncated)
     data = (truncated / rundir.ATOMS_DUMP).read_bytes()
     (truncated / rundir.ATOMS_DUMP).write_bytes(data[: int(0.7 * len(data))])
-    with pytest.raises(readers.DumpError, match=r"atoms\.dump\.gz"):
+    with pytest.raises(dumpformat.DumpError, match=r"atoms\.dump\.gz"):
         per_run.analyze_run(truncated, tiny_config["analysis"])
 
     dropped = tmp_path / "dropped"
@@ -478,7 +478,7 @@ def test_damaged_real_dumps_are_refused_naming_file_and_frame(tiny_config, shear
         frames = _frames(sheared_run / name)
         with gzip.open(dropped / name, "wb") as fh:
             fh.write(b"".join(text for k, (_, text) in enumerate(frames) if k != 3))
-    with pytest.raises(readers.DumpError, match=r"frame 3 .*missing"):
+    with pytest.raises(dumpformat.DumpError, match=r"frame 3 .*missing"):
         per_run.analyze_run(dropped, tiny_config["analysis"])
 
 

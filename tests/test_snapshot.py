@@ -11,7 +11,7 @@ from PIL import Image
 
 from analysis.core import rundir
 from analysis.core.runmeta import RunMeta
-from analysis.dumps import readers
+from analysis.dumps import dumpformat, readers
 from analysis.figures import snapshot
 from analysis.runpass import per_run, snapshot_data
 from simulation import study
@@ -124,8 +124,8 @@ def test_a_disk_is_drawn_with_its_radius(drawn):
         py_per_dm = ax.transData.transform((0.0, 1.0))[1] - ax.transData.transform((0.0, 0.0))[1]
         assert px_per_dm == pytest.approx(py_per_dm)  # equal aspect: circles stay circles
         for gid, kind in (
-            (snapshot.GID_FLOW, af.type == readers.TYPE_FLOW),
-            (snapshot.GID_WALL, af.type != readers.TYPE_FLOW),
+            (snapshot.GID_FLOW, af.type == dumpformat.TYPE_FLOW),
+            (snapshot.GID_WALL, af.type != dumpformat.TYPE_FLOW),
         ):
             disks = artists(ax)[gid]
             n = kind.sum()
@@ -150,8 +150,8 @@ def _hand_kinetic(window, cfg, meta, frame, atom_id):
     d_wall = meta["d_wall"]
 
     def strip(af, k):
-        bottom = af.y[af.type == readers.TYPE_BOTTOM].mean() + d_wall / 2
-        top = af.y[af.type == readers.TYPE_TOP].mean() - d_wall / 2
+        bottom = af.y[af.type == dumpformat.TYPE_BOTTOM].mean() + d_wall / 2
+        top = af.y[af.type == dumpformat.TYPE_TOP].mean() - d_wall / 2
         return min(max(int(np.floor((af.y[k] - bottom) / (top - bottom) * n_y)), 0), n_y - 1)
 
     af = window[frame]
@@ -159,7 +159,7 @@ def _hand_kinetic(window, cfg, meta, frame, atom_id):
     mine = strip(af, k)
     m, vx, vy, w, md2 = [], [], [], [], []
     for other in window.values():
-        for q in np.flatnonzero(other.type == readers.TYPE_FLOW):
+        for q in np.flatnonzero(other.type == dumpformat.TYPE_FLOW):
             if strip(other, q) == mine:
                 m.append(other.mass[q])
                 vx.append(other.vx[q])
@@ -184,7 +184,7 @@ def test_kinetic_colour_is_the_fluctuation_about_the_cell_mean_flow(
     frames = {f: af for f, (af, _) in enumerate(readers.iter_run_frames(sheared_run))}
     for ax, snap, win in zip(fig.axes, snaps, (wins[0], wins[-1])):
         window = {f: frames[f] for f in win}
-        flow = np.flatnonzero(snap.atoms.type == readers.TYPE_FLOW)
+        flow = np.flatnonzero(snap.atoms.type == dumpformat.TYPE_FLOW)
         # the fastest disk and one of the slowest, each by hand
         speed = np.hypot(snap.atoms.vx[flow], snap.atoms.vy[flow])
         for k in (flow[np.argmax(speed)], flow[np.argmin(speed)]):
@@ -193,7 +193,7 @@ def test_kinetic_colour_is_the_fluctuation_about_the_cell_mean_flow(
             # and that is the number the disk is coloured by
             colours = artists(ax)[snapshot.GID_FLOW].get_array()
             assert colours[np.searchsorted(flow, k)] == pytest.approx(expected, rel=1e-9)
-        assert np.all(np.isnan(snap.value[snap.atoms.type != readers.TYPE_FLOW]))
+        assert np.all(np.isnan(snap.value[snap.atoms.type != dumpformat.TYPE_FLOW]))
 
 
 def test_elastic_colour_is_the_sum_over_the_disks_contacts(sheared_run, tiny_config):
@@ -203,7 +203,7 @@ def test_elastic_colour_is_the_sum_over_the_disks_contacts(sheared_run, tiny_con
     FigureCanvasAgg(fig).draw()
     for ax, snap in zip(fig.axes, snaps):
         af, cf = snap.atoms, snap.contacts
-        flow = np.flatnonzero(af.type == readers.TYPE_FLOW)
+        flow = np.flatnonzero(af.type == dumpformat.TYPE_FLOW)
         partners = np.concatenate([cf.id1, cf.id2])
         counts = np.array([np.sum(partners == af.id[k]) for k in flow])
         k = flow[np.argmax(counts)]

@@ -22,7 +22,7 @@ from test_stress import _thermo_rows
 from analysis.core import rundir
 from analysis.core.runmeta import RunMeta
 from analysis.dumps import readers
-from analysis.dumps.readers import TYPE_BOTTOM, TYPE_FLOW, TYPE_TOP
+from analysis.dumps.dumpformat import TYPE_BOTTOM, TYPE_FLOW, TYPE_TOP
 from analysis.frame import mechanics, stress
 from analysis.runpass import per_run
 from simulation import config, params, runs

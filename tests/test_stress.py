@@ -11,7 +11,7 @@ from conftest import REPO_ROOT
 
 from analysis.core import cells, estimates, rundir
 from analysis.core.runmeta import RunMeta
-from analysis.dumps import readers
+from analysis.dumps import blocks, readers
 from analysis.frame import budget, gap, mechanics, stress
 from simulation.lammps_runner import included_templates, run_lammps
 
@@ -228,7 +228,7 @@ def dense_run(mechanics_run, default_config, tmp_path_factory):
 
 
 def _force_frames(path):
-    for step, _box, cols, table in readers.iter_dump_blocks(path, "ATOMS", ("id", "fx", "fy")):
+    for step, _box, cols, table in blocks.iter_dump_blocks(path, "ATOMS", ("id", "fx", "fy")):
         order = np.argsort(table[:, cols["id"]])
         yield step, table[order][:, [cols["id"], cols["fx"], cols["fy"]]]
 

@@ -10,7 +10,7 @@ import pytest
 
 from analysis.core import rundir, tables
 from analysis.core.runmeta import RunMeta
-from analysis.dumps import readers
+from analysis.dumps import blocks, readers
 from analysis.frame import contacts
 from analysis.runpass import per_run, stream, summary
 
@@ -117,7 +117,7 @@ def test_mdanalysis_backend_gives_identical_tables(analysed, sheared_run, tiny_c
 def one_pass(sheared_run, tiny_config):
     """Every per-run result of the workflow's one pass, and how often each dump was opened."""
     opened = []
-    original = readers.open_dump
+    original = blocks.open_dump
 
     def counting(path):
         opened.append(Path(path).name)

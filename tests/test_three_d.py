@@ -14,14 +14,14 @@ from synthetic_runs import dump_frame, walls_meta, write_walls_run
 
 from analysis.core import dimension
 from analysis.core.runmeta import RunMeta
-from analysis.dumps import readers
+from analysis.dumps import dumpformat, readers
 from analysis.figures import snapshot
 from analysis.frame import budget, contacts, energies, heat, mechanics, stress
 from analysis.runpass import per_run, stream
 
 ATOM_HEADER_3D = "id type radius mass x y z vx vy vz omegax omegay omegaz"
 ATOM_HEADER_2D = "id type radius mass x y z vx vy vz omegaz"
-CONTACT_HEADER_3D = " ".join((*readers.CONTACT_COLUMNS, *readers.CONTACT_COLUMNS_3D))
+CONTACT_HEADER_3D = " ".join((*dumpformat.CONTACT_COLUMNS, *dumpformat.CONTACT_COLUMNS_3D))
 L_X, L_Z, Y_TOP = 4.0, 3.0, 6.0  # box; the top wall row's centre height (bottom row at 0)
 H_GAP = Y_TOP - 1.0  # between the wall rows' inner edges (wall diameter 1)
 K_N = 100.0
@@ -61,21 +61,21 @@ def write_run(run_dir, flow_frames, contact_frames, every=10, **meta_changes):
     )
 
 
-def _atoms(**columns) -> readers.AtomFrame:
+def _atoms(**columns) -> dumpformat.AtomFrame:
     """A 3D AtomFrame of flow spheres (the box of this module) from per-atom columns."""
     n = len(columns["x"])
     base = {"radius": np.full(n, 0.5), "mass": np.ones(n), "type": np.ones(n, dtype=np.int64)}
     base |= {c: np.zeros(n) for c in ("vx", "vy", "vz", "omegax", "omegay", "omegaz", "z")}
     base |= {k: np.asarray(v) for k, v in columns.items()}
     box = np.array([[0.0, L_X], [-1.0, Y_TOP + 1], [0.0, L_Z]])
-    return readers.AtomFrame(timestep=0, box=box, id=np.arange(1, n + 1), **base)
+    return dumpformat.AtomFrame(timestep=0, box=box, id=np.arange(1, n + 1), **base)
 
 
-def _contact(id1, id2, dist, fn_vec, ft_vec) -> readers.ContactFrame:
+def _contact(id1, id2, dist, fn_vec, ft_vec) -> dumpformat.ContactFrame:
     """One contact of a 3D dump: normal and tangential force vectors on ``id1``."""
     fn_vec, ft_vec = np.asarray(fn_vec, dtype=float), np.asarray(ft_vec, dtype=float)
     one = lambda v: np.array([float(v)])  # noqa: E731
-    return readers.ContactFrame(
+    return dumpformat.ContactFrame(
         timestep=0,
         id1=np.array([id1]),
         id2=np.array([id2]),
@@ -125,7 +125,7 @@ def test_3d_dump_without_omegay_is_refused(tmp_path):
     path = tmp_path / "atoms.dump"
     header = ATOM_HEADER_3D.replace(" omegay", "")
     path.write_text(_frame("ATOMS", 0, header, [[1, 1, 0.5, 1.0, 1, 2, 0, 3, 4, 0, 5, 6]]))
-    with pytest.raises(readers.DumpError, match=r"3D dump .*lacks the column\(s\) \['omegay'\]"):
+    with pytest.raises(dumpformat.DumpError, match=r"3D dump .*lacks the column\(s\) \['omegay'\]"):
         list(readers.iter_atom_frames(path))
 
 
@@ -187,18 +187,18 @@ def test_planar_3d_motion_gives_the_2d_mechanics():
     x, y = np.array([1.0, 1.8, 3.7]), np.array([2.0, 2.5, 2.2])
     vx, vy, wz = rng.normal(size=3), rng.normal(size=3), rng.normal(size=3)
     a3 = _atoms(x=x, y=y, z=np.full(3, 1.5), vx=vx, vy=vy, omegaz=wz)
-    a2 = readers.AtomFrame(
+    a2 = dumpformat.AtomFrame(
         0, a3.box, a3.id, a3.type, a3.radius, a3.mass, x, y, vx, vy, wz
     )  # the same disks without the 3D columns
     d01 = np.hypot(x[0] - x[1], y[0] - y[1])
     d20 = np.hypot(x[2] - x[0] - L_X, y[2] - y[0])  # across the periodic x boundary
-    c3 = readers.ContactFrame(
+    c3 = dumpformat.ContactFrame(
         0, np.array([1, 3]), np.array([2, 1]), np.array([d01, d20]), np.array([1.0, 2.0]),
         np.array([0.5, 0.1]), np.array([0.3, -1.0]), np.array([0.2, 0.4]),
         np.array([0.1, 0.2]), np.array([-0.4, 0.3]), np.zeros(2), np.zeros(2),
     )  # fmt: skip
     names = ("timestep", "id1", "id2", "dist", "fn", "ft", "fnx", "fny", "ftx", "fty")
-    c2 = readers.ContactFrame(*(getattr(c3, f) for f in names))
+    c2 = dumpformat.ContactFrame(*(getattr(c3, f) for f in names))
     m3, m2 = mechanics.contact_mechanics(a3, c3, K_N), mechanics.contact_mechanics(a2, c2, K_N)
     np.testing.assert_allclose(m3.d[:, :2], m2.d, atol=1e-14)
     np.testing.assert_allclose(m3.du[:, :2], m2.du, atol=1e-14)
@@ -261,7 +261,8 @@ def test_contact_virial_and_pressure_of_a_3d_contact():
 
 def test_wall_load_is_per_wall_area():
     # a flow sphere (id 1) touches a top-wall sphere (id 2); force on the flow sphere F
-    atoms = _atoms(x=[2.0, 2.0], y=[4.9, 5.8], z=[1.0, 1.0], type=np.array([1, readers.TYPE_TOP]))
+    types = np.array([1, dumpformat.TYPE_TOP])
+    atoms = _atoms(x=[2.0, 2.0], y=[4.9, 5.8], z=[1.0, 1.0], type=types)
     cf = _contact(1, 2, 0.9, fn_vec=[0.0, -2.0, 0.0], ft_vec=[0.5, 0.0, 0.3])
     loads = stress.wall_loads(atoms, mechanics.contact_mechanics(atoms, cf, K_N))
     # the flow pushes the wall with -F, over the wall's area L_x L_z = 12
@@ -424,7 +425,7 @@ def test_collisional_heat_flux_of_spins_about_x(tmp_path):
 def test_wall_power_and_energy_of_a_3d_frame():
     # a flow sphere (id 1) touches the top wall's sphere (id 2), which moves at (1, 0, 0.5)
     atoms = _atoms(
-        x=[2.0, 2.0], y=[4.9, 5.8], z=[1.0, 1.0], type=np.array([1, readers.TYPE_TOP]),
+        x=[2.0, 2.0], y=[4.9, 5.8], z=[1.0, 1.0], type=np.array([1, dumpformat.TYPE_TOP]),
         vx=[0.0, 1.0], vz=[2.0, 0.5], omegay=[3.0, 0.0],
     )  # fmt: skip
     cf = _contact(1, 2, 0.9, fn_vec=[0.0, -2.0, 0.0], ft_vec=[0.5, 0.0, 0.3])

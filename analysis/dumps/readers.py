@@ -1,17 +1,8 @@
-"""Streaming readers of the LAMMPS dumps a shear run writes.
+"""Streaming readers of the LAMMPS dumps a shear run writes: per-atom and per-contact frames,
+and a run's frames paired.
 
-Two files per run (named in its ``meta.json``, see :mod:`analysis.core.rundir`):
-
-``atoms.dump.gz``
-    ``dump custom``: ``id type radius mass x y z vx vy vz omegaz`` per atom,
-    sorted by id, 17 significant digits; a 3D run (spheres) adds ``omegax omegay``,
-    and the column ``omegax`` is what marks a dump as 3D (:data:`ATOM_COLUMNS_3D`).
-``contacts.dump.gz``
-    ``dump local``: ``id1 id2 dist fn ft fnx fny ftx fty``, one row per
-    touching pair; ``(fnx + ftx, fny + fty)`` is the full contact force on
-    ``id1`` due to ``id2``.  A 3D run adds ``fnz ftz`` (:data:`CONTACT_COLUMNS_3D`).
-    ``dist`` has 17 significant digits, the forces 10 (dumps written before the forces
-    were shortened have 17: both read alike).
+The files and their columns are described in :mod:`analysis.dumps.dumpformat`; the text
+is scanned by :mod:`analysis.dumps.blocks`.
 
 Both are read one frame at a time, so memory does not depend on the run
 length, and columns are found by *name* (a dump with its columns in another
@@ -38,423 +29,34 @@ timesteps that do not match, contact ids that are not atoms.
 
 from __future__ import annotations
 
-import gzip
-import io
 import itertools
 import zlib
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterator
 
 import numpy as np
-import pandas as pd
 
 from ..core.runmeta import RunMeta
-
-#: Columns the analysis needs from the per-atom dump (z, vz are ignored in 2D).
-ATOM_COLUMNS = ("id", "type", "radius", "mass", "x", "y", "vx", "vy", "omegaz")
-#: Per-atom columns of a colour-field run (the Einstein relation): the image flag along y and
-#: the colour; read where a dump has them (:attr:`AtomFrame.iy`, :attr:`AtomFrame.colour`).
-TRACER_COLUMNS = ("iy", "v_colour")
-#: Per-atom columns of a 3D dump (spheres) besides :data:`ATOM_COLUMNS`; ``omegax`` marks a
-#: dump as 3D (a 2D dump has ``z`` and ``vz`` too, constant, and they are not read there).
-ATOM_COLUMNS_3D = ("z", "vz", "omegax", "omegay")
-#: The column whose presence makes a per-atom dump a 3D one.
-MARK_3D = "omegax"
-#: Columns the analysis needs from the per-contact dump.
-CONTACT_COLUMNS = ("id1", "id2", "dist", "fn", "ft", "fnx", "fny", "ftx", "fty")
-#: Per-contact columns of a 3D dump: the z components of the normal and tangential force.
-CONTACT_COLUMNS_3D = ("fnz", "ftz")
-#: Float columns of a contact frame (every column but the ids).
-CONTACT_FLOAT_COLUMNS = CONTACT_COLUMNS[2:]
-#: Atom types written by the templates.
-TYPE_FLOW, TYPE_BOTTOM, TYPE_TOP = 1, 2, 3
-#: Lines of a dump frame before its rows: TIMESTEP x2, NUMBER x2, BOX BOUNDS x4, header.
-_HEADER_LINES = 9
-
-
-class DumpError(ValueError):
-    """A dump is truncated, corrupt or inconsistent; the message names file and timestep."""
-
-
-@dataclass
-class AtomFrame:
-    """One frame of the per-atom dump, rows sorted by id.
-
-    Attributes
-    ----------
-    timestep : int
-        LAMMPS step of the frame.
-    box : ndarray, shape (3, 2)
-        ``[[xlo, xhi], [ylo, yhi], [zlo, zhi]]`` [d_m]: the box's own edges, also for a
-        triclinic box (whose dump header holds the bounds of its bounding box, from
-        which the edges are recovered).
-    id, type : ndarray of int64
-        Atom ids and types (1 flow, 2 bottom wall, 3 top wall).
-    radius, mass : ndarray of float64
-        [d_m] and [m_d].
-    x, y : ndarray of float64
-        Positions as LAMMPS writes them (x wrapped into the box) [d_m].
-    vx, vy : ndarray of float64
-        Velocities [d_m/tau].
-    omegaz : ndarray of float64
-        Angular velocity about z [1/tau].
-    tilt : float
-        Tilt factor ``xy`` of a triclinic box [d_m] (the Lees-Edwards shear: the periodic
-        image above the box is shifted by ``tilt`` along x); 0 for an orthogonal box.
-    z, vz : ndarray of float64 or None
-        3D runs: position (z wrapped into the box) [d_m] and velocity along z [d_m/tau];
-        None for a 2D dump.
-    omegax, omegay : ndarray of float64 or None
-        3D runs: angular velocity about x and y [1/tau]; None for a 2D dump.
-    iy : ndarray of int64 or None
-        Image flag along y (the unwrapped height is ``y + iy L_y``), where the dump has it
-        (the colour-field runs, :data:`TRACER_COLUMNS`).
-    colour : ndarray of int64 or None
-        Colour of each atom in a colour-field run (+1, -1; 0 for none), where the dump has it.
-    """
-
-    timestep: int
-    box: np.ndarray
-    id: np.ndarray
-    type: np.ndarray
-    radius: np.ndarray
-    mass: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    vx: np.ndarray
-    vy: np.ndarray
-    omegaz: np.ndarray
-    tilt: float = 0.0
-    iy: np.ndarray | None = None
-    colour: np.ndarray | None = None
-    z: np.ndarray | None = None
-    vz: np.ndarray | None = None
-    omegax: np.ndarray | None = None
-    omegay: np.ndarray | None = None
-
-    @property
-    def dimension(self) -> int:
-        """3 for a dump of spheres (it has ``omegax``), 2 for disks."""
-        return 2 if self.omegax is None else 3
-
-    @property
-    def n_atoms(self) -> int:
-        """Number of atoms in the frame."""
-        return len(self.id)
-
-    @property
-    def L_x(self) -> float:
-        """Periodic box length in x [d_m]."""
-        return float(self.box[0, 1] - self.box[0, 0])
-
-    @property
-    def L_y(self) -> float:
-        """Box height in y [d_m]."""
-        return float(self.box[1, 1] - self.box[1, 0])
-
-    @property
-    def L_z(self) -> float:
-        """Box depth in z [d_m]: periodic in a 3D run (1 for the 2D box from -0.5 to 0.5)."""
-        return float(self.box[2, 1] - self.box[2, 0])
-
-
-@dataclass
-class ContactFrame:
-    """One frame of the per-contact dump (one row per touching pair).
-
-    Attributes
-    ----------
-    timestep : int
-        LAMMPS step of the frame.
-    id1, id2 : ndarray of int64
-        Atom ids of the pair.
-    dist : ndarray of float64
-        Centre distance [d_m].
-    fn, ft : ndarray of float64
-        Signed normal force (> 0 repulsive; damping can make it negative) and
-        the magnitude of the tangential force [m_d d_m / tau^2].
-    fnx, fny, ftx, fty : ndarray of float64
-        Normal and tangential force vectors on ``id1`` due to ``id2``
-        [m_d d_m / tau^2]; the force on ``id2`` is their opposite.
-    fnz, ftz : ndarray of float64 or None
-        3D runs: their z components [m_d d_m / tau^2]; None for a 2D dump.
-    """
-
-    timestep: int
-    id1: np.ndarray
-    id2: np.ndarray
-    dist: np.ndarray
-    fn: np.ndarray
-    ft: np.ndarray
-    fnx: np.ndarray
-    fny: np.ndarray
-    ftx: np.ndarray
-    fty: np.ndarray
-    fnz: np.ndarray | None = None
-    ftz: np.ndarray | None = None
-
-    @property
-    def dimension(self) -> int:
-        """3 for a dump with the z components of the forces, else 2."""
-        return 2 if self.fnz is None else 3
-
-    @property
-    def force_x(self) -> np.ndarray:
-        """x component of the full contact force on ``id1`` [m_d d_m / tau^2]."""
-        return self.fnx + self.ftx
-
-    @property
-    def force_y(self) -> np.ndarray:
-        """y component of the full contact force on ``id1`` [m_d d_m / tau^2]."""
-        return self.fny + self.fty
-
-    @property
-    def force_z(self) -> np.ndarray:
-        """z component of the full contact force on ``id1`` (3D dumps only).
-
-        Raises
-        ------
-        ValueError
-            For a 2D dump (no ``fnz``, ``ftz``).
-        """
-        if self.fnz is None:
-            raise ValueError(f"timestep {self.timestep}: a 2D contact dump has no fnz, ftz")
-        return self.fnz + self.ftz
-
-    @property
-    def n_contacts(self) -> int:
-        """Number of touching pairs."""
-        return len(self.id1)
-
-
-# --------------------------------------------------------------------------
-# low level: frames of text
-# --------------------------------------------------------------------------
-def open_dump(path: str | Path):
-    """Open a dump for binary reading, gzip or plain (decided by the magic bytes)."""
-    path = Path(path)
-    with open(path, "rb") as fh:
-        magic = fh.read(2)
-    if magic == b"\x1f\x8b":
-        return gzip.open(path, "rb")
-    return open(path, "rb")
-
-
-def _column_index(path, timestep, header: str, item: str, needed, optional=()) -> dict[str, int]:
-    """Positions of ``needed`` columns (and of those of ``optional`` the dump has) in an
-    ``ITEM: ATOMS ...`` / ``ITEM: ENTRIES ...`` line."""
-    words = header.split()
-    if words[:2] != ["ITEM:", item]:
-        raise DumpError(
-            f"{path}: timestep {timestep}: expected 'ITEM: {item} ...', got {header.strip()!r}"
-        )
-    cols = words[2:]
-    missing = [c for c in needed if c not in cols]
-    if missing:
-        raise DumpError(
-            f"{path}: timestep {timestep}: column(s) {missing} missing; the dump has {cols}"
-        )
-    present = [c for c in optional if c in cols]
-    return {c: cols.index(c) for c in (*needed, *present)} | {"_n": len(cols)}
-
-
-#: Text parsed per call: pandas' C parser has a fixed cost per call, so rows of
-#: several frames are parsed together (bounded: memory stays O(this), not O(run)).
-BATCH_BYTES = 1 << 20
-#: Read buffer over the gzip stream (C-level readline instead of gzip.py's).
-READ_BUFFER = 1 << 20
-
-
-def _parse_rows(path, frames, n_cols) -> list[np.ndarray]:
-    """Parse the row text of a batch of frames ``(step, n_rows, body)`` into float64 tables."""
-    total = sum(n for _, n, _ in frames)
-    if total == 0:
-        return [np.empty((0, n_cols)) for _ in frames]
-    try:
-        table = pd.read_csv(
-            io.BytesIO(b"".join(b for _, _, b in frames)),
-            sep=r"\s+",
-            header=None,
-            names=range(n_cols),
-            dtype=np.float64,
-            engine="c",
-        ).to_numpy()
-    except (ValueError, pd.errors.ParserError) as exc:
-        steps = [f[0] for f in frames]
-        raise DumpError(
-            f"{path}: malformed rows in timesteps {steps[0]}..{steps[-1]}: {exc}"
-        ) from None
-    bounds = np.cumsum([0] + [n for _, n, _ in frames])
-    bad = np.isnan(table).any(axis=1) if table.shape[0] == total else None
-    if bad is None or bad.any():
-        first = 0 if bad is None else int(np.argmax(bad))
-        k = int(np.searchsorted(bounds, first, side="right") - 1)
-        raise DumpError(f"{path}: timestep {frames[k][0]}: a row has missing or non-numeric values")
-    return [table[bounds[k] : bounds[k + 1]] for k in range(len(frames))]
-
-
-def iter_raw_frames(path: str | Path) -> Iterator[tuple[int, list[bytes], int, bytes]]:
-    """Yield ``(timestep, header_lines, n_rows, row_bytes)`` for each frame of a text dump.
-
-    The one dump scanner of the project: :func:`iter_dump_blocks` parses its
-    frames, :func:`iter_complete_frames` recovers the frames of a killed run.
-    Works for ``dump custom`` (``ITEM: NUMBER OF ATOMS``) and ``dump local``
-    (``ITEM: NUMBER OF ENTRIES``), gzip or plain.
-
-    Raises
-    ------
-    DumpError
-        On a truncated or corrupt gzip stream, a frame cut short or a malformed header.
-    """
-    last = None
-    try:
-        with io.BufferedReader(open_dump(path), buffer_size=READ_BUFFER) as fh:
-            while True:
-                head = list(itertools.islice(fh, _HEADER_LINES))
-                if not head:
-                    break
-                step, n_rows = _frame_size(path, last, head)
-                body = b"".join(itertools.islice(fh, n_rows))
-                n_lines = body.count(b"\n")
-                if n_lines != n_rows:
-                    raise DumpError(
-                        f"{path}: timestep {step}: file ends after {n_lines} "
-                        f"of {n_rows} rows (truncated)"
-                    )
-                last = step
-                yield step, head, n_rows, body
-    except (EOFError, OSError, zlib.error) as exc:
-        raise DumpError(
-            f"{path}: truncated or corrupt gzip stream {_after(last)}: {exc}"
-        ) from None
-
-
-def iter_complete_frames(path: str | Path) -> Iterator[tuple[int, bytes]]:
-    """Yield ``(timestep, frame_bytes)`` of every frame up to the first damaged one.
-
-    The lenient form of :func:`iter_raw_frames`, for recovering the dump of a
-    killed run: iteration ends silently at a truncated frame or gzip stream
-    (or if the file does not exist), where the analysis readers raise instead.
-    """
-    try:
-        for step, head, _, body in iter_raw_frames(path):
-            yield step, b"".join(head) + body
-    except (DumpError, FileNotFoundError):
-        return
-
-
-def iter_dump_blocks(
-    path: str | Path, item: str, needed, optional=()
-) -> Iterator[tuple[int, np.ndarray, dict, np.ndarray]]:
-    """Yield ``(timestep, box, column_index, table)`` for each frame of a dump.
-
-    Parameters
-    ----------
-    path : path
-        Dump file, gzip or plain.
-    item : str
-        ``"ATOMS"`` (dump custom) or ``"ENTRIES"`` (dump local).
-    needed : sequence of str
-        Column names that must be present.
-    optional : sequence of str
-        Column names taken where the dump has them.
-
-    Yields
-    ------
-    timestep : int
-    box : ndarray, shape (3, 2)
-    column_index : dict
-        Column name -> position in ``table``'s second axis.
-    table : ndarray of float64, shape (n_rows, n_columns)
-
-    Raises
-    ------
-    DumpError
-        On a truncated/corrupt gzip stream or a frame with the wrong layout.
-    """
-    batch, batch_bytes, batch_cols = [], 0, None  # frames read, not yet parsed
-
-    def flush():
-        parsed = _parse_rows(path, [(st, n, body) for st, _, _, n, body in batch], batch_cols["_n"])
-        out = [(st, box, cols, tab) for (st, box, cols, _, _), tab in zip(batch, parsed)]
-        batch.clear()
-        return out
-
-    for step, head, n_rows, body in iter_raw_frames(path):
-        box, cols = _frame_layout(path, step, head, item, needed, optional)
-        if batch and cols != batch_cols:  # columns changed: parse what we have first
-            yield from flush()
-            batch_bytes = 0
-        batch.append((step, box, cols, n_rows, body))
-        batch_cols = cols
-        batch_bytes += len(body)
-        if batch_bytes >= BATCH_BYTES:
-            yield from flush()
-            batch_bytes = 0
-    if batch:
-        yield from flush()
-
-
-def _after(last: int | None) -> str:
-    """Where in a dump an error is: after the last complete frame, or at its start."""
-    return "at the first frame" if last is None else f"after timestep {last}"
-
-
-def _frame_size(path, last, head) -> tuple[int, int]:
-    """Timestep and row count of a frame from its 9 header lines."""
-    if not head[0].startswith(b"ITEM: TIMESTEP"):
-        raise DumpError(
-            f"{path}: {_after(last)}: expected 'ITEM: TIMESTEP', got {head[0][:60]!r}"
-        )
-    where = f"{path}: timestep {head[1].strip().decode() if len(head) > 1 else '?'}"
-    if len(head) < _HEADER_LINES:
-        raise DumpError(f"{where}: file ends inside the frame header (truncated)")
-    try:
-        return int(head[1]), int(head[3])
-    except ValueError as exc:
-        raise DumpError(f"{where}: malformed frame header ({exc})") from None
-
-
-def _frame_layout(path, step, head, item, needed, optional=()) -> tuple[np.ndarray, dict[str, int]]:
-    """Box and column index of a frame of kind ``item`` from its header lines.
-
-    The box is ``(3, 2)`` for an orthogonal box and ``(3, 3)`` (third column the tilt
-    factors ``xy, xz, yz``, the bounds those of the bounding box) for a triclinic one,
-    whose header is ``ITEM: BOX BOUNDS xy xz yz ...``.
-    """
-    where = f"{path}: timestep {step}"
-    n_box = 3 if head[4].split()[3:4] == [b"xy"] else 2
-    try:
-        box = np.array([line.split()[:n_box] for line in head[5:8]], dtype=float)
-    except ValueError as exc:
-        raise DumpError(f"{where}: malformed frame header ({exc})") from None
-    if box.shape != (3, n_box):
-        raise DumpError(f"{where}: malformed frame header (box bounds {box.tolist()})")
-    if not head[2].startswith(b"ITEM: NUMBER OF " + item.encode()):
-        raise DumpError(f"{where}: expected 'ITEM: NUMBER OF {item}', got {head[2].strip()!r}")
-    return box, _column_index(path, step, head[8].decode(), item, needed, optional)
-
-
-def box_and_tilt(bounds: np.ndarray) -> tuple[np.ndarray, float]:
-    """The box edges ``[[xlo, xhi], [ylo, yhi], [zlo, zhi]]`` and the tilt ``xy`` of a dump's
-    box bounds.
-
-    Parameters
-    ----------
-    bounds : ndarray, shape (3, 2) or (3, 3)
-        As :func:`iter_dump_blocks` yields them: orthogonal (returned as they are, tilt 0)
-        or triclinic, where LAMMPS writes the bounding box ``xlo + min(0, xy, xz, xy + xz)``
-        ... ``xhi + max(0, xy, xz, xy + xz)`` and ``ylo + min(0, yz)`` ... in the first two
-        columns and ``xy, xz, yz`` in the third.
-    """
-    if bounds.shape[1] == 2:
-        return bounds, 0.0
-    xy, xz, yz = bounds[:, 2]
-    box = bounds[:, :2].copy()
-    box[0] -= (min(0.0, xy, xz, xy + xz), max(0.0, xy, xz, xy + xz))
-    box[1] -= (min(0.0, yz), max(0.0, yz))
-    return box, float(xy)
+from .blocks import (
+    HEADER_LINES,
+    box_and_tilt,
+    column_index,
+    iter_dump_blocks,
+    open_dump,
+    position_after,
+)
+from .dumpformat import (
+    ATOM_COLUMNS,
+    ATOM_COLUMNS_3D,
+    CONTACT_COLUMNS,
+    CONTACT_COLUMNS_3D,
+    CONTACT_FLOAT_COLUMNS,
+    MARK_3D,
+    TRACER_COLUMNS,
+    AtomFrame,
+    ContactFrame,
+    DumpError,
+)
 
 
 # --------------------------------------------------------------------------
@@ -538,9 +140,9 @@ def _iter_atom_frames_mda(path: str | Path) -> Iterator[AtomFrame]:
     last = None
     path = str(path)
     with open_dump(path) as fh:  # MDAnalysis warns and skips absent columns; we refuse
-        for _ in range(_HEADER_LINES - 1):
+        for _ in range(HEADER_LINES - 1):
             fh.readline()
-        first = _column_index(
+        first = column_index(
             path, "first", fh.readline().decode(), "ATOMS", ATOM_COLUMNS, ATOM_COLUMNS_3D
         )
     columns = ATOM_COLUMNS + _required_set(path, "first", first, ATOM_COLUMNS_3D, MARK_3D)
@@ -565,7 +167,7 @@ def _iter_atom_frames_mda(path: str | Path) -> Iterator[AtomFrame]:
         raise
     except (EOFError, OSError, zlib.error, ValueError, IndexError) as exc:
         raise DumpError(
-            f"{path}: truncated, corrupt or inconsistent dump {_after(last)} "
+            f"{path}: truncated, corrupt or inconsistent dump {position_after(last)} "
             f"(MDAnalysis: {type(exc).__name__}: {exc})"
         ) from None
 

@@ -45,7 +45,7 @@ from matplotlib.figure import Figure
 from ..core import rundir
 from ..core.runmeta import RunMeta
 from ..core.settings import AnalysisSettings
-from ..dumps import readers
+from ..dumps import dumpformat, readers
 from ..runpass import stream
 from ..runpass.snapshot_data import (
     DEFAULT_QUANTITY,
@@ -80,7 +80,7 @@ GID_FLOW, GID_WALL, GID_CONTACTS = "flow_disks", "wall_disks", "contacts"
 # --------------------------------------------------------------------------
 # geometry: periodic images
 # --------------------------------------------------------------------------
-def drawn_atoms(af: readers.AtomFrame, half_width: float = SLAB_HALF_WIDTH_DM) -> np.ndarray:
+def drawn_atoms(af: dumpformat.AtomFrame, half_width: float = SLAB_HALF_WIDTH_DM) -> np.ndarray:
     """Which atoms a snapshot draws: all of a 2D frame; of a 3D frame those whose centres lie
     within ``half_width`` [d_m] of the mid-depth plane ``z = (z_lo + z_hi)/2`` (periodic)."""
     if af.dimension == 2:
@@ -267,8 +267,8 @@ def draw_snapshot(
     drawn = {}
     shown = drawn_atoms(af)
     for gid, kind in (
-        (GID_FLOW, shown & (af.type == readers.TYPE_FLOW)),
-        (GID_WALL, shown & (af.type != readers.TYPE_FLOW)),
+        (GID_FLOW, shown & (af.type == dumpformat.TYPE_FLOW)),
+        (GID_WALL, shown & (af.type != dumpformat.TYPE_FLOW)),
     ):
         rows = np.flatnonzero(kind)
         if snap.periodic_y:

@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core import contact_law
-from ..dumps.readers import TYPE_FLOW, TYPE_TOP, AtomFrame
+from ..dumps.dumpformat import TYPE_FLOW, TYPE_TOP, AtomFrame
 from .energies import kinetic_energy
 from .mechanics import ContactMechanics, force_on_flow, velocity_vectors
 

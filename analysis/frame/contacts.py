@@ -18,7 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..dumps.readers import TYPE_FLOW, AtomFrame, ContactFrame, contact_atom_index
+from ..dumps.dumpformat import TYPE_FLOW, AtomFrame, ContactFrame
+from ..dumps.readers import contact_atom_index
 
 
 def compressions(atoms: AtomFrame, contacts: ContactFrame) -> np.ndarray:

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.dimension import grain_measure
-from ..dumps.readers import TYPE_BOTTOM, TYPE_FLOW, TYPE_TOP, AtomFrame
+from ..dumps.dumpformat import TYPE_BOTTOM, TYPE_FLOW, TYPE_TOP, AtomFrame
 
 
 def wall_edges(atoms: AtomFrame, d_wall: float) -> tuple[float, float]:

@@ -36,7 +36,7 @@ import numpy as np
 import pandas as pd
 
 from ..core import contact_law
-from ..dumps.readers import TYPE_FLOW
+from ..dumps.dumpformat import TYPE_FLOW
 from .energies import cell_mean_flow, cell_mean_flow_3d, kinetic_energy
 from .mechanics import spin_vectors
 

@@ -50,7 +50,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..core import contact_law
-from ..dumps.readers import TYPE_FLOW, AtomFrame, ContactFrame, contact_atom_index
+from ..dumps.dumpformat import TYPE_FLOW, AtomFrame, ContactFrame
+from ..dumps.readers import contact_atom_index
 
 
 @dataclass

@@ -39,7 +39,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..core.cells import CellGrid
-from ..dumps.readers import TYPE_BOTTOM, TYPE_TOP, AtomFrame
+from ..dumps.dumpformat import TYPE_BOTTOM, TYPE_TOP, AtomFrame
 from .mechanics import ContactMechanics, force_on_flow
 
 #: Tensor components in table order: ``sigma_<ab>`` sums ``F_a d_b``.

@@ -32,7 +32,7 @@ import pandas as pd
 
 from ..core import rundir
 from ..core.runmeta import RunLayout
-from ..dumps import readers
+from ..dumps import dumpformat, readers
 from ..stats import shapes
 from .histograms import energy_bins, window_energies
 from .stream import Window, WrittenObserver
@@ -56,7 +56,7 @@ def window_forces(window: Window) -> np.ndarray:
     for frame in window.frames:
         af, cf = frame.atoms, frame.contact_frame
         i, j = readers.contact_atom_index(af, cf)
-        flow = (af.type[i] == readers.TYPE_FLOW) | (af.type[j] == readers.TYPE_FLOW)
+        flow = (af.type[i] == dumpformat.TYPE_FLOW) | (af.type[j] == dumpformat.TYPE_FLOW)
         out.append(cf.fn[flow & (cf.fn > 0)])
     return np.concatenate(out) if out else np.zeros(0)
 

@@ -122,7 +122,7 @@ def analyze(
 
     Raises
     ------
-    analysis.dumps.readers.DumpError
+    analysis.dumps.dumpformat.DumpError
         On truncated or inconsistent dumps.
     """
     layout = RunMeta.read(run_dir).layout(settings)
@@ -166,7 +166,7 @@ def analyze_run(
 
     Raises
     ------
-    analysis.dumps.readers.DumpError
+    analysis.dumps.dumpformat.DumpError
         On truncated or inconsistent dumps.
     """
     return cells_and_system(RunMeta.read(run_dir), settings, backend)

@@ -29,7 +29,7 @@ import numpy as np
 
 from ..core import contact_law, rundir
 from ..core.runmeta import RunLayout, RunMeta
-from ..dumps import readers
+from ..dumps import dumpformat
 from ..frame import contacts, energies
 from .stream import Window, WrittenObserver, run_pass
 
@@ -65,8 +65,8 @@ class SnapshotFrame:
     frame: int
     time: float
     L_x: float
-    atoms: readers.AtomFrame
-    contacts: readers.ContactFrame
+    atoms: dumpformat.AtomFrame
+    contacts: dumpformat.ContactFrame
     quantity: str
     value: np.ndarray
     periodic_y: bool = False
@@ -85,7 +85,7 @@ def check_quantity(quantity: str) -> None:
 
 
 def elastic_energy_per_disk(
-    atoms: readers.AtomFrame, contact_frame: readers.ContactFrame, law
+    atoms: dumpformat.AtomFrame, contact_frame: dumpformat.ContactFrame, law
 ) -> np.ndarray:
     """``e_el`` of every flow disk, the energies of its contacts (``(k_n/2) sum_c x_c^2`` for
     linear springs; ``law`` as in :mod:`analysis.core.contact_law`) [m_d (d_m/tau)^2].
@@ -101,7 +101,7 @@ def elastic_energy_per_disk(
     law = contact_law.as_law(law)
     inst = contacts.contact_instances(atoms, contact_frame, law)
     e = energies.sample_elastic_energy(inst.owner, inst.x, atoms.n_atoms, law, inst.pair)
-    return np.where(atoms.type == readers.TYPE_FLOW, e, np.nan)
+    return np.where(atoms.type == dumpformat.TYPE_FLOW, e, np.nan)
 
 
 def kinetic_fluctuation_per_disk(window: Window) -> list[np.ndarray]:
@@ -122,7 +122,7 @@ def kinetic_fluctuation_per_disk(window: Window) -> list[np.ndarray]:
     )  # fmt: skip
     out, start = [], 0
     for f in window.frames:
-        flow = f.atoms.type == readers.TYPE_FLOW
+        flow = f.atoms.type == dumpformat.TYPE_FLOW
         value = np.full(flow.size, np.nan)
         value[flow] = e[start : start + len(f.cell)]
         start += len(f.cell)
@@ -191,8 +191,8 @@ class SnapshotFrames(WrittenObserver):
         return self.frames
 
 
-_ATOM_FIELDS = [f.name for f in fields(readers.AtomFrame)]
-_CONTACT_FIELDS = [f.name for f in fields(readers.ContactFrame)]
+_ATOM_FIELDS = [f.name for f in fields(dumpformat.AtomFrame)]
+_CONTACT_FIELDS = [f.name for f in fields(dumpformat.ContactFrame)]
 
 
 def save_snapshots(path: str | Path, frames: dict[str, dict[str, SnapshotFrame]]) -> None:
@@ -253,8 +253,8 @@ def load_snapshots(path: str | Path, quantity: str = DEFAULT_QUANTITY) -> list[S
                     scalar(f"{which}.frame", int),
                     scalar(f"{which}.time", float),
                     scalar(f"{which}.L_x", float),
-                    readers.AtomFrame(**atoms),
-                    readers.ContactFrame(**cont),
+                    dumpformat.AtomFrame(**atoms),
+                    dumpformat.ContactFrame(**cont),
                     quantity,
                     data[f"{which}.value.{quantity}"],
                     scalar(f"{which}.periodic_y", bool),

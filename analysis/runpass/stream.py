@@ -44,7 +44,7 @@ from typing import ClassVar, Iterator, Mapping, Protocol, Sequence
 import numpy as np
 
 from ..core.runmeta import RunLayout, RunMeta
-from ..dumps import readers
+from ..dumps import dumpformat, readers
 from ..frame import budget, contacts, energies, gap, mechanics
 from ..frame import stress as stress_
 
@@ -105,7 +105,7 @@ class FrameSamples:
         self.frame, self.time, self.H, self.strain = frame, time, H, strain
         self.atoms, self.contact_frame = atoms, contact_frame
         self._meta, self._grid = meta, grid
-        flow = atoms.type == readers.TYPE_FLOW
+        flow = atoms.type == dumpformat.TYPE_FLOW
         flow_index = np.cumsum(flow) - 1  # atom row -> flow-disk index
         self.atom_s = (atoms.y - bottom) / H
         self.atom_cell = grid.assign(self.atom_s, atoms.x)
@@ -404,7 +404,7 @@ def run_pass(
     ------
     ValueError
         If two observers have one name.
-    analysis.dumps.readers.DumpError
+    analysis.dumps.dumpformat.DumpError
         On truncated or inconsistent dumps.
     """
     names = [o.name for o in observers]

@@ -45,7 +45,7 @@ import pandas as pd
 from ..core import rundir
 from ..core.dimension import require_2d
 from ..core.runmeta import RunLayout
-from ..dumps import readers
+from ..dumps import dumpformat
 from ..stats import displacements, einstein, kinetic, means
 from .stream import Window, WrittenObserver
 
@@ -116,14 +116,14 @@ class TracerResponse(WrittenObserver):
         self._acc: displacements.DisplacementAccumulator | None = None
         self._temperatures: list[dict] = []
 
-    def _start(self, atoms: readers.AtomFrame) -> None:
+    def _start(self, atoms: dumpformat.AtomFrame) -> None:
         if atoms.iy is None or atoms.colour is None:
             raise ValueError(
-                f"{self.layout.meta.atoms_path}: no {readers.TRACER_COLUMNS} columns: "
+                f"{self.layout.meta.atoms_path}: no {dumpformat.TRACER_COLUMNS} columns: "
                 "not a colour-field dump (or read with the MDAnalysis backend, which "
                 "does not read them)"
             )
-        flow = atoms.type == readers.TYPE_FLOW
+        flow = atoms.type == dumpformat.TYPE_FLOW
         self._flow_ids = atoms.id[flow]
         self._colour = atoms.colour[flow]
         self._species = species_of(atoms.mass[flow], atoms.radius[flow], self.heavy_mass_ratio)
@@ -140,7 +140,7 @@ class TracerResponse(WrittenObserver):
             atoms = f.atoms
             if self._acc is None:
                 self._start(atoms)
-            flow = atoms.type == readers.TYPE_FLOW
+            flow = atoms.type == dumpformat.TYPE_FLOW
             y = atoms.y[flow] + atoms.iy[flow] * atoms.L_y
             self._acc.add_frame(f.time, atoms.id[flow], y)
         self._temperatures.append(self._window_temperatures(window))

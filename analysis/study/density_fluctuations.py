@@ -31,7 +31,8 @@ import itertools
 import numpy as np
 import pandas as pd
 
-from ..dumps.readers import TYPE_FLOW, iter_atom_frames
+from ..dumps.dumpformat import TYPE_FLOW
+from ..dumps.readers import iter_atom_frames
 from ..stats.green_kubo import block_jackknife
 
 #: Smallest sub-box side [d_m]: below about 3 d_m a sub-box lies within the correlation length
