@@ -12,7 +12,7 @@ from PIL import Image
 from analysis.core import rundir
 from analysis.core.runmeta import RunMeta
 from analysis.dumps import dumpformat, readers
-from analysis.figures import snapshot
+from analysis.figures import animation, snapshot, snapshot_geometry
 from analysis.runpass import per_run, snapshot_data
 from simulation import study
 from simulation.config import load_config
@@ -236,7 +236,7 @@ def test_elastic_colour_is_the_sum_over_the_disks_contacts(sheared_run, tiny_con
 def test_contact_segments_across_the_boundary():
     x = np.array([0.2, 9.9, 5.0, 5.8])
     y = np.array([1.0, 1.3, 2.0, 2.0])
-    segments, contact = snapshot.contact_segments(x, y, [0, 2], [1, 3], L_x=10.0)
+    segments, contact = snapshot_geometry.contact_segments(x, y, [0, 2], [1, 3], L_x=10.0)
     np.testing.assert_array_equal(contact, [0, 1, 0])
     np.testing.assert_allclose(segments[0], [[0.2, 1.0], [-0.1, 1.3]])
     np.testing.assert_allclose(segments[1], [[5.0, 2.0], [5.8, 2.0]])
@@ -248,7 +248,7 @@ def test_contact_segments_across_the_lees_edwards_boundary():
     x = np.array([2.0, 3.9, 5.0, 5.8])
     y = np.array([0.3, 7.6, 4.0, 4.0])
     L_y, tilt = 8.0, 1.5
-    segments, contact = snapshot.contact_segments(
+    segments, contact = snapshot_geometry.contact_segments(
         x, y, [0, 2], [1, 3], L_x=10.0, y_images=(L_y, tilt)
     )
     np.testing.assert_array_equal(contact, [0, 1, 0])
@@ -258,7 +258,7 @@ def test_contact_segments_across_the_lees_edwards_boundary():
     # from disk 1 to the image of disk 0 above the box: (2.0 + tilt, 0.3 + L_y)
     np.testing.assert_allclose(segments[2], [[3.9, 7.6], [3.5, 8.3]])
     # the walls' segments are the same without the y images
-    walls, _ = snapshot.contact_segments(x, y, [2], [3], L_x=10.0)
+    walls, _ = snapshot_geometry.contact_segments(x, y, [2], [3], L_x=10.0)
     np.testing.assert_array_equal(walls[0], segments[1])
 
 
@@ -268,7 +268,7 @@ def test_lees_edwards_images_across_both_boundaries():
     x = np.array([5.0, 0.2, 5.0])
     y = np.array([0.3, 7.8, 4.0])
     radius = np.full(3, 0.5)
-    index, x_drawn, y_drawn = snapshot.lees_edwards_images(
+    index, x_drawn, y_drawn = snapshot_geometry.lees_edwards_images(
         x, y, radius, x_lo=0.0, L_x=10.0, y_lo=0.0, L_y=8.0, tilt=6.0
     )
     drawn = sorted(
@@ -294,7 +294,7 @@ def test_an_unknown_quantity_is_refused(sheared_run):
 def test_animation_has_every_frame_of_the_complete_windows(sheared_run, tiny_config, tmp_path):
     cfg = tiny_config["analysis"]
     path = tmp_path / "run.gif"
-    n = snapshot.animate_run(sheared_run, path, cfg, dpi=40)
+    n = animation.animate_run(sheared_run, path, cfg, dpi=40)
     assert n == sum(len(w) for w in RunMeta.read(sheared_run).layout(cfg).windows)
     with Image.open(path) as gif:
         assert gif.n_frames == n

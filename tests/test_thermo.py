@@ -9,6 +9,7 @@ import pytest
 from analysis.core.runmeta import RunMeta
 from analysis.frame import energies
 from analysis.runpass import summary
+from analysis.stats import fits
 from analysis.study import thermo
 
 
@@ -117,16 +118,16 @@ def _rows(v, U, T_g, rel_err=0.01, dU2=None):
 def test_power_law_exact_data():
     T = np.logspace(-3, 2, 8)
     U = 3.0 * T**2.0
-    fit = thermo.fit_power_law(T, U)
+    fit = fits.fit_power_law(T, U)
     assert fit.a == pytest.approx(2.0, abs=1e-12) and fit.C == pytest.approx(3.0, rel=1e-12)
     assert fit.a_err == pytest.approx(0.0, abs=1e-10)
     cv, cv_err = fit.c_v(T)
     np.testing.assert_allclose(cv, 6.0 * T, rtol=1e-10)
     # fit_min_U drops the small-U points
-    part = thermo.fit_power_law(T, U, U_min=1.0)
+    part = fits.fit_power_law(T, U, U_min=1.0)
     assert part.n == int(np.sum(U >= 1.0)) and part.U_min >= 1.0
     with pytest.raises(ValueError, match="fit_min_U"):
-        thermo.fit_power_law(T, U, U_min=1e9)
+        fits.fit_power_law(T, U, U_min=1e9)
 
 
 def test_power_law_error_matches_scatter():
@@ -136,7 +137,7 @@ def test_power_law_error_matches_scatter():
     a_hat, a_err = [], []
     for _ in range(2000):
         U = 2.0 * T**1.5 * np.exp(rng.normal(0, 0.1, T.size))
-        f = thermo.fit_power_law(T, U)
+        f = fits.fit_power_law(T, U)
         a_hat.append(f.a)
         a_err.append(f.a_err)
     assert np.mean(a_hat) == pytest.approx(1.5, abs=0.005)
@@ -148,7 +149,7 @@ def test_log_speed_fit_and_model_temperature_forms():
     U = 5.0 + 0.4 * np.log(v)
     T_g = 2.0 + 0.1 * np.log(v)
     dU2 = np.full(6, 0.16)
-    lf = thermo.fit_log_speed(v, U, T_g, slow_fraction=0.5)
+    lf = fits.fit_log_speed(v, U, T_g, slow_fraction=0.5)
     assert lf.c_v == pytest.approx(4.0) and lf.v_max == pytest.approx(v[2])
     assert lf.U_fit.slope == pytest.approx(0.4) and lf.T_g_fit.intercept == pytest.approx(2.0)
     sweep, fit = thermo.sweep_table(

@@ -449,10 +449,10 @@ def test_elastic_kinetic_ratio_of_a_3d_run(tmp_path):
 def test_a_3d_snapshot_draws_the_mid_depth_slice():
     """The spheres within SLAB_HALF_WIDTH_DM of z = L_z/2, the periodic distance counted (a
     sphere at z = 0.1 is 2.9 from the middle of a box 6 deep); every atom of a 2D frame."""
-    from analysis.figures import snapshot
+    from analysis.figures import snapshot_geometry
 
     z = np.array([3.0, 3.5, 2.4, 0.1, 5.9])
     af = _atoms(x=np.arange(5.0), y=np.ones(5), z=z)
     af.box[2] = (0.0, 6.0)
-    assert snapshot.drawn_atoms(af).tolist() == [True, True, False, False, False]
-    assert snapshot.drawn_atoms(af, half_width=3.0).all()
+    assert snapshot_geometry.drawn_atoms(af).tolist() == [True, True, False, False, False]
+    assert snapshot_geometry.drawn_atoms(af, half_width=3.0).all()

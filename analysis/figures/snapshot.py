@@ -10,20 +10,15 @@ colour is the default because the segments already show the contact forces (``e_
 disk is about ``sum fn^2 / (2 k_n)``, so an elastic colour would repeat them), while the
 kinetic colour shows the other half of the paper's story, where the packing is agitated.
 
-Periodic images: the box is periodic in x, so a contact whose partners lie on
-either side of the boundary is drawn with the minimum image, as two half
-segments, one from each partner towards the other's image (each clipped at the
-box edge), and a disk that overlaps the boundary is drawn at both edges.
-
-3D runs (spheres, periodic in x and z): a snapshot is a slice, the spheres whose centres lie
-within :data:`SLAB_HALF_WIDTH_DM` of the mid-depth plane z = L_z/2 (periodic distance),
-drawn as circles of their radii at their x, y, and the contacts between two of them as their
-projected segments (the whole depth projected would pile several layers onto each other).
+Periodic images and the slice of a 3D run: :mod:`analysis.figures.snapshot_geometry`
+(a contact across the box edge is drawn as two half segments; a 3D snapshot draws the
+spheres near the mid-depth plane and the contacts between them, as the whole depth
+projected would pile several layers onto each other).
 
 Data: the frames drawn and their per-disk energies come from
 :mod:`analysis.runpass.snapshot_data`; the workflow keeps them in each run's one pass,
 so a snapshot reads no dump (:func:`saved_snapshot`); :func:`run_snapshot`
-streams a run of its own and :func:`animate_run` streams every window.
+streams a run of its own and :func:`analysis.figures.animation.animate_run` streams every window.
 matplotlib's :class:`~matplotlib.collections.EllipseCollection`
 and :class:`~matplotlib.collections.LineCollection` draw thousands of disks and
 contacts in one call each.  Figures are built with
@@ -46,14 +41,18 @@ from ..core import rundir
 from ..core.runmeta import RunMeta
 from ..core.settings import AnalysisSettings
 from ..dumps import dumpformat, readers
-from ..runpass import stream
 from ..runpass.snapshot_data import (
     DEFAULT_QUANTITY,
     SnapshotFrame,
     analysed_snapshots,
-    check_quantity,
     load_snapshots,
-    window_snapshots,
+)
+from .snapshot_geometry import (
+    SLAB_HALF_WIDTH_DM,
+    contact_segments,
+    drawn_atoms,
+    lees_edwards_images,
+    periodic_images,
 )
 
 #: Colour-bar labels of :data:`QUANTITIES`.
@@ -71,150 +70,8 @@ COLOR_PERCENTILES = (1.0, 99.0)
 PANEL_WIDTH_IN = 6.0
 MAX_WIDTH_DM = 0.4
 CMAP = "viridis"
-#: 3D runs: half-thickness of the slice about the mid-depth plane that a snapshot draws [d_m].
-SLAB_HALF_WIDTH_DM = 0.5
 #: ``gid`` of the artists of a panel, for finding them in a drawn figure.
 GID_FLOW, GID_WALL, GID_CONTACTS = "flow_disks", "wall_disks", "contacts"
-
-
-# --------------------------------------------------------------------------
-# geometry: periodic images
-# --------------------------------------------------------------------------
-def drawn_atoms(af: dumpformat.AtomFrame, half_width: float = SLAB_HALF_WIDTH_DM) -> np.ndarray:
-    """Which atoms a snapshot draws: all of a 2D frame; of a 3D frame those whose centres lie
-    within ``half_width`` [d_m] of the mid-depth plane ``z = (z_lo + z_hi)/2`` (periodic)."""
-    if af.dimension == 2:
-        return np.ones(af.n_atoms, dtype=bool)
-    z_lo, z_hi = (float(b) for b in af.box[2])
-    dz = af.z - 0.5 * (z_lo + z_hi)
-    dz -= af.L_z * np.round(dz / af.L_z)
-    return np.abs(dz) <= half_width
-
-
-def contact_segments(
-    x: np.ndarray,
-    y: np.ndarray,
-    i: np.ndarray,
-    j: np.ndarray,
-    L_x: float,
-    y_images: tuple[float, float] | None = None,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Segments between the centres of contacting disks, with the minimum image.
-
-    Segment ``k < n_contacts`` runs from the centre of ``i[k]`` to the image of
-    ``j[k]`` nearest to it.  A contact whose partners lie on opposite sides of
-    a periodic boundary (``|x_j - x_i| > L_x/2``, or ``|y_j - y_i| > L_y/2`` in the
-    Lees-Edwards box) gets a second segment, appended after all the first ones in
-    contact order, from the centre of ``j[k]`` to the image of ``i[k]`` nearest to
-    it; clipped at the box, the two halves show the contact at both edges.
-
-    Parameters
-    ----------
-    x, y : ndarray
-        Centres of all atoms [d_m], x wrapped into the box.
-    i, j : ndarray of int
-        Row indices of the partners of each contact.
-    L_x : float
-        Periodic length [d_m].
-    y_images : (float, float), optional
-        ``(L_y, tilt)`` of a Lees-Edwards box [d_m]: y is periodic too, and the image
-        above the box is shifted by ``tilt`` along x.  None: y is not periodic (walls).
-
-    Returns
-    -------
-    segments : ndarray, shape (n_segments, 2, 2)
-        ``[[x0, y0], [x1, y1]]`` per segment [d_m].
-    contact : ndarray of int64, shape (n_segments,)
-        The contact each segment draws.
-    """
-    i, j = np.asarray(i, dtype=np.int64), np.asarray(j, dtype=np.int64)
-    raw = x[j] - x[i]
-    shift_y = np.zeros(i.size)  # images of j along y: j + shift_y * (tilt, L_y)
-    if y_images is not None:
-        L_y, tilt = y_images
-        shift_y = -np.round((y[j] - y[i]) / L_y)
-        raw_x = raw + shift_y * tilt
-    else:
-        L_y, raw_x = 0.0, raw
-    dx = raw_x - L_x * np.round(raw_x / L_x)  # minimum image
-    y_j = y[j] + shift_y * L_y
-    first = np.stack([np.column_stack([x[i], y[i]]), np.column_stack([x[i] + dx, y_j])], axis=1)
-    cross = np.flatnonzero((dx != raw) | (shift_y != 0))
-    second = np.stack(
-        [
-            np.column_stack([x[j[cross]], y[j[cross]]]),
-            np.column_stack([x[j[cross]] - dx[cross], y[i[cross]] - shift_y[cross] * L_y]),
-        ],
-        axis=1,
-    ).reshape(-1, 2, 2)
-    return np.concatenate([first, second]), np.concatenate([np.arange(i.size), cross])
-
-
-def periodic_images(
-    x: np.ndarray, radius: np.ndarray, x_lo: float, L_x: float
-) -> tuple[np.ndarray, np.ndarray]:
-    """The disks as drawn: every disk, then the images of those that overlap the periodic
-    boundary, at the other edge.
-
-    Parameters
-    ----------
-    x, radius : ndarray
-        Centres (wrapped into ``[x_lo, x_lo + L_x)``) and radii [d_m].
-    x_lo, L_x : float
-        Lower x bound of the box and its length [d_m].
-
-    Returns
-    -------
-    index : ndarray of int64, shape (n_drawn,)
-        The disk each drawn circle is.
-    x_drawn : ndarray, shape (n_drawn,)
-        The x at which it is drawn [d_m].
-    """
-    left = np.flatnonzero(x - radius < x_lo)  # also seen at the right edge
-    right = np.flatnonzero(x + radius > x_lo + L_x)  # also seen at the left edge
-    index = np.concatenate([np.arange(x.size), left, right])
-    return index, np.concatenate([x, x[left] + L_x, x[right] - L_x])
-
-
-def lees_edwards_images(
-    x: np.ndarray,
-    y: np.ndarray,
-    radius: np.ndarray,
-    x_lo: float,
-    L_x: float,
-    y_lo: float,
-    L_y: float,
-    tilt: float,
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The disks as drawn in a Lees-Edwards box: every disk, then the images across y of those
-    that overlap the bottom or the top (shifted by ``tilt`` along x), then the images across x
-    of all of these (:func:`periodic_images`).
-
-    Parameters
-    ----------
-    x, y, radius : ndarray
-        Centres (x wrapped into ``[x_lo, x_lo + L_x)``) and radii [d_m].
-    x_lo, L_x, y_lo, L_y : float
-        Lower bounds and edges of the box [d_m].
-    tilt : float
-        The box tilt ``xy`` [d_m]: the image above the box is shifted by it along x.
-
-    Returns
-    -------
-    index : ndarray of int64, shape (n_drawn,)
-        The disk each drawn circle is.
-    x_drawn, y_drawn : ndarray, shape (n_drawn,)
-        Where it is drawn [d_m].
-    """
-    below = np.flatnonzero(y - radius < y_lo)  # also seen above the top
-    above = np.flatnonzero(y + radius > y_lo + L_y)  # also seen below the bottom
-    x_images = np.concatenate([x[below] + tilt, x[above] - tilt])
-    x_images = x_lo + np.mod(x_images - x_lo, L_x)  # back into the box (the disks are)
-    index = np.concatenate([np.arange(x.size), below, above])
-    xs = np.concatenate([x, x_images])
-    ys = np.concatenate([y, y[below] + L_y, y[above] - L_y])
-    sub, x_drawn = periodic_images(xs, radius[index], x_lo, L_x)
-    return index[sub], x_drawn, ys[sub]
 
 
 # --------------------------------------------------------------------------
@@ -469,88 +326,3 @@ def run_snapshot(
     """
     snaps = analysed_snapshots(run_dir, settings, quantity)
     return frames_figure(snaps, RunMeta.read(run_dir), **figure_options)
-
-
-# --------------------------------------------------------------------------
-# animation (on request only)
-# --------------------------------------------------------------------------
-def animate_run(
-    run_dir: str | Path,
-    path: str | Path,
-    settings: AnalysisSettings | dict | None = None,
-    quantity: str = DEFAULT_QUANTITY,
-    fps: float = 5.0,
-    dpi: int = 100,
-    panel_width_in: float = PANEL_WIDTH_IN,
-    max_width_dm: float = MAX_WIDTH_DM,
-    cmap: str = CMAP,
-) -> int:
-    """Write an animated GIF of every frame of the complete windows of a run.
-
-    The transient windows are included (the start of shearing is worth seeing).
-    The colour and force scales are those of the first window, so that the
-    frames are comparable; one window is held at a time.  Written with
-    matplotlib's Pillow writer (no external encoder needed) to a temporary
-    file that is renamed over ``path`` once complete.
-
-    Parameters
-    ----------
-    run_dir, settings, quantity
-        As in :func:`run_snapshot`.
-    path : path
-        The ``.gif`` to write.
-    fps : float
-        Frames per second.
-    dpi : int
-        Resolution [dots per inch].
-    panel_width_in, max_width_dm, cmap
-        As in :func:`snapshot_figure`.
-
-    Returns
-    -------
-    int
-        Number of frames written.
-    """
-    from matplotlib.animation import PillowWriter
-
-    check_quantity(quantity)
-    meta = RunMeta.read(run_dir)
-    layout = meta.layout(settings)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp.gif")
-    writer, fig, n = PillowWriter(fps=fps), None, 0
-    try:
-        for window in stream.iter_windows(layout, include_transient=True):
-            snaps = window_snapshots(window, quantity)
-            for snap in snaps:
-                title = f"frame {snap.frame}, t = {snap.time:.4g} $\\tau$"
-                if fig is None:  # the first window fixes the layout and both scales
-                    norm, fn_max = color_norm(snaps), largest_normal_force(snaps)
-                    fig = snapshot_figure(
-                        [snap],
-                        [title],
-                        run_title(meta),
-                        panel_width_in,
-                        max_width_dm,
-                        cmap,
-                        norm,
-                        fn_max,
-                    )
-                    ax = fig.axes[0]
-                    cmap_obj = next(c.cmap for c in ax.collections if c.get_gid() == GID_FLOW)
-                    max_width_pt = chain_width_pt(max_width_dm, panel_width_in, snap.L_x)
-                    writer.setup(fig, tmp, dpi=dpi)
-                else:  # redraw the panel in place: the writer grabs this figure
-                    for coll in list(ax.collections):
-                        coll.remove()
-                    draw_snapshot(ax, snap, norm, cmap_obj, fn_max, max_width_pt)
-                    ax.set_title(title, fontsize=9)
-                writer.grab_frame()
-                n += 1
-        if fig is not None:
-            writer.finish()
-            tmp.replace(path)
-    finally:
-        tmp.unlink(missing_ok=True)
-    return n

@@ -15,6 +15,7 @@ from ..core import estimates
 from ..core.settings import DU2_DEFINITIONS
 from ..runpass import summary
 from ..stats import lnv_model, shapes, verdicts
+from ..stats.fits import slow_speeds
 from . import thermo
 from .studytables import NU_DECIMALS, StudyTables, nominal_nu
 
@@ -192,7 +193,7 @@ def lnv_quality(study: StudyTables, slow_fraction: float = 0.5) -> pd.DataFrame:
     rows = []
     for nu, grp in sw.groupby(nominal_nu(sw)) if not sw.empty else []:
         grp = grp.sort_values("v_wall")
-        slow = grp[thermo.slow_speeds(grp["v_wall"], slow_fraction)]
+        slow = grp[slow_speeds(grp["v_wall"], slow_fraction)]
         row = {"nu": nu, "n_slow": len(slow)}
         for q in ("U", "T_g"):
             x, y = np.log(slow["v_wall"].to_numpy()), slow[q].to_numpy()
