@@ -191,3 +191,30 @@ def fit_log_speed(v, U, T_g, slow_fraction: float = 0.5) -> LogSpeedFit:
     use = slow_speeds(v, slow_fraction)
     lv = np.log(v[use])
     return LogSpeedFit(linear_fit(lv, U[use]), linear_fit(lv, T_g[use]), float(v[use].max()))
+
+
+def weighted_linear_fit(x, y, y_err) -> LinearFit:
+    """Weighted least squares of ``y`` on ``x`` (weights ``1 / y_err^2``).
+
+    The covariance is ``(X^T W X)^-1``, scaled by the reduced chi-square where that exceeds 1
+    (scatter beyond the stated errors widens the errors; less than they allow does not narrow
+    them).  ``rss`` is the chi-square.
+
+    Raises
+    ------
+    ValueError
+        With fewer than two points, all ``x`` equal, or an error that is not positive.
+    """
+    x, y, e = (np.asarray(a, dtype=float) for a in (x, y, y_err))
+    if x.size < 2 or np.ptp(x) == 0:
+        raise ValueError(f"a line needs at least two distinct x values, got {x.tolist()}")
+    if not np.all(e > 0):
+        raise ValueError(f"weighted fit: every error must be > 0, got {e.tolist()}")
+    X = np.column_stack([np.ones_like(x), x])
+    w = 1.0 / e**2
+    cov = np.linalg.inv(X.T @ (w[:, None] * X))
+    coef = cov @ (X.T @ (w * y))
+    chi2 = float(np.sum(w * (y - X @ coef) ** 2))
+    if x.size > 2:
+        cov = cov * max(1.0, chi2 / (x.size - 2))
+    return LinearFit(float(coef[0]), float(coef[1]), cov, int(x.size), chi2)

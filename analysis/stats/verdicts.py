@@ -111,3 +111,28 @@ def value_verdict(measured: float, error: float, claimed: float, alternative: fl
     return verdict(
         p_value_of_z((measured - claimed) / error), p_value_of_z((measured - alternative) / error)
     )
+
+
+def interval_p(log_ratio: float, sigma: float, lo: float, hi: float) -> float:
+    """Two-sided Gaussian p-value of ``|log_ratio|`` lying in ``[lo, hi]``: its distance from
+    the interval in standard errors ``sigma`` (1 inside it)."""
+    a = abs(log_ratio)
+    distance = max(lo - a, a - hi, 0.0)
+    return float(2.0 * stats.norm.sf(distance / sigma)) if sigma > 0 else float(distance == 0)
+
+
+def ratio_verdict(ratio: float, ratio_err: float, within: float, beyond: float) -> str:
+    """Verdict of "the two agree" for a ratio of two measurements, as an equivalence question:
+    the claim is a ratio within a factor ``within`` either way, the alternative one of at least
+    ``beyond`` either way, each tested on the log ratio (standard error ``ratio_err /
+    ratio``) with :func:`interval_p`.  ``not resolved`` for a ratio that is not positive or
+    has no error."""
+    if not (ratio > 0 and ratio_err > 0):
+        return "not resolved"
+    if not 1.0 < within <= beyond:
+        raise ValueError(f"need 1 < within <= beyond, got {within}, {beyond}")
+    log_ratio, sigma = math.log(ratio), ratio_err / ratio
+    return verdict(
+        interval_p(log_ratio, sigma, 0.0, math.log(within)),
+        interval_p(log_ratio, sigma, math.log(beyond), math.inf),
+    )

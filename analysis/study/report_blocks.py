@@ -25,7 +25,12 @@ Kinds:
 - ``temperatures`` (``study``): every temperature at the same state points in units of
   ``P d_m^2`` (``temperature_comparison.csv``);
 - ``einstein_linear`` (``study``): the Einstein relation in its linear regime
-  (``einstein_linear.csv``).
+  (``einstein_linear.csv``);
+- ``temperature_agreement`` (``study``): each temperature over the Green-Kubo one at every
+  state point, with the verdict on their agreement
+  (:func:`analysis.study.temperature_agreement.agreement`);
+- ``temperature_scaling`` (``study``): the exponents of each temperature against I and P
+  per volume fraction (:func:`analysis.study.temperature_agreement.scaling`).
 """
 
 from __future__ import annotations
@@ -38,7 +43,7 @@ from pathlib import Path
 from typing import Callable
 
 from ..core.tables import read_table
-from . import robustness
+from . import robustness, temperature_agreement
 from .claims import lnv_law_test
 from .studytables import StudyTables
 
@@ -52,18 +57,23 @@ ERROR_DIGITS = 2
 
 def format_value(value: float, error: float = math.nan) -> str:
     """``value ± error`` rounded to :data:`ERROR_DIGITS` significant digits of the error
-    (``(1.2 ± 0.3)e-4`` where the value is below 1e-3 or at least 1e4); the value alone to
-    two digits without an error; ``–`` for a missing value."""
+    (``(1.2 ± 0.3)e-4`` where the larger of the two is below 1e-3 or at least 1e4); the value
+    alone to two digits without an error; ``–`` for a missing value."""
     if value is None or not math.isfinite(value):
         return "–"
     if error is None or not math.isfinite(error) or error <= 0:
         return f"{value:.2g}"
-    scale = math.floor(math.log10(abs(value))) if value != 0 else 0
+    # the scale of the larger of the two: a value lost in its error is written at the error's
+    size = max(abs(value), error)
+    scale = math.floor(math.log10(size))
     if scale < -3 or scale >= 4:
         mantissa = format_value(value / 10**scale, error / 10**scale)
         return f"({mantissa})e{scale}"
     decimals = max(0, ERROR_DIGITS - 1 - math.floor(math.log10(error)))
-    return f"{value:.{decimals}f} ± {error:.{decimals}f}"
+    text = f"{value:.{decimals}f}"
+    if float(text) == 0.0:
+        text = text.lstrip("-")  # no "-0.00"
+    return f"{text} ± {error:.{decimals}f}"
 
 
 def markdown(rows: list[dict]) -> str:
@@ -197,12 +207,58 @@ def einstein_linear_block(root: Path, study: str) -> str:
     return markdown(rows)
 
 
+def _member_label(column: str) -> str:
+    return dict(TEMPERATURE_MEMBERS).get(column, column)
+
+
+def temperature_agreement_block(root: Path, study: str) -> str:
+    """Per state point: each temperature over T_GK (ratio ± error) and the verdict on "the
+    two agree" (within a factor 1.25, against a factor 2 or more)."""
+    table = read_table(root / study / "tables" / "temperature_comparison.csv")
+    ratios = temperature_agreement.agreement(table)
+    rows = []
+    for (nu, v), grp in ratios.groupby(["nu", "v_wall"], sort=False):
+        by = grp.set_index("member")
+        row = {"ν": f"{nu:.3g}", "v": f"{v:g}", "I": f"{grp['I'].iloc[0]:.2g}"}
+        for member in temperature_agreement.COMPARED:
+            label = f"{_member_label(member)}/T_GK"
+            row[label] = (
+                f"{format_value(by.loc[member, 'ratio'], by.loc[member, 'ratio_err'])} "
+                f"({by.loc[member, 'verdict']})"
+                if member in by.index
+                else "–"
+            )
+        rows.append(row)
+    return markdown(rows)
+
+
+def temperature_scaling_block(root: Path, study: str) -> str:
+    """Per volume fraction and temperature: the exponent of T/(P d_m^2) against I and of T
+    against P (weighted least squares in log-log over the state points)."""
+    table = read_table(root / study / "tables" / "temperature_comparison.csv")
+    rows = []
+    for _, r in temperature_agreement.scaling(table).iterrows():
+        rows.append(
+            {
+                "ν": f"{r['nu']:.3g}",
+                "temperature": _member_label(r["member"]),
+                "points": int(r["points"]),
+                "I": f"{r['I_min']:.2g}-{r['I_max']:.2g}",
+                "T/(P d²) ∝ I^x: x": format_value(r["exp_I"], r["exp_I_err"]),
+                "T ∝ P^y: y": format_value(r["exp_P"], r["exp_P_err"]),
+            }
+        )
+    return markdown(rows)
+
+
 #: Each kind of block and the function writing it (keyword arguments: the marker's).
 KINDS: dict[str, Callable[..., str]] = {
     "robustness": robustness_block,
     "lnv": lnv_block,
     "temperatures": temperatures_block,
     "einstein_linear": einstein_linear_block,
+    "temperature_agreement": temperature_agreement_block,
+    "temperature_scaling": temperature_scaling_block,
 }
 
 

@@ -25,7 +25,6 @@ import math
 
 import numpy as np
 import pandas as pd
-from scipy import stats
 
 from ..stats import verdicts
 from . import thermo
@@ -79,22 +78,9 @@ def point_means(study: StudyTables, steady_only: bool = True) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _interval_p(log_ratio: float, sigma: float, lo: float, hi: float) -> float:
-    """Two-sided Gaussian p-value of ``|log_ratio|`` lying in ``[lo, hi]`` (its distance
-    from the interval in standard errors; 1 inside it)."""
-    a = abs(log_ratio)
-    distance = max(lo - a, a - hi, 0.0)
-    return float(2.0 * stats.norm.sf(distance / sigma)) if sigma > 0 else float(distance == 0)
-
-
 def detail_verdict(ratio: float, ratio_err: float) -> str:
     """The verdict on "only details" for one ratio variant/baseline (module docstring)."""
-    if not (ratio > 0 and ratio_err > 0):
-        return "not resolved"
-    lr, sigma = math.log(ratio), ratio_err / ratio
-    p_claim = _interval_p(lr, sigma, 0.0, math.log(DETAIL))
-    p_alt = _interval_p(lr, sigma, math.log(NOT_A_DETAIL), math.inf)
-    return verdicts.verdict(p_claim, p_alt)
+    return verdicts.ratio_verdict(ratio, ratio_err, DETAIL, NOT_A_DETAIL)
 
 
 def compare(variant: StudyTables, baseline: StudyTables) -> pd.DataFrame:
