@@ -9,7 +9,7 @@ import pytest
 from conftest import REPO_ROOT
 
 from analysis.study import robustness
-from analysis.study.claims import lnv_law_test
+from analysis.study.claim_tests import lnv_law_test
 from analysis.study.studytables import StudyTables
 
 SHIPPED = REPO_ROOT / "docs" / "results"

@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 
 from analysis.core import tables
-from analysis.study import claims, reproduction
+from analysis.study import claim_tests, claims, reproduction
 from analysis.study.studytables import StudyTables
 
 
@@ -89,7 +89,7 @@ def test_run_agreement_compares_the_same_runs_in_standard_errors(tmp_path):
         runs = _runs("sweep", [0.86] * len(seeds)).assign(seed=seeds, T_k=T_k, T_k_err=err)
         tables.write_table(runs, tmp_path / name / "tables/sweep_runs.csv")
         dirs.append(StudyTables(tmp_path / name))
-    (row,) = claims.run_agreement(*dirs, quantities=("T_k",)).to_dict("records")
+    (row,) = claim_tests.run_agreement(*dirs, quantities=("T_k",)).to_dict("records")
     assert (row["nu"], row["v_wall"], row["seed"]) == (0.86, 1.0, 1)
     assert row["T_k ratio"] == pytest.approx(2.0 / 1.7)
     assert row["T_k z"] == pytest.approx(0.3 / 0.05**0.5)

@@ -21,7 +21,7 @@ Kinds:
   (:func:`analysis.study.robustness.compare_at_equal_I`)
   and the verdict on "only details";
 - ``lnv`` (``studies``): the ln v model comparison of each study's slow end
-  (:func:`analysis.study.claims.lnv_law_test`);
+  (:func:`analysis.study.claim_tests.lnv_law_test`);
 - ``temperatures`` (``study``): every temperature at the same state points in units of
   ``P d_m^2`` (``temperature_comparison.csv``);
 - ``einstein_linear`` (``study``): the Einstein relation in its linear regime
@@ -44,7 +44,7 @@ from typing import Callable
 
 from ..core.tables import read_table
 from . import robustness, temperature_agreement
-from .claims import lnv_law_test
+from .claim_tests import lnv_law_test
 from .studytables import StudyTables
 
 #: The opening marker of a block: its kind and its ``key=value`` arguments.

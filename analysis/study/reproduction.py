@@ -18,21 +18,23 @@ import pandas as pd
 from ..core.settings import AnalysisSettings, resolve
 from ..runpass import per_run
 from . import robustness
-from .claims import (
+from .claim_tests import (
     LNV_LAW_NU,
-    crossover_nu,
     distribution_shapes,
+    lnv_law_test,
+    overlap,
+    run_agreement,
+)
+from .claims import (
+    crossover_nu,
     du2_comparison,
     fits,
     heat_by_speed,
     heat_table,
-    lnv_law_test,
     lnv_quality,
     main_numbers,
     mechanics_table,
-    overlap,
     re_crossover,
-    run_agreement,
     stationarity_power,
     stationarity_table,
     steady_ratios,
