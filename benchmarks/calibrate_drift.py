@@ -39,7 +39,7 @@ sys.path.insert(0, str(ROOT))
 
 from analysis.core import rundir, tables  # noqa: E402
 from analysis.runpass import per_run, summary  # noqa: E402
-from analysis.stats import drift_null, stationarity  # noqa: E402
+from analysis.stats import drift_null, equilibration, stationarity  # noqa: E402
 
 #: Windows per series, lag-1 correlations and noises of the synthetic set.
 N_WINDOWS = (6, 8, 12, 24)
@@ -76,7 +76,7 @@ def old_flagged(y: np.ndarray, sigma: float = 3.0) -> np.ndarray:
     slope, se = drift_null.ols_slope_and_error(y)
     dx = np.arange(n) - (n - 1) / 2.0
     resid = y - y.mean(axis=1, keepdims=True) - slope[:, None] * dx
-    g = np.array([stationarity.statistical_inefficiency(r) for r in resid])
+    g = np.array([equilibration.statistical_inefficiency(r) for r in resid])
     return np.abs(slope) >= sigma * se * np.sqrt(g)
 
 

@@ -8,16 +8,18 @@ import pytest
 from scipy import stats as scipy_stats
 
 from analysis.stats import drift_null
+from analysis.stats.equilibration import (
+    detect_equilibration,
+    equilibration_strain,
+    statistical_inefficiency,
+)
 from analysis.stats.stationarity import (
     DEFAULT_ALPHA,
     DEFAULT_MAX_CORRELATION,
     DEFAULT_QUANTITIES,
     DriftResult,
-    detect_equilibration,
     drift_test,
-    equilibration_strain,
     stationarity,
-    statistical_inefficiency,
 )
 
 

@@ -19,7 +19,7 @@ from ..core.runmeta import RunMeta
 from ..core.settings import AnalysisSettings, resolve
 from ..frame import energies, heat
 from ..frame import stress as stress_
-from ..stats import band, stationarity
+from ..stats import band, equilibration, stationarity
 from .windows import WINDOW_COLUMNS, WINDOW_MECHANICS, CellTable
 
 #: Quantities averaged to system values (particle-weighted over cells) with block errors.
@@ -124,7 +124,7 @@ def system_summary(
     stationarity test (:func:`analysis.stationarity.stationarity`) is applied to
     their per-window U, T_g, E_e and T_k against strain, and the strain a run
     needed to reach its stationary part is estimated from all its windows
-    (:func:`analysis.stats.stationarity.equilibration_strain` on U and T_g, the larger).
+    (:func:`analysis.stats.equilibration.equilibration_strain` on U and T_g, the larger).
 
     Returns
     -------
@@ -182,9 +182,8 @@ def system_summary(
         row["power_met"] = meta.power.met
         row["power_chunks"] = meta.power.chunks
     # the later of the two; np.fmax so that one undefined estimate does not hide the other
-    row["strain_to_steady"] = float(
-        np.fmax(*(stationarity.equilibration_strain(full["strain"], full[q]) for q in ("U", "T_g")))
-    )
+    to_steady = (equilibration.equilibration_strain(full["strain"], full[q]) for q in ("U", "T_g"))
+    row["strain_to_steady"] = float(np.fmax(*to_steady))
     if "P" in ts:
         ts = ts.assign(
             R_E=estimates.elastic_kinetic_ratio_of_run(
