@@ -26,7 +26,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from analysis.core import rundir, tables
+from analysis.core import meta_schema, rundir, tables
 from analysis.core.cells import LEES_EDWARDS, WALLS
 from analysis.core.rundir import (
     ATOMS_DUMP,
@@ -178,8 +178,7 @@ def prepare(cfg: dict, nu: float, seed: int, run_dir: str | Path) -> dict:
         },
         "lammps_variables": variables,
     }
-    rundir.write_json(Path(run_dir) / rundir.META, meta)
-    return meta
+    return rundir.write_meta(run_dir, meta)
 
 
 def _geometry_meta(cfg: dict, pk: params.Packing, summary: dict) -> dict:
@@ -426,7 +425,7 @@ def shear_meta(
         **contact.meta(),
         **{k: start_meta[k] for k in _INHERITED},
         "dimension": _dimension(start_meta),
-        "L_z": float(start_meta.get("L_z", 1.0)),
+        "L_z": float(meta_schema.default("L_z", start_meta)),
         "nu_end": summary["nu_final"],
         "H_end": summary["H_final"],
         "vy_wall": variables["vy_wall"],
@@ -447,7 +446,7 @@ def shear_meta(
         "predecessor": None if from_rest else str(start_dir),
         "strain_before": 0.0
         if from_rest
-        else float(start_meta.get("strain_before", 0.0)) + float(start_meta["strain"]),
+        else float(meta_schema.default("strain_before", start_meta)) + float(start_meta["strain"]),
         "packing": str(start_dir) if from_rest else start_meta["packing"],
         "checkpoint_every": variables["checkpoint_every"],
         "resumed_at_steps": [s["start"] for s in segments[1:]],
@@ -466,12 +465,12 @@ def shear_meta(
 
 def _dimension(start_meta: dict) -> int:
     """The dimension of a run's start state (packings made before 3D existed are 2D)."""
-    return int(start_meta.get("dimension", 2))
+    return int(meta_schema.default("dimension", start_meta))
 
 
 def _shear_geometry_meta(start_meta: dict, spec: ShearSpec) -> dict:
     """Geometry of a shear run; Lees-Edwards: gamma_dot and L_y, with v_wall = gamma_dot L_y."""
-    geometry = start_meta.get("geometry", WALLS)
+    geometry = meta_schema.default("geometry", start_meta)
     if geometry != LEES_EDWARDS:
         return {"geometry": geometry}
     L_y = float(start_meta["L_y"])
@@ -562,8 +561,7 @@ def run_shear_spec(cfg: dict, spec: ShearSpec, start_dir: str | Path, run_dir: s
             "chunks": chunks,
         }
     meta.update(spec.meta)
-    rundir.write_json(run_dir / rundir.META, meta)
-    return meta
+    return rundir.write_meta(run_dir, meta)
 
 
 def power_check(meta: dict, run_dir: Path, settings: dict) -> dict:

@@ -33,6 +33,8 @@ from typing import Mapping, Protocol
 
 import numpy as np
 
+from . import meta_schema
+
 
 def hertz_prefactor(e_eff, r_eff):
     """``K`` of the Hertz law ``F = K x^(3/2)``: ``K = (4/3) E* sqrt(R_eff)``
@@ -188,12 +190,12 @@ def from_meta(meta: Mapping) -> ContactLaw:
     ValueError
         If the law is unknown, or its constants are missing or not positive.
     """
-    law = str(meta.get("contact_law", "hooke"))
+    law = str(meta_schema.default("contact_law", meta))
     if law == "hooke":
         k_n = float(meta["k_n"])
         if not k_n > 0:
             raise ValueError(f"k_n must be > 0, got {k_n}")
-        if meta.get("tangential", "viscous") != "spring":
+        if meta_schema.default("tangential", meta) != "spring":
             return LinearSpring(k_n)
         k_t = float(meta["k_t"])
         if not (k_t > 0 and math.isfinite(k_t)):
@@ -203,7 +205,7 @@ def from_meta(meta: Mapping) -> ContactLaw:
         e_eff = float(meta["E_eff"])
         if not (e_eff > 0 and math.isfinite(e_eff)):
             raise ValueError(f"E_eff must be > 0, got {e_eff}")
-        return HertzSpring(e_eff, float(meta.get("G_eff", math.nan)))
+        return HertzSpring(e_eff, float(meta_schema.default("G_eff", meta)))
     raise ValueError(f"contact_law must be hooke or hertz, got {law!r}")
 
 

@@ -20,6 +20,8 @@ import json
 import os
 from pathlib import Path
 
+from . import meta_schema
+
 #: Written last by every stage: its presence marks a finished run.
 META = "meta.json"
 #: Per-atom dump of a shear or ramp run (gzip).
@@ -126,6 +128,27 @@ def atomic_write(path: str | Path, mode: str = "w", **open_kwargs):
     except BaseException:
         tmp.unlink(missing_ok=True)
         raise
+
+
+def write_meta(run_dir: str | Path, meta: dict) -> dict:
+    """Write a run's ``meta.json`` atomically, after checking the record the file will hold
+    (``meta`` through JSON) against the schema (:func:`analysis.core.meta_schema.check`).
+
+    Returns
+    -------
+    dict
+        The record as written (and as :func:`read_meta` reads it back).
+
+    Raises
+    ------
+    ValueError
+        If the record does not follow the schema; nothing is written then.
+    """
+    path = Path(run_dir) / META
+    record = json.loads(json.dumps(meta))
+    meta_schema.check(record, str(path))
+    write_json(path, record)
+    return record
 
 
 def write_json(path: str | Path, data) -> None:

@@ -18,7 +18,7 @@ from pathlib import Path
 from types import MappingProxyType
 from typing import Mapping
 
-from . import cells, contact_law, rundir
+from . import cells, contact_law, meta_schema, rundir
 from . import dimension as dimension_
 from .settings import AnalysisSettings, resolve
 
@@ -235,9 +235,9 @@ class RunMeta:
                 raise ValueError(
                     f"{where}: protocol {protocol!r} is not a shear run {SHEAR_PROTOCOLS}"
                 )
-            geometry = str(meta.get("geometry", cells.WALLS))
+            geometry = str(meta_schema.default("geometry", meta))
             walls = geometry != cells.LEES_EDWARDS
-            dim = dimension_.check(meta.get("dimension", 2))
+            dim = dimension_.check(meta_schema.default("dimension", meta))
             return cls(
                 run_dir=Path(run_dir),
                 protocol=protocol,
@@ -249,16 +249,16 @@ class RunMeta:
                 dt=float(meta["dt"]),
                 L_x=float(meta["L_x"]),
                 H=float(meta["H"]),
-                H_end=float(meta.get("H_end", meta["H"])),
+                H_end=float(meta_schema.default("H_end", meta)),
                 d_wall=float(meta["d_wall"]) if walls else math.nan,
                 v_wall=float(meta["v_wall"]),
-                vy_wall=float(meta.get("vy_wall", 0.0)),
-                v_star=float(meta.get("v_star", math.nan)),
+                vy_wall=float(meta_schema.default("vy_wall", meta)),
+                v_star=float(meta_schema.default("v_star", meta)),
                 sample_every=int(meta["sample_every"]),
                 n_frames=int(meta["n_frames"]),
                 strain=float(meta["strain"]),
-                start=str(meta.get("start", "rest")),
-                strain_before=float(meta.get("strain_before", 0.0)),
+                start=str(meta_schema.default("start", meta)),
+                strain_before=float(meta_schema.default("strain_before", meta)),
                 atoms_file=str(meta["files"]["atoms"]),
                 contacts_file=str(meta["files"]["contacts"]),
                 response=(
