@@ -1,10 +1,11 @@
 # Every effective temperature at the state points of config/paper_temperatures.yaml, in a
 # 200-disk box: bulk shear (Lees-Edwards, L_x = 16 d_m) at nu = 0.80, 0.82, 0.86, three seeds,
-# continuation ladders at the same shear rates as the 2000-disk study (v scaled by the ratio
-# of the box heights, about 0.31: v = 12, 6, 3, 1.5 here for 40, 20, 10, 5 there), each rung
-# continued without a field and at 0.005, 0.01 and 0.02 P d_m.  Beside the 2000-disk study
-# it measures the size effect at twelve state points; its runs are long enough (strain 60,
-# about 60 stress correlation times) for a Green-Kubo estimate per run.
+# continuation ladders at the shear rates of the 2000-disk study's three faster speeds (v scaled
+# by the ratio of the box heights, about 0.31: v = 12, 6, 3 here for 40, 20, 10 there), each
+# rung continued without a field and at 0.005, 0.01 and 0.02 P d_m.  Its continuations of
+# strain 30 hold about 30 stress correlation times each, enough for a Green-Kubo estimate per
+# run; a fourth, slower rung (v = 1.5, as v = 5 there) would cost as much as these three
+# together (cost ~ 1/v).
 #   snakemake --cores 2 --configfile config/temperatures_200.yaml
 # Cost model: python -m simulation.cost config/temperatures_200.yaml
 study: temperatures_200
@@ -26,17 +27,17 @@ steady:
   nu: []
 sweeps:
   - nu: 0.80
-    v_wall: [1.5, 3.0, 6.0, 12.0]
+    v_wall: [3.0, 6.0, 12.0]
     start: ladder
     strain: 2.0
     max_time: 100.0
   - nu: 0.82
-    v_wall: [1.5, 3.0, 6.0, 12.0]
+    v_wall: [3.0, 6.0, 12.0]
     start: ladder
     strain: 2.0
     max_time: 100.0
   - nu: 0.86
-    v_wall: [1.5, 3.0, 6.0, 12.0]
+    v_wall: [3.0, 6.0, 12.0]
     start: ladder
     strain: 2.0
     max_time: 100.0
@@ -46,11 +47,11 @@ response:
   enabled: true
   source: sweep
   force: [0.0, 0.005, 0.01, 0.02]
-  strain: 60.0
+  strain: 30.0
   max_time: 5000.0
   max_lag_strain: 2.0
   fit_from_strain: 1.0
-  frames: 1200
+  frames: 600
   heavy_fraction: 0.1
   heavy_mass_ratio: 4.0
 analysis:
