@@ -102,6 +102,7 @@ import numpy as np
 
 from ..core import contact_law
 from ..core.dimension import INERTIA_DISK, INERTIA_SPHERE
+from .comoving import comoving_velocities, comoving_velocities_3d, weighted_deviation_sq
 
 #: Output columns of :func:`cell_window_stats`, in table order.
 STAT_COLUMNS = (
@@ -190,111 +191,6 @@ def sample_elastic_energy(inst_sample, inst_x, n_samples: int, law, inst_pair=No
         np.asarray(inst_sample, dtype=np.int64), np.asarray(inst_x, dtype=float), inst_pair,
         n_samples,
     )  # fmt: skip
-
-
-def _weighted_mean(cell, n_cells, weight, value):
-    """Per cell: the ``weight``-weighted mean of ``value`` (0 for zero weight)."""
-    sw = np.bincount(cell, weights=weight, minlength=n_cells)
-    swv = np.bincount(cell, weights=weight * value, minlength=n_cells)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(sw > 0, swv / sw, 0.0)
-
-
-def _deviation(cell, n_cells, weight, value):
-    """Per sample: ``value`` minus the ``weight``-weighted mean of its cell (0 for zero weight)."""
-    return value - _weighted_mean(cell, n_cells, weight, value)[cell]
-
-
-def cell_mean_flow(
-    cell, mass, radius, vx, vy, omegaz, *, n_cells: int
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The mean flow of every cell that :func:`comoving_velocities` subtracts.
-
-    Returns
-    -------
-    Vx, Vy : ndarray, shape (n_cells,)
-        Mass-weighted mean velocity [d_m/tau] (0 in empty cells).
-    Omega : ndarray, shape (n_cells,)
-        Mean spin weighted by the inertia ``m d^2`` [1/tau].
-    """
-    cell = np.asarray(cell, dtype=np.int64)
-    mass = np.asarray(mass, dtype=float)
-    inert = mass * np.square(2.0 * np.asarray(radius, dtype=float))  # m d^2
-    return (
-        _weighted_mean(cell, n_cells, mass, np.asarray(vx, dtype=float)),
-        _weighted_mean(cell, n_cells, mass, np.asarray(vy, dtype=float)),
-        _weighted_mean(cell, n_cells, inert, np.asarray(omegaz, dtype=float)),
-    )
-
-
-def cell_mean_flow_3d(
-    cell, mass, radius, vz, omegax, omegay, *, n_cells: int
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The 3D components of :func:`cell_mean_flow`: the mass-weighted mean ``vz`` [d_m/tau] and
-    the inertia-weighted (``m d^2``) mean spins about x and y [1/tau] of every cell (0 in
-    empty cells).  Parameters as in :func:`comoving_velocities` (``vz``, ``omegax``,
-    ``omegay`` per sample)."""
-    cell = np.asarray(cell, dtype=np.int64)
-    mass = np.asarray(mass, dtype=float)
-    inert = mass * np.square(2.0 * np.asarray(radius, dtype=float))  # m d^2
-    return (
-        _weighted_mean(cell, n_cells, mass, np.asarray(vz, dtype=float)),
-        _weighted_mean(cell, n_cells, inert, np.asarray(omegax, dtype=float)),
-        _weighted_mean(cell, n_cells, inert, np.asarray(omegay, dtype=float)),
-    )
-
-
-def comoving_velocities_3d(
-    cell, mass, radius, vz, omegax, omegay, *, n_cells: int
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The 3D components of :func:`comoving_velocities`: ``vz``, ``omegax`` and ``omegay``
-    about their cell's means of :func:`cell_mean_flow_3d` [d_m/tau], [1/tau]."""
-    cell = np.asarray(cell, dtype=np.int64)
-    means = cell_mean_flow_3d(cell, mass, radius, vz, omegax, omegay, n_cells=n_cells)
-    return tuple(
-        np.asarray(value, dtype=float) - mean[cell]
-        for value, mean in zip((vz, omegax, omegay), means)
-    )
-
-
-def _weighted_deviation_sq(cell, n_cells, weight, value):
-    """Per cell: ``sum w (value - mean_w)^2`` with the w-weighted cell mean (two passes)."""
-    dev = _deviation(cell, n_cells, weight, value)
-    return np.bincount(cell, weights=weight * dev * dev, minlength=n_cells)
-
-
-def comoving_velocities(
-    cell, mass, radius, vx, vy, omegaz, *, n_cells: int
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Velocities and spins relative to the cell-window mean, as in ``T_k``.
-
-    Parameters
-    ----------
-    cell : ndarray of int, shape (n_samples,)
-        Cell of each sample, in ``[0, n_cells)``.
-    mass, radius : ndarray, shape (n_samples,)
-        [m_d], [d_m].
-    vx, vy : ndarray, shape (n_samples,)
-        Velocity [d_m/tau].
-    omegaz : ndarray, shape (n_samples,)
-        Angular velocity [1/tau].
-    n_cells : int
-        Number of cells.
-
-    Returns
-    -------
-    u, v : ndarray, shape (n_samples,)
-        ``vx``, ``vy`` minus the cell's mass-weighted (centre-of-mass) mean [d_m/tau].
-    w : ndarray, shape (n_samples,)
-        ``omegaz`` minus the cell's mean weighted by the inertia ``m d^2`` [1/tau].
-    """
-    cell = np.asarray(cell, dtype=np.int64)
-    Vx, Vy, Omega = cell_mean_flow(cell, mass, radius, vx, vy, omegaz, n_cells=n_cells)
-    return (
-        np.asarray(vx, dtype=float) - Vx[cell],
-        np.asarray(vy, dtype=float) - Vy[cell],
-        np.asarray(omegaz, dtype=float) - Omega[cell],
-    )
 
 
 def comoving_kinetic_energy(
@@ -419,7 +315,7 @@ def cell_window_stats(
         return np.bincount(cell, weights=values, minlength=n_cells) * inv_N
 
     def cell_var(values):  # population variance per cell, two-pass
-        return _weighted_deviation_sq(cell, n_cells, ones, values) * inv_N
+        return weighted_deviation_sq(cell, n_cells, ones, values) * inv_N
 
     with np.errstate(invalid="ignore", divide="ignore"):
         x_mean = np.bincount(inst_cell, weights=inst_x, minlength=n_cells) / n_inst
@@ -445,7 +341,7 @@ def cell_window_stats(
     if law.name == "hooke":
         k_n = law.k_n
         with np.errstate(invalid="ignore", divide="ignore"):
-            t_e = _weighted_deviation_sq(inst_cell, n_cells, np.ones(len(inst_x)), inst_x)
+            t_e = weighted_deviation_sq(inst_cell, n_cells, np.ones(len(inst_x)), inst_x)
             out["T_e"] = 0.5 * k_n * t_e * inv_N
         e_mean = np.where(n_inst > 0, 0.5 * k_n * out["n_c"] * np.nan_to_num(x_mean) ** 2, 0.0)
         out["E_e_mean"] = np.where(N > 0, e_mean, np.nan)

@@ -2,7 +2,7 @@
 
 Per cell and window (definitions and derivation in docs/analysis.md), with
 primes the deviations from the cell-window mean flow as in ``T_k``
-(:func:`analysis.frame.energies.cell_mean_flow`) and ``A`` the cell's area:
+(:func:`analysis.frame.comoving.cell_mean_flow`) and ``A`` the cell's area:
 
 ``q_y_kin = (1/A) sum_i e'_i v'_iy``
     Kinetic energy carried by the disks' fluctuating motion; ``e'`` is the
@@ -37,7 +37,8 @@ import pandas as pd
 
 from ..core import contact_law
 from ..dumps.dumpformat import TYPE_FLOW
-from .energies import cell_mean_flow, cell_mean_flow_3d, kinetic_energy
+from .comoving import cell_mean_flow, cell_mean_flow_3d
+from .energies import kinetic_energy
 from .mechanics import spin_vectors
 
 #: Per-cell flux columns of the cells table.
@@ -121,7 +122,7 @@ def contact_point_fluctuations_3d(frame, n_y: int, mean_flow, law) -> tuple[np.n
         Number of strips.
     mean_flow : tuple of six ndarray, shape (n_y,)
         The window's mean flow per strip: ``Vx, Vy, Omega_z`` (:func:`cell_mean_flow`), then
-        ``Vz, Omega_x, Omega_y`` (:func:`analysis.frame.energies.cell_mean_flow_3d`).
+        ``Vz, Omega_x, Omega_y`` (:func:`analysis.frame.comoving.cell_mean_flow_3d`).
     law : ContactLaw
         For the lever arm ``a``.
 

@@ -45,7 +45,7 @@ import numpy as np
 
 from ..core.runmeta import RunLayout, RunMeta
 from ..dumps import dumpformat, readers
-from ..frame import budget, contacts, energies, gap, mechanics
+from ..frame import budget, comoving, contacts, energies, gap, mechanics
 from ..frame import stress as stress_
 
 
@@ -262,9 +262,9 @@ class Window:
     @cached_property
     def comoving(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Velocities and spin of every sample about its cell's window mean flow
-        (:func:`analysis.frame.energies.comoving_velocities`) [d_m/tau], [1/tau]."""
+        (:func:`analysis.frame.comoving.comoving_velocities`) [d_m/tau], [1/tau]."""
         s = self.samples
-        return energies.comoving_velocities(
+        return comoving.comoving_velocities(
             s["cell"], s["mass"], s["radius"], s["vx"], s["vy"], s["omegaz"],
             n_cells=self.layout.grid.n_cells,
         )  # fmt: skip
@@ -281,12 +281,12 @@ class Window:
     @cached_property
     def comoving_3d(self) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
         """3D runs: ``vz`` and the spins about x and y of every sample about its cell's window
-        mean flow (:func:`analysis.frame.energies.comoving_velocities_3d`) [d_m/tau], [1/tau];
+        mean flow (:func:`analysis.frame.comoving.comoving_velocities_3d`) [d_m/tau], [1/tau];
         None in 2D.  :attr:`comoving` holds the x, y and spin-z components in both."""
         if not self.three_d:
             return None
         s = self.samples
-        return energies.comoving_velocities_3d(
+        return comoving.comoving_velocities_3d(
             s["cell"], s["mass"], s["radius"], s["vz"], s["omegax"], s["omegay"],
             n_cells=self.layout.grid.n_cells,
         )  # fmt: skip

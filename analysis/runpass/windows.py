@@ -18,7 +18,7 @@ import pandas as pd
 from ..core import rundir
 from ..core.dimension import grain_measure
 from ..core.runmeta import RunLayout
-from ..frame import budget, energies, heat
+from ..frame import budget, comoving, energies, heat
 from ..frame import stress as stress_
 from . import stream
 from .stream import Window, WrittenObserver
@@ -84,7 +84,7 @@ def window_mechanics(window: Window, v_wall: float) -> dict:
     sigma = {f"sigma_{c}": kinetic[:, k] + contact[:, k] for k, c in enumerate(comps)}
     m_cell = np.bincount(cell, weights=mass, minlength=n_cells)
     # the mean flow T_k is taken about; NaN (not 0) in a cell without disks
-    vx_mean = np.where(m_cell > 0, energies.cell_mean_flow(*flow_args, n_cells=n_cells)[0], np.nan)
+    vx_mean = np.where(m_cell > 0, comoving.cell_mean_flow(*flow_args, n_cells=n_cells)[0], np.nan)
     with np.errstate(invalid="ignore", divide="ignore"):
         grains = grain_measure(cat["radius"], dim)
         rho = m_cell / np.bincount(cell, weights=grains, minlength=n_cells)
