@@ -108,7 +108,10 @@ def shear_vs_bare(work: Path, n_flow: int, wall_length: float, n_steps_time: flo
 WORKFLOW_ANALYSIS = r"""
 import json, resource, sys, time
 from pathlib import Path
-from analysis import readers
+try:
+    from analysis.dumps import readers
+except ImportError:  # a baseline revision: the flat package of before the layers
+    from analysis import readers
 from simulation import config
 
 revision, run_dir, config_file, out = sys.argv[1], Path(sys.argv[2]), *sys.argv[3:5]
@@ -147,7 +150,8 @@ if revision == "before":
 else:
     # the rules analyze and snapshot: every per-run result into the run directory, then
     # the snapshot from the frames the pass kept
-    from analysis import figure_files, runpass, snapshot
+    from analysis.figures import figure_files, snapshot
+    from analysis.runpass import per_run
     t0 = time.perf_counter()
     per_run.write_results(per_run.analyze(run_dir, settings))
     steps["analyze"] = time.perf_counter() - t0
@@ -273,8 +277,13 @@ def compare_analysis(
 #: line: seconds, contact records, peak RSS.
 THROUGHPUT = r"""
 import json, resource, sys, time
-from analysis import readers, runpass
-from analysis.core.runmeta import RunMeta
+try:
+    from analysis.core.runmeta import RunMeta
+    from analysis.dumps import readers
+    from analysis.runpass import per_run
+except ImportError:  # a baseline revision: the flat package of before the layers
+    from analysis import readers, runpass as per_run
+    from analysis.runmeta import RunMeta
 settings = json.loads(sys.argv[2])
 t0 = time.perf_counter()
 per_run.write_results(per_run.analyze(sys.argv[1], settings), sys.argv[3])
@@ -543,8 +552,13 @@ def backend_run(work: Path, frames: int) -> tuple[Path, float]:
 #: analysis (a first analysis traced, a second timed) and the peak RSS.
 BACKEND_COST = r"""
 import json, resource, sys, time, tracemalloc
-from analysis import readers, runpass
-from analysis.core.runmeta import RunMeta
+try:
+    from analysis.core.runmeta import RunMeta
+    from analysis.dumps import readers
+    from analysis.runpass import per_run
+except ImportError:  # a baseline revision: the flat package of before the layers
+    from analysis import readers, runpass as per_run
+    from analysis.runmeta import RunMeta
 from simulation import config
 run_dir, backend = sys.argv[1], sys.argv[2]
 meta = RunMeta.read(run_dir)

@@ -124,7 +124,7 @@ def one_pass(sheared_run, tiny_config):
         return original(path)
 
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(readers, "open_dump", counting)
+        mp.setattr(blocks, "open_dump", counting)
         results = per_run.analyze(sheared_run, tiny_config["analysis"])
     return results, opened
 
