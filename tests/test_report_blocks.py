@@ -87,3 +87,15 @@ def test_the_command_checks_and_rewrites(tmp_path, capsys):
     assert "out of date" in capsys.readouterr().out
     assert report_blocks.main([str(doc), "--root", str(tmp_path)]) == 0
     assert report_blocks.main([str(doc), "--check", "--root", str(tmp_path)]) == 0
+
+
+@pytest.mark.slow  # seconds of work, not LAMMPS (the fast tier stays an inner loop)
+def test_a_robustness_block_without_overlap_in_I_has_no_rows_and_one_at_equal_speed_has():
+    """At nu = 0.80 mu = 0.1 moves I outside the baseline's range: nothing to compare at equal
+    I (no rows, no error), every speed at equal v."""
+    args = (REPO_ROOT, "docs/results/robust_viscous_nu080", "docs/results/robust_mu_low")
+    assert report_blocks.robustness_block(*args) == "(no rows)\n"
+    at_v = report_blocks.robustness_block(*args, at="v").splitlines()
+    assert len(at_v) == 2 + 3 and at_v[0].endswith("| I | P | verdict |")
+    with pytest.raises(ValueError, match="at must be I or v"):
+        report_blocks.robustness_block(*args, at="T")

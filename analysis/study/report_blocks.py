@@ -100,19 +100,37 @@ def _combined_verdict(verdicts: dict[str, str]) -> str:
 ROBUSTNESS_DECIDING = ("U/(P d^2)", "T_g/(P d^2)")
 
 
-def robustness_block(root: Path, baseline: str, variants: str) -> str:
-    """Per variant and inertial number: the ratio variant/baseline of each observable of
-    :data:`analysis.study.robustness.AT_EQUAL_I` at the variant's I (the baseline interpolated in
-    log I), and the verdict of :data:`ROBUSTNESS_DECIDING`."""
+def robustness_block(root: Path, baseline: str, variants: str, at: str = "I") -> str:
+    """Per variant and point: the ratio variant/baseline of each observable and the verdict
+    of :data:`ROBUSTNESS_DECIDING`.  ``at=I`` (the default) compares at the variant's
+    inertial number, the baseline interpolated in log I
+    (:func:`analysis.study.robustness.compare_at_equal_I`, the observables of
+    :data:`analysis.study.robustness.AT_EQUAL_I`); ``at=v`` at the same speed
+    (:func:`analysis.study.robustness.compare`, with I and P among the observables), for
+    variants whose I lies outside the baseline's.  A variant with no point to compare has
+    no row."""
+    if at not in ("I", "v"):
+        raise ValueError(f"robustness block: at must be I or v, got {at!r}")
     base = StudyTables(root / baseline)
     rows = []
     for path in variants.split(","):
         variant = StudyTables(root / path)
-        table = robustness.compare_at_equal_I(variant, base)
-        for (v, inertial), grp in table.groupby(["v_wall", "I"], sort=False):
+        if at == "I":
+            table, keys = robustness.compare_at_equal_I(variant, base), ["v_wall", "I"]
+            observables = robustness.AT_EQUAL_I
+        else:
+            table, keys = robustness.compare(variant, base), ["nu", "v_wall"]
+            observables = tuple(robustness.OBSERVABLES)
+        if table.empty:
+            continue
+        for point, grp in table.groupby(keys, sort=False):
             by = grp.set_index("observable")
-            row = {"variant": variant.name, "v": f"{v:g}", "I": f"{inertial:.2g}"}
-            for q in robustness.AT_EQUAL_I:
+            row = {"variant": variant.name}
+            if at == "I":
+                row |= {"v": f"{point[0]:g}", "I": f"{point[1]:.2g}"}
+            else:
+                row |= {"ν": f"{point[0]:.3g}", "v": f"{point[1]:g}"}
+            for q in observables:
                 row[q] = (
                     format_value(by.loc[q, "ratio"], by.loc[q, "ratio_err"])
                     if q in by.index
