@@ -17,19 +17,16 @@ from pathlib import Path
 
 from matplotlib.figure import Figure
 
-from ..study.studytables import StudyTables
+from ..study.studytables import finished_study
 from . import figure_files, flow
 
 
 def inertial_number_scaling(results) -> Figure:
     """:func:`analysis.figures.flow.inertial_number_scaling` of the runs of every study in
     ``results`` (directories ``results/<study>``)."""
-    studies = [StudyTables(Path(r)) for r in results]
-    if not studies:
+    if not results:
         raise ValueError("inertial_number_scaling: give at least one results directory")
-    for study in studies:
-        if not (study.results / "tables").is_dir():
-            raise FileNotFoundError(f"{study.results}: no tables/ (not a finished study)")
+    studies = [finished_study(r) for r in results]
     first, *rest = studies
     others = [flow.runs_of(s.steady_runs, s.sweep_runs) for s in rest]
     return flow.inertial_number_scaling(first.steady_runs, first.sweep_runs, others=others)

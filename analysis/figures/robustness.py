@@ -18,7 +18,7 @@ import pandas as pd
 from matplotlib.figure import Figure
 
 from ..study import robustness
-from ..study.studytables import StudyTables
+from ..study.studytables import StudyTables, finished_study
 from . import figure_files
 
 #: Axis label of each observable of :data:`analysis.study.robustness.AT_EQUAL_I`.
@@ -131,13 +131,6 @@ def scaled_energy_against_I(studies: list[StudyTables], nu: float = 0.86) -> Fig
     return fig
 
 
-def _study(path: str | Path) -> StudyTables:
-    study = StudyTables(Path(path))
-    if not (study.results / "tables").is_dir():
-        raise FileNotFoundError(f"{study.results}: no tables/ (not a finished study)")
-    return study
-
-
 def main(argv=None) -> None:
     """Draw both robustness figures (module docstring)."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -145,8 +138,8 @@ def main(argv=None) -> None:
     ap.add_argument("variants", nargs="+", help="the variant studies' directories")
     ap.add_argument("-o", "--out", required=True, help="directory for the PNG and PDF files")
     args = ap.parse_args(argv)
-    baseline = _study(args.baseline)
-    variants = [_study(v) for v in args.variants]
+    baseline = finished_study(args.baseline)
+    variants = [finished_study(v) for v in args.variants]
     comparisons = pd.concat(
         [robustness.compare_at_equal_I(v, baseline) for v in variants], ignore_index=True
     )

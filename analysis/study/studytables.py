@@ -122,3 +122,17 @@ class StudyTables:
         """The cell table of the study's first ramp run (empty if it has none)."""
         paths = sorted(self.results.glob(RAMP_CELLS_GLOB))
         return tables.read_table(paths[0]) if paths else pd.DataFrame()
+
+
+def finished_study(results: str | Path) -> StudyTables:
+    """The tables of a finished study (``results/<study>`` or ``docs/results/<study>``).
+
+    Raises
+    ------
+    FileNotFoundError
+        If the directory has no ``tables/`` (the study has not finished).
+    """
+    study = StudyTables(Path(results))
+    if not (study.results / "tables").is_dir():
+        raise FileNotFoundError(f"{study.results}: no tables/ (not a finished study)")
+    return study
