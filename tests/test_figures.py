@@ -6,13 +6,14 @@ import os
 import subprocess
 import sys
 
+import numpy as np
 import pandas as pd
 import pytest
 from conftest import REPO_ROOT
 from matplotlib.figure import Figure
 
 from analysis.core import tables
-from analysis.figures import across, figure_files, flow, paper
+from analysis.figures import across, common, figure_files, flow, paper
 from analysis.figures.study_figures import STUDY_FIGURES
 
 
@@ -84,6 +85,27 @@ def test_the_inertial_number_scaling_tells_the_studies_systems_apart(tmp_path):
         across.inertial_number_scaling([tmp_path / "missing"])
 
 
+def test_an_unsteady_outlier_is_marked_at_the_edge_not_squashing_the_axis(tmp_path):
+    """A transient's negative mu_eff lies beyond the steady runs' range: the linear axis
+    keeps the steady range, the outlier is an open triangle at its edge, counted."""
+    from figure_checks import figure_defects
+
+    runs = tables.read_table(
+        _study_runs(tmp_path, "walls", 200, [True, True]) / "tables/sweep_runs.csv"
+    )
+    outlier = runs.iloc[[0]].assign(mu_eff=-0.5, steady=False, I=3e-3)
+    fig = flow.inertial_number_scaling(
+        pd.DataFrame(), pd.concat([runs, outlier], ignore_index=True)
+    )
+    mu_ax = next(ax for ax in fig.axes if ax.get_ylabel() == r"$\mu_{eff}$")
+    lo, hi = mu_ax.get_ylim()
+    assert lo > 0.15 and hi < 0.35  # the steady 0.2 and 0.3, padded
+    (edge,) = [line for line in mu_ax.lines if line.get_marker() == "v"]
+    assert list(edge.get_ydata()) == [lo]
+    assert any("1 unsteady beyond the axis" in t.get_text() for t in mu_ax.texts)
+    assert figure_defects(fig) == []
+
+
 def _sweep(with_t_m=True):
     v = [0.01, 0.03, 0.1, 0.3, 1.0]
     sweep = pd.DataFrame(
@@ -135,12 +157,60 @@ def test_the_checker_finds_an_unlabelled_axis_and_an_empty_legend_entry():
     ax = fig.add_subplot()
     ax.plot([1, 2], [1, 2], label="data")
     ax.plot([1, 2], [float("nan")] * 2, label="nothing")
-    ax.legend()
+    ax.legend(loc="lower right")
     ax.set_xlabel("x")
     assert figure_defects(fig) == [
         "axes 0: no y label",
         "axes 0: legend entry 'nothing' draws nothing",
+        "axes 0: legend key 'nothing' matches nothing drawn",
     ]
+
+
+def test_the_checker_finds_overprinted_labels_and_covered_data():
+    """Matplotlib's own minor labels of a short log axis on a narrow panel overprint; a
+    legend and an inset on the data; a key of a colour nothing is drawn in."""
+    from figure_checks import figure_defects
+    from matplotlib.lines import Line2D
+
+    fig = Figure(figsize=(1.6, 2.0))
+    ax = fig.add_subplot()
+    ax.loglog([1.5, 4.0], [1.5, 4.0], "o")  # less than a decade: 2x10^0, 3x10^0 ... labelled
+    ax.set(xlabel="x", ylabel="y")
+    assert any("x tick label" in p and "overprints" in p for p in figure_defects(fig))
+    assert not any("tick label" in p for p in figure_defects(common.tidy_log_ticks(fig)))
+
+    fig = Figure(figsize=(4, 3))
+    ax = fig.add_subplot()
+    x = np.linspace(0.0, 1.0, 21)
+    ax.plot(x, np.full_like(x, 0.5), "o", color="tab:blue", label="data")
+    ax.set(xlabel="x", ylabel="y")
+    ax.legend(handles=[Line2D([], [], color="tab:red", label="red")], loc="center")
+    ax.inset_axes([0.0, 0.35, 0.2, 0.3]).plot([0, 1], [0, 1])
+    defects = figure_defects(fig)
+    assert any(d.startswith("axes 0: the legend covers") for d in defects), defects
+    assert any(d.startswith("axes 0: an inset covers") for d in defects), defects
+    assert "axes 0: legend key 'red' matches nothing drawn" in defects
+    assert "axes 1: no x label" in defects  # the inset's
+    assert any("overprints axes 1: y tick label" in d for d in defects)  # parent's on inset's
+
+
+@pytest.mark.slow  # seconds of work, not LAMMPS (the fast tier stays an inner loop)
+def test_every_figure_of_a_shipped_study_passes_the_checker():
+    """Every figure the 200-disk temperature study's tables allow (all of the workflow's),
+    drawn as the workflow draws it, has no defect the checker knows."""
+    from figure_checks import figure_defects
+
+    from analysis.figures import draw
+
+    study = REPO_ROOT / "docs" / "results" / "temperatures_200"
+    names = draw.drawable(study)
+    assert {"fig3_tg_vs_u", "fig4_temperatures", "velocity_distributions"} <= set(names)
+    for name in names:
+        figure = STUDY_FIGURES[name]
+        fig = figure.draw(
+            *(tables.read_table(study / "tables" / f"{t}.csv") for t in figure.tables)
+        )
+        assert figure_defects(fig) == [], name
 
 
 def test_a_shipped_study_draws_its_figures_from_its_tables(tmp_path):

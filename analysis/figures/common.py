@@ -1,12 +1,14 @@
 """What the figures of every family share: units, panels per volume fraction, steady and
-unsteady points told apart, the note of an empty panel.
+unsteady points told apart, the note of an empty panel, legend keys, log-axis ticks.
 """
 
 from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+from matplotlib import ticker
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
 
 from ..core.cells import LEES_EDWARDS, WALLS
 from ..study.studytables import nominal_nu
@@ -97,3 +99,47 @@ def panels_per_key(df: pd.DataFrame, what: str, width: float, height: float):
 def column(df: pd.DataFrame, name: str):
     """A column as an array, or None if the table lacks it."""
     return df[name].to_numpy() if name in df else None
+
+
+#: The colour of a legend key that encodes something other than colour (a marker, a line
+#: style): neutral, so that it is not read as one of the data colours.
+KEY_COLOUR = "0.35"
+
+
+def colour_key(colour, label: str) -> Line2D:
+    """A legend key for what a colour encodes (a short solid line in that colour)."""
+    return Line2D([], [], color=colour, lw=2.0, label=label)
+
+
+def style_key(style: str, label: str) -> Line2D:
+    """A legend key for what a line style encodes (in :data:`KEY_COLOUR`)."""
+    return Line2D([], [], color=KEY_COLOUR, ls=style, lw=1.0, label=label)
+
+
+def _plain_number(value: float, _pos=None) -> str:
+    """A tick label of a short log axis: 0.02, 5, 300, 2e-05."""
+    return f"{value:g}".replace("-", "\N{MINUS SIGN}")
+
+
+def tidy_log_ticks(fig: Figure) -> Figure:
+    """Log axes labelled without overprinting, on every axes of ``fig`` (insets too).
+
+    Matplotlib labels the minor ticks of a log axis that spans less than a decade or so,
+    and on a narrow panel ``2x10^0 3x10^0 4x10^0`` run into each other.  Here the minor ticks
+    stay unlabelled; an axis with fewer than two decades in view is labelled at 1, 2 and 5
+    times the powers of ten (every integer multiple below half a decade), in plain numbers;
+    one with more at the decades.
+    """
+    for ax in fig.axes:
+        for a in (ax, *getattr(ax, "child_axes", [])):
+            for axis, (lo, hi) in ((a.xaxis, a.get_xlim()), (a.yaxis, a.get_ylim())):
+                if axis.get_scale() != "log" or not (lo > 0 and hi > 0):
+                    continue
+                axis.set_minor_formatter(ticker.NullFormatter())
+                decades = abs(np.log10(hi / lo))
+                if decades < 2.0:
+                    # a fraction of a decade: every integer multiple; up to two: 1, 2, 5
+                    subs = np.arange(1.0, 10.0) if decades < 0.5 else (1.0, 2.0, 5.0)
+                    axis.set_major_locator(ticker.LogLocator(base=10.0, subs=subs))
+                    axis.set_major_formatter(ticker.FuncFormatter(_plain_number))
+    return fig

@@ -194,16 +194,37 @@ def _ratio_with_error(runs: pd.DataFrame, num: str, den: str | None):
     return ratio, ratio.abs() * rel
 
 
+def _steady_range(ax, runs: pd.DataFrame, y: pd.Series) -> None:
+    """A linear axis over the steady runs' values: an unsteady run far outside them (a
+    transient's negative friction) would squash the rest, so it is drawn at the edge it lies
+    beyond (an open triangle) and counted in the panel."""
+    steady = steady_mask(runs) & np.isfinite(y.to_numpy(dtype=float))
+    if not steady.any() or steady.all():
+        return
+    lo, hi = float(y[steady].min()), float(y[steady].max())
+    pad = 0.1 * (hi - lo) if hi > lo else 0.1 * abs(hi) or 0.1
+    lo, hi = lo - pad, hi + pad
+    beyond = ~steady & np.isfinite(y.to_numpy(dtype=float)) & ((y < lo) | (y > hi)).to_numpy()
+    if not beyond.any():
+        return
+    ax.set_ylim(lo, hi)
+    edge = np.where(y[beyond] < lo, lo, hi)
+    ax.plot(runs["I"][beyond], edge, "v", mfc="none", color="0.3", ms=6, clip_on=False)
+    ax.text(0.02, 0.02, f"{int(beyond.sum())} unsteady beyond the axis (open triangles)",
+            fontsize=6, transform=ax.transAxes)  # fmt: skip
+
+
 @study_figure("steady_runs", "sweep_runs")
 def inertial_number_scaling(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame, others=None):
     """Energies, temperatures and friction against the inertial number, per system.
 
     ``U, T_g, T_k`` scaled by the pressure scale ``P d_m^2``, ``mu_eff`` and ``E_e/T_k``
-    against ``I = gamma_dot d_m / sqrt(P / rho)``, one point per run: colour by nu,
-    marker by system (geometry and number of disks: a study may hold both geometries,
-    and ``others`` adds the runs of other studies, e.g. another size), steady runs filled,
-    unsteady open.  At equal ``I``, not equal wall speed, the systems can be compared: the
-    shear rate of a gap scales as ``v/H``.
+    against ``I = gamma_dot d_m / sqrt(P / rho)``, one point per run: colour by nu; with
+    several systems (geometry and number of disks: a study may hold both geometries, and
+    ``others`` adds the runs of other studies, e.g. another size) colour by system and
+    marker by nu, since their overlap is what the figure shows; steady runs filled,
+    unsteady open (on a linear axis, :func:`_steady_range`).  At equal ``I``, not equal
+    wall speed, the systems can be compared: the shear rate of a gap scales as ``v/H``.
 
     Parameters
     ----------
@@ -223,13 +244,21 @@ def inertial_number_scaling(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame,
             mark_empty(ax, "runs with stress columns")
         return fig
     system = _system_label(runs)
-    markers = dict(zip(sorted(system.unique()), SYSTEM_MARKERS * 2))
-    nus = sorted(nominal_nu(runs).unique())
-    colours = dict(zip(nus, matplotlib.colormaps["viridis"](np.linspace(0.0, 0.85, len(nus)))))
+    systems, nus = sorted(system.unique()), sorted(nominal_nu(runs).unique())
+    if len(systems) > 1:
+        # the systems' overlap is the point: each system its own colour, nu by the marker
+        cycle = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
+        colour_of = dict(zip(systems, itertools.cycle(cycle)))
+        marker_of = dict(zip(nus, itertools.cycle(SYSTEM_MARKERS)))
+        styles = {(nu, n): (colour_of[n], marker_of[nu]) for nu in nus for n in systems}
+    else:
+        shades = matplotlib.colormaps["viridis"](np.linspace(0.0, 0.85, len(nus)))
+        styles = {(nu, systems[0]): (c, SYSTEM_MARKERS[0]) for nu, c in zip(nus, shades)}
     for ax, (label, num, den, log) in zip(axes, SCALING_PANELS):
         y, yerr = _ratio_with_error(runs, num, den)
         for (nu, name), grp in runs.groupby([nominal_nu(runs), system]):
             sel = grp.index
+            colour, marker = styles[(nu, name)]
             errorbar_by_steadiness(
                 ax,
                 grp["I"].to_numpy(),
@@ -237,15 +266,17 @@ def inertial_number_scaling(steady_runs: pd.DataFrame, sweep_runs: pd.DataFrame,
                 grp["I_err"].to_numpy() if "I_err" in grp else None,
                 None if yerr is None else yerr[sel].to_numpy(),
                 steady_mask(grp),
-                markers[name],
+                marker,
                 f"ν={nu:.3g}, {name}",
-                color=colours[nu],
+                color=colour,
                 ms=4,
                 capsize=2,
             )
         ax.set_xscale("log")
         if log and (y > 0).any():
             ax.set_yscale("log")
+        else:
+            _steady_range(ax, runs, y)
         ax.set_xlabel(r"inertial number $I = \dot\gamma d_m / \sqrt{P/\rho}$")
         ax.set_ylabel(label)
     axes[-1].axis("off")

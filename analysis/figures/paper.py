@@ -17,7 +17,7 @@ from .common import (
     errorbar_by_steadiness,
     mark_empty,
     panel_key,
-    panels_per_key,
+    panel_keys,
     panels_per_nu,
     steady_mask,
 )
@@ -133,11 +133,23 @@ def _power_law(fit: pd.Series, t_g: np.ndarray) -> np.ndarray:
     return fit["C"] * t_g ** fit["a"]
 
 
+def _slow_fit(sweep: pd.DataFrame, fits: pd.DataFrame, key: str):
+    """(rows, fit) of the slow speeds of panel ``key`` with their ln v fits, or None."""
+    fit = fits[panel_key(fits) == key] if not fits.empty else fits
+    if fit.empty or not np.isfinite(fit.iloc[0]["v_slow_max"]):
+        return None
+    f = fit.iloc[0]
+    grp = sweep[panel_key(sweep) == key].sort_values("v_wall")
+    return grp[grp["v_wall"] <= f["v_slow_max"]], f
+
+
 @study_figure("sweep", "sweep_fits")
 def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
     """Paper Fig. 3: T_g against U (log-log) per nu with the power-law fits U = C T_g^a.
 
-    The inset of the densest nu shows U and T_g against ln v for the slow speeds.
+    The fit ``U = C T_g^a`` is drawn, like the data, as ``T_g = (U/C)^(1/a)`` (slope 1/a).
+    The paper's inset, U and T_g against ln v for the slow speeds of the densest nu with
+    the fits ``U = A + B ln v`` and ``T_g = C' + D ln v``, is a last panel of its own.
     Open markers: speeds whose runs did not pass the stationarity test (not fitted
     when ``analysis.steady_only``).
 
@@ -149,8 +161,13 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
         One row per nu: ``nu, a, a_err, C`` (power law) and ``A, B, C_prime, D, v_slow_max``
         (``U = A + B ln v``, ``T_g = C_prime + D ln v`` for the slow speeds).
     """
-    fig, axes, keys = panels_per_key(sweep, "speed sweeps", 4.2, 3.8)
+    keys = panel_keys(sweep)
+    slow = _slow_fit(sweep, fits, keys[-1]) if keys else None
+    n = max(1, len(keys)) + (slow is not None)
+    fig = Figure(figsize=(4.2 * n, 3.9), layout="constrained")
+    axes = fig.subplots(1, n, squeeze=False)[0]
     if not keys:
+        mark_empty(axes[0], "speed sweeps")
         return fig
     for ax, key in zip(axes, keys):
         grp = sweep[panel_key(sweep) == key].sort_values("v_wall")
@@ -169,13 +186,12 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
         if not fit.empty and np.isfinite(fit.iloc[0]["a"]):
             f = fit.iloc[0]
             t_g = np.geomspace(grp["T_g"].min(), grp["T_g"].max(), 50)
-            # the fit is U = C T_g^a; drawn, like the data, as T_g against U (slope 1/a)
             ax.plot(
                 _power_law(f, t_g),
                 t_g,
                 "-",
                 color=ax.containers[0].lines[0].get_color() if ax.containers else None,
-                label=f"fit $U = C\\,T_g^{{a}}$, a = {f['a']:.2f} ± {f['a_err']:.2f}",
+                label=f"fit $U = C\\,T_g^{{a}}$ (slope 1/a), a = {f['a']:.2f} ± {f['a_err']:.2f}",
             )
         ax.set_xscale("log")
         ax.set_yscale("log")
@@ -183,81 +199,89 @@ def fig3_tg_vs_u(sweep: pd.DataFrame, fits: pd.DataFrame):
         ax.set_ylabel(r"$T_g$ [" + ENERGY_UNIT + "]")
         ax.set_title(key)
         ax.legend(fontsize=7, loc="upper left")
-    # inset: U and T_g against ln v for slow shearing at the densest nu (its last panel)
-    key = keys[-1]
-    grp = sweep[panel_key(sweep) == key].sort_values("v_wall")
-    fit = fits[panel_key(fits) == key] if not fits.empty else fits
-    if not fit.empty and np.isfinite(fit.iloc[0]["v_slow_max"]):
-        f = fit.iloc[0]
-        grp = grp[grp["v_wall"] <= f["v_slow_max"]]
-        ins = axes[-1].inset_axes([0.58, 0.1, 0.38, 0.33])
+    if slow is not None:
+        grp, f = slow
+        ax = axes[-1]
         ln_v = np.log(grp["v_wall"].to_numpy())
         for q, marker, (a, b), name in (
             ("U", "o", (f["A"], f["B"]), "U"),
             ("T_g", "s", (f["C_prime"], f["D"]), r"$T_g$"),
         ):
-            bars = ins.errorbar(
-                ln_v, grp[q], yerr=column(grp, f"{q}_err"), fmt=marker, ms=3, capsize=1.5,
+            bars = ax.errorbar(
+                ln_v, grp[q], yerr=column(grp, f"{q}_err"), fmt=marker, ms=4, capsize=2,
                 label=name,
             )  # fmt: skip
-            # each ln v fit in the colour of the data it fits
-            ins.plot(ln_v, a + b * ln_v, "-", lw=1, color=bars.lines[0].get_color())
-        ins.set_xlabel(r"$\ln v$", fontsize=7)
-        ins.set_ylabel(r"$U$, $T_g$", fontsize=7)
-        ins.set_title("slow speeds: lines are the ln v fits", fontsize=6)
-        ins.tick_params(labelsize=6)
-        ins.legend(fontsize=6)
+            # each ln v fit in the colour of the data it fits, named as what it fits
+            ax.plot(
+                ln_v, a + b * ln_v, "-", lw=1, color=bars.lines[0].get_color(),
+                label=f"fit {name} = {a:.3g} + ({b:.2g}) ln v",
+            )  # fmt: skip
+        ax.set_xlabel(r"$\ln v$ ($v$ in $d_m/\tau$)")
+        ax.set_ylabel(r"$U$, $T_g$ [" + ENERGY_UNIT + "]")
+        ax.set_title(f"{keys[-1]}, slow speeds")
+        ax.margins(y=0.4)  # head room, so that the key finds a corner free of data
+        ax.legend(fontsize=7)
     return fig
 
 
 @study_figure("sweep")
 def fig4_temperatures(sweep: pd.DataFrame):
-    """Paper Fig. 4: T_g, T_k and T_m against v per nu; inset E_kin and <E_e>.
+    """Paper Fig. 4: T_g, T_k and T_m against v per nu; below, the paper's inset, E_kin and
+    <E_e> against v.
 
-    Open markers: speeds whose runs did not pass the stationarity test.
+    The paper draws the energies as insets; here they are a second row of panels, so that
+    nothing covers the temperatures.  Open markers: speeds whose runs did not pass the
+    stationarity test.  One legend per row (the encoding is the same in every panel).
 
     Parameters
     ----------
     sweep : DataFrame
         Columns ``nu, v_wall, T_g, T_k, T_m, E_kin, E_e_mean`` and ``*_err``.
     """
-    fig, axes, keys = panels_per_key(sweep, "speed sweeps", 5.0, 3.8)
+    keys = panel_keys(sweep)
+    fig = Figure(figsize=(4.2 * max(1, len(keys)) + 1.4, 6.4), layout="constrained")
+    grid = fig.subplots(2, max(1, len(keys)), squeeze=False, sharex="col")
     if not keys:
+        mark_empty(grid[0][0], "speed sweeps")
         return fig
-    for ax, key in zip(axes, keys):
-        grp = sweep[panel_key(sweep) == key].sort_values("v_wall")
-        steady = steady_mask(grp)
-        for col, marker, label in (
-            ("T_g", "o", r"$T_g$"),
-            ("T_k", "s", r"$T_k$"),
-            ("T_m", "^", r"$T_m$"),
-        ):
-            if col not in grp or not np.isfinite(grp[col].to_numpy(dtype=float)).any():
-                continue  # nothing to draw (no fit, no T_m): no legend entry either
-            errorbar_by_steadiness(
-                ax,
-                grp["v_wall"].to_numpy(),
-                grp[col].to_numpy(),
-                None,
-                column(grp, f"{col}_err"),
-                steady,
-                marker + "-",
-                label,
-                ms=4,
-                capsize=2,
-            )
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_xlabel(r"wall speed $v$ [$d_m/\tau$]")
-        ax.set_ylabel("temperature [" + ENERGY_UNIT + "]")
-        ax.set_title(key)
-        # outside the axes: inside it covered the slow points, where T_g and T_m lie
-        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0)
-        ins = ax.inset_axes([0.62, 0.16, 0.35, 0.3])
-        ins.loglog(grp["v_wall"], grp["E_kin"], "o-", ms=3, label=r"$E_{kin}$")
-        ins.loglog(grp["v_wall"], grp["E_e_mean"], "s-", ms=3, label=r"$\langle E_e\rangle$")
-        ins.set_xlabel(r"$v$ [$d_m/\tau$]", fontsize=6)
-        ins.set_ylabel("energy [" + ENERGY_UNIT + "]", fontsize=6)
-        ins.tick_params(labelsize=6)
-        ins.legend(fontsize=6)
+    rows = (
+        (grid[0], "temperature", (("T_g", "o", r"$T_g$"), ("T_k", "s", r"$T_k$"),
+                                  ("T_m", "^", r"$T_m$"))),
+        (grid[1], "energy", (("E_kin", "o", r"$E_{kin}$"),
+                             ("E_e_mean", "s", r"$\langle E_e\rangle$"))),
+    )  # fmt: skip
+    for axes, what, curves in rows:
+        for ax, key in zip(axes, keys):
+            grp = sweep[panel_key(sweep) == key].sort_values("v_wall")
+            steady = steady_mask(grp)
+            for col, marker, label in curves:
+                if col not in grp or not np.isfinite(grp[col].to_numpy(dtype=float)).any():
+                    continue  # nothing to draw (no fit, no T_m): no legend entry either
+                errorbar_by_steadiness(
+                    ax,
+                    grp["v_wall"].to_numpy(),
+                    grp[col].to_numpy(),
+                    None,
+                    column(grp, f"{col}_err"),
+                    steady,
+                    marker + "-",
+                    label,
+                    ms=4,
+                    capsize=2,
+                )
+            ax.set_xscale("log")
+            ax.set_yscale("log")
+            ax.set_ylabel(f"{what} [" + ENERGY_UNIT + "]")
+            if what == "temperature":
+                ax.set_title(key)
+            else:
+                ax.set_xlabel(r"wall speed $v$ [$d_m/\tau$]")
+        # one key per row, outside the panels: the union of the panels' entries
+        entries = {}
+        for ax in axes:
+            entries.update(zip(*reversed(ax.get_legend_handles_labels())))
+        fig.legend(
+            list(entries.values()), list(entries), fontsize=7,
+            loc="outside right upper" if what == "temperature" else "outside right lower",
+        )  # fmt: skip
     return fig

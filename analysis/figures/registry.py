@@ -10,10 +10,13 @@ fixed order.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from typing import Callable
 
 from matplotlib.figure import Figure
+
+from .common import tidy_log_ticks
 
 
 @dataclass(frozen=True)
@@ -33,6 +36,9 @@ REGISTERED: dict[str, StudyFigure] = {}
 def study_figure(*tables: str) -> Callable[[Callable[..., Figure]], Callable[..., Figure]]:
     """Register the decorated function as a study figure drawn from ``tables``.
 
+    The registered (and returned) function is the drawing function with its log axes tidied
+    (:func:`.common.tidy_log_ticks`).
+
     Parameters
     ----------
     *tables : str
@@ -50,7 +56,13 @@ def study_figure(*tables: str) -> Callable[[Callable[..., Figure]], Callable[...
         name = draw.__name__
         if name in REGISTERED:
             raise ValueError(f"study figure {name!r} is registered twice")
-        REGISTERED[name] = StudyFigure(name, draw, tuple(tables))
-        return draw
+
+        @functools.wraps(draw)
+        def tidied(*args, **kwargs) -> Figure:
+            # every study figure's log axes labelled the one way (no overprinted minor labels)
+            return tidy_log_ticks(draw(*args, **kwargs))
+
+        REGISTERED[name] = StudyFigure(name, tidied, tuple(tables))
+        return tidied
 
     return register

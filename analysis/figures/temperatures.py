@@ -23,6 +23,11 @@ CANDIDATE_STYLE = {
 }
 
 
+#: The legend labels of the Einstein-relation markers.
+REPORTED, AT_REFERENCE = r"$T_{ER}$ reported", r"$T_{ER}$ at the reference f"
+LIGHT, HEAVY = r"$T_{ER}$ light tracers", r"$T_{ER}$ heavy tracers"
+
+
 @study_figure("effective_temperatures")
 def effective_temperatures(eff: pd.DataFrame):
     """The Einstein-relation temperature against the inertial number, beside T_k, T_g, T_m.
@@ -64,9 +69,13 @@ def effective_temperatures(eff: pd.DataFrame):
         positive = values[values > 0]
         floors[ax] = positive.min() / 3.0 if positive.size else 1.0
 
-    def draw(ax, x, y, err, fmt, colour, **kw):
+    shown = set()  # the keys of the quantities drawn (a key for nothing drawn is left out)
+
+    def draw(ax, x, y, err, fmt, colour, key=None, **kw):
         y = np.asarray(y, dtype=float)
         good = y > 0
+        if np.isfinite(y).any():
+            shown.add(key)
         if good.any():
             yerr = None if err is None else np.asarray(err, dtype=float)[good]
             ax.errorbar(np.asarray(x)[good], y[good], yerr=yerr, fmt=fmt, color=colour,
@@ -80,13 +89,17 @@ def effective_temperatures(eff: pd.DataFrame):
     for nu, grp in eff.groupby("nu"):
         c = colours[nu]
         both = grp[grp["species"] == "all"].sort_values("I")
-        draw(left, both["I"], both["T_ER_reported"], both["T_ER_reported_err"], "o", c, ms=6)
-        draw(left, both["I"], both["T_ER"], both["T_ER_err"], "o", c, mfc="none", ms=8)
-        for species, marker in (("light", "<"), ("heavy", ">")):
+        draw(left, both["I"], both["T_ER_reported"], both["T_ER_reported_err"], "o", c,
+             key=REPORTED, ms=6)  # fmt: skip
+        draw(left, both["I"], both["T_ER"], both["T_ER_err"], "o", c, key=AT_REFERENCE,
+             mfc="none", ms=8)  # fmt: skip
+        for species, marker, key in (("light", "<", LIGHT), ("heavy", ">", HEAVY)):
             sp = grp[grp["species"] == species].sort_values("I")
-            draw(left, sp["I"], sp["T_ER_reported"], None, marker, c, ms=4)
-        for name, (marker, _) in candidates.items():
+            draw(left, sp["I"], sp["T_ER_reported"], None, marker, c, key=key, ms=4)
+        for name, (marker, label) in candidates.items():
             left.plot(both["I"], both[name], marker + "--", mfc="none", color=c, ms=4, lw=0.6)
+            if np.isfinite(both[name].to_numpy(dtype=float)).any():
+                shown.add(label)
         draw(over_p, both["I"], both["T_ER_reported"] / both["P"],
              both["T_ER_reported_err"] / both["P"], "o-", c, ms=6)  # fmt: skip
         draw(over_g, both["I"], both["T_ER"] / both["T_g"], both["T_ER_err"] / both["T_g"],
@@ -101,7 +114,10 @@ def effective_temperatures(eff: pd.DataFrame):
     for ax in (left, over_p, over_g, fourier):
         ax.set_xscale("log")
         ax.set_xlabel(r"inertial number $I = \dot\gamma d_m / \sqrt{P/\rho}$")
-    for ax in (left, over_p, over_g):
+    for ax, what in ((left, "temperatures"), (over_p, "reported T_ER"), (over_g, "T_ER")):
+        if not (ax.lines or ax.containers):
+            mark_empty(ax, what)
+            continue
         ax.set_yscale("log")
         if lost[ax]:
             ax.text(0.02, 0.02, f"{lost[ax]} not positive (open triangles)", fontsize=6,
@@ -111,12 +127,10 @@ def effective_temperatures(eff: pd.DataFrame):
     over_g.set_ylabel(r"$T_{ER} / T_g$ (at the reference amplitude)")
     k = "k"
     quantities = [
-        Line2D([], [], color=k, marker="o", ls="", label=r"$T_{ER}$ reported"),
-        Line2D(
-            [], [], color=k, marker="o", mfc="none", ls="", label=r"$T_{ER}$ at the reference f"
-        ),
-        Line2D([], [], color=k, marker="<", ls="", label=r"$T_{ER}$ light tracers"),
-        Line2D([], [], color=k, marker=">", ls="", label=r"$T_{ER}$ heavy tracers"),
+        Line2D([], [], color=k, marker="o", ls="", label=REPORTED),
+        Line2D([], [], color=k, marker="o", mfc="none", ls="", label=AT_REFERENCE),
+        Line2D([], [], color=k, marker="<", ls="", label=LIGHT),
+        Line2D([], [], color=k, marker=">", ls="", label=HEAVY),
         *(
             Line2D([], [], color=k, marker=marker, mfc="none", ls="--", lw=0.6, label=label)
             for marker, label in candidates.values()
@@ -127,6 +141,7 @@ def effective_temperatures(eff: pd.DataFrame):
     ]
     # outside the panels, so that no key covers data: the quantities (marker), then the
     # volume fractions (colour)
+    quantities = [h for h in quantities if h.get_label() in shown]
     fig.legend(handles=quantities, fontsize=6, loc="outside right upper", title="marker")
     fig.legend(handles=volume, fontsize=6, loc="outside right lower", title="colour")
     return fig
