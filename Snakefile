@@ -41,7 +41,9 @@ onstart:
         _cores = workflow.cores
     except WorkflowError:
         _cores = None
-    estimate = cost.estimate_text(cost.run_costs(config), cost.default_rate(config), cores=_cores)
+    estimate = cost.estimate_text(
+        cost.run_costs(config), cost.default_throughput(config), cores=_cores
+    )
     print(f"cost model, whole study: {estimate}")
 
 

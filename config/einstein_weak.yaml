@@ -8,8 +8,8 @@
 # response checked on both (docs/analysis.md, *The linear regime*); green_kubo.csv and
 # density_fluctuations.csv: the Green-Kubo and density temperatures of the same runs, and
 # temperature_comparison.csv all of them side by side.
-# Cost model (python -m simulation.cost config/einstein_weak.yaml): 45 core-minutes at
-# 1.2e7 atom-steps/s, most of it the twelve continuations.
+# Cost: python -m simulation.cost config/einstein_weak.yaml (most of it the twelve
+# continuations).
 study: einstein_weak
 geometry: lees_edwards
 seeds: [1, 2, 3]

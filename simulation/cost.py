@@ -11,7 +11,9 @@ table, the total, the longest chain and a greedy schedule of the runs on
 ``--mpi-speedup`` gives their measured speed.
 
 Seconds come from a :class:`Throughput`: by default one LAMMPS rate for every run
-(``--rate``, atom-steps per second per core), or, with ``--calibrate RESULTS``, the
+(``--rate``, atom-steps per second per core) and, in the Lees-Edwards box, a cost per
+time step that does not grow with the number of disks (three quarters of a 200-disk
+step, :data:`GEOMETRY_STEP`), or, with ``--calibrate RESULTS``, the
 rates a finished study measured on this machine (:func:`calibrate`): one per volume
 fraction (a denser packing has more contacts per disk, and a step costs up to twice as
 much) and the cost of writing a frame, which dominates the short, fast runs.
@@ -29,14 +31,23 @@ import numpy as np
 import pandas as pd
 
 from analysis.core import rundir
+from analysis.core.cells import LEES_EDWARDS, WALLS
 
 from . import config, params, study
 from .config import load_config
 from .progress import LOOP_RE
 
-#: Serial gran/hooke throughput of disks measured on the benchmark machine [atom-steps/s]
-#: (docs/performance.md); pass --rate, or --calibrate, for another machine.
+#: Serial gran/hooke throughput of disks between walls measured on the benchmark machine
+#: [atom-steps/s] (docs/performance.md); pass --rate, or --calibrate, for another machine.
 DEFAULT_RATE = 1.2e7
+#: Per geometry: the throughput relative to :data:`DEFAULT_RATE` of the part of a step that
+#: grows with the number of flow disks, and the seconds of a step that do not.  Between walls
+#: a step costs in proportion to the disks (200 disks at 1.2e7 atom-steps/s in the quick
+#: study's calibration); in the Lees-Edwards box a step has a fixed part that dominates the
+#: 200-disk runs: measured 1.7e4 steps/s at 200 disks (3.4e6 atom-steps/s) and 6.4e3 at 2000
+#: (1.3e7), which 1.39 x 1.2e7 atom-steps/s plus 47 us per step reproduce (the second within
+#: 7 %).
+GEOMETRY_STEP = {WALLS: (1.0, 0.0), LEES_EDWARDS: (1.39, 4.7e-5)}
 #: Serial throughput of each (contact law, dimension) relative to :data:`DEFAULT_RATE`'s 2D
 #: linear springs, at the jammed end of each dimension: ``python benchmarks/benchmark.py
 #: --sections laws`` (docs/performance.md, *Contact laws and dimensions*).
@@ -54,9 +65,10 @@ NU_DECIMALS = 6
 class Throughput:
     """How fast serial shear runs go on one core.
 
-    A run's LAMMPS loop lasts ``atom_steps / rate(nu) + frames * n_flow * s_per_disk_frame``
-    seconds.  Between the volume fractions of ``rate_by_nu`` the time per atom-step
-    (``1 / rate``) is interpolated linearly; beyond them it is held at the nearest one.
+    A run's LAMMPS loop lasts ``atom_steps / rate(nu) + steps * s_per_step + frames * n_flow
+    * s_per_disk_frame`` seconds.  Between the volume fractions of ``rate_by_nu`` the time
+    per atom-step (``1 / rate``) is interpolated linearly; beyond them it is held at the
+    nearest one.
 
     Attributes
     ----------
@@ -64,17 +76,30 @@ class Throughput:
         {volume fraction: atom-steps per second} (atom-steps counted over the flow disks).
     s_per_disk_frame : float
         Seconds of dumping one frame, per flow disk (atoms and contacts) [s].
+    s_per_step : float
+        Seconds of a time step that do not grow with the number of disks [s].
     """
 
     rate_by_nu: dict
     s_per_disk_frame: float = 0.0
+    s_per_step: float = 0.0
 
     @classmethod
-    def uniform(cls, rate: float) -> Throughput:
-        """One rate [atom-steps/s] for every run, frames free."""
+    def uniform(cls, rate: float, s_per_step: float = 0.0) -> Throughput:
+        """One rate [atom-steps/s] for every run and a per-step cost [s], frames free."""
         if not rate > 0:
             raise ValueError(f"rate must be > 0 atom-steps/s, got {rate}")
-        return cls({0.0: float(rate)})
+        if not s_per_step >= 0:
+            raise ValueError(f"the per-step cost must be >= 0 s, got {s_per_step}")
+        return cls({0.0: float(rate)}, s_per_step=float(s_per_step))
+
+    def describe(self) -> str:
+        """The throughput in words, for the estimate's line."""
+        if len(self.rate_by_nu) > 1 or self.s_per_disk_frame:
+            return "the calibrated rates"
+        (rate,) = self.rate_by_nu.values()
+        step = f" + {self.s_per_step * 1e6:.3g} us per step" if self.s_per_step else ""
+        return f"{rate:.3g} atom-steps/s{step}"
 
     def seconds(self, costs: pd.DataFrame) -> pd.Series:
         """Loop seconds of each run of ``costs`` (:func:`run_costs`'s columns)."""
@@ -83,7 +108,8 @@ class Throughput:
             costs["nu"].to_numpy(float), nus, [1.0 / self.rate_by_nu[nu] for nu in nus]
         )
         frames = costs["frames"] * costs["n_flow"] * self.s_per_disk_frame
-        return costs["atom_steps"] * per_atom_step + frames
+        steps = costs["atom_steps"] / costs["n_flow"]
+        return costs["atom_steps"] * per_atom_step + steps * self.s_per_step + frames
 
 
 def _seconds(costs: pd.DataFrame, rate: float | Throughput) -> pd.Series:
@@ -243,6 +269,15 @@ def default_rate(cfg: dict) -> float:
     return DEFAULT_RATE * RELATIVE_RATE[(cfg["contact"]["model"], cfg["dimension"])]
 
 
+def default_throughput(cfg: dict, rate: float | None = None) -> Throughput:
+    """The benchmark machine's :class:`Throughput` for the config's geometry
+    (:data:`GEOMETRY_STEP`), contact law and dimension (:func:`default_rate`), or with the
+    given walls ``rate`` [atom-steps/s] in place of :func:`default_rate`."""
+    relative, s_per_step = GEOMETRY_STEP[cfg["geometry"]]
+    walls_rate = default_rate(cfg) if rate is None else rate
+    return Throughput.uniform(walls_rate * relative, s_per_step=s_per_step)
+
+
 def summary(costs: pd.DataFrame, rate: float | Throughput = DEFAULT_RATE, cores: int = 2) -> dict:
     """Total core-seconds, the longest chain and a wall-time estimate on ``cores`` cores.
 
@@ -277,7 +312,7 @@ def estimate_text(
     """
     s = summary(costs, rate, cores or 1)
     if rate_text is None:
-        rate_text = f"{rate:.3g} atom-steps/s" if isinstance(rate, float | int) else "its rates"
+        rate_text = f"{rate:.3g} atom-steps/s" if isinstance(rate, float | int) else rate.describe()
     wall = f"; at least {s['wall_estimate_s'] / 60:.1f} min on {cores} cores" if cores else ""
     text = (
         f"{s['runs']} shear runs, {s['core_seconds'] / 60:.1f} core-minutes at "
@@ -404,9 +439,11 @@ def main(argv=None) -> None:
         "--rate",
         type=float,
         default=None,
-        help="LAMMPS throughput per core [atom-steps/s] (default: the benchmark machine's for "
-        "the config's contact law and dimension)",
+        help="LAMMPS throughput per core between walls [atom-steps/s] (default: the benchmark "
+        "machine's for the config's contact law and dimension; the Lees-Edwards box scales it "
+        "and adds its cost per step, GEOMETRY_STEP)",
     )
+
     ap.add_argument(
         "--calibrate",
         nargs="+",
@@ -432,7 +469,7 @@ def main(argv=None) -> None:
     rate = default_rate(cfg) if args.rate is None else args.rate
     with pd.option_context("display.width", 200, "display.max_rows", 500):
         print(costs.drop(columns=["chain", "previous"]).to_string(index=False, float_format="%.4g"))
-    throughput = Throughput.uniform(rate)
+    throughput = default_throughput(cfg, rate)
     if args.calibrate:
         measured = pd.concat([measured_runs(r) for r in args.calibrate], ignore_index=True)
         throughput = calibrate(measured)
@@ -446,8 +483,7 @@ def main(argv=None) -> None:
             f"{model.sum() / 60:.1f} modelled (largest misfit of a run: "
             f"{(model / measured['loop_s'] - 1).abs().max():.0%})"
         )
-    rate_text = "the calibrated rates" if args.calibrate else f"{rate:.3g} atom-steps/s"
-    print("\n" + estimate_text(costs, throughput, args.cores, rate_text))
+    print("\n" + estimate_text(costs, throughput, args.cores))
     serial = makespan(costs, throughput, args.cores)
     print(f"greedy schedule, serial runs: {serial / 60:.1f} min on {args.cores} cores")
     if args.mpi_speedup:

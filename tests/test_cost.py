@@ -73,6 +73,27 @@ def test_throughput_interpolates_the_time_per_atom_step_and_adds_the_frames():
         cost.Throughput.uniform(0.0)
 
 
+def test_the_per_step_cost_is_paid_per_step_whatever_the_size():
+    runs = _runs([(0.86, 2e8, 0, 0)]).assign(n_flow=[200])  # 1e6 steps of 200 disks
+    # by hand: 2e8 / 4e7 = 5 s of disks plus 1e6 steps * 2e-6 s = 2 s
+    assert cost.Throughput.uniform(4e7, s_per_step=2e-6).seconds(runs).tolist() == [7.0]
+    with pytest.raises(ValueError, match="per-step cost must be >= 0"):
+        cost.Throughput.uniform(1e7, s_per_step=-1.0)
+
+
+def test_the_default_throughput_gives_the_measured_step_rates_of_both_sizes():
+    """docs/performance.md: Lees-Edwards boxes of 2000 disks at 6.4e3 steps/s (the bulk
+    plateau study) and of 200 at 1.7e4 (the robustness and temperature studies' rungs);
+    between walls, in proportion to the disks (1.2e7 atom-steps/s)."""
+    walls = load_config(TINY_CONFIG)  # linear springs, 2D, between walls
+    bulk = walls | {"geometry": "lees_edwards"}
+    runs = _runs([(0.86, 2000 * 1e6, 0, 0), (0.86, 200 * 1e6, 0, 0)]).assign(n_flow=[2000, 200])
+    steps_per_s = 1e6 / cost.default_throughput(bulk).seconds(runs)
+    assert steps_per_s.tolist() == pytest.approx([6.0e3, 1.7e4], rel=0.01)
+    steps_per_s = 1e6 / cost.default_throughput(walls).seconds(runs)
+    assert steps_per_s.tolist() == pytest.approx([6.0e3, 6.0e4])
+
+
 def test_calibration_recovers_the_rates_and_the_frame_cost():
     true = cost.Throughput({0.80: 2.5e7, 0.86: 1.2e7}, s_per_disk_frame=2e-5)
     runs = _runs(
@@ -168,7 +189,7 @@ def test_the_workflow_prints_the_cost_model_when_a_study_starts(tiny_study):
     the --cores given, the same line as the cost model of the config."""
     printed = (tiny_study / TINY_STUDY_OUTPUT).read_text()
     cfg = load_config(TINY_CONFIG)
-    line = cost.estimate_text(cost.run_costs(cfg), cost.default_rate(cfg), cores=2)
+    line = cost.estimate_text(cost.run_costs(cfg), cost.default_throughput(cfg), cores=2)
     assert f"cost model, whole study: {line}" in printed, printed[:3000]
     assert printed.index("cost model") < printed.index("rule ")  # before any job
 
