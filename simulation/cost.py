@@ -44,10 +44,10 @@ DEFAULT_RATE = 1.2e7
 #: grows with the number of flow disks, and the seconds of a step that do not.  Between walls
 #: a step costs in proportion to the disks (200 disks at 1.2e7 atom-steps/s in the quick
 #: study's calibration); in the Lees-Edwards box a step has a fixed part that dominates the
-#: 200-disk runs: measured 1.7e4 steps/s at 200 disks (3.4e6 atom-steps/s) and 6.4e3 at 2000
-#: (1.3e7), which 1.39 x 1.2e7 atom-steps/s plus 47 us per step reproduce (the second within
-#: 7 %).
-GEOMETRY_STEP = {WALLS: (1.0, 0.0), LEES_EDWARDS: (1.39, 4.7e-5)}
+#: 200-disk runs: measured 2.2e4 steps/s at 200 disks (4.3e6 atom-steps/s, robust_mu_high
+#: calibrated on its own runs) and 6.4e3 at 2000 (1.3e7, the bulk plateau study), which
+#: 1.36 x 1.2e7 atom-steps/s plus 34 us per step reproduce.
+GEOMETRY_STEP = {WALLS: (1.0, 0.0), LEES_EDWARDS: (1.36, 3.4e-5)}
 #: Serial throughput of each (contact law, dimension) relative to :data:`DEFAULT_RATE`'s 2D
 #: linear springs, at the jammed end of each dimension: ``python benchmarks/benchmark.py
 #: --sections laws`` (docs/performance.md, *Contact laws and dimensions*).

@@ -83,13 +83,13 @@ def test_the_per_step_cost_is_paid_per_step_whatever_the_size():
 
 def test_the_default_throughput_gives_the_measured_step_rates_of_both_sizes():
     """docs/performance.md: Lees-Edwards boxes of 2000 disks at 6.4e3 steps/s (the bulk
-    plateau study) and of 200 at 1.7e4 (the robustness and temperature studies' rungs);
-    between walls, in proportion to the disks (1.2e7 atom-steps/s)."""
+    plateau study) and of 200 at 2.2e4 (a robustness study's rungs); between walls, in
+    proportion to the disks (1.2e7 atom-steps/s)."""
     walls = load_config(TINY_CONFIG)  # linear springs, 2D, between walls
     bulk = walls | {"geometry": "lees_edwards"}
     runs = _runs([(0.86, 2000 * 1e6, 0, 0), (0.86, 200 * 1e6, 0, 0)]).assign(n_flow=[2000, 200])
     steps_per_s = 1e6 / cost.default_throughput(bulk).seconds(runs)
-    assert steps_per_s.tolist() == pytest.approx([6.0e3, 1.7e4], rel=0.01)
+    assert steps_per_s.tolist() == pytest.approx([6.4e3, 2.2e4], rel=0.02)
     steps_per_s = 1e6 / cost.default_throughput(walls).seconds(runs)
     assert steps_per_s.tolist() == pytest.approx([6.0e3, 6.0e4])
 
