@@ -1,16 +1,19 @@
 """Run directories written by hand, as the shear stage leaves them: gzipped dumps and meta.json.
 
 For analysis tests that need a whole run (``per_run.analyze_run``) but no LAMMPS: each test
-module gives its own box, wall rows and dump columns; this module writes the files.
+module gives its own box, wall rows and dump columns; this module writes the files, and the
+``meta.json`` through the schema's checked writer (:func:`meta_record`).
 """
 
 from __future__ import annotations
 
 import gzip
-import json
+import math
 from pathlib import Path
 
 import numpy as np
+
+from analysis.core import meta_schema, rundir
 
 
 def dump_frame(kind: str, step: int, header: str, rows, box: str) -> str:
@@ -37,6 +40,32 @@ def dump_frame(kind: str, step: int, header: str, rows, box: str) -> str:
     body = "".join(" ".join(text(v) for v in row) + "\n" for row in rows)
     head = f"ITEM: TIMESTEP\n{step}\nITEM: NUMBER OF {count}\n{len(rows)}\n"
     return f"{head}{box}ITEM: {kind} {header}\n{body}"
+
+
+#: What a required key of the schema holds where a test does not say (a value of its type that
+#: no analysis under test reads: a number NaN, so that one read by mistake shows).
+_PLACEHOLDERS = {
+    float: math.nan,
+    int: 0,
+    str: "",
+    bool: False,
+    dict: {},
+    list: [],
+    type(None): None,
+}
+
+
+def meta_record(**given) -> dict:
+    """A ``meta.json`` record that follows the schema (:mod:`analysis.core.meta_schema`):
+    ``given`` (``protocol`` among them), and every other required key of that protocol and
+    contact law as a placeholder of its type (:data:`_PLACEHOLDERS`)."""
+    protocol, law = given["protocol"], given.get("contact_law", "hooke")
+    record = dict(given)
+    for key in meta_schema.KEYS:
+        applies = protocol in key.protocols and (not key.laws or law in key.laws)
+        if applies and key.default is meta_schema.REQUIRED and key.name not in record:
+            record[key.name] = _PLACEHOLDERS[key.types[0]]
+    return record
 
 
 def walls_meta(L_x: float, H: float, k_n: float, **changes) -> dict:
@@ -118,5 +147,5 @@ def write_walls_run(
         "n_flow": len(flow_frames[0]),
         "files": {"atoms": "atoms.dump.gz", "contacts": "contacts.dump.gz"},
     }
-    (run_dir / "meta.json").write_text(json.dumps(meta | written))
+    rundir.write_meta(run_dir, meta_record(**(meta | written)))
     return run_dir

@@ -3,14 +3,15 @@
 from __future__ import annotations
 
 import gzip
-import json
 import re
 import shutil
 from pathlib import Path
 
 import numpy as np
 import pytest
+from synthetic_runs import meta_record
 
+from analysis.core import rundir
 from analysis.dumps import dumpformat, readers
 from analysis.runpass import per_run
 
@@ -104,7 +105,7 @@ def write_run(run_dir: Path, frames, atom_order=None, contact_order=None, gz=Tru
         "n_flow": 9,
         "files": names,
     }
-    (run_dir / "meta.json").write_text(json.dumps(meta))
+    rundir.write_meta(run_dir, meta_record(**meta))  # checked, as the stages write it
     return run_dir
 
 
@@ -211,18 +212,14 @@ def test_row_with_a_missing_value_names_its_timestep(tmp_path):
 def test_missing_frame_is_detected(tmp_path):
     frames = synthetic_frames(5)
     run = write_run(tmp_path / "r", frames[:2] + frames[3:])
-    meta = json.loads((run / "meta.json").read_text())
-    meta["n_frames"] = 5
-    (run / "meta.json").write_text(json.dumps(meta))
+    rundir.write_meta(run, rundir.read_meta(run) | {"n_frames": 5})
     with pytest.raises(dumpformat.DumpError, match=r"frame 2 is timestep 30, expected 20.*missing"):
         list(readers.iter_run_frames(run))
 
 
 def test_fewer_frames_than_meta_announces(tmp_path):
     run = write_run(tmp_path / "r", synthetic_frames(3))
-    meta = json.loads((run / "meta.json").read_text())
-    meta["n_frames"] = 4
-    (run / "meta.json").write_text(json.dumps(meta))
+    rundir.write_meta(run, rundir.read_meta(run) | {"n_frames": 4})
     with pytest.raises(dumpformat.DumpError, match="3 frames, meta.json announces n_frames=4"):
         list(readers.iter_run_frames(run))
 

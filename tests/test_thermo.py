@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 import pytest
+from synthetic_runs import meta_record
 
 from analysis.core.runmeta import RunMeta
 from analysis.frame import energies
@@ -48,22 +49,22 @@ def ideal_gas_run(T, rng, n_windows=4, n_cells=2, n_per_cell=20_000, n_frames=5)
             )
         )
     meta = RunMeta.from_dict(
-        {
-            "protocol": "sweep",
-            "nu": 0.1,
-            "v_wall": T,
-            "seed": 1,
-            "strain": 1.0,
-            "n_flow": n_cells * n_per_cell,
-            "k_n": 1.0,
-            "dt": 1.0,
-            "L_x": 10.0,
-            "H": 10.0,
-            "d_wall": 1.0,
-            "sample_every": 1,
-            "n_frames": n_windows * n_frames,
-            "files": {"atoms": "atoms.dump.gz", "contacts": "contacts.dump.gz"},
-        },
+        meta_record(
+            protocol="sweep",
+            nu=0.1,
+            v_wall=T,
+            seed=1,
+            strain=1.0,
+            n_flow=n_cells * n_per_cell,
+            k_n=1.0,
+            dt=1.0,
+            L_x=10.0,
+            H=10.0,
+            d_wall=1.0,
+            sample_every=1,
+            n_frames=n_windows * n_frames,
+            files={"atoms": "atoms.dump.gz", "contacts": "contacts.dump.gz"},
+        ),
         "ideal_gas",
     )
     return summary.system_summary(
