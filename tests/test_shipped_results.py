@@ -75,3 +75,23 @@ def test_the_shipped_comparison_is_what_its_tables_give():
     pd.testing.assert_frame_equal(
         again.reset_index(drop=True), shipped, check_exact=False, rtol=1e-12
     )
+
+
+@pytest.mark.slow  # seconds of work, not LAMMPS (the fast tier stays an inner loop)
+def test_hertz_mindlin_disks_have_the_static_friction_laws_scaled_energies():
+    """docs/reproduction.md, Robustness: Hertz-Mindlin disks at nu = 0.86 carry the spring
+    law's U/(P d_m^2) (3-6x the viscous law's at equal I), and their U falls with ln v, so
+    the single line fits but the paper's rising law is refuted by its direction."""
+    hertz, spring = _study("robust_hertz"), _study("robust_spring")
+    base = _study("robust_viscous")
+    ratios = robustness.compare_at_equal_I(hertz, base)
+    energy = ratios[ratios["observable"] == "U/(P d^2)"]
+    assert len(energy) >= 3 and (energy["verdict"] == "refuted").all(), energy
+    scaled = [
+        (s.sweep_runs.query("nu > 0.85")["U"] / s.sweep_runs.query("nu > 0.85")["P"]).median()
+        for s in (hertz, spring)
+    ]
+    assert scaled[0] == pytest.approx(scaled[1], rel=0.2)
+    law = lnv_law_test(hertz).set_index("quantity")
+    assert law.loc["U", "slope"] < 0 and law.loc["U", "p_line"] > 0.05
+    assert law.loc["U", "p_rising"] < 0.01 and law.loc["U", "verdict"] == "refuted"

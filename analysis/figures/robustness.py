@@ -20,6 +20,7 @@ from matplotlib.figure import Figure
 from ..study import robustness
 from ..study.studytables import StudyTables, finished_study
 from . import figure_files
+from .common import tidy_log_ticks
 
 #: Axis label of each observable of :data:`analysis.study.robustness.AT_EQUAL_I`.
 OBSERVABLE_LABELS = {
@@ -92,7 +93,7 @@ def robustness_ratios(comparisons: pd.DataFrame) -> Figure:
             if row == len(observables) - 1:
                 ax.set_xlabel("inertial number $I$")
     fig.legend(loc="outside right upper", title="variant", fontsize=8)
-    return fig
+    return tidy_log_ticks(fig)
 
 
 def scaled_energy_against_I(studies: list[StudyTables], nu: float = 0.86) -> Figure:
@@ -128,7 +129,7 @@ def scaled_energy_against_I(studies: list[StudyTables], nu: float = 0.86) -> Fig
     ax.set_ylabel(r"$U/(P d_m^2)$")
     ax.set_title(f"ν = {nu:g}, seed means")
     ax.legend(fontsize=8)
-    return fig
+    return tidy_log_ticks(fig)
 
 
 def main(argv=None) -> None:
@@ -137,9 +138,17 @@ def main(argv=None) -> None:
     ap.add_argument("baseline", help="the baseline study's directory")
     ap.add_argument("variants", nargs="+", help="the variant studies' directories")
     ap.add_argument("-o", "--out", required=True, help="directory for the PNG and PDF files")
+    ap.add_argument(
+        "--energy-studies",
+        nargs="+",
+        metavar="STUDY",
+        help="the studies of the U/(P d_m^2) figure (default: the baseline and every variant), "
+        "e.g. the friction laws",
+    )
     args = ap.parse_args(argv)
     baseline = finished_study(args.baseline)
     variants = [finished_study(v) for v in args.variants]
+    energy = [finished_study(s) for s in args.energy_studies] if args.energy_studies else None
     comparisons = pd.concat(
         [robustness.compare_at_equal_I(v, baseline) for v in variants], ignore_index=True
     )
@@ -147,7 +156,7 @@ def main(argv=None) -> None:
     out.mkdir(parents=True, exist_ok=True)
     for name, fig in (
         ("robustness_ratios", robustness_ratios(comparisons)),
-        ("scaled_energy_against_I", scaled_energy_against_I([baseline, *variants])),
+        ("scaled_energy_against_I", scaled_energy_against_I(energy or [baseline, *variants])),
     ):
         figure_files.save(fig, out / f"{name}.png", out / f"{name}.pdf")
         print(f"wrote {out / name}.png")

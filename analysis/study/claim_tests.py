@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+from scipy import stats
 
 from ..stats import lnv_model, shapes, verdicts
 from .studytables import NU_DECIMALS, StudyTables, nominal_nu
@@ -73,8 +74,11 @@ def lnv_law_test(study: StudyTables, nu: float = LNV_LAW_NU, n_slow: int = 5) ->
     The model comparison of :func:`analysis.stats.lnv_model.compare` on the ``n_slow`` slowest
     steady speeds of the sweep table (seed means; errors the larger of the seed-to-seed and
     the block error), per quantity (U and T_g), with the verdict on the paper's law by the
-    report's rule (:func:`analysis.stats.verdicts.verdict`): the claim's p-value is the single
-    line's goodness of fit, the alternative's that of the line that levels off.
+    report's rule (:func:`analysis.stats.verdicts.verdict`): the claim's p-value is the
+    smaller of the single line's goodness of fit and ``p_rising``, the one-sided p-value of
+    its slope against a slope >= 0 (the paper's U and T_g grow with v: a line that falls
+    with ln v fits the data but not the law); the alternative's is that of the line that
+    levels off.
     """
     sw = study.sweep
     if sw.empty:
@@ -88,9 +92,10 @@ def lnv_law_test(study: StudyTables, nu: float = LNV_LAW_NU, n_slow: int = 5) ->
         v = grp["v_wall"].to_numpy()
         y, e = grp[q].to_numpy(), grp[f"{q}_err"].to_numpy()
         r = lnv_model.compare(v, y, e)
-        rows.append(
-            {"quantity": q, **r, "verdict": verdicts.verdict(r["p_line"], r["p_broken"])}
-        )
+        rising = stats.norm.cdf(r["slope"] / r["slope_err"]) if r["slope_err"] > 0 else np.nan
+        p_claim = float(np.fmin(r["p_line"], rising))
+        verdict = verdicts.verdict(p_claim, r["p_broken"])
+        rows.append({"quantity": q, **r, "p_rising": rising, "verdict": verdict})
     return pd.DataFrame(rows)
 
 

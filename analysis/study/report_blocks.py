@@ -158,6 +158,7 @@ def lnv_block(root: Path, studies: str) -> str:
                     "speeds": int(r["speeds"]),
                     "slope d/d ln v": format_value(r["slope"], r["slope_err"]),
                     "p (one line)": format_value(r["p_line"]),
+                    "p (rising)": format_value(r["p_rising"]),
                     "p (levels off)": format_value(r["p_broken"]),
                     "v_b": format_value(r["v_break"]),
                     "ln v law": r["verdict"],
