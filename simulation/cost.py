@@ -312,7 +312,8 @@ def estimate_text(
     """
     s = summary(costs, rate, cores or 1)
     if rate_text is None:
-        rate_text = f"{rate:.3g} atom-steps/s" if isinstance(rate, float | int) else rate.describe()
+        throughput = Throughput.uniform(rate) if isinstance(rate, float | int) else rate
+        rate_text = throughput.describe()
     wall = f"; at least {s['wall_estimate_s'] / 60:.1f} min on {cores} cores" if cores else ""
     text = (
         f"{s['runs']} shear runs, {s['core_seconds'] / 60:.1f} core-minutes at "
@@ -466,10 +467,9 @@ def main(argv=None) -> None:
         print(f"simulation.cost: {exc}", file=sys.stderr)
         raise SystemExit(1) from None
     costs = run_costs(cfg)
-    rate = default_rate(cfg) if args.rate is None else args.rate
     with pd.option_context("display.width", 200, "display.max_rows", 500):
         print(costs.drop(columns=["chain", "previous"]).to_string(index=False, float_format="%.4g"))
-    throughput = default_throughput(cfg, rate)
+    throughput = default_throughput(cfg, args.rate)
     if args.calibrate:
         measured = pd.concat([measured_runs(r) for r in args.calibrate], ignore_index=True)
         throughput = calibrate(measured)
