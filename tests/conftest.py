@@ -61,6 +61,30 @@ def pytest_collection_modifyitems(items):
         names = {*getattr(item, "fixturenames", ()), *(p for p in params if isinstance(p, str))}
         if LAMMPS_FIXTURES.intersection(names):
             item.add_marker(pytest.mark.slow)
+    _group_by_file_and_shared_fixture(items)
+
+
+#: Session fixtures of minutes of LAMMPS and Snakemake work.  A session fixture is made once
+#: per xdist worker: the files that request one are grouped on one worker so it is made once.
+SHARED_SESSION_FIXTURES = ("tiny_study",)
+
+
+def _group_by_file_and_shared_fixture(items) -> None:
+    """Give every test the xdist group its worker is chosen by (``--dist loadgroup``).
+
+    A test file is a group (its module fixtures are made once, as with ``--dist loadfile``),
+    unless a test of it requests a fixture of :data:`SHARED_SESSION_FIXTURES`: then the file
+    joins that fixture's group, with every other file that requests it.
+    """
+    files: dict[str, list] = {}
+    for item in items:
+        files.setdefault(item.nodeid.split("::")[0], []).append(item)
+    for path, file_items in files.items():
+        requested = {name for item in file_items for name in getattr(item, "fixturenames", ())}
+        shared = [f for f in SHARED_SESSION_FIXTURES if f in requested]
+        group = shared[0] if shared else path
+        for item in file_items:
+            item.add_marker(pytest.mark.xdist_group(group))
 
 
 def starts_slow_program(args) -> bool:

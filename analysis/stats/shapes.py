@@ -39,7 +39,6 @@ from typing import Callable
 
 import numpy as np
 from scipy import stats
-from scipy.special import logsumexp
 
 #: Tails are fitted from this many rms (velocities) or means (forces) on.
 TAIL_FROM = 1.0
@@ -136,15 +135,25 @@ def fold(edges, counts) -> tuple[np.ndarray, np.ndarray]:
     return edges[m:], counts[..., m:] + counts[..., :m][..., ::-1]
 
 
+def _logsumexp(a: np.ndarray) -> np.ndarray:
+    """``ln sum exp(a)`` over the last axis of a finite array.
+
+    The fits' inner loop: numpy alone, two passes (scipy's general ``logsumexp``, with its
+    masks for infinities and its array-API dispatch, took three quarters of a fit's time).
+    """
+    top = a.max(axis=-1, keepdims=True)
+    return np.log(np.exp(a - top).sum(axis=-1)) + top[..., 0]
+
+
 def _log_bins(alpha, log_c, log_x, log_w) -> np.ndarray:
     """``ln int_bin exp(-c x^alpha) dx`` for parameters of shape (...,) -> (..., bins)."""
     z = np.exp(log_c[..., None, None] + alpha[..., None, None] * log_x)  # (..., bins, nodes)
-    return logsumexp(log_w - z, axis=-1)
+    return _logsumexp(log_w - z)
 
 
 def _log_likelihood(log_bin, n) -> np.ndarray:
     """Multinomial log-likelihood of counts ``n`` (R, bins) under ``log_bin`` (R, P, bins)."""
-    return np.einsum("rpb,rb->rp", log_bin, n) - n.sum(axis=1)[:, None] * logsumexp(log_bin, -1)
+    return np.einsum("rpb,rb->rp", log_bin, n) - n.sum(axis=1)[:, None] * _logsumexp(log_bin)
 
 
 #: The search: a coarse grid over :data:`ALPHA_RANGE` x :data:`LOG_C_RANGE` with these
@@ -209,7 +218,7 @@ def _maximise(lo, hi, n, alpha) -> np.ndarray:
     grid = np.stack(np.meshgrid(a_grid, c_grid, indexing="ij"), -1).reshape(-1, 2)
     # the coarse grid is shared by every histogram: one table of bin integrals
     log_bin = _log_bins(grid[:, 0], grid[:, 1], log_x, log_w)
-    ll = n @ log_bin.T - n.sum(axis=1)[:, None] * logsumexp(log_bin, -1)
+    ll = n @ log_bin.T - n.sum(axis=1)[:, None] * _logsumexp(log_bin)
     centre = grid[np.argmax(ll, axis=1)]  # (R, 2)
     offsets = np.linspace(-1.0, 1.0, STENCIL)
     stencil = np.stack(np.meshgrid(offsets if free else [0.0], offsets, indexing="ij"), -1)
