@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
-from analysis.core import rundir
+from analysis.core import contact_law, rundir
 from analysis.dumps import dumpformat, readers
 from analysis.dumps.dumpformat import AtomFrame, ContactFrame
-from analysis.frame import contacts
+from analysis.frame import contacts, mechanics
 
 
 def frame(x, y, r, types):
@@ -100,3 +101,39 @@ def test_real_lammps_contacts_agree_with_positions(sheared_run):
         if n_frames == meta["n_frames"]:
             assert np.any(types != dumpformat.TYPE_FLOW)
     assert n_frames == meta["n_frames"]
+
+
+def test_slip_and_effective_mass_of_the_spring_force_by_hand():
+    """Disk 2 (mass 2) at (1, 0) touches disk 1 (mass 1) at the origin and wall disk 3 at
+    (1, 1): d = r_1 - r_2 = (-1, 0) for the first contact, n = (-1, 0), z x n = (0, -1).
+    Disk 1 moves at (0.3, 0.5) and spins at 2, disk 2 at rest: du = (0.3, 0.5) - 0.5 * 2 *
+    (0, -1) = (0.3, 1.5), whose tangential part (along y) is (0, 1.5).  m_eff = 2/3, and the
+    wall contact's is disk 2's mass."""
+    af = AtomFrame(
+        timestep=0,
+        box=np.array([[-5.0, 5.0], [-5.0, 5.0], [-0.5, 0.5]]),
+        id=np.array([1, 2, 3]),
+        type=np.array([dumpformat.TYPE_FLOW, dumpformat.TYPE_FLOW, dumpformat.TYPE_TOP]),
+        radius=np.full(3, 0.5),
+        mass=np.array([1.0, 2.0, 1.0]),
+        x=np.array([0.0, 1.0, 1.0]),
+        y=np.array([0.0, 0.0, 1.0]),
+        vx=np.array([0.3, 0.0, 0.0]),
+        vy=np.array([0.5, 0.0, 0.0]),
+        omegaz=np.array([2.0, 0.0, 0.0]),
+    )
+    one = np.ones(2)
+    ft = np.array([[0.0, 4.0], [1.0, 0.0]])  # tangential forces on id1 (y for the first)
+    cf = ContactFrame(
+        0, np.array([1, 2]), np.array([2, 3]), one, one, np.hypot(*ft.T), 0 * one, 0 * one,
+        ft[:, 0], ft[:, 1],
+    )  # fmt: skip
+    mech = mechanics.contact_mechanics(af, cf, 1.0)
+    np.testing.assert_allclose(mech.slip[0], [0.0, 1.5], atol=1e-12)
+    np.testing.assert_allclose(mech.effective_mass(af), [2.0 / 3.0, 2.0])
+    law = contact_law.LinearSpring(k_n=10.0, k_t=4.0, gamma_t=3.0)
+    # spring part F_t + m_eff gamma_t u_t = (0, 4 + 2/3 * 3 * 1.5) = (0, 7): energy 49 / 8
+    spring = mech.tangential_spring_force(af, law)
+    assert spring[0] == pytest.approx(7.0)
+    assert law.tangential_energy(spring, None)[0] == pytest.approx(49.0 / 8.0)
+    assert not np.any(mechanics.contact_mechanics(af, cf, 1.0).tangential_spring_force(af, 1.0))

@@ -134,11 +134,15 @@ def test_mindlin_spring_energy_estimate_by_hand():
 
 def test_contact_law_from_meta():
     assert contact_law.from_meta({"k_n": 2e5}) == contact_law.LinearSpring(2e5)
-    spring = contact_law.from_meta({"k_n": 2e5, "tangential": "spring", "k_t": 4e4})
-    # |F_t|^2 / (2 k_t): 30^2 / 8e4
+    recorded = {"k_n": 2e5, "tangential": "spring", "k_t": 4e4, "gamma_t": 100.0}
+    spring = contact_law.from_meta(recorded)
+    assert spring.gamma_t == 100.0
+    # |F_s|^2 / (2 k_t): 30^2 / 8e4
     assert spring.tangential_energy(np.array([30.0]), np.array([0.01]))[0] == 900.0 / 8e4
     with pytest.raises(ValueError, match="k_t"):
-        contact_law.from_meta({"k_n": 2e5, "tangential": "spring", "k_t": 0.0})
+        contact_law.from_meta(recorded | {"k_t": 0.0})
+    with pytest.raises(ValueError, match="gamma_t"):
+        contact_law.from_meta(recorded | {"gamma_t": -1.0})
     assert contact_law.from_meta({"contact_law": "hertz", "E_eff": 5.0}).e_eff == 5.0
     with pytest.raises(ValueError, match="contact_law"):
         contact_law.from_meta({"contact_law": "jkr"})

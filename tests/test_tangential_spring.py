@@ -86,10 +86,11 @@ def test_spring_holds_below_the_cap_where_the_viscous_law_creeps(tmp_path):
     assert np.max(np.abs(x)) < 3.0 * static  # bounded (overshoot of the start included)
     assert np.mean(x[late]) == pytest.approx(static, rel=0.25)
     assert np.max(np.abs(vx[late])) < 0.05 * f_x / (spring.gamma_t * 1.0)
-    # the energy the analysis gives the held spring (from the dumped |F_t|) is the work the
-    # pull did on it, k_t xi^2 / 2 with xi the stretch F_x / k_t (the contact at rest: no
-    # dashpot part in F_t)
-    law = contact_law.from_meta({"k_n": spring.k_n, "tangential": "spring", "k_t": spring.k_t})
+    # the energy of the held spring (the contact at rest: the dumped |F_t| is the spring's
+    # force, no dashpot part) is the work the pull did on it, k_t xi^2 / 2 with xi = F_x / k_t
+    law = contact_law.from_meta(
+        {"k_n": spring.k_n, "tangential": "spring", "k_t": spring.k_t, "gamma_t": spring.gamma_t}
+    )
     stored = law.tangential_energy(ft[late], np.zeros(late.sum()))
     np.testing.assert_allclose(stored, 0.5 * spring.k_t * static**2, rtol=0.02)
     viscous_law = contact_law.from_meta({"k_n": spring.k_n})
@@ -132,3 +133,51 @@ def test_head_on_restitution_is_the_normal_laws(tmp_path):
     np.testing.assert_array_equal(out["spring"], out["viscous"])
     e = (out["viscous"][1] - out["viscous"][0]) / 1.0
     assert e == pytest.approx(model("viscous").e_n, abs=0.02)
+
+
+def test_the_spring_energy_is_exact_while_the_contact_moves(tmp_path):
+    """The held contact driven by F_x = A sin(w t) at the spring's frequency w = sqrt(k_t/m),
+    where the tangential dashpot's force m_eff gamma_t u_t is about half the spring's: the
+    energy from the dumped force less its dashpot part is k_t xi^2 / 2 of the disk's
+    displacement xi (translation only, the partner frozen: the stretch is the displacement),
+    while the dumped |F_t| alone misses it."""
+    m = model("spring")
+    omega = np.sqrt(m.k_t / 1.0)  # the mobile disk's mass is 1, the frozen one counts infinite
+    amplitude = 0.3 * m.mu * LOAD  # F_t stays below mu F_n (no sliding: xi is x)
+    disks = [Disk(0.0, 0.0, frozen=True), Disk(0.0, 1.0 - LOAD / m.k_n)]
+    run = Snippet(
+        disks,
+        m.k_n,
+        m.gamma_n,
+        m.mu,
+        m.dt,
+        STEPS,
+        every=5,
+        law_lines=law_lines(m),
+        extra=[
+            "unfix integrate",
+            "fix integrate mobile nve",
+            f"variable fx equal {_f(amplitude)}*sin({_f(omega)}*time)",
+            f"fix pull mobile addforce v_fx {_f(-LOAD)} 0.0",
+        ],
+    ).run(tmp_path)
+    atoms = read_atom_frames(run / "atoms.dump")
+    rows = np.array([r[0] for _, r in read_local_frames(run / "contacts.dump")])
+    col = {name: k for k, name in enumerate(CONTACT_COLUMNS)}
+    # pair/local's i is atom 1 (the frozen one): the force on the mobile disk is -F_t, the
+    # velocity of its contact point relative to the frozen one's is -vt; the spring's part
+    # F_t + m_eff gamma_t u_t has the same magnitude either way
+    force_t = rows[:, [col["fs1"], col["fs2"]]]
+    slip = rows[:, [col["vt1"], col["vt2"]]]  # no spin: vt is the contact points' velocity
+    law = contact_law.from_meta(
+        {"k_n": m.k_n, "tangential": "spring", "k_t": m.k_t, "gamma_t": m.gamma_t}
+    )
+    m_eff = np.array([a["mass"][1] for _, a in atoms])
+    exact = law.tangential_energy(law.tangential_spring_force(force_t, slip, m_eff), None)
+    xi = np.array([a["x"][1] for _, a in atoms])
+    stored = 0.5 * m.k_t * xi**2
+    dashpot = m.gamma_t * m_eff * np.hypot(slip[:, 0], slip[:, 1])
+    assert np.max(dashpot) > 0.4 * np.max(np.hypot(force_t[:, 0], force_t[:, 1]))
+    np.testing.assert_allclose(exact, stored, rtol=0, atol=1e-5 * stored.max())
+    dumped = law.tangential_energy(rows[:, col["ft"]], None)
+    assert np.max(np.abs(dumped - stored)) > 0.2 * stored.max()

@@ -11,13 +11,20 @@ pair.  Two laws (``meta.json``'s ``contact_law``, :mod:`simulation.params`):
     energy ``(2/5) K x^(5/2) = (2/5) F x`` per contact.  A small fluctuation about a loaded
     compression ``x0`` is harmonic with the stiffness ``dF/dx = (3/2) K x0^(1/2)``.
 
+Linear springs have a tangential spring only with ``tangential: spring`` (gran/hooke/history,
+stiffness ``k_t``); the paper's viscous law (gran/hooke) has none.  gran/hooke/history's
+tangential force on ``i`` is ``F_t = -(k_t xi + m_eff gamma_t u_t)`` (capped at ``mu F_n`` by
+rescaling the stretch ``xi`` so that the same relation holds), ``u_t`` the tangential
+velocity of ``i``'s contact point relative to ``j``'s.  The spring's part is then
+``-k_t xi = F_t + m_eff gamma_t u_t``, and its energy ``|F_t + m_eff gamma_t u_t|^2 / (2 k_t)``
+is exact from the dumps (:meth:`LinearSpring.tangential_spring_force`; LAMMPS's pair/local
+evaluates ``F_t`` with the end-of-step velocities the atom dump holds).
+
 The Mindlin tangential spring of Hertz contacts (stiffness ``k_t a``, ``k_t = 8 G*``, contact
 radius ``a = sqrt(R_eff x)``) stores about ``|F_t|^2 / (2 k_t a)``: an estimate, because the
-dumped tangential force holds the tangential dashpot's part too, and because ``k_t a``
-changed while the spring was stretched (:meth:`HertzSpring.tangential_energy`).  Linear
-springs have a tangential spring only with ``tangential: spring`` (gran/hooke/history, stiffness
-``k_t``), which stores about ``|F_t|^2 / (2 k_t)``, the same kind of estimate; the paper's
-viscous law (gran/hooke) has none.
+dumped tangential force holds the tangential dashpot's part too (pair granular's damping is
+not removed here), and because ``k_t a`` changed while the spring was stretched
+(:meth:`HertzSpring.tangential_energy`).
 
 Every law gives, per contact, a *pair factor* (the part of the stiffness set by the pair's
 radii: none for linear springs, ``K`` for Hertz), so that energies and forces are
@@ -67,8 +74,14 @@ class ContactLaw(Protocol):
         """Arm [d_m] at which LAMMPS's pair style applies the tangential force to a disk of
         ``radius`` in a contact of compression ``x``: its torque is ``lever n x F_t``."""
 
+    def tangential_spring_force(self, force_t, slip, m_eff) -> np.ndarray:
+        """Magnitude of the spring's part of each contact's tangential force ``force_t``
+        (shape (n, D)), given the contact points' tangential relative velocity ``slip``
+        (n, D) [d_m/tau] and the pair's effective mass ``m_eff`` (n,) [m_d]."""
+
     def tangential_energy(self, ft, x, pair) -> np.ndarray:
-        """Energy held by each contact's tangential spring, from the dumped ``|F_t|``."""
+        """Energy held by each contact's tangential spring, from the spring's force ``ft``
+        (:meth:`tangential_spring_force`)."""
 
 
 @dataclass(frozen=True)
@@ -77,10 +90,13 @@ class LinearSpring:
 
     ``k_t`` [m_d/tau^2]: the tangential spring of ``gran/hooke/history`` (``meta.json``'s
     ``tangential: spring``); NaN for the viscous tangential force, which stores nothing.
+    ``gamma_t`` [1/tau]: the tangential dashpot's rate (``gamma_n / 2``, the pair style's
+    NULL), which :meth:`tangential_spring_force` removes from the dumped force.
     """
 
     k_n: float
     k_t: float = math.nan
+    gamma_t: float = 0.0
     name = "hooke"
 
     def pair_factor(self, r_i, r_j) -> None:
@@ -110,9 +126,18 @@ class LinearSpring:
         """gran/hooke applies the tangential force at the disk's radius."""
         return np.asarray(radius, dtype=float)
 
+    def tangential_spring_force(self, force_t, slip, m_eff) -> np.ndarray:
+        """``|F_t + m_eff gamma_t u_t| = k_t |xi|``: the dumped tangential force less its
+        dashpot part (see the module docstring); zero for the viscous law, a dashpot alone."""
+        force_t = np.asarray(force_t, dtype=float)
+        if not math.isfinite(self.k_t):
+            return np.zeros(len(force_t))
+        spring = force_t + self.gamma_t * np.asarray(m_eff, dtype=float)[:, None] * slip
+        return np.sqrt(np.einsum("ij,ij->i", spring, spring))
+
     def tangential_energy(self, ft, x, pair=None) -> np.ndarray:
-        """``|F_t|^2 / (2 k_t)`` with a tangential spring (an estimate: the dumped force holds
-        the tangential dashpot's part too); zero for gran/hooke's viscous force, a dashpot."""
+        """``|F_s|^2 / (2 k_t)`` of the spring's force ``F_s`` (:meth:`tangential_spring_force`:
+        exact); zero for gran/hooke's viscous force, a dashpot."""
         if not math.isfinite(self.k_t):
             return np.zeros(np.shape(ft))
         ft = np.asarray(ft, dtype=float)
@@ -172,6 +197,12 @@ class HertzSpring:
         """pair granular applies it at the centre of the overlap, ``r - x/2``."""
         return np.asarray(radius, dtype=float) - 0.5 * np.asarray(x, dtype=float)
 
+    def tangential_spring_force(self, force_t, slip, m_eff) -> np.ndarray:
+        """``|F_t|``: the dumped tangential force whole, dashpot part included (an estimate
+        of the Mindlin spring's force, see the module docstring)."""
+        force_t = np.asarray(force_t, dtype=float)
+        return np.sqrt(np.einsum("ij,ij->i", force_t, force_t))
+
     def tangential_energy(self, ft, x, pair) -> np.ndarray:
         """``|F_t|^2 / (2 k_t a)`` with ``k_t = 8 G*`` and ``a = sqrt(R_eff x)`` (``sqrt(R_eff)``
         from the pair factor ``K``): an estimate (see the module docstring)."""
@@ -197,10 +228,12 @@ def from_meta(meta: Mapping) -> ContactLaw:
             raise ValueError(f"k_n must be > 0, got {k_n}")
         if meta_schema.default("tangential", meta) != "spring":
             return LinearSpring(k_n)
-        k_t = float(meta["k_t"])
+        k_t, gamma_t = float(meta["k_t"]), float(meta["gamma_t"])
         if not (k_t > 0 and math.isfinite(k_t)):
             raise ValueError(f"k_t must be > 0, got {k_t}")
-        return LinearSpring(k_n, k_t)
+        if not (gamma_t >= 0 and math.isfinite(gamma_t)):
+            raise ValueError(f"gamma_t must be >= 0, got {gamma_t}")
+        return LinearSpring(k_n, k_t, gamma_t)
     if law == "hertz":
         e_eff = float(meta["E_eff"])
         if not (e_eff > 0 and math.isfinite(e_eff)):

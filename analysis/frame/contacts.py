@@ -53,9 +53,9 @@ class ContactInstances:
         The contact law's pair factor of the collision (``K`` for Hertz,
         :mod:`analysis.core.contact_law`); None for linear springs or without a law.
     e_t : ndarray of float64 or None
-        The collision's tangential-spring energy (an estimate for Hertz-Mindlin, 0 for linear
-        springs, :meth:`analysis.core.contact_law.HertzSpring.tangential_energy`) [m_d (d_m/tau)^2];
-        None without a law.
+        The collision's tangential-spring energy (exact for the linear law's spring, an
+        estimate for Hertz-Mindlin, 0 for the viscous law, :mod:`analysis.core.contact_law`)
+        [m_d (d_m/tau)^2]; None without a law.
     """
 
     owner: np.ndarray
@@ -64,13 +64,18 @@ class ContactInstances:
     e_t: np.ndarray | None = None
 
 
-def contact_instances(atoms: AtomFrame, contacts: ContactFrame, law=None) -> ContactInstances:
+def contact_instances(
+    atoms: AtomFrame, contacts: ContactFrame, law=None, spring_force=None
+) -> ContactInstances:
     """Every (flow disk, collision) pair of a frame.
 
     A flow-flow contact gives two instances (one per disk, same ``x``), a
     flow-wall contact one (the flow disk's).  Wall-wall pairs, should any be
     present, give none.  With a contact ``law`` (:mod:`analysis.core.contact_law`) the
-    instances carry its pair factor and their tangential-spring energy.
+    instances carry its pair factor and their tangential-spring energy, from
+    ``spring_force`` (per contact, the spring's part of the tangential force,
+    :meth:`analysis.frame.mechanics.ContactMechanics.tangential_spring_force`) or, without
+    it, from the dumped ``|F_t|`` whole.
     """
     i, j = contact_atom_index(atoms, contacts)
     x = atoms.radius[i] + atoms.radius[j] - contacts.dist
@@ -81,7 +86,7 @@ def contact_instances(atoms: AtomFrame, contacts: ContactFrame, law=None) -> Con
             owner=np.concatenate([i[fi], j[fj]]), x=np.concatenate([x[fi], x[fj]])
         )
     pair = law.pair_factor(atoms.radius[i], atoms.radius[j])
-    e_t = law.tangential_energy(contacts.ft, x, pair)
+    e_t = law.tangential_energy(contacts.ft if spring_force is None else spring_force, x, pair)
     return ContactInstances(
         owner=np.concatenate([i[fi], j[fj]]),
         x=np.concatenate([x[fi], x[fj]]),

@@ -54,8 +54,9 @@ Hertz contacts (``F = K x^(3/2)``, ``K`` per pair)
     ``<e_kin>``: the full kinetic energy, mean flow and rotation included.
 ``E_e_t``
     Energy of the tangential springs per particle, each contact's counted like ``E_e``'s:
-    0 for the paper's viscous tangential force (gran/hooke has no spring), an estimate
-    ``|F_t|^2 / (2 k_t)`` for the linear law's tangential spring (``tangential: spring``) and
+    0 for the paper's viscous tangential force (gran/hooke has no spring),
+    ``|F_t + m_eff gamma_t u_t|^2 / (2 k_t)`` for the linear law's tangential spring
+    (``tangential: spring``: exact, the dumped force less its dashpot part) and an estimate
     ``|F_t|^2 / (2 k_t a)`` for the Mindlin springs of Hertz contacts
     (:mod:`analysis.core.contact_law`).  Not part of ``E_e``,
     ``T_e`` or ``U``: the paper's elastic energy is the normal compressions'.

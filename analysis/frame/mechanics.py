@@ -33,9 +33,9 @@ Power (rates of energy per contact, [m_d d_m^2 / tau^3]):
     Dissipated by the normal dashpot (>= 0).
 ``power_friction = -F_t . du``
     Taken out of the motion by the tangential force: friction and tangential
-    damping, minus the rate at which the tangential spring stores energy
-    (bounded, so its mean vanishes in a steady state; the dump does not hold
-    the spring's stretch, so it cannot be separated).
+    damping, plus the rate at which a tangential spring stores energy
+    (bounded, so its mean vanishes in a steady state; the spring's energy itself,
+    :meth:`ContactMechanics.tangential_spring_force`, is the per-particle ``E_e_t``).
 
 ``F . du = -d(e_el)/dt - power_normal - power_friction`` for each contact (``e_el`` the
 normal spring's energy, ``k_n x^2/2`` or ``(2/5) K x^(5/2)``)
@@ -117,6 +117,30 @@ class ContactMechanics:
     def wall(self) -> np.ndarray:
         """Whether the contact is between a flow disk and a wall disk."""
         return self.flow_i != self.flow_j
+
+    @property
+    def slip(self) -> np.ndarray:
+        """Tangential part of ``du``, ``du - (du . n) n``: the velocity of ``i``'s contact
+        point relative to ``j``'s in the contact plane (LAMMPS's ``vtr``), shape (n, D)
+        [d_m/tau]."""
+        n = self.d / np.sqrt(np.einsum("ij,ij->i", self.d, self.d))[:, None]
+        return self.du - np.einsum("ij,ij->i", self.du, n)[:, None] * n
+
+    def effective_mass(self, atoms: AtomFrame) -> np.ndarray:
+        """``m_i m_j / (m_i + m_j)`` of each contact, the flow disk's mass at a wall (the
+        pair styles' ``m_eff``: a frozen wall disk counts as infinitely heavy) [m_d]."""
+        m_i, m_j = atoms.mass[self.i], atoms.mass[self.j]
+        return np.where(
+            self.flow_i & self.flow_j, m_i * m_j / (m_i + m_j), np.where(self.flow_i, m_i, m_j)
+        )
+
+    def tangential_spring_force(self, atoms: AtomFrame, law) -> np.ndarray:
+        """Magnitude of the tangential spring's force in each contact (the dumped tangential
+        force less its dashpot part, :meth:`analysis.core.contact_law.ContactLaw.
+        tangential_spring_force`) [m_d d_m/tau^2]."""
+        return contact_law.as_law(law).tangential_spring_force(
+            self.force_t, self.slip, self.effective_mass(atoms)
+        )
 
 
 def minimum_image(delta, period: float) -> np.ndarray:

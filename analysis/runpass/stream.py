@@ -77,7 +77,7 @@ class FrameSamples:
     inst_pair : ndarray or None
         The contact law's pair factor of each instance (None for linear springs).
     inst_e_t : ndarray
-        Tangential-spring energy of each instance (0 for linear springs) [m_d (d_m/tau)^2].
+        Tangential-spring energy of each instance (0 for the viscous law) [m_d (d_m/tau)^2].
     cell_area : float
         Area of every cell in this frame [d_m^2]; in 3D its volume ``L_x L_z H / n_cells``
         [d_m^3] (the name is kept: it is what the per-area quantities divide by).
@@ -122,7 +122,10 @@ class FrameSamples:
         for name in SAMPLE_ARRAYS_3D:  # None in 2D
             values = getattr(atoms, name)
             setattr(self, name, None if values is None else values[flow])
-        inst = contacts.contact_instances(atoms, contact_frame, meta.contact)
+        # the tangential springs' energy from the spring's part of F_t (the mechanics, which
+        # every frame's virial and dissipation need anyway, give the contacts' slip)
+        spring_force = self.mech.tangential_spring_force(atoms, meta.contact)
+        inst = contacts.contact_instances(atoms, contact_frame, meta.contact, spring_force)
         self.inst_owner = flow_index[inst.owner]
         self.inst_x = inst.x
         self.inst_pair = inst.pair
