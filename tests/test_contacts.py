@@ -133,7 +133,9 @@ def test_slip_and_effective_mass_of_the_spring_force_by_hand():
     np.testing.assert_allclose(mech.effective_mass(af), [2.0 / 3.0, 2.0])
     law = contact_law.LinearSpring(k_n=10.0, k_t=4.0, gamma_t=3.0)
     # spring part F_t + m_eff gamma_t u_t = (0, 4 + 2/3 * 3 * 1.5) = (0, 7): energy 49 / 8
-    spring = mech.tangential_spring_force(af, law)
+    spring = mech.tangential_spring_force(af, cf, law)
     assert spring[0] == pytest.approx(7.0)
     assert law.tangential_energy(spring, None)[0] == pytest.approx(49.0 / 8.0)
-    assert not np.any(mechanics.contact_mechanics(af, cf, 1.0).tangential_spring_force(af, 1.0))
+    assert not np.any(mech.tangential_spring_force(af, cf, 1.0))  # the viscous law: no spring
+    hertz = contact_law.HertzSpring(e_eff=1.0, g_eff=1.0)
+    np.testing.assert_array_equal(mech.tangential_spring_force(af, cf, hertz), cf.ft)

@@ -173,7 +173,8 @@ def test_the_spring_energy_is_exact_while_the_contact_moves(tmp_path):
         {"k_n": m.k_n, "tangential": "spring", "k_t": m.k_t, "gamma_t": m.gamma_t}
     )
     m_eff = np.array([a["mass"][1] for _, a in atoms])
-    exact = law.tangential_energy(law.tangential_spring_force(force_t, slip, m_eff), None)
+    spring = law.tangential_spring_force(rows[:, col["ft"]], force_t, slip, m_eff)
+    exact = law.tangential_energy(spring, None)
     xi = np.array([a["x"][1] for _, a in atoms])
     stored = 0.5 * m.k_t * xi**2
     dashpot = m.gamma_t * m_eff * np.hypot(slip[:, 0], slip[:, 1])

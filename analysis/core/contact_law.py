@@ -74,10 +74,11 @@ class ContactLaw(Protocol):
         """Arm [d_m] at which LAMMPS's pair style applies the tangential force to a disk of
         ``radius`` in a contact of compression ``x``: its torque is ``lever n x F_t``."""
 
-    def tangential_spring_force(self, force_t, slip, m_eff) -> np.ndarray:
-        """Magnitude of the spring's part of each contact's tangential force ``force_t``
-        (shape (n, D)), given the contact points' tangential relative velocity ``slip``
-        (n, D) [d_m/tau] and the pair's effective mass ``m_eff`` (n,) [m_d]."""
+    def tangential_spring_force(self, ft, force_t, slip, m_eff) -> np.ndarray:
+        """Magnitude of the spring's part of each contact's tangential force, from the dumped
+        magnitude ``ft`` (n,) and vector ``force_t`` (n, D), the contact points' tangential
+        relative velocity ``slip`` (n, D) [d_m/tau] and the pair's effective mass ``m_eff``
+        (n,) [m_d]."""
 
     def tangential_energy(self, ft, x, pair) -> np.ndarray:
         """Energy held by each contact's tangential spring, from the spring's force ``ft``
@@ -126,7 +127,7 @@ class LinearSpring:
         """gran/hooke applies the tangential force at the disk's radius."""
         return np.asarray(radius, dtype=float)
 
-    def tangential_spring_force(self, force_t, slip, m_eff) -> np.ndarray:
+    def tangential_spring_force(self, ft, force_t, slip, m_eff) -> np.ndarray:
         """``|F_t + m_eff gamma_t u_t| = k_t |xi|``: the dumped tangential force less its
         dashpot part (see the module docstring); zero for the viscous law, a dashpot alone."""
         force_t = np.asarray(force_t, dtype=float)
@@ -197,11 +198,10 @@ class HertzSpring:
         """pair granular applies it at the centre of the overlap, ``r - x/2``."""
         return np.asarray(radius, dtype=float) - 0.5 * np.asarray(x, dtype=float)
 
-    def tangential_spring_force(self, force_t, slip, m_eff) -> np.ndarray:
-        """``|F_t|``: the dumped tangential force whole, dashpot part included (an estimate
-        of the Mindlin spring's force, see the module docstring)."""
-        force_t = np.asarray(force_t, dtype=float)
-        return np.sqrt(np.einsum("ij,ij->i", force_t, force_t))
+    def tangential_spring_force(self, ft, force_t, slip, m_eff) -> np.ndarray:
+        """``ft``: the dumped tangential force whole, dashpot part included (an estimate of
+        the Mindlin spring's force, see the module docstring)."""
+        return np.asarray(ft, dtype=float)
 
     def tangential_energy(self, ft, x, pair) -> np.ndarray:
         """``|F_t|^2 / (2 k_t a)`` with ``k_t = 8 G*`` and ``a = sqrt(R_eff x)`` (``sqrt(R_eff)``

@@ -134,12 +134,12 @@ class ContactMechanics:
             self.flow_i & self.flow_j, m_i * m_j / (m_i + m_j), np.where(self.flow_i, m_i, m_j)
         )
 
-    def tangential_spring_force(self, atoms: AtomFrame, law) -> np.ndarray:
-        """Magnitude of the tangential spring's force in each contact (the dumped tangential
-        force less its dashpot part, :meth:`analysis.core.contact_law.ContactLaw.
-        tangential_spring_force`) [m_d d_m/tau^2]."""
+    def tangential_spring_force(self, atoms: AtomFrame, contacts: ContactFrame, law) -> np.ndarray:
+        """Magnitude of the tangential spring's force in each contact of the frame
+        ``atoms, contacts`` (the dumped tangential force less its dashpot part,
+        :meth:`analysis.core.contact_law.ContactLaw.tangential_spring_force`) [m_d d_m/tau^2]."""
         return contact_law.as_law(law).tangential_spring_force(
-            self.force_t, self.slip, self.effective_mass(atoms)
+            contacts.ft, self.force_t, self.slip, self.effective_mass(atoms)
         )
 
 

@@ -124,7 +124,7 @@ class FrameSamples:
             setattr(self, name, None if values is None else values[flow])
         # the tangential springs' energy from the spring's part of F_t (the mechanics, which
         # every frame's virial and dissipation need anyway, give the contacts' slip)
-        spring_force = self.mech.tangential_spring_force(atoms, meta.contact)
+        spring_force = self.mech.tangential_spring_force(atoms, contact_frame, meta.contact)
         inst = contacts.contact_instances(atoms, contact_frame, meta.contact, spring_force)
         self.inst_owner = flow_index[inst.owner]
         self.inst_x = inst.x
