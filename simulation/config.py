@@ -246,7 +246,9 @@ def _wall_speeds(cfg: dict) -> list[tuple[str, float]]:
         for k, v in enumerate(sw["v_wall"])
     ]
     if cfg["ramp"]["enabled"]:
-        speeds.append(("ramp.v_wall", cfg["ramp"]["v_wall"]))
+        ramp = study.ramp_speeds(cfg)
+        keys = [f"ramp.v_wall.{k}" for k in range(len(ramp))]
+        speeds += zip(keys if isinstance(cfg["ramp"]["v_wall"], list) else ["ramp.v_wall"], ramp)
     return speeds
 
 

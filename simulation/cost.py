@@ -373,12 +373,13 @@ def job_priorities(cfg: dict) -> dict[str, float]:
     n_flow, ramp, output = cfg["system"]["n_flow"], cfg["ramp"], cfg["output"]
     for run in plan.ramps:
         H = params.packing(cfg["system"], run.nu_start, cfg["dimension"]).H_nominal
+        time = study.ramp_time(cfg, run.v_wall)
         length = params.run_length(
             contact,
             run.v_wall,
             H,
-            run.v_wall * ramp["time"] / H,
-            ramp["time"],
+            run.v_wall * time / H,
+            time,
             output["frames"],
             output["min_sample_tc"],
         )

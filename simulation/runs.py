@@ -627,15 +627,20 @@ def shear(
     return run_shear_spec(cfg, spec, start_dir, run_dir)
 
 
-def ramp(cfg: dict, packing_dir: str | Path, run_dir: str | Path) -> dict:
-    """Shear while compressing from the packing's nu to ``ramp.nu_end``; returns meta."""
+def ramp(
+    cfg: dict, packing_dir: str | Path, run_dir: str | Path, v_wall: float | None = None
+) -> dict:
+    """Shear at ``v_wall`` (default: the first of ``ramp.v_wall``) while compressing from the
+    packing's nu to ``ramp.nu_end`` (over :func:`simulation.study.ramp_time`); returns meta."""
     r = cfg["ramp"]
-    strain = r["v_wall"] * r["time"] / read_meta(packing_dir)["H"]
+    v_wall = study.ramp_speeds(cfg)[0] if v_wall is None else float(v_wall)
+    time = study.ramp_time(cfg, v_wall)
+    strain = v_wall * time / read_meta(packing_dir)["H"]
     spec = ShearSpec(
         "ramp",
-        float(r["v_wall"]),
+        v_wall,
         strain,
-        float(r["time"]),
+        time,
         nu_end=float(r["nu_end"]),
         template=template_name(cfg, "ramp"),
     )

@@ -26,6 +26,7 @@ TABLES = (
     "sweep",
     "sweep_fits",
     "ramp_profiles",
+    "ramp_timeseries",
     "energy_distributions",
     "energy_moments",
     "velocity_distributions",
@@ -214,12 +215,28 @@ class Plan:
             f"no {directory} run at nu={nu}, v={v_wall}, f={force}, seed={seed} in the config"
         )
 
-    def find_ramp(self, directory: str, seed: str) -> RampRun:
-        """The ramp in ``directory`` (``ramp`` or ``ramp-<geometry>``) for ``seed``."""
+    def find_ramp(self, directory: str, v_wall: str, seed: str) -> RampRun:
+        """The ramp in ``directory`` (``ramp`` or ``ramp-<geometry>``) at the speed of the
+        path's ``v~`` part (``v_wall``, as :func:`fmt` writes it) for ``seed``."""
         for run in self.ramps:
-            if geometry_directory("ramp", run.geometry) == directory and run.seed == int(seed):
+            here = geometry_directory("ramp", run.geometry) == directory
+            if here and fmt(run.v_wall) == v_wall and run.seed == int(seed):
                 return run
-        raise KeyError(f"no {directory} run for seed={seed} in the config")
+        raise KeyError(f"no {directory} run at v={v_wall} for seed={seed} in the config")
+
+
+def ramp_speeds(cfg: dict) -> tuple[float, ...]:
+    """The ramp's shear speeds [d_m/tau] (``ramp.v_wall``, one number or a list), the first
+    being the one its profiles and figures take."""
+    v = cfg["ramp"]["v_wall"]
+    return tuple(float(s) for s in v) if isinstance(v, (list, tuple)) else (float(v),)
+
+
+def ramp_time(cfg: dict, v_wall: float) -> float:
+    """Duration [tau] of the ramp at ``v_wall``: ``ramp.time`` at the first speed, longer in
+    proportion at a slower one, so that every ramp shears the same strain per unit of nu
+    (the compression stays slow against the shear at every speed)."""
+    return float(cfg["ramp"]["time"]) * ramp_speeds(cfg)[0] / float(v_wall)
 
 
 def own_geometry(cfg: dict, section: dict) -> str | None:
@@ -283,7 +300,9 @@ def plan(cfg: dict) -> Plan:
     r = cfg["ramp"]
     ramps = (
         tuple(
-            RampRun(r["nu_start"], r["nu_end"], r["v_wall"], s, own_geometry(cfg, r)) for s in seeds
+            RampRun(r["nu_start"], r["nu_end"], v, s, own_geometry(cfg, r))
+            for v in ramp_speeds(cfg)
+            for s in seeds
         )
         if r["enabled"]
         else ()

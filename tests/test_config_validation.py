@@ -77,6 +77,11 @@ BAD = [
     ("steady.v_wall", 1e6, "steady.v_wall", "of the skin"),  # 100 d_m per step
     ("sweeps.0.v_wall", [1.0, 500.0], "sweeps.0.v_wall.1", "of the skin"),
     ("ramp.v_wall", 300.0, "ramp.v_wall", "of the skin"),
+    ("ramp.v_wall", [1.0, 300.0], "ramp.v_wall.1", "of the skin"),
+    ("ramp.v_wall", [], "ramp.v_wall", "should be non-empty"),
+    ("ramp.v_wall", [1.0, -1.0], "ramp.v_wall.1", "minimum of 0"),
+    ("ramp.v_wall", [1.0, 1.0], "ramp.v_wall", "non-unique"),
+    ("ramp.v_wall", "fast", "ramp.v_wall", "not of type"),
     ("prepare.compression_speed", 1e3, "prepare.compression_speed", "of the skin"),
     ("steady.strain", -2.0, "steady.strain", "minimum of 0"),
     ("prepare.compression_speed", 0.0, "prepare.compression_speed", "minimum of 0"),

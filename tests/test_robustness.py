@@ -9,7 +9,8 @@ import pandas as pd
 import pytest
 
 from analysis.core import tables
-from analysis.study import robustness
+from analysis.stats import verdicts
+from analysis.study import claims, robustness
 from analysis.study.studytables import StudyTables
 
 
@@ -81,3 +82,51 @@ def test_at_equal_inertial_number_the_baseline_is_interpolated(tmp_path):
     runs["I"] = runs["I"] * 100.0
     tables.write_table(runs, variant.path("sweep_runs"))
     assert robustness.compare_at_equal_I(StudyTables(variant.results), study(tmp_path, "b2")).empty
+
+
+def _ramp_study(tmp_path, name, nu_c_by_run: dict) -> StudyTables:
+    """A study whose ramp table holds, per (v_wall, seed), windows at nu = 0.70 ... 0.90
+    with log(E_e/T_k) = 50 (nu - nu_c): the crossover of each run is its nu_c exactly."""
+    nu = np.linspace(0.70, 0.90, 11)
+    rows = [
+        pd.DataFrame({"v_wall": v, "seed": s, "window": range(len(nu)), "nu": nu,
+                      "E_e": np.exp(50.0 * (nu - c)), "T_k": 1.0})
+        for (v, s), c in nu_c_by_run.items()
+    ]  # fmt: skip
+    out = tmp_path / name
+    (out / "tables").mkdir(parents=True)
+    pd.concat(rows).to_csv(out / "tables" / "ramp_timeseries.csv", index=False)
+    return StudyTables(out)
+
+
+def test_crossover_of_each_ramp_and_the_shift_by_hand(tmp_path):
+    base = _ramp_study(
+        tmp_path, "base", {(1.0, 1): 0.800, (1.0, 2): 0.802, (1.0, 3): 0.804, (0.3, 1): 0.79}
+    )
+    table = claims.crossover_table(base)
+    assert list(zip(table["v_wall"], table["seed"])) == [(1.0, 1), (1.0, 2), (1.0, 3), (0.3, 1)]
+    np.testing.assert_allclose(table["nu_c"], [0.800, 0.802, 0.804, 0.79], atol=1e-12)
+    assert claims.crossover_nu(base) == pytest.approx(0.800)  # the first speed's first seed
+    means = robustness.crossover_means(base).set_index("v_wall")
+    assert means.loc[1.0, "nu_c"] == pytest.approx(0.802)
+    assert means.loc[1.0, "nu_c_err"] == pytest.approx(0.002 / np.sqrt(3))  # std 0.002
+    assert np.isnan(means.loc[0.3, "nu_c_err"])  # one seed: no seed error
+    # a variant 0.030 higher at v = 1 (seed error 0.001 each): a shift of a whole step, shown
+    far = _ramp_study(tmp_path, "far", {(1.0, s): 0.831 + 0.001 * (s - 2) for s in (1, 2, 3)})
+    cmp = robustness.compare_crossover(far, base)
+    assert len(cmp) == 1  # the variant has no v = 0.3 ramp
+    row = cmp.iloc[0]
+    assert row["shift"] == pytest.approx(0.029)
+    assert row["shift_err"] == pytest.approx(np.hypot(0.001 / np.sqrt(3), 0.002 / np.sqrt(3)))
+    assert row["verdict"] == "refuted"
+    near = _ramp_study(tmp_path, "near", {(1.0, s): 0.803 + 0.001 * (s - 2) for s in (1, 2, 3)})
+    assert robustness.compare_crossover(near, base).iloc[0]["verdict"] == "reproduced"
+
+
+def test_difference_verdict():
+    assert verdicts.difference_verdict(0.001, 0.001, 0.01, 0.02) == "reproduced"
+    assert verdicts.difference_verdict(-0.05, 0.002, 0.01, 0.02) == "refuted"
+    assert verdicts.difference_verdict(0.015, 0.01, 0.01, 0.02) == "not resolved"
+    assert verdicts.difference_verdict(0.0, math.nan, 0.01, 0.02) == "not resolved"
+    with pytest.raises(ValueError, match="within"):
+        verdicts.difference_verdict(0.0, 0.1, 0.03, 0.02)

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from analysis.core import rundir
-from simulation import config, params, runs
+from simulation import config, params, runs, study
 from simulation.lammps_runner import template_variables
 
 FLOW, BOTTOM, TOP = 1, 2, 3
@@ -278,3 +278,17 @@ def test_lammps_used_the_passed_contact_law(tiny_config, sheared_run):
     )
     assert executed in log.splitlines()
     assert f"timestep       {meta['dt']!r}" in log
+
+
+def test_a_ramp_per_speed_and_seed_each_shearing_the_same_strain_per_nu(tiny_config):
+    cfg = {**tiny_config, "ramp": {**tiny_config["ramp"], "v_wall": [1.0, 0.25]}}
+    plan = study.plan(cfg)
+    speeds = [(r.v_wall, r.seed) for r in plan.ramps]
+    assert speeds == [(1.0, s) for s in cfg["seeds"]] + [(0.25, s) for s in cfg["seeds"]]
+    slow = plan.find_ramp("ramp", "0.25", str(cfg["seeds"][0]))
+    assert slow.path.split("/")[2] == "v~0.25"
+    # the slower ramp lasts 4x longer: the same strain while nu rises
+    assert study.ramp_time(cfg, 0.25) == pytest.approx(4.0 * cfg["ramp"]["time"])
+    assert study.ramp_time(tiny_config, 1.0) == cfg["ramp"]["time"]
+    with pytest.raises(KeyError, match="v=3"):
+        plan.find_ramp("ramp", "3", "1")

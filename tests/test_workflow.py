@@ -188,3 +188,27 @@ def test_configfile_is_used_alone_not_laid_over_the_quick_study(tmp_path):
     quick = yaml.safe_load((REPO_ROOT / "config" / "config.yaml").read_text())
     used = json.loads((tmp_path / "results" / "mine" / "config.json").read_text())
     assert used["analysis"]["steady_only"] is quick["analysis"]["steady_only"] is False
+
+
+def test_a_ramp_at_each_speed_gives_its_crossover_and_the_first_the_profiles(tiny_study):
+    from analysis.study import claims
+    from analysis.study.studytables import StudyTables
+
+    cfg = load_config(TINY_CONFIG)
+    results = tiny_study / "results" / cfg["study"]
+    speeds = study.ramp_speeds(cfg)
+    assert len(speeds) == 2
+    ts = pd.read_csv(results / "tables" / "ramp_timeseries.csv")
+    assert list(ts["v_wall"].unique()) == list(speeds)
+    # each ramp's nu rises from nu_start to nu_end, the slower one over the longer time
+    for v, grp in ts.groupby("v_wall"):
+        assert grp["nu"].is_monotonic_increasing and grp["nu"].iloc[-1] > 0.8, v
+    assert ts[ts["v_wall"] == speeds[0]]["t_end"].max() == pytest.approx(
+        speeds[1] / speeds[0] * ts[ts["v_wall"] == speeds[1]]["t_end"].max(), rel=0.05
+    )
+    table = claims.crossover_table(StudyTables(results))
+    assert list(table["v_wall"]) == list(speeds)
+    assert claims.crossover_nu(StudyTables(results)) == table["nu_c"].iloc[0]
+    assert 0.70 < table["nu_c"].iloc[0] < 0.86
+    profiles = pd.read_csv(results / "tables" / "ramp_profiles.csv")
+    assert set(profiles["v_wall"]) == {speeds[0]}

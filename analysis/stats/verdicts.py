@@ -121,6 +121,21 @@ def interval_p(log_ratio: float, sigma: float, lo: float, hi: float) -> float:
     return float(2.0 * stats.norm.sf(distance / sigma)) if sigma > 0 else float(distance == 0)
 
 
+def difference_verdict(difference: float, error: float, within: float, beyond: float) -> str:
+    """Verdict of "the two agree" for a difference of two measurements, as an equivalence
+    question: the claim is a difference within ``within`` either way, the alternative one of
+    at least ``beyond``, each tested with :func:`interval_p`.  ``not resolved`` for a
+    difference that is not finite or has no error."""
+    if not (math.isfinite(difference) and error > 0):
+        return "not resolved"
+    if not 0.0 < within <= beyond:
+        raise ValueError(f"need 0 < within <= beyond, got {within}, {beyond}")
+    return verdict(
+        interval_p(difference, error, 0.0, within),
+        interval_p(difference, error, beyond, math.inf),
+    )
+
+
 def ratio_verdict(ratio: float, ratio_err: float, within: float, beyond: float) -> str:
     """Verdict of "the two agree" for a ratio of two measurements, as an equivalence question:
     the claim is a ratio within a factor ``within`` either way, the alternative one of at least

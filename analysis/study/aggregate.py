@@ -52,6 +52,21 @@ def steady_timeseries(cells_paths) -> pd.DataFrame:
     return ts.rename(columns={"nu": "nu_measured", "nu_run": "nu"})
 
 
+def ramp_timeseries(cells_paths) -> pd.DataFrame:
+    """Per-window system values of each ramp run (its measured nu rising), with the run's
+    ``v_wall`` and ``seed``: the crossover at each speed (:func:`analysis.study.claims.
+    crossover_table`) from the shipped table, without the runs' cell tables."""
+    out = []
+    for path in cells_paths:
+        meta = RunMeta.read(Path(path).parent)
+        ts = summary.system_timeseries(tables.read_table(path))
+        ts = ts.drop(columns="v_wall", errors="ignore")
+        ts.insert(0, "v_wall", meta.v_wall)
+        ts.insert(1, "seed", meta.seed)
+        out.append(ts)
+    return pd.concat(out, ignore_index=True) if out else pd.DataFrame()
+
+
 def sweeps(system_paths, settings=None) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
     """Sweep tables: (all run rows, one row per nu and v with c_v and T_m, one fit row per nu).
 

@@ -20,11 +20,35 @@ from .studytables import StudyTables, nominal_nu
 
 
 def crossover_nu(study: StudyTables) -> float:
-    """Volume fraction where E_e overtakes T_k during the ramp (linear interpolation in nu of
-    log(E_e/T_k) over the ramp's per-window system values); NaN if it never crosses."""
+    """Volume fraction where E_e overtakes T_k during the study's first ramp (the first
+    speed's first seed, :func:`crossover_table`; without the ramp table, the first ramp run's
+    cell table); NaN if it never crosses or the study has no ramp."""
+    table = crossover_table(study)
+    if not table.empty:
+        return float(table["nu_c"].iloc[0])
     if study.ramp_cells.empty:
         return float("nan")
-    ts = summary.system_timeseries(study.ramp_cells).sort_values("nu")
+    return crossover_of_series(summary.system_timeseries(study.ramp_cells))
+
+
+def crossover_table(study: StudyTables) -> pd.DataFrame:
+    """The crossover of every ramp run: ``v_wall, seed, nu_c`` in the order the runs were
+    configured (speeds as listed, seeds ascending); empty without the ramp table."""
+    ts = study.ramp_timeseries
+    if ts.empty:
+        return pd.DataFrame(columns=["v_wall", "seed", "nu_c"])
+    rows = [
+        {"v_wall": v, "seed": int(seed), "nu_c": crossover_of_series(grp)}
+        for (v, seed), grp in ts.groupby(["v_wall", "seed"], sort=False)
+    ]
+    return pd.DataFrame(rows)
+
+
+def crossover_of_series(ts: pd.DataFrame) -> float:
+    """Volume fraction where E_e overtakes T_k in a ramp's per-window system values (linear
+    interpolation in nu of log(E_e/T_k) between the windows on either side of the first
+    crossing); NaN if it never crosses or starts above."""
+    ts = ts.sort_values("nu")
     ratio = np.log(ts["E_e"].to_numpy() / ts["T_k"].to_numpy())
     nu = ts["nu"].to_numpy()
     above = np.flatnonzero(np.isfinite(ratio) & (ratio > 0))

@@ -143,6 +143,28 @@ def robustness_block(root: Path, baseline: str, variants: str, at: str = "I") ->
     return markdown(rows)
 
 
+def crossover_block(root: Path, baseline: str, variants: str) -> str:
+    """Per variant and ramp speed: the crossover nu_c of both (seed means), the shift and
+    the verdict (:func:`analysis.study.robustness.compare_crossover`).  A variant without a
+    ramp at one of the baseline's speeds has no row there."""
+    base = StudyTables(root / baseline)
+    rows = []
+    for path in variants.split(","):
+        for _, r in robustness.compare_crossover(StudyTables(root / path), base).iterrows():
+            rows.append(
+                {
+                    "variant": r["study"],
+                    "v": f"{r['v_wall']:g}",
+                    "seeds": f"{r['seeds']} / {r['seeds_base']}",
+                    "ν_c": format_value(r["nu_c"], r["nu_c_err"]),
+                    "ν_c baseline": format_value(r["nu_c_base"], r["nu_c_base_err"]),
+                    "shift": format_value(r["shift"], r["shift_err"]),
+                    "verdict": r["verdict"],
+                }
+            )
+    return markdown(rows)
+
+
 def lnv_block(root: Path, studies: str) -> str:
     """Per study and quantity (U, T_g): the ln v slope over the slow end, the p-values of the
     single line and of the line that levels off, its break speed and the verdict."""
@@ -273,6 +295,7 @@ def temperature_scaling_block(root: Path, study: str) -> str:
 #: Each kind of block and the function writing it (keyword arguments: the marker's).
 KINDS: dict[str, Callable[..., str]] = {
     "robustness": robustness_block,
+    "crossover": crossover_block,
     "lnv": lnv_block,
     "temperatures": temperatures_block,
     "einstein_linear": einstein_linear_block,

@@ -16,7 +16,10 @@ both ran, per observable:
 
 Observables (:data:`OBSERVABLES`) are the quasi-static ones in units of the pressure
 (``U/(P d_m^2)``, ``T_g/(P d_m^2)``), the effective friction, ``T_k/T_g``, ``E_e/T_k`` and
-the inertial number at the same speed.
+the inertial number at the same speed.  The crossover of the ramps, ``nu_c`` where E_e
+overtakes T_k, is compared per ramp speed as a difference (:func:`compare_crossover`): a
+shift within :data:`NU_C_DETAIL` is a detail, one of at least :data:`NU_C_NOT_A_DETAIL` is
+not.
 """
 
 from __future__ import annotations
@@ -27,13 +30,18 @@ import numpy as np
 import pandas as pd
 
 from ..stats import verdicts
-from . import thermo
+from . import claims, thermo
 from .studytables import NU_DECIMALS, StudyTables, nominal_nu
 
 #: A change within this factor either way is a detail (the claim).
 DETAIL = 1.25
 #: A change of at least this factor either way is not a detail (the alternative).
 NOT_A_DETAIL = 2.0
+#: A shift of the crossover nu_c within this either way is a detail (half the 0.02 between
+#: the volume fractions of the paper's sweeps), one of at least :data:`NU_C_NOT_A_DETAIL`
+#: (a whole step) is not.
+NU_C_DETAIL = 0.01
+NU_C_NOT_A_DETAIL = 0.02
 
 
 def _ratio(runs: pd.DataFrame, num: str, den: str) -> tuple[pd.Series, pd.Series]:
@@ -182,4 +190,47 @@ def seed_over_block(study: StudyTables, quantities=("U", "T_g", "T_k", "E_e", "P
                     {"nu": nu, "v_wall": v, "quantity": q, "seeds": len(grp),
                      "seed_sd_over_block": sd / float(grp[f"{q}_err"].mean())}
                 )  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def crossover_means(study: StudyTables) -> pd.DataFrame:
+    """Per ramp speed: the mean crossover ``nu_c`` over the seeds that cross, its standard
+    error (the seeds' spread over sqrt(n); NaN with one seed) and the number of seeds."""
+    table = claims.crossover_table(study).dropna(subset=["nu_c"])
+    rows = []
+    for v, grp in table.groupby("v_wall", sort=False):
+        n = len(grp)
+        err = float(grp["nu_c"].std(ddof=1) / math.sqrt(n)) if n > 1 else math.nan
+        rows.append({"v_wall": v, "seeds": n, "nu_c": float(grp["nu_c"].mean()), "nu_c_err": err})
+    return pd.DataFrame(rows, columns=["v_wall", "seeds", "nu_c", "nu_c_err"])
+
+
+def compare_crossover(variant: StudyTables, baseline: StudyTables) -> pd.DataFrame:
+    """Per ramp speed both studies ran: both crossovers, the shift variant - baseline, its
+    error (the two seed errors combined), z and the verdict on "only details"
+    (:data:`NU_C_DETAIL`, :data:`NU_C_NOT_A_DETAIL`)."""
+    a, b = crossover_means(variant), crossover_means(baseline)
+    merged = a.merge(b, on="v_wall", suffixes=("", "_base"))
+    rows = []
+    for _, r in merged.iterrows():
+        shift = r["nu_c"] - r["nu_c_base"]
+        err = math.hypot(r["nu_c_err"], r["nu_c_err_base"])
+        rows.append(
+            {
+                "study": variant.name,
+                "v_wall": r["v_wall"],
+                "seeds": int(r["seeds"]),
+                "seeds_base": int(r["seeds_base"]),
+                "nu_c": r["nu_c"],
+                "nu_c_err": r["nu_c_err"],
+                "nu_c_base": r["nu_c_base"],
+                "nu_c_base_err": r["nu_c_err_base"],
+                "shift": shift,
+                "shift_err": err,
+                "z": shift / err if err > 0 else math.nan,
+                "verdict": verdicts.difference_verdict(
+                    shift, err, NU_C_DETAIL, NU_C_NOT_A_DETAIL
+                ),
+            }
+        )
     return pd.DataFrame(rows)

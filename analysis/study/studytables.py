@@ -118,6 +118,12 @@ class StudyTables:
         return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
 
     @cached_property
+    def ramp_timeseries(self) -> pd.DataFrame:
+        """Every ramp run's per-window system values, with its ``v_wall`` and ``seed``
+        (``ramp_timeseries.csv``)."""
+        return self.read("ramp_timeseries")
+
+    @cached_property
     def ramp_cells(self) -> pd.DataFrame:
         """The cell table of the study's first ramp run (empty if it has none)."""
         paths = sorted(self.results.glob(RAMP_CELLS_GLOB))

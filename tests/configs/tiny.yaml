@@ -22,7 +22,8 @@ sweeps:
 ramp:
   nu_start: 0.70
   nu_end: 0.86
-  v_wall: 1.0
+  # two speeds: a ramp per speed (the second over a third of the time), the crossover of each
+  v_wall: [1.0, 3.0]
   time: 2.0
   nu_bins: [0.75, 0.80, 0.85]
   nu_halfwidth: 0.02

@@ -120,6 +120,7 @@ rule aggregate_ramp:
         cells=run_tables(PLAN.ramps, rundir.CELLS_TABLE),
     output:
         profiles=f"{RESULTS}/tables/ramp_profiles.csv",
+        timeseries=f"{RESULTS}/tables/ramp_timeseries.csv",
     params:
         inputs=analysis_inputs("aggregate_ramp"),
     log:

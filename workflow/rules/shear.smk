@@ -59,7 +59,7 @@ rule shear:
 
 rule ramp:
     input:
-        packing=lambda w: f"{RESULTS}/{PLAN.find_ramp(w.ramp, w.seed).start_path}/meta.json",
+        packing=lambda w: f"{RESULTS}/{PLAN.find_ramp(w.ramp, w.v, w.seed).start_path}/meta.json",
     output:
         meta=f"{RESULTS}/{{ramp}}/nu~{{nu_start}}-{{nu_end}}/v~{{v}}/seed~{{seed}}/meta.json",
         atoms=f"{RESULTS}/{{ramp}}/nu~{{nu_start}}-{{nu_end}}/v~{{v}}/seed~{{seed}}/atoms.dump.gz",
@@ -67,13 +67,13 @@ rule ramp:
     params:
         # a RampRun, like the ShearRun and ResponseRun of the other rules: Snakemake records no
         # params it cannot represent, so these pass the run to the script without being inputs
-        run=lambda w: PLAN.find_ramp(w.ramp, w.seed),
+        run=lambda w: PLAN.find_ramp(w.ramp, w.v, w.seed),
         inputs=lambda w: provenance.ramp_inputs(
             study.run_config(config, directory_geometry(w.ramp))
         ),
     log:
         f"{RESULTS}/logs/{{ramp}}/nu~{{nu_start}}-{{nu_end}}_v~{{v}}_seed~{{seed}}.log",
-    priority: lambda w: job_priority(PLAN.find_ramp(w.ramp, w.seed).path)
+    priority: lambda w: job_priority(PLAN.find_ramp(w.ramp, w.v, w.seed).path)
     threads: lammps_threads()
     resources:
         runtime=240,

@@ -380,7 +380,19 @@ properties:
       enabled: {type: boolean, default: true}
       nu_start: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.92, default: 0.65}
       nu_end: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.92, default: 0.88}
-      v_wall: {type: number, exclusiveMinimum: 0, default: 1.0}
+      v_wall:
+        # a number or a list of numbers (each keyword applies to its own type, so that an
+        # error names what is wrong rather than "valid under none of the schemas")
+        type: [number, array]
+        exclusiveMinimum: 0
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 1
+        uniqueItems: true
+        default: 1.0
+        description: >
+          Shear speed of the ramp [d_m/tau], or a list of them: one ramp per speed and seed,
+          each over the same time (so the same compression rate), for the crossover at
+          several rates. The profiles (Fig. 1) and the figures take the first speed.
       time:
         type: number
         exclusiveMinimum: 0

@@ -10,7 +10,7 @@ run_dir = Path(snakemake.output.meta).parent
 packing_dir = Path(snakemake.input.packing).parent
 try:
     cfg = study.run_config(snakemake.config, snakemake.params.run.geometry)
-    meta = runs.ramp(cfg, packing_dir, run_dir)
+    meta = runs.ramp(cfg, packing_dir, run_dir, snakemake.params.run.v_wall)
 except Exception as exc:
     log.error("%s", exc)
     raise
