@@ -370,7 +370,7 @@ def job_priorities(cfg: dict) -> dict[str, float]:
     if not costs.empty:
         out = (chain_seconds(costs, 1.0) / PRIORITY_UNIT).to_dict()
     contact = config.contact_model(cfg)
-    n_flow, ramp, output = cfg["system"]["n_flow"], cfg["ramp"], cfg["output"]
+    n_flow, output = cfg["system"]["n_flow"], cfg["output"]
     for run in plan.ramps:
         H = params.packing(cfg["system"], run.nu_start, cfg["dimension"]).H_nominal
         time = study.ramp_time(cfg, run.v_wall)
