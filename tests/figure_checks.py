@@ -129,13 +129,18 @@ def _drawn_tick_labels(axis, renderer):
     return out
 
 
+def _axes_name(ax, k: int) -> str:
+    """How a problem names the ``k``-th axes of a figure: its title, or its number."""
+    return ax.get_title() or f"axes {k}"
+
+
 def _texts(fig, renderer):
     """(name, owner, box) of every text-like thing of the figure; a legend is one box."""
     out = []
     for k, ax in enumerate(_all_axes(fig)):
         if not ax.get_visible():
             continue
-        name = ax.get_title() or f"axes {k}"
+        name = _axes_name(ax, k)
         for which, axis in (("x", ax.xaxis), ("y", ax.yaxis)):
             for text, box in _drawn_tick_labels(axis, renderer):
                 out.append((f"{name}: {which} tick label {text!r}", ax, box))
@@ -201,7 +206,7 @@ def figure_defects(fig) -> list[str]:
     axes = list(_all_axes(fig))
     parents = {id(child): [ax] for ax in fig.axes for child in getattr(ax, "child_axes", [])}
     for k, ax in enumerate(axes):
-        name = ax.get_title() or f"axes {k}"
+        name = _axes_name(ax, k)
         has_data = bool(ax.lines or ax.collections or ax.containers or ax.patches)
         if not has_data:
             continue
@@ -225,13 +230,13 @@ def figure_defects(fig) -> list[str]:
                     box, other.get_window_extent(renderer)
                 ):
                     problems.append(
-                        f"{name}: the legend lies on {other.get_title() or f'axes {j}'}"
+                        f"{name}: the legend lies on {_axes_name(other, j)}"
                     )
         for inset in getattr(ax, "child_axes", []):
             if n := _covered(points, inset.get_window_extent(renderer)):
                 problems.append(f"{name}: an inset covers {n} data point(s)")
     drawn = _drawn_encodings(fig)
-    legends = [(ax.get_title() or f"axes {k}", ax.get_legend()) for k, ax in enumerate(axes)]
+    legends = [(_axes_name(ax, k), ax.get_legend()) for k, ax in enumerate(axes)]
     for name, legend in [*legends, *(("figure", leg) for leg in fig.legends)]:
         if legend is None:
             continue
