@@ -37,6 +37,8 @@ def check_lists(cfg: dict, error) -> None:
             lists.append((f"sweeps.{i}.seeds", sw["seeds"]))
     if cfg["response"]["enabled"]:
         lists.append(("response.force", cfg["response"]["force"]))
+    if cfg["ramp"]["enabled"]:
+        lists.append(("ramp.v_wall", study.ramp_speeds(cfg)))
     for key, values in lists:
         same = _duplicates(values)
         if same:

@@ -182,11 +182,19 @@ def response_inputs(cfg: dict, run: study.ResponseRun) -> str:
     )
 
 
-def ramp_inputs(cfg: dict) -> str:
-    """What the ramp depends on beyond its packing: templates, ramp section, contact, sampling."""
+def ramp_inputs(cfg: dict, v_wall: float | None = None) -> str:
+    """What the ramp at ``v_wall`` depends on beyond its packing: templates, ramp section,
+    contact, sampling.  With a list of ramp speeds the section holds this ramp's speed and
+    duration in place of the list, so that adding a speed reruns no other ramp (with one
+    speed the section is digested as written)."""
+    section = cfg["ramp"]
+    if isinstance(section["v_wall"], list):
+        if v_wall is None:
+            raise ValueError("ramp.v_wall is a list: ramp_inputs needs the ramp's own v_wall")
+        section = {**section, "v_wall": float(v_wall), "time": study.ramp_time(cfg, v_wall)}
     return _digest_of(
         template_digest(cfg, template_name(cfg, "ramp")),
-        cfg["ramp"],
+        section,
         params.law_section(cfg["contact"]),
         cfg["output"],
     )

@@ -81,6 +81,7 @@ BAD = [
     ("ramp.v_wall", [], "ramp.v_wall", "should be non-empty"),
     ("ramp.v_wall", [1.0, -1.0], "ramp.v_wall.1", "minimum of 0"),
     ("ramp.v_wall", [1.0, 1.0], "ramp.v_wall", "non-unique"),
+    ("ramp.v_wall", [1.0, 1.0000001], "ramp.v_wall", "six significant digits"),
     ("ramp.v_wall", "fast", "ramp.v_wall", "not of type"),
     ("prepare.compression_speed", 1e3, "prepare.compression_speed", "of the skin"),
     ("steady.strain", -2.0, "steady.strain", "minimum of 0"),

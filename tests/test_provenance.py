@@ -75,3 +75,16 @@ def test_a_subpackage_is_followed(tmp_path, monkeypatch, source):
     assert provenance.analysis_code_digest(script) == before
     (package / "base.py").write_text("X = 3\n")
     assert provenance.analysis_code_digest(script) != before
+
+
+def test_adding_a_ramp_speed_leaves_the_other_ramps_inputs_unchanged(tiny_config):
+    ramp = {**tiny_config["ramp"], "time": 2.0}
+    one = {**tiny_config, "ramp": {**ramp, "v_wall": [1.0]}}
+    two = {**tiny_config, "ramp": {**ramp, "v_wall": [1.0, 0.3]}}
+    assert provenance.ramp_inputs(one, 1.0) == provenance.ramp_inputs(two, 1.0)
+    assert provenance.ramp_inputs(two, 0.3) != provenance.ramp_inputs(two, 1.0)
+    # one speed written as a number: the section as written (the digest of older studies)
+    scalar = {**tiny_config, "ramp": {**ramp, "v_wall": 1.0}}
+    assert provenance.ramp_inputs(scalar) == provenance.ramp_inputs(scalar, 1.0)
+    with pytest.raises(ValueError, match="needs the ramp's own v_wall"):
+        provenance.ramp_inputs(two)

@@ -17,8 +17,12 @@ tangential force on ``i`` is ``F_t = -(k_t xi + m_eff gamma_t u_t)`` (capped at 
 rescaling the stretch ``xi`` so that the same relation holds), ``u_t`` the tangential
 velocity of ``i``'s contact point relative to ``j``'s.  The spring's part is then
 ``-k_t xi = F_t + m_eff gamma_t u_t``, and its energy ``|F_t + m_eff gamma_t u_t|^2 / (2 k_t)``
-is exact from the dumps (:meth:`LinearSpring.tangential_spring_force`; LAMMPS's pair/local
-evaluates ``F_t`` with the end-of-step velocities the atom dump holds).
+follows from the dumps (:meth:`LinearSpring.tangential_spring_force`): exactly for a contact
+of two owned disks below the cap, since LAMMPS's pair/local evaluates ``F_t`` with the
+end-of-step velocities the atom dump holds.  Two cases are off by the dashpot's change over
+half a step, ``O(gamma_t dt)`` of its part (below 1 % of it at t_c/50): a contact across a
+periodic boundary, whose ghost partner pair/local takes at its half-step velocity, and a
+sliding contact, which pair/local caps again with the end-of-step velocities.
 
 The Mindlin tangential spring of Hertz contacts (stiffness ``k_t a``, ``k_t = 8 G*``, contact
 radius ``a = sqrt(R_eff x)``) stores about ``|F_t|^2 / (2 k_t a)``: an estimate, because the

@@ -136,7 +136,8 @@ def fold(edges, counts) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _logsumexp(a: np.ndarray) -> np.ndarray:
-    """``ln sum exp(a)`` over the last axis of a finite array.
+    """``ln sum exp(a)`` over the last axis of a finite array (a row of -inf gives NaN, where
+    scipy gives -inf: the bins' integrals here are finite, their widths positive).
 
     The fits' inner loop: numpy alone, two passes (scipy's general ``logsumexp``, with its
     masks for infinities and its array-API dispatch, took three quarters of a fit's time).

@@ -21,8 +21,9 @@ from .studytables import StudyTables, nominal_nu
 
 def crossover_nu(study: StudyTables) -> float:
     """Volume fraction where E_e overtakes T_k during the study's first ramp (the first
-    speed's first seed, :func:`crossover_table`; without the ramp table, the first ramp run's
-    cell table); NaN if it never crosses or the study has no ramp."""
+    speed's first configured seed, :func:`crossover_table`; without the ramp table, as
+    written by studies of one ramp speed before it existed, the cell table of the
+    alphabetically first ramp run); NaN if it never crosses or the study has no ramp."""
     table = crossover_table(study)
     if not table.empty:
         return float(table["nu_c"].iloc[0])
@@ -33,7 +34,8 @@ def crossover_nu(study: StudyTables) -> float:
 
 def crossover_table(study: StudyTables) -> pd.DataFrame:
     """The crossover of every ramp run: ``v_wall, seed, nu_c`` in the order the runs were
-    configured (speeds as listed, seeds ascending); empty without the ramp table."""
+    configured (speeds as listed, each with the seeds in the config's order); empty without
+    the ramp table."""
     ts = study.ramp_timeseries
     if ts.empty:
         return pd.DataFrame(columns=["v_wall", "seed", "nu_c"])

@@ -125,7 +125,9 @@ class StudyTables:
 
     @cached_property
     def ramp_cells(self) -> pd.DataFrame:
-        """The cell table of the study's first ramp run (empty if it has none)."""
+        """The cell table of the study's alphabetically first ramp run (empty if it has none):
+        the ramp of studies that kept one speed, for :func:`analysis.study.claims.crossover_nu`
+        where ``ramp_timeseries.csv`` is missing."""
         paths = sorted(self.results.glob(RAMP_CELLS_GLOB))
         return tables.read_table(paths[0]) if paths else pd.DataFrame()
 

@@ -69,7 +69,8 @@ rule ramp:
         # params it cannot represent, so these pass the run to the script without being inputs
         run=lambda w: PLAN.find_ramp(w.ramp, w.v, w.seed),
         inputs=lambda w: provenance.ramp_inputs(
-            study.run_config(config, directory_geometry(w.ramp))
+            study.run_config(config, directory_geometry(w.ramp)),
+            PLAN.find_ramp(w.ramp, w.v, w.seed).v_wall,
         ),
     log:
         f"{RESULTS}/logs/{{ramp}}/nu~{{nu_start}}-{{nu_end}}_v~{{v}}_seed~{{seed}}.log",

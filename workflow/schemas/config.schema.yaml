@@ -391,8 +391,9 @@ properties:
         default: 1.0
         description: >
           Shear speed of the ramp [d_m/tau], or a list of them: one ramp per speed and seed,
-          each over the same time (so the same compression rate), for the crossover at
-          several rates. The profiles (Fig. 1) and the figures take the first speed.
+          for the crossover at several rates, a slower ramp lasting longer in proportion
+          (ramp.time is the first speed's: every ramp shears the same strain while nu rises).
+          The profiles (Fig. 1) and the figures take the first speed.
       time:
         type: number
         exclusiveMinimum: 0
