@@ -46,25 +46,29 @@ def law_lines(m: params.ContactModel) -> list[str]:
     return [f"pair_style {style}", "pair_coeff * *"]
 
 
-def pulled(tmp_path, m: params.ContactModel, f_x: float, steps: int = STEPS, ft=False):
-    """t, x(t), vx(t) and the contact's tilt angle theta(t) from y of the pulled disk (atom 2)
-    resting on the frozen atom 1 (and, with ``ft``, the dumped tangential force |F_t|(t))."""
+def pressed_disk(tmp_path, m: params.ContactModel, drive: list[str], steps: int, every: int):
+    """Run the mobile disk (atom 2) pressed by LOAD onto the frozen atom 1 and driven along
+    the contact by the LAMMPS commands ``drive``; translation only (``fix nve``: no roll, so
+    the contact point moves with the disk).  Returns the run directory."""
     disks = [Disk(0.0, 0.0, frozen=True), Disk(0.0, 1.0 - LOAD / m.k_n)]
-    run = Snippet(
+    return Snippet(
         disks,
         m.k_n,
         m.gamma_n,
         m.mu,
         m.dt,
         steps,
-        every=10,
+        every=every,
         law_lines=law_lines(m),
-        extra=[
-            "unfix integrate",
-            "fix integrate mobile nve",  # translation only: the contact cannot roll
-            f"fix pull mobile addforce {_f(f_x)} {_f(-LOAD)} 0.0",
-        ],
+        extra=["unfix integrate", "fix integrate mobile nve", *drive],
     ).run(tmp_path)
+
+
+def pulled(tmp_path, m: params.ContactModel, f_x: float, steps: int = STEPS, ft=False):
+    """t, x(t), vx(t) and the contact's tilt angle theta(t) from y of the pulled disk (atom 2)
+    resting on the frozen atom 1 (and, with ``ft``, the dumped tangential force |F_t|(t))."""
+    pull = [f"fix pull mobile addforce {_f(f_x)} {_f(-LOAD)} 0.0"]
+    run = pressed_disk(tmp_path, m, pull, steps, every=10)
     frames = read_atom_frames(run / "atoms.dump")
     t = np.array([s for s, _ in frames]) * m.dt
     x = np.array([a["x"][1] for _, a in frames])
@@ -144,23 +148,11 @@ def test_the_spring_energy_is_exact_while_the_contact_moves(tmp_path):
     m = model("spring")
     omega = np.sqrt(m.k_t / 1.0)  # the mobile disk's mass is 1, the frozen one counts infinite
     amplitude = 0.3 * m.mu * LOAD  # F_t stays below mu F_n (no sliding: xi is x)
-    disks = [Disk(0.0, 0.0, frozen=True), Disk(0.0, 1.0 - LOAD / m.k_n)]
-    run = Snippet(
-        disks,
-        m.k_n,
-        m.gamma_n,
-        m.mu,
-        m.dt,
-        STEPS,
-        every=5,
-        law_lines=law_lines(m),
-        extra=[
-            "unfix integrate",
-            "fix integrate mobile nve",
-            f"variable fx equal {_f(amplitude)}*sin({_f(omega)}*time)",
-            f"fix pull mobile addforce v_fx {_f(-LOAD)} 0.0",
-        ],
-    ).run(tmp_path)
+    drive = [
+        f"variable fx equal {_f(amplitude)}*sin({_f(omega)}*time)",
+        f"fix pull mobile addforce v_fx {_f(-LOAD)} 0.0",
+    ]
+    run = pressed_disk(tmp_path, m, drive, STEPS, every=5)
     atoms = read_atom_frames(run / "atoms.dump")
     rows = np.array([r[0] for _, r in read_local_frames(run / "contacts.dump")])
     col = {name: k for k, name in enumerate(CONTACT_COLUMNS)}
