@@ -37,11 +37,8 @@ def steady_timeseries(cells_paths) -> pd.DataFrame:
     """
     out = []
     for path in cells_paths:
-        meta = RunMeta.read(Path(path).parent)
-        ts = summary.system_timeseries(tables.read_table(path))
+        meta, ts = _run_timeseries(path)
         ts.insert(0, "nu_run", meta.nu)
-        ts.insert(1, "v_wall", meta.v_wall)
-        ts.insert(2, "seed", meta.seed)
         t_mid = 0.5 * (ts["t_start"] + ts["t_end"])
         ts["crossings"] = t_mid * meta.v_wall / meta.L_x
         out.append(ts)
@@ -56,15 +53,18 @@ def ramp_timeseries(cells_paths) -> pd.DataFrame:
     """Per-window system values of each ramp run (its measured nu rising), with the run's
     ``v_wall`` and ``seed``: the crossover at each speed (:func:`analysis.study.claims.
     crossover_table`) from the shipped table, without the runs' cell tables."""
-    out = []
-    for path in cells_paths:
-        meta = RunMeta.read(Path(path).parent)
-        ts = summary.system_timeseries(tables.read_table(path))
-        ts = ts.drop(columns="v_wall", errors="ignore")
-        ts.insert(0, "v_wall", meta.v_wall)
-        ts.insert(1, "seed", meta.seed)
-        out.append(ts)
+    out = [_run_timeseries(path)[1] for path in cells_paths]
     return pd.concat(out, ignore_index=True) if out else pd.DataFrame()
+
+
+def _run_timeseries(cells_path) -> tuple[RunMeta, pd.DataFrame]:
+    """A run's record and its per-window system values (:func:`analysis.runpass.summary.
+    system_timeseries` of its cell table), led by the run's ``v_wall`` and ``seed``."""
+    meta = RunMeta.read(Path(cells_path).parent)
+    ts = summary.system_timeseries(tables.read_table(cells_path))
+    ts.insert(0, "v_wall", meta.v_wall)
+    ts.insert(1, "seed", meta.seed)
+    return meta, ts
 
 
 def sweeps(system_paths, settings=None) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame]:
